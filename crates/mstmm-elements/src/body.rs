@@ -1,0 +1,258 @@
+//! The massless dummy body: a rigid junction of zero size at a beam point, with any number of
+//! input ports and one output port (the seed's Appendix Eqs. 14–19; derived in
+//! `docs/theory.md`, since the appendix is not part of the specification).
+//!
+//! # Physics
+//! The body sits at `x₀` on one beam. Its ports are the beam piece before it (`x < x₀`), the
+//! piece after it (`x > x₀`), and springs. Compatibility: every port has the body's `Y`, every
+//! beam port its `Θ`. Equilibrium, with `q_s` the force spring `s` exerts on the body
+//! (`+Q` of a spring whose output end is the body, `−Q` of one whose input end is the body):
+//! `Q_after − Q_before = Σ q_s` and `M_after = M_before`.
+//!
+//! # Blocks
+//! - `U_{j,Ik}` (transfer): `Z_O = Σ_k U_{j,Ik} Z_{Ik}`. `Y_O` comes from the dominant input
+//!   `I₁`; `Θ_O` from the first input that carries a rotation (a beam port — when `I₁` is a
+//!   spring, as in the seed's body 2, `Θ` comes from the beam input); `M_O` from the opposite
+//!   beam port; `Q_O` from the balance above.
+//! - `H_{j,Ik}` (geometric): for each kinematic entry, each further input that carries it
+//!   equals the first input that carries it: `−H_{j,Ia} Z_{Ia} + H_{j,Ir} Z_{Ir} = 0`.
+//! - `E_{j,Ik}` (supplementary): when the output is a spring it cannot carry a moment, so
+//!   `M_before = M_after` must be stated separately: `−E_{j,Ia} Z_{Ia} + E_{j,Ib} Z_{Ib} = 0`.
+
+use crate::error::ElementError;
+use crate::state::{M, Q, SPRING_Q, THETA, Y};
+use nalgebra::Matrix4;
+use std::fmt;
+
+/// Side of a beam port relative to the body on that beam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Side {
+    /// The beam piece at `x < x₀` (towards the beam's start).
+    Before,
+    /// The beam piece at `x > x₀` (towards the beam's end).
+    After,
+}
+
+impl fmt::Display for Side {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Side::Before => "before",
+            Side::After => "after",
+        })
+    }
+}
+
+/// The kind of state a port carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Port {
+    /// A beam piece (4-state `[Y, Θ, M, Q]`) on the given side of the body.
+    Beam(Side),
+    /// A spring end (2-state `[Y, Q]`).
+    Spring,
+}
+
+impl Port {
+    /// Number of state entries: 4 for a beam port, 2 for a spring port.
+    pub fn dim(&self) -> usize {
+        match self {
+            Port::Beam(_) => 4,
+            Port::Spring => 2,
+        }
+    }
+    /// Index of `Θ` in this port's state, if it carries one.
+    fn theta(&self) -> Option<usize> {
+        match self {
+            Port::Beam(_) => Some(THETA),
+            Port::Spring => None,
+        }
+    }
+}
+
+/// A constant block of `rows × cols` stored in the top-left corner of a 4×4 matrix (the rest
+/// is zero), so that products of blocks of mixed sizes need no allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Block {
+    /// Number of rows in use.
+    pub rows: usize,
+    /// Number of columns in use.
+    pub cols: usize,
+    /// The entries, zero outside `rows × cols`.
+    pub data: Matrix4<f64>,
+}
+
+impl Block {
+    /// A zero block of the given size.
+    pub fn zeros(rows: usize, cols: usize) -> Self {
+        Self {
+            rows,
+            cols,
+            data: Matrix4::zeros(),
+        }
+    }
+    /// Entry `(i, j)`.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.data[(i, j)]
+    }
+}
+
+/// One geometric equation group (rows of `G`): `−H_{j,Ia} Z_{Ia} + H_{j,Ir} Z_{Ir} = 0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometricEquation {
+    /// Index `a` of the reference input (the first input that carries the entries).
+    pub reference: usize,
+    /// Index `r` of the further input.
+    pub input: usize,
+    /// Entry names of the rows (`"Y"`, `"Θ"`).
+    pub entries: Vec<&'static str>,
+    /// `H_{j,Ia}`: selects the entries from the reference input's state.
+    pub h_reference: Block,
+    /// `H_{j,Ir}`: selects the entries from the further input's state.
+    pub h_input: Block,
+}
+
+/// One supplementary equation (a row of `S`): `Σ sign_k E_{j,Ik} Z_{Ik} = 0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SupplementaryEquation {
+    /// Entry balanced (`"M"`).
+    pub entry: &'static str,
+    /// `(input index, sign, E_{j,Ik})`.
+    pub terms: Vec<(usize, f64, Block)>,
+}
+
+/// A massless rigid junction with its output port and ordered input ports (dominant first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DummyBody {
+    output: Port,
+    inputs: Vec<Port>,
+    blocks: Vec<Block>,
+}
+
+impl DummyBody {
+    /// A body with `output` and `inputs` (the first is the dominant input `I₁`).
+    ///
+    /// # Errors
+    /// [`ElementError::BodyWithoutInputs`], [`ElementError::DuplicateBeamSide`] if two ports
+    /// are the same beam side, [`ElementError::MissingKinematicEntry`] if the output is a beam
+    /// and no input carries a rotation.
+    pub fn new(output: Port, inputs: Vec<Port>) -> Result<Self, ElementError> {
+        if inputs.is_empty() {
+            return Err(ElementError::BodyWithoutInputs);
+        }
+        let mut seen = Vec::new();
+        for p in std::iter::once(&output).chain(&inputs) {
+            if let Port::Beam(side) = p {
+                if seen.contains(side) {
+                    return Err(ElementError::DuplicateBeamSide { side: *side });
+                }
+                seen.push(*side);
+            }
+        }
+        let mut blocks: Vec<Block> = inputs.iter().map(|p| Block::zeros(output.dim(), p.dim())).collect();
+        // Y_O from the dominant input.
+        blocks[0].data[(Y, Y)] = 1.0;
+        match output {
+            Port::Beam(out_side) => {
+                let k = inputs
+                    .iter()
+                    .position(|p| p.theta().is_some())
+                    .ok_or(ElementError::MissingKinematicEntry { entry: "Θ" })?;
+                blocks[k].data[(THETA, THETA)] = 1.0;
+                // Q_O = Q_before + Σq (output after) or Q_after − Σq (output before).
+                let spring_sign = if out_side == Side::After { 1.0 } else { -1.0 };
+                for (p, b) in inputs.iter().zip(blocks.iter_mut()) {
+                    match p {
+                        Port::Beam(_) => {
+                            b.data[(M, M)] = 1.0;
+                            b.data[(Q, Q)] = 1.0;
+                        }
+                        Port::Spring => b.data[(Q, SPRING_Q)] = spring_sign,
+                    }
+                }
+            }
+            Port::Spring => {
+                // q_O = Q_before − Q_after + Σ q_inputs.
+                for (p, b) in inputs.iter().zip(blocks.iter_mut()) {
+                    b.data[(SPRING_Q, p.dim() - 1)] = match p {
+                        Port::Beam(Side::Before) | Port::Spring => 1.0,
+                        Port::Beam(Side::After) => -1.0,
+                    };
+                }
+            }
+        }
+        Ok(Self { output, inputs, blocks })
+    }
+
+    /// The output port.
+    pub fn output(&self) -> Port {
+        self.output
+    }
+    /// The input ports, dominant first.
+    pub fn inputs(&self) -> &[Port] {
+        &self.inputs
+    }
+    /// `U_{j,Ik}`: the transfer block of input `k` (0-based), `dim(O) × dim(Ik)`.
+    pub fn transfer_block(&self, k: usize) -> &Block {
+        &self.blocks[k]
+    }
+
+    /// The geometric equations, grouped by (reference input, further input), ordered by the
+    /// further input, then the reference.
+    pub fn geometric_equations(&self) -> Vec<GeometricEquation> {
+        let mut rows: Vec<(usize, usize, &'static str, usize, usize)> = Vec::new();
+        let y_first = 0;
+        for (r, _) in self.inputs.iter().enumerate().skip(1) {
+            rows.push((r, y_first, "Y", Y, Y));
+        }
+        let theta_carriers: Vec<usize> = (0..self.inputs.len())
+            .filter(|&k| self.inputs[k].theta().is_some())
+            .collect();
+        if let Some((&first, rest)) = theta_carriers.split_first() {
+            for &r in rest {
+                rows.push((r, first, "Θ", THETA, THETA));
+            }
+        }
+        rows.sort_by_key(|&(r, a, _, i, _)| (r, a, i));
+        let mut out: Vec<GeometricEquation> = Vec::new();
+        for (r, a, name, ia, ir) in rows {
+            if !matches!(out.last(), Some(g) if g.input == r && g.reference == a) {
+                out.push(GeometricEquation {
+                    reference: a,
+                    input: r,
+                    entries: Vec::new(),
+                    h_reference: Block::zeros(0, self.inputs[a].dim()),
+                    h_input: Block::zeros(0, self.inputs[r].dim()),
+                });
+            }
+            let g = out.last_mut().expect("just pushed");
+            let row = g.entries.len();
+            g.entries.push(name);
+            g.h_reference.data[(row, ia)] = 1.0;
+            g.h_reference.rows += 1;
+            g.h_input.data[(row, ir)] = 1.0;
+            g.h_input.rows += 1;
+        }
+        out
+    }
+
+    /// The supplementary equations: the moment balance `M_before = M_after` when the output is
+    /// a spring (which carries no moment); `M = 0` if only one beam port is an input.
+    pub fn supplementary_equations(&self) -> Vec<SupplementaryEquation> {
+        if self.output != Port::Spring {
+            return Vec::new();
+        }
+        let beams: Vec<usize> = (0..self.inputs.len())
+            .filter(|&k| matches!(self.inputs[k], Port::Beam(_)))
+            .collect();
+        if beams.is_empty() {
+            return Vec::new();
+        }
+        let mut e = Block::zeros(1, 4);
+        e.data[(0, M)] = 1.0;
+        let terms = if beams.len() == 1 {
+            vec![(beams[0], 1.0, e)]
+        } else {
+            vec![(beams[0], -1.0, e), (beams[1], 1.0, e)]
+        };
+        vec![SupplementaryEquation { entry: "M", terms }]
+    }
+}

@@ -1,0 +1,94 @@
+//! Typed errors for invalid element parameters.
+
+use thiserror::Error;
+
+/// An element could not be built because one of its parameters is invalid.
+///
+/// Every variant names the element kind, the parameter and the offending value, so that a
+/// caller can point the user at the exact field of a model file.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ElementError {
+    /// A parameter is NaN or infinite where a finite number is required.
+    #[error("{element}: parameter `{parameter}` must be finite, got {value}")]
+    NonFinite {
+        /// Element kind, e.g. `"beam segment"`.
+        element: &'static str,
+        /// Parameter name as it appears in the model format, e.g. `"EI"`.
+        parameter: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A parameter must be strictly positive (length, bending stiffness, spring stiffness).
+    #[error("{element}: parameter `{parameter}` must be > 0, got {value}")]
+    NonPositive {
+        /// Element kind.
+        element: &'static str,
+        /// Parameter name.
+        parameter: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A parameter must be non-negative (mass, rotary inertia).
+    #[error("{element}: parameter `{parameter}` must be >= 0, got {value}")]
+    Negative {
+        /// Element kind.
+        element: &'static str,
+        /// Parameter name.
+        parameter: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A dummy body was given no input port.
+    #[error("dummy body: at least one input is required")]
+    BodyWithoutInputs,
+    /// Two ports of one dummy body claim the same side of the beam it sits on.
+    #[error("dummy body: two ports on the {side} side of the beam")]
+    DuplicateBeamSide {
+        /// The side claimed twice.
+        side: crate::Side,
+    },
+    /// The output needs a kinematic entry that no input carries.
+    #[error("dummy body: output entry `{entry}` is carried by no input (extra unknown)")]
+    MissingKinematicEntry {
+        /// `"Y"` or `"Θ"`.
+        entry: &'static str,
+    },
+}
+
+pub(crate) fn finite(element: &'static str, parameter: &'static str, value: f64) -> Result<f64, ElementError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ElementError::NonFinite {
+            element,
+            parameter,
+            value,
+        })
+    }
+}
+
+pub(crate) fn positive(element: &'static str, parameter: &'static str, value: f64) -> Result<f64, ElementError> {
+    let value = finite(element, parameter, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ElementError::NonPositive {
+            element,
+            parameter,
+            value,
+        })
+    }
+}
+
+pub(crate) fn non_negative(element: &'static str, parameter: &'static str, value: f64) -> Result<f64, ElementError> {
+    let value = finite(element, parameter, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ElementError::Negative {
+            element,
+            parameter,
+            value,
+        })
+    }
+}

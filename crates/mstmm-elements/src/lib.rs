@@ -1,0 +1,60 @@
+//! # mstmm-elements
+//!
+//! State-vector layouts and element transfer matrices of the transfer matrix method of linear
+//! multibody systems (MSTMM), evaluated at one angular frequency `ω`.
+//!
+//! - [`BeamSegment`]: Euler–Bernoulli beam with constant axial force, `U = exp(A·l)` in closed
+//!   form (the seed's Eq. 3, without the ill-conditioned `B(0)⁻¹`), and its reverse transfer.
+//! - [`thrust_axial_forces`]: per-segment axial force from a thrust at the rear end (Eq. 6).
+//! - [`TranslationalSpring`]: `U = [[1, −1/K], [0, 1]]` (Eq. 5); [`PointElement`]: spring and
+//!   rotational spring to ground, lumped mass with rotary inertia.
+//! - [`DummyBody`]: the massless junction with its transfer `U_{j,Ik}`, geometric `H_{j,Ik}` and
+//!   supplementary `E_{j,Ik}` blocks.
+//!
+//! States are `[Y, Θ, M, Q]` at a beam point and `[Y, Q]` at a spring end, in the global frame
+//! of the beam, with `M = EI·Y''` and `Q = EI·Y'''` (positive-face convention). The sign
+//! convention and every derivation are in `docs/theory.md`.
+//!
+//! ```
+//! use mstmm_elements::{BeamSegment, DummyBody, Port, Side};
+//!
+//! // A pinned–pinned beam: its first natural frequency makes the entry of U that maps Θ(0)
+//! // to Y(l) vanish when Y(0) = M(0) = 0.
+//! let (l, ei, m) = (2.0, 1.0e4, 10.0);
+//! let beam = BeamSegment::new(l, ei, m, 0.0)?;
+//! let omega1 = (std::f64::consts::PI / l).powi(2) * (ei / m).sqrt();
+//! let u = beam.transfer(omega1 * omega1);
+//! // Y(l) = U[0][1]·Θ(0) + U[0][3]·Q(0) and M(l) = U[2][1]·Θ(0) + U[2][3]·Q(0) must have a
+//! // non-trivial solution: the 2×2 determinant vanishes.
+//! let det = u[(0, 1)] * u[(2, 3)] - u[(0, 3)] * u[(2, 1)];
+//! assert!(det.abs() < 1e-10 * (u[(0, 1)] * u[(2, 3)]).abs());
+//! // The reverse transfer is the inverse.
+//! let back = beam.reverse_transfer(omega1 * omega1) * u;
+//! assert!((back - nalgebra::Matrix4::identity()).norm() < 1e-9);
+//!
+//! // A body on a beam with a spring attached: the beam runs through, the spring's force
+//! // enters the shear.
+//! let body = DummyBody::new(Port::Beam(Side::After), vec![Port::Beam(Side::Before), Port::Spring])?;
+//! assert_eq!(body.transfer_block(1).get(3, 1), 1.0);
+//! assert_eq!(body.geometric_equations().len(), 1); // Y of the spring = Y of the beam
+//! # Ok::<(), mstmm_elements::ElementError>(())
+//! ```
+
+mod beam;
+mod body;
+mod error;
+mod scalar;
+mod spring;
+pub mod state;
+mod thrust;
+
+pub use beam::{beam_transfer, system_matrix, BeamSegment};
+pub use body::{Block, DummyBody, GeometricEquation, Port, Side, SupplementaryEquation};
+pub use error::ElementError;
+pub use scalar::Scalar;
+pub use spring::{PointElement, TranslationalSpring};
+pub use state::{BeamState, Direction, SpringState};
+pub use thrust::thrust_axial_forces;
+
+/// Complex numbers, re-exported from nalgebra for complex-`ω²` evaluation.
+pub use nalgebra::Complex;
