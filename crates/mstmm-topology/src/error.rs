@@ -1,0 +1,108 @@
+//! Errors of model reading and topology analysis.
+
+use mstmm_elements::ElementError;
+use thiserror::Error;
+
+/// A model could not be read or analysed. Every variant names the offending item.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TopologyError {
+    /// Malformed JSON, an unknown field or a wrong type.
+    #[error("model file, line {line}, column {column}: {message}")]
+    Json {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message (names an unknown field).
+        message: String,
+    },
+    /// The model has no beam.
+    #[error("the model has no beams")]
+    NoBeams,
+    /// Two items share a name.
+    #[error("duplicate name `{name}`: used by a {first} and a {second}")]
+    DuplicateName {
+        /// The name.
+        name: String,
+        /// Kind of the first item.
+        first: &'static str,
+        /// Kind of the second item.
+        second: &'static str,
+    },
+    /// A beam has no segment.
+    #[error("beam `{beam}` has no segments")]
+    EmptySegments {
+        /// Beam name.
+        beam: String,
+    },
+    /// A beam gives both a thrust and a segment axial force.
+    #[error("beam `{beam}`: `thrust` and `axial_force` (segment {segment}) are both given")]
+    ThrustAndAxialForce {
+        /// Beam name.
+        beam: String,
+        /// 1-based segment.
+        segment: usize,
+    },
+    /// An item names a beam that does not exist.
+    #[error("{item}: unknown beam `{beam}`")]
+    UnknownBeam {
+        /// The item, e.g. "spring `k1`".
+        item: String,
+        /// The beam name given.
+        beam: String,
+    },
+    /// An item names a spring that does not exist.
+    #[error("{item}: unknown spring `{spring}` (only springs between two beams can be cut)")]
+    UnknownSpring {
+        /// The item.
+        item: String,
+        /// The spring name given.
+        spring: String,
+    },
+    /// An attachment lies outside its beam.
+    #[error("{item}: x = {x} is outside beam `{beam}` (length {length})")]
+    OutsideBeam {
+        /// The item.
+        item: String,
+        /// Beam name.
+        beam: String,
+        /// The position given.
+        x: f64,
+        /// The beam's length.
+        length: f64,
+    },
+    /// A spring connects a point to itself.
+    #[error("spring `{spring}` connects a point to itself")]
+    SpringToSamePoint {
+        /// Spring name.
+        spring: String,
+    },
+    /// An element parameter is invalid.
+    #[error("{item}: {source}")]
+    Element {
+        /// The item, e.g. "beam `core`, segment 2".
+        item: String,
+        /// The element error naming the parameter.
+        source: ElementError,
+    },
+    /// The requested cuts do not open every loop exactly once.
+    #[error("cuts: {reason}")]
+    InvalidCuts {
+        /// What is wrong.
+        reason: String,
+    },
+    /// An input order override does not match the body's inputs.
+    #[error("input order at {body}: {reason}")]
+    InvalidInputOrder {
+        /// The body label.
+        body: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The seed numbering needs the booster's structure.
+    #[error("seed numbering: {reason}")]
+    NotSeedBooster {
+        /// What does not match.
+        reason: String,
+    },
+}

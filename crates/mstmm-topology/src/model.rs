@@ -1,0 +1,472 @@
+//! Model file format v1 (JSON) and its validation. See `docs/model-format.md`.
+
+use crate::error::TopologyError;
+use mstmm_elements::{thrust_axial_forces, BeamSegment, PointElement, TranslationalSpring};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+/// Boundary condition at a beam end (the seed's Table 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BoundaryCondition {
+    /// `M = Q = 0`.
+    Free,
+    /// `Y = M = 0`.
+    Pinned,
+    /// `Y = Θ = 0`.
+    Clamped,
+    /// `Θ = Q = 0`.
+    Sliding,
+}
+
+impl BoundaryCondition {
+    /// Which of `[Y, Θ, M, Q]` are known to be zero.
+    pub fn known_zero(self) -> [bool; 4] {
+        match self {
+            BoundaryCondition::Free => [false, false, true, true],
+            BoundaryCondition::Pinned => [true, false, true, false],
+            BoundaryCondition::Clamped => [true, true, false, false],
+            BoundaryCondition::Sliding => [false, true, false, true],
+        }
+    }
+    /// Lower-case name as in the model format.
+    pub fn name(self) -> &'static str {
+        match self {
+            BoundaryCondition::Free => "free",
+            BoundaryCondition::Pinned => "pinned",
+            BoundaryCondition::Clamped => "clamped",
+            BoundaryCondition::Sliding => "sliding",
+        }
+    }
+}
+
+/// A model as read from a file: beams and springs (format v1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Model {
+    /// Free-text name.
+    #[serde(default)]
+    pub name: String,
+    /// The beams.
+    pub beams: Vec<BeamSpec>,
+    /// Translational springs between two beam points, or from a beam point to ground.
+    #[serde(default)]
+    pub springs: Vec<SpringSpec>,
+    /// Lumped masses at beam points.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub masses: Vec<MassSpec>,
+    /// Rotational springs from a beam point to ground.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rotational_springs: Vec<RotationalSpringSpec>,
+    /// Overrides of the analysis defaults (root, cuts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis: Option<AnalysisSpec>,
+}
+
+/// One beam: its end conditions and property segments from its start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeamSpec {
+    /// Unique name.
+    pub name: String,
+    /// Condition at `x = 0`.
+    pub start: BoundaryCondition,
+    /// Condition at `x = L`.
+    pub end: BoundaryCondition,
+    /// Property segments from the start.
+    pub segments: Vec<SegmentSpec>,
+    /// Thrust (N, compressive) applied at the start; sets every segment's axial force by the
+    /// seed's Eq. (6). Not allowed together with a segment's `axial_force`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust: Option<f64>,
+}
+
+/// A segment with constant properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSpec {
+    /// Length, m.
+    pub length: f64,
+    /// Bending stiffness, N·m².
+    #[serde(rename = "EI")]
+    pub ei: f64,
+    /// Mass per unit length, kg/m.
+    pub mass_per_length: f64,
+    /// Axial force, N, tension positive (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_force: Option<f64>,
+}
+
+/// A point on a beam.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Attachment {
+    /// Beam name.
+    pub beam: String,
+    /// Distance from the beam's start, m.
+    pub x: f64,
+}
+
+/// A translational spring; without `b` it goes to ground.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringSpec {
+    /// Unique name (default `spring<N>`, 1-based).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Stiffness `K`, N/m.
+    pub stiffness: f64,
+    /// First end.
+    pub a: Attachment,
+    /// Second end; absent for a spring to ground.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b: Option<Attachment>,
+}
+
+/// A lumped mass with rotary inertia at a beam point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassSpec {
+    /// Unique name (default `mass<N>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Beam name.
+    pub beam: String,
+    /// Position, m from the beam's start.
+    pub x: f64,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Rotary inertia, kg·m² (default 0).
+    #[serde(default)]
+    pub rotary_inertia: f64,
+}
+
+/// A rotational spring from a beam point to ground.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotationalSpringSpec {
+    /// Unique name (default `rotational_spring<N>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Beam name.
+    pub beam: String,
+    /// Position, m from the beam's start.
+    pub x: f64,
+    /// Stiffness, N·m/rad.
+    pub stiffness: f64,
+}
+
+/// Overrides of the analysis defaults in a model file.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisSpec {
+    /// Root boundary: a beam end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root: Option<EndRef>,
+    /// Virtual cuts, one per independent loop: each cuts a spring at one of its ends.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cuts: Option<Vec<CutRef>>,
+}
+
+/// Which end of a beam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BeamEnd {
+    /// `x = 0`.
+    Start,
+    /// `x = L`.
+    End,
+}
+
+/// A beam end named in a model file.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndRef {
+    /// Beam name.
+    pub beam: String,
+    /// Which end.
+    pub end: BeamEnd,
+}
+
+/// End of a spring.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SpringEnd {
+    /// The `a` attachment.
+    A,
+    /// The `b` attachment.
+    B,
+}
+
+/// A virtual cut: spring `spring` is separated from the dummy body at its end `end`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CutRef {
+    /// Spring name.
+    pub spring: String,
+    /// The end at which the cut is made.
+    pub end: SpringEnd,
+}
+
+impl Model {
+    /// Reads a model from JSON text.
+    ///
+    /// # Errors
+    /// [`TopologyError::Json`] with line and column for malformed JSON, an unknown field or a
+    /// wrong type; the validation errors of [`Model::validate`].
+    pub fn from_json(text: &str) -> Result<ValidModel, TopologyError> {
+        let model: Model = serde_json::from_str(text).map_err(|e| TopologyError::Json {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        model.validate()
+    }
+
+    /// Checks every item and builds the element data.
+    ///
+    /// # Errors
+    /// A [`TopologyError`] naming the first offending item.
+    pub fn validate(self) -> Result<ValidModel, TopologyError> {
+        ValidModel::new(self)
+    }
+}
+
+/// A validated beam: element segments with their axial force resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Beam {
+    /// Name.
+    pub name: String,
+    /// Condition at `x = 0`.
+    pub start: BoundaryCondition,
+    /// Condition at `x = L`.
+    pub end: BoundaryCondition,
+    /// Segments from the start, with axial forces (from `thrust` when given).
+    pub segments: Vec<BeamSegment>,
+    /// Total length, m.
+    pub length: f64,
+}
+
+impl Beam {
+    /// Offsets of the segment boundaries `0 = x₀ < x₁ < … < x_n = L`.
+    pub fn segment_offsets(&self) -> Vec<f64> {
+        let mut x = vec![0.0];
+        for s in &self.segments {
+            x.push(x.last().copied().unwrap_or(0.0) + s.length());
+        }
+        x
+    }
+}
+
+/// A validated point on a beam.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    /// Beam index.
+    pub beam: usize,
+    /// Position, m (clamped into `[0, L]`).
+    pub x: f64,
+}
+
+/// A validated spring between two beam points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spring {
+    /// Name.
+    pub name: String,
+    /// The element.
+    pub element: TranslationalSpring,
+    /// End `a`.
+    pub a: Point,
+    /// End `b`.
+    pub b: Point,
+}
+
+/// A validated point element (ground spring, rotational ground spring, lumped mass).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointItem {
+    /// Name.
+    pub name: String,
+    /// Where it sits.
+    pub at: Point,
+    /// The element.
+    pub element: PointElement,
+}
+
+/// A model whose every item has been checked; the input of the topology analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidModel {
+    /// The model as read.
+    pub spec: Model,
+    /// Beams in file order.
+    pub beams: Vec<Beam>,
+    /// Springs between two beam points, in file order.
+    pub springs: Vec<Spring>,
+    /// Point elements (ground springs first, in file order, then masses, then rotational
+    /// springs).
+    pub points: Vec<PointItem>,
+}
+
+/// Relative tolerance on attachment positions outside a beam and on coincident points.
+pub const POSITION_TOLERANCE: f64 = 1e-9;
+
+impl ValidModel {
+    fn new(spec: Model) -> Result<Self, TopologyError> {
+        if spec.beams.is_empty() {
+            return Err(TopologyError::NoBeams);
+        }
+        let mut names: HashMap<String, &'static str> = HashMap::new();
+        let mut claim = |name: &str, kind: &'static str| -> Result<(), TopologyError> {
+            if let Some(first) = names.insert(name.to_string(), kind) {
+                return Err(TopologyError::DuplicateName {
+                    name: name.to_string(),
+                    first,
+                    second: kind,
+                });
+            }
+            Ok(())
+        };
+        let mut beams = Vec::new();
+        for b in &spec.beams {
+            claim(&b.name, "beam")?;
+            beams.push(validate_beam(b)?);
+        }
+        let find = |item: &str, a: &Attachment| -> Result<Point, TopologyError> {
+            let beam = beams
+                .iter()
+                .position(|b| b.name == a.beam)
+                .ok_or_else(|| TopologyError::UnknownBeam {
+                    item: item.to_string(),
+                    beam: a.beam.clone(),
+                })?;
+            let len = beams[beam].length;
+            if !a.x.is_finite() || a.x < -POSITION_TOLERANCE * len || a.x > len * (1.0 + POSITION_TOLERANCE) {
+                return Err(TopologyError::OutsideBeam {
+                    item: item.to_string(),
+                    beam: a.beam.clone(),
+                    x: a.x,
+                    length: len,
+                });
+            }
+            Ok(Point {
+                beam,
+                x: a.x.clamp(0.0, len),
+            })
+        };
+        let element_error = |item: &str| {
+            let item = item.to_string();
+            move |source| TopologyError::Element {
+                item: item.clone(),
+                source,
+            }
+        };
+        let mut springs = Vec::new();
+        let mut points = Vec::new();
+        for (i, s) in spec.springs.iter().enumerate() {
+            let name = s.name.clone().unwrap_or_else(|| format!("spring{}", i + 1));
+            claim(&name, "spring")?;
+            let item = format!("spring `{name}`");
+            let a = find(&item, &s.a)?;
+            match &s.b {
+                Some(b) => {
+                    let b = find(&item, b)?;
+                    if a.beam == b.beam && (a.x - b.x).abs() <= POSITION_TOLERANCE * beams[a.beam].length {
+                        return Err(TopologyError::SpringToSamePoint { spring: name });
+                    }
+                    let element = TranslationalSpring::new(s.stiffness).map_err(element_error(&item))?;
+                    springs.push(Spring { name, element, a, b });
+                }
+                None => {
+                    let element = PointElement::ground_spring(s.stiffness).map_err(element_error(&item))?;
+                    points.push(PointItem { name, at: a, element });
+                }
+            }
+        }
+        for (i, m) in spec.masses.iter().enumerate() {
+            let name = m.name.clone().unwrap_or_else(|| format!("mass{}", i + 1));
+            claim(&name, "mass")?;
+            let item = format!("mass `{name}`");
+            let at = find(
+                &item,
+                &Attachment {
+                    beam: m.beam.clone(),
+                    x: m.x,
+                },
+            )?;
+            let element = PointElement::lumped_mass(m.mass, m.rotary_inertia).map_err(element_error(&item))?;
+            points.push(PointItem { name, at, element });
+        }
+        for (i, r) in spec.rotational_springs.iter().enumerate() {
+            let name = r.name.clone().unwrap_or_else(|| format!("rotational_spring{}", i + 1));
+            claim(&name, "rotational spring")?;
+            let item = format!("rotational spring `{name}`");
+            let at = find(
+                &item,
+                &Attachment {
+                    beam: r.beam.clone(),
+                    x: r.x,
+                },
+            )?;
+            let element = PointElement::rotational_ground_spring(r.stiffness).map_err(element_error(&item))?;
+            points.push(PointItem { name, at, element });
+        }
+        Ok(Self {
+            spec,
+            beams,
+            springs,
+            points,
+        })
+    }
+
+    /// Index of the beam called `name`.
+    pub fn beam_index(&self, name: &str) -> Option<usize> {
+        self.beams.iter().position(|b| b.name == name)
+    }
+    /// Index of the spring (between two beams) called `name`.
+    pub fn spring_index(&self, name: &str) -> Option<usize> {
+        self.springs.iter().position(|s| s.name == name)
+    }
+}
+
+fn validate_beam(b: &BeamSpec) -> Result<Beam, TopologyError> {
+    if b.segments.is_empty() {
+        return Err(TopologyError::EmptySegments { beam: b.name.clone() });
+    }
+    let forces = match b.thrust {
+        Some(thrust) => {
+            if let Some(k) = b.segments.iter().position(|s| s.axial_force.is_some()) {
+                return Err(TopologyError::ThrustAndAxialForce {
+                    beam: b.name.clone(),
+                    segment: k + 1,
+                });
+            }
+            let ls: Vec<(f64, f64)> = b.segments.iter().map(|s| (s.length, s.mass_per_length)).collect();
+            // Validate segments first so that a bad length is reported against its segment.
+            for (k, s) in b.segments.iter().enumerate() {
+                segment(b, k, s, 0.0)?;
+            }
+            thrust_axial_forces(&ls, thrust).map_err(|source| TopologyError::Element {
+                item: format!("beam `{}`", b.name),
+                source,
+            })?
+        }
+        None => b.segments.iter().map(|s| s.axial_force.unwrap_or(0.0)).collect(),
+    };
+    let mut segments = Vec::new();
+    for (k, s) in b.segments.iter().enumerate() {
+        segments.push(segment(b, k, s, forces[k])?);
+    }
+    let length = segments.iter().map(|s| s.length()).sum();
+    Ok(Beam {
+        name: b.name.clone(),
+        start: b.start,
+        end: b.end,
+        segments,
+        length,
+    })
+}
+
+fn segment(b: &BeamSpec, k: usize, s: &SegmentSpec, axial_force: f64) -> Result<BeamSegment, TopologyError> {
+    BeamSegment::new(s.length, s.ei, s.mass_per_length, axial_force).map_err(|source| TopologyError::Element {
+        item: format!("beam `{}`, segment {}", b.name, k + 1),
+        source,
+    })
+}
