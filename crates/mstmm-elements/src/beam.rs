@@ -115,6 +115,14 @@ pub fn system_matrix<T: Scalar>(ei: f64, mass_per_length: f64, axial_force: f64,
     )
 }
 
+/// 4-point Gauss–Legendre rule on `[0, 1]`: `(node, weight)`.
+const GAUSS_LEGENDRE_4: [(f64, f64); 4] = [
+    (0.069_431_844_202_973_71, 0.173_927_422_568_726_9),
+    (0.330_009_478_207_571_87, 0.326_072_577_431_273_07),
+    (0.669_990_521_792_428_1, 0.326_072_577_431_273_07),
+    (0.930_568_155_797_026_3, 0.173_927_422_568_726_9),
+];
+
 /// Closed form of `exp(A·dx)` for a segment with `EI`, `m̄`, `S` at `ω²` (any sign of `dx`).
 ///
 /// Cayley–Hamilton: `A⁴ = s·A² + k⁴·I` with `s = S/EI`, `k⁴ = m̄ω²/EI`, so
@@ -124,7 +132,9 @@ pub fn system_matrix<T: Scalar>(ei: f64, mass_per_length: f64, axial_force: f64,
 /// `c₂ = C[μ₁,μ₂]`, `c₃ = S[μ₁,μ₂]` (divided differences), `c₀ = C(μ₂) − μ₂c₂`,
 /// `c₁ = S(μ₂) − μ₂c₃`. The small root is formed as `−k⁴/μ₁` (no cancellation), the divided
 /// differences use `C − 1` and `S/l − 1` (which have opposite signs at the two real roots, so
-/// the difference never cancels), and a power series takes over when both `|μ|·l² ≤ 1`. The
+/// the difference never cancels), a power series takes over when both `|μ|·l² ≤ 1`, and close
+/// roots (possible only for complex or negative `ω²`) use a Gauss–Legendre integral of the
+/// derivative, `f[wa, wb] = ∫₀¹ f'(wb + t·(wa − wb)) dt`. The
 /// result is accurate at `ω = 0`, `S = 0`, either sign of `S` and large `β·l`, and no inverse of
 /// the seed's `B(0)` is formed.
 ///
@@ -157,11 +167,22 @@ pub fn beam_transfer<T: Scalar>(ei: f64, mass_per_length: f64, axial_force: f64,
             h = wa * h + wb_pow;
         }
         (dc, ds)
-    } else if (wa - wb).modulus() < 1e-7 * wmax {
-        // Coalescing roots (only for complex or negative ω²): derivative at the midpoint.
-        let wm = (wa + wb) * r(0.5);
-        let sh = T::shc_sqrt(wm);
-        (sh * r(0.5), (T::cosh_sqrt(wm) - sh) / (wm * r(2.0)))
+    } else if (wa - wb).modulus() < 0.1 * wmax.sqrt() {
+        // Close or coalescing roots (only for complex or negative ω²; real roots of opposite
+        // sign are never this close): the difference quotient would cancel, so integrate the
+        // derivative, f[wa, wb] = ∫₀¹ f'(wb + t·(wa − wb)) dt, by 4-point Gauss–Legendre with
+        // C' = Sh/2 and Sh' = (C − Sh)/(2w). Each derivative in w scales like 1/(2√w), so the
+        // rule's error is ~(0.05)⁸/3·10⁹ and the quotient's cancellation beyond the threshold
+        // is ~2u/0.1.
+        let dw = wa - wb;
+        let (mut dc, mut ds) = (T::zero(), T::zero());
+        for (t, weight) in GAUSS_LEGENDRE_4 {
+            let w = wb + dw * r(t);
+            let (cm1, sm1) = (T::cosh_sqrt_m1(w), T::shc_sqrt_m1(w));
+            dc += (sm1 + T::one()) * r(0.5 * weight);
+            ds += (cm1 - sm1) / (w * r(2.0)) * r(weight);
+        }
+        (dc, ds)
     } else {
         let dw = wa - wb;
         (

@@ -1,0 +1,66 @@
+//! Helpers shared by the integration tests: the non-dimensional similarity transform, norm-wise
+//! relative errors, seeded parameter sampling and a double-double matrix exponential.
+
+#![allow(dead_code)]
+
+pub mod dd;
+
+use nalgebra::Matrix4;
+
+/// `D = diag(1, 1/l, EI/l², EI/l³)`: the scales of `[Y, Θ, M, Q]` for a segment of length `l`.
+pub fn scales(l: f64, ei: f64) -> [f64; 4] {
+    [1.0, 1.0 / l, ei / (l * l), ei / (l * l * l)]
+}
+
+/// The non-dimensional similarity form `D⁻¹·U·D` of a beam transfer matrix.
+pub fn nondim(u: &Matrix4<f64>, l: f64, ei: f64) -> Matrix4<f64> {
+    let d = scales(l, ei);
+    Matrix4::from_fn(|i, j| u[(i, j)] * d[j] / d[i])
+}
+
+/// `D⁻¹·(A·l)·D` written out: `[[0,1,0,0],[0,0,1,0],[0,0,0,1],[λ⁴,0,a,0]]` with
+/// `λ⁴ = m̄ω²l⁴/EI` and `a = S·l²/EI`, evaluated from the dimensional parameters.
+pub fn nondim_system_matrix(l: f64, ei: f64, m: f64, s: f64, omega_sq: f64) -> Matrix4<f64> {
+    let lam4 = m * omega_sq * l.powi(4) / ei;
+    let a = s * l * l / ei;
+    #[rustfmt::skip]
+    let ahat = Matrix4::new(
+        0.0, 1.0, 0.0, 0.0,
+        0.0, 0.0, 1.0, 0.0,
+        0.0, 0.0, 0.0, 1.0,
+        lam4, 0.0, a, 0.0,
+    );
+    ahat
+}
+
+/// Norm-wise (Frobenius) relative error of `a` with respect to the reference `b`.
+pub fn rel_err(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+/// Log-uniform sample in `[lo, hi]`.
+pub fn log_uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
+    (lo.ln() + rng.f64() * (hi.ln() - lo.ln())).exp()
+}
+
+/// Uniform sample in `[lo, hi]`.
+pub fn uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
+    lo + rng.f64() * (hi - lo)
+}
+
+/// Asserts `|a − b| ≤ tol·scale` with a message naming both values.
+#[track_caller]
+pub fn assert_close(a: f64, b: f64, tol: f64, scale: f64, what: &str) {
+    assert!(
+        (a - b).abs() <= tol * scale,
+        "{what}: {a:e} vs {b:e} (|diff| = {:e} > {tol:e}·{scale:e})",
+        (a - b).abs()
+    );
+}
+
+/// Asserts the norm-wise relative error of `a` against `b` is at most `tol`.
+#[track_caller]
+pub fn assert_mat_close(a: &Matrix4<f64>, b: &Matrix4<f64>, tol: f64, what: &str) {
+    let e = rel_err(a, b);
+    assert!(e <= tol, "{what}: relative error {e:e} > {tol:e}\n got {a}\n want {b}");
+}
