@@ -48,6 +48,57 @@ pub fn uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
     lo + rng.f64() * (hi - lo)
 }
 
+/// A beam segment and a frequency: `l`, `EI`, `m̄`, `S`, `ω²`.
+#[derive(Debug, Clone, Copy)]
+pub struct Segment {
+    /// Length `l`, m.
+    pub l: f64,
+    /// Bending stiffness `EI`, N·m².
+    pub ei: f64,
+    /// Mass per length `m̄`, kg/m.
+    pub m: f64,
+    /// Axial force `S`, N, tension positive.
+    pub s: f64,
+    /// `ω²`, rad²/s².
+    pub omega_sq: f64,
+}
+
+impl Segment {
+    /// `λ = (m̄ω²l⁴/EI)^{1/4}`.
+    pub fn lambda(&self) -> f64 {
+        (self.m * self.omega_sq * self.l.powi(4) / self.ei).powf(0.25)
+    }
+    /// `a = S·l²/EI`.
+    pub fn a(&self) -> f64 {
+        self.s * self.l * self.l / self.ei
+    }
+}
+
+/// A random segment with `λ ∈ [0, lam_max]` (`λ = 0` exactly one time in eight) and
+/// `a = S·l²/EI` zero, compressive up to `0.9·π²` or tensile up to `a_max`.
+pub fn random_segment(rng: &mut fastrand::Rng, lam_max: f64, a_max: f64) -> Segment {
+    let l = log_uniform(rng, 0.1, 10.0);
+    let ei = log_uniform(rng, 1.0, 1e8);
+    let m = log_uniform(rng, 0.1, 1e3);
+    let lam = if rng.usize(0..8) == 0 {
+        0.0
+    } else {
+        uniform(rng, 0.0, lam_max)
+    };
+    let a = match rng.usize(0..4) {
+        0 => 0.0,
+        1 => -0.9 * std::f64::consts::PI.powi(2) * rng.f64(),
+        _ => uniform(rng, 0.0, a_max),
+    };
+    Segment {
+        l,
+        ei,
+        m,
+        s: a * ei / (l * l),
+        omega_sq: lam.powi(4) * ei / (m * l.powi(4)),
+    }
+}
+
 /// Asserts `|a − b| ≤ tol·scale` with a message naming both values.
 #[track_caller]
 pub fn assert_close(a: f64, b: f64, tol: f64, scale: f64, what: &str) {
