@@ -73,6 +73,9 @@ pub struct Evaluator<T: Scalar> {
     out: [DMatrix<T>; 3],
 }
 
+/// Slots of `W(anchor, tip)`: anchor `None` is the root, `Some((j, k))` input `k` of body `j`.
+type WSlots = std::collections::HashMap<(Option<(usize, usize)>, usize), usize>;
+
 /// The slot holding the identity matrix.
 const IDENTITY: usize = 0;
 
@@ -131,7 +134,7 @@ impl<T: Scalar> Evaluator<T> {
         // W slots: for every anchor (root = None, or body input (j, k)) and tip below it, the
         // matrix mapping the tip state to the state entering the anchor.
         let mut ops = Vec::new();
-        let mut w: std::collections::HashMap<(Option<(usize, usize)>, usize), usize> = Default::default();
+        let mut w = WSlots::default();
         build_anchor(part, None, &elem_slot, &mut mats, &mut ops, &mut w);
         // Scatter list.
         let mut scatter = Vec::new();
@@ -300,7 +303,7 @@ fn build_anchor<T: Scalar>(
     elem_slot: &[Vec<usize>],
     mats: &mut Vec<Matrix4<T>>,
     ops: &mut Vec<Op>,
-    w: &mut std::collections::HashMap<(Option<(usize, usize)>, usize), usize>,
+    w: &mut WSlots,
 ) {
     // Walk down the chain below the anchor.
     let mut next = match anchor {

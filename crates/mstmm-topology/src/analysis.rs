@@ -744,7 +744,9 @@ fn orient(
         Cut(usize, Link),
     }
     // Depth-first pre-order with ordered inputs.
-    let mut order: Vec<(NodeIndex, Option<(NodeIndex, Link)>, Link, Vec<In>)> = Vec::new();
+    // (node, parent with the link at the parent, output link, inputs).
+    type Visit = (NodeIndex, Option<(NodeIndex, Link)>, Link, Vec<In>);
+    let mut order: Vec<Visit> = Vec::new();
     let mut stack = vec![(root_node, None::<(NodeIndex, Link)>, Link::EndPort)];
     let mut visited = vec![false; g.node_count()];
     while let Some((node, parent, out_link)) = stack.pop() {
