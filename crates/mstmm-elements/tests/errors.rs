@@ -1,0 +1,291 @@
+//! Every `ElementError` variant is produced, by every parameter of every constructor that can
+//! produce it (NaN, ±∞, `≤ 0`, `< 0` as applicable), and its `Display` text names the element,
+//! the parameter and the offending value. Valid boundary values (zero mass, zero rotary
+//! inertia, compressive force, `K = +∞` for a link) are accepted.
+
+use mstmm_elements::{thrust_axial_forces, BeamSegment, DummyBody, ElementError, Port, Side};
+use mstmm_elements::{PointElement, TranslationalSpring};
+use std::collections::BTreeSet;
+
+/// The variant's name; exhaustive, so a new variant must be covered here (and below).
+fn variant(e: &ElementError) -> &'static str {
+    match e {
+        ElementError::NonFinite { .. } => "NonFinite",
+        ElementError::NonPositive { .. } => "NonPositive",
+        ElementError::Negative { .. } => "Negative",
+        ElementError::BodyWithoutInputs => "BodyWithoutInputs",
+        ElementError::DuplicateBeamSide { .. } => "DuplicateBeamSide",
+        ElementError::MissingKinematicEntry { .. } => "MissingKinematicEntry",
+    }
+}
+
+const ALL_VARIANTS: [&str; 6] = [
+    "NonFinite",
+    "NonPositive",
+    "Negative",
+    "BodyWithoutInputs",
+    "DuplicateBeamSide",
+    "MissingKinematicEntry",
+];
+
+const NON_FINITE: [f64; 3] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+
+/// Checks a parameter error: the variant, the element and parameter names, the value (NaN
+/// compares by `is_nan`) and that the message contains all three.
+#[track_caller]
+fn check_parameter_error(
+    result: Result<impl std::fmt::Debug, ElementError>,
+    want_variant: &str,
+    want_element: &str,
+    want_parameter: &str,
+    want_value: f64,
+    seen: &mut BTreeSet<&'static str>,
+) {
+    let err = result.expect_err("an invalid parameter must be rejected");
+    seen.insert(variant(&err));
+    assert_eq!(variant(&err), want_variant, "{err:?}");
+    let (element, parameter, value) = match &err {
+        ElementError::NonFinite {
+            element,
+            parameter,
+            value,
+        }
+        | ElementError::NonPositive {
+            element,
+            parameter,
+            value,
+        }
+        | ElementError::Negative {
+            element,
+            parameter,
+            value,
+        } => (*element, *parameter, *value),
+        other => panic!("not a parameter error: {other:?}"),
+    };
+    assert_eq!(element, want_element);
+    assert_eq!(parameter, want_parameter);
+    assert!(
+        value == want_value || (value.is_nan() && want_value.is_nan()),
+        "value {value} vs {want_value}"
+    );
+    let text = err.to_string();
+    assert!(text.contains(want_element), "`{text}` does not name the element");
+    assert!(
+        text.contains(&format!("`{want_parameter}`")),
+        "`{text}` does not name the parameter"
+    );
+    assert!(
+        text.contains(&format!("got {want_value}")),
+        "`{text}` does not show the value"
+    );
+}
+
+/// Non-finite → `NonFinite`, then each of `bad` → `variant`, for one parameter.
+#[track_caller]
+fn check_parameter<T: std::fmt::Debug>(
+    build: impl Fn(f64) -> Result<T, ElementError>,
+    element: &str,
+    parameter: &str,
+    bad: &[f64],
+    variant_for_bad: &str,
+    seen: &mut BTreeSet<&'static str>,
+) {
+    for v in NON_FINITE {
+        check_parameter_error(build(v), "NonFinite", element, parameter, v, seen);
+    }
+    for &v in bad {
+        check_parameter_error(build(v), variant_for_bad, element, parameter, v, seen);
+    }
+}
+
+#[test]
+fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
+    let mut seen = BTreeSet::new();
+    let beam = "beam segment";
+
+    // BeamSegment::new(length, EI, mass_per_length, axial_force).
+    check_parameter(
+        |v| BeamSegment::new(v, 1.0, 1.0, 0.0),
+        beam,
+        "length",
+        &[0.0, -0.0, -2.5],
+        "NonPositive",
+        &mut seen,
+    );
+    check_parameter(
+        |v| BeamSegment::new(1.0, v, 1.0, 0.0),
+        beam,
+        "EI",
+        &[0.0, -1e6],
+        "NonPositive",
+        &mut seen,
+    );
+    check_parameter(
+        |v| BeamSegment::new(1.0, 1.0, v, 0.0),
+        beam,
+        "mass_per_length",
+        &[-1e-300, -3.0],
+        "Negative",
+        &mut seen,
+    );
+    check_parameter(
+        |v| BeamSegment::new(1.0, 1.0, 1.0, v),
+        beam,
+        "axial_force",
+        &[],
+        "NonFinite",
+        &mut seen,
+    );
+    assert!(
+        BeamSegment::new(1.0, 1.0, 0.0, -5.0).is_ok(),
+        "massless, compressed segment is valid"
+    );
+    let ok = BeamSegment::new(1.0, 1.0, 1.0, 0.0).unwrap();
+    check_parameter(
+        |v| ok.with_length(v),
+        beam,
+        "length",
+        &[0.0, -1.0],
+        "NonPositive",
+        &mut seen,
+    );
+    check_parameter(
+        |v| ok.with_axial_force(v),
+        beam,
+        "axial_force",
+        &[],
+        "NonFinite",
+        &mut seen,
+    );
+
+    // TranslationalSpring::new(K): +∞ is a rigid link, −∞ and NaN are not finite.
+    for v in [f64::NAN, f64::NEG_INFINITY] {
+        check_parameter_error(
+            TranslationalSpring::new(v),
+            "NonFinite",
+            "spring",
+            "stiffness",
+            v,
+            &mut seen,
+        );
+    }
+    for v in [0.0, -10.0] {
+        check_parameter_error(
+            TranslationalSpring::new(v),
+            "NonPositive",
+            "spring",
+            "stiffness",
+            v,
+            &mut seen,
+        );
+    }
+    assert!(TranslationalSpring::new(f64::INFINITY).is_ok());
+
+    // Point elements.
+    check_parameter(
+        PointElement::ground_spring,
+        "ground spring",
+        "stiffness",
+        &[0.0, -1.0],
+        "NonPositive",
+        &mut seen,
+    );
+    check_parameter(
+        PointElement::rotational_ground_spring,
+        "rotational spring",
+        "stiffness",
+        &[0.0, -1.0],
+        "NonPositive",
+        &mut seen,
+    );
+    let lumped = "lumped mass";
+    check_parameter(
+        |v| PointElement::lumped_mass(v, 0.0),
+        lumped,
+        "mass",
+        &[-1.0],
+        "Negative",
+        &mut seen,
+    );
+    check_parameter(
+        |v| PointElement::lumped_mass(1.0, v),
+        lumped,
+        "rotary_inertia",
+        &[-1.0],
+        "Negative",
+        &mut seen,
+    );
+    assert!(PointElement::lumped_mass(0.0, 0.0).is_ok());
+
+    // Thrust (Eq. 6): the thrust, each segment's length and mass, and a massless beam.
+    check_parameter(
+        |v| thrust_axial_forces(&[(1.0, 1.0)], v),
+        "thrust",
+        "thrust",
+        &[],
+        "NonFinite",
+        &mut seen,
+    );
+    check_parameter(
+        |v| thrust_axial_forces(&[(1.0, 1.0), (v, 1.0)], 10.0),
+        beam,
+        "length",
+        &[0.0, -1.0],
+        "NonPositive",
+        &mut seen,
+    );
+    check_parameter(
+        |v| thrust_axial_forces(&[(1.0, 1.0), (1.0, v)], 10.0),
+        beam,
+        "mass_per_length",
+        &[-1.0],
+        "Negative",
+        &mut seen,
+    );
+    check_parameter_error(
+        thrust_axial_forces(&[(1.0, 0.0), (2.0, 0.0)], 10.0),
+        "NonPositive",
+        "thrust",
+        "beam mass",
+        0.0,
+        &mut seen,
+    );
+
+    // Dummy bodies.
+    let err = DummyBody::new(Port::Spring, vec![]).unwrap_err();
+    assert_eq!(err, ElementError::BodyWithoutInputs);
+    assert!(err.to_string().contains("at least one input"), "{err}");
+    seen.insert(variant(&err));
+    for (output, inputs, side) in [
+        (Port::Beam(Side::After), vec![Port::Beam(Side::After)], Side::After),
+        (
+            Port::Beam(Side::Before),
+            vec![Port::Spring, Port::Beam(Side::Before)],
+            Side::Before,
+        ),
+        (
+            Port::Spring,
+            vec![Port::Beam(Side::After), Port::Beam(Side::After)],
+            Side::After,
+        ),
+        (
+            Port::Spring,
+            vec![Port::Beam(Side::Before), Port::Spring, Port::Beam(Side::Before)],
+            Side::Before,
+        ),
+    ] {
+        let err = DummyBody::new(output, inputs.clone()).unwrap_err();
+        assert_eq!(err, ElementError::DuplicateBeamSide { side }, "{output:?} ← {inputs:?}");
+        assert!(err.to_string().contains(&format!("{side} side")), "{err}");
+        seen.insert(variant(&err));
+    }
+    for output in [Port::Beam(Side::After), Port::Beam(Side::Before)] {
+        let err = DummyBody::new(output, vec![Port::Spring, Port::Spring]).unwrap_err();
+        assert_eq!(err, ElementError::MissingKinematicEntry { entry: "Θ" });
+        assert!(err.to_string().contains("`Θ`"), "{err}");
+        seen.insert(variant(&err));
+    }
+
+    let want: BTreeSet<&str> = ALL_VARIANTS.into_iter().collect();
+    assert_eq!(seen, want, "every variant produced");
+}
