@@ -8,7 +8,8 @@
 //!   `J` of the beam equation (`Uᵀ·J·U = J`, with the residual measured against `‖U‖²`),
 //!   which forces `det U = ±1`, and `+1` by continuity from `U(0) = I`.
 //! - `U(l₁ + l₂) = U(l₂)·U(l₁)` for lengths of either sign; `U(−l)·U(l) = I`.
-//! - `transfer_in(Along/Against)` is `transfer`/`reverse_transfer`; a zero-length transfer is
+//! - `transfer_in(Along/Against)` is `transfer`/`reverse_transfer`; the seed's local frame
+//!   `x̄ = −x` gives the same reverse matrix (`T·U(l)·T = U(−l)`); a zero-length transfer is
 //!   exactly the identity.
 //! - At `ω = 0`, `S = 0` the matrix is the static cubic
 //!   `Y = Y₀ + Θ₀x + M₀x²/(2EI) + Q₀x³/(6EI)`.
@@ -156,6 +157,25 @@ fn transfer_in_matches_the_direction() {
     }
 }
 
+/// The seed transfers elements that run against the global axis in a local frame `x̄ = −x`
+/// and transforms back (its appendix Eq. 21). With `T = diag(1, −1, 1, −1)` (the entries odd in
+/// `x` change sign) `T·A·T = −A`, so `T·U(l)·T = U(−l)`: the reverse transfer in global
+/// coordinates is the same matrix, and the local frame is not needed.
+#[test]
+fn seed_local_frame_gives_the_reverse_transfer() {
+    let mut rng = fastrand::Rng::with_seed(0xde7_000a);
+    let t = Matrix4::from_diagonal(&nalgebra::Vector4::new(1.0, -1.0, 1.0, -1.0));
+    for _ in 0..CASES {
+        let seg = random_segment(&mut rng, 30.0, 900.0);
+        let b = beam(&seg);
+        let a = b.system_matrix(seg.omega_sq);
+        assert_eq!(t * a * t, -a);
+        let local = nondim(&(t * b.transfer(seg.omega_sq) * t), seg.l, seg.ei);
+        let reverse = nondim(&b.reverse_transfer(seg.omega_sq), seg.l, seg.ei);
+        assert_mat_close(&local, &reverse, 1e-15, "T·U(l)·T vs U(−l)");
+    }
+}
+
 #[test]
 fn zero_length_transfer_is_exactly_the_identity() {
     let mut rng = fastrand::Rng::with_seed(0xde7_0006);
@@ -266,5 +286,47 @@ fn determinant_identity_also_holds_for_complex_omega_sq() {
         );
         let err = (inv * u - Matrix4::identity()).norm() / kappa;
         assert!(err <= 1e-14, "complex U(−l)U(l) − I: {err:e}");
+    }
+}
+
+/// Across a jump of the axial force, the bilinear form `J(S)` (the beam equation's
+/// self-adjointness) is carried on by the interface relation `V = EI·Y''' − S·Y'` continuous
+/// (`Q⁺ = Q⁻ + (S⁺ − S⁻)·Θ`), but not by the seed's `Q = EI·Y'''` continuous: the seed's
+/// convention makes the axial force a follower-type, non-conservative load (`docs/theory.md`).
+#[test]
+fn axial_force_jump_conserves_the_form_only_with_transverse_force_continuity() {
+    let mut rng = fastrand::Rng::with_seed(0xde7_000b);
+    // Dimensional J(S): Z₁ᵀJZ₂ = Y₁Q₂ − Q₁Y₂ − Θ₁M₂ + M₁Θ₂ − S·(Y₁Θ₂ − Θ₁Y₂).
+    let j = bilinear_form;
+    for _ in 0..100 {
+        let (ei, m) = (1.0, 1.0);
+        let (l1, l2) = (common::uniform(&mut rng, 0.2, 1.0), common::uniform(&mut rng, 0.2, 1.0));
+        let (s1, s2) = (
+            common::uniform(&mut rng, -2.0, 10.0),
+            common::uniform(&mut rng, -2.0, 10.0),
+        );
+        let w2 = common::uniform(&mut rng, 1.0, 500.0);
+        let u1 = BeamSegment::new(l1, ei, m, s1).unwrap().transfer(w2);
+        let u2 = BeamSegment::new(l2, ei, m, s2).unwrap().transfer(w2);
+        let mut interface = Matrix4::identity();
+        interface[(3, 1)] = s2 - s1;
+        let conservative = u2 * interface * u1;
+        let follower = u2 * u1;
+        let residual = |u: Matrix4<f64>| (u.transpose() * j(s2) * u - j(s1)).norm() / (u.norm_squared() * j(s1).norm());
+        assert!(
+            residual(conservative) <= 1e-14,
+            "V continuous: {:e}",
+            residual(conservative)
+        );
+        // The defect of the Q-continuous product is U₁ᵀ·(J(S₂) − J(S₁))·U₁ = −ΔS·U₁ᵀKU₁ with
+        // ‖K‖ = √2, hence at least |ΔS|·√2/‖U₁⁻¹‖²: it does not vanish.
+        let defect = (follower.transpose() * j(s2) * follower - j(s1)).norm();
+        let u1_inv = BeamSegment::new(l1, ei, m, s1).unwrap().reverse_transfer(w2);
+        let lower = (s2 - s1).abs() * 2f64.sqrt() / u1_inv.norm_squared();
+        assert!(
+            defect >= 0.99 * lower,
+            "Q continuous: defect {defect:e} < {lower:e}, ΔS = {}",
+            s2 - s1
+        );
     }
 }
