@@ -1,0 +1,102 @@
+//! The characteristic function: an equilibrated (scaled) determinant of `Ū_all` that stays
+//! finite and keeps its sign (real `ω²`) or phase (complex `ω²`) over the whole range.
+
+use mstmm_elements::Scalar;
+use nalgebra::DMatrix;
+
+/// `Δ` as `phase · exp(log_abs)`, after dividing every column and then every row of `Ū` by
+/// its 2-norm. The scaling factors are positive and continuous in `ω`, so the roots and the
+/// sign of `Δ` are unchanged, and by Hadamard's inequality `|Δ_scaled| ≤ 1`: no overflow at
+/// any frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaledDet<T> {
+    /// `±1` for real `ω²`, a unit complex number for complex `ω²`; `0` if exactly singular.
+    pub phase: T,
+    /// `ln |Δ_scaled|` (`−∞` if exactly singular).
+    pub log_abs: f64,
+}
+
+impl<T: Scalar> ScaledDet<T> {
+    /// The value `phase · exp(log_abs)`, in `[−1, 1]` for real `ω²`.
+    pub fn value(&self) -> T {
+        self.phase * T::from_real(self.log_abs.exp())
+    }
+}
+
+/// Workspace for [`scaled_det`]; holds the copy the LU factorisation overwrites.
+#[derive(Debug, Clone)]
+pub struct DetWorkspace<T: Scalar> {
+    work: DMatrix<T>,
+}
+
+impl<T: Scalar> DetWorkspace<T> {
+    /// A workspace for `n × n` matrices.
+    pub fn new(n: usize) -> Self {
+        Self {
+            work: DMatrix::zeros(n, n),
+        }
+    }
+
+    /// Equilibrates `u` into the workspace and returns it (for singular-value checks).
+    pub fn equilibrate(&mut self, u: &DMatrix<T>) -> &DMatrix<T> {
+        let n = u.nrows();
+        self.work.copy_from(u);
+        for j in 0..n {
+            let norm = self.work.column(j).norm();
+            if norm > 0.0 {
+                self.work.column_mut(j).unscale_mut(norm);
+            }
+        }
+        for i in 0..n {
+            let norm = self.work.row(i).norm();
+            if norm > 0.0 {
+                self.work.row_mut(i).unscale_mut(norm);
+            }
+        }
+        &self.work
+    }
+
+    /// The scaled determinant of the square matrix `u`.
+    pub fn scaled_det(&mut self, u: &DMatrix<T>) -> ScaledDet<T> {
+        self.equilibrate(u);
+        let a = &mut self.work;
+        let n = a.nrows();
+        let mut phase = T::one();
+        let mut log_abs = 0.0;
+        for k in 0..n {
+            // Partial pivoting.
+            let mut p = k;
+            let mut best = a[(k, k)].modulus();
+            for i in k + 1..n {
+                let m = a[(i, k)].modulus();
+                if m > best {
+                    best = m;
+                    p = i;
+                }
+            }
+            if best == 0.0 {
+                return ScaledDet {
+                    phase: T::zero(),
+                    log_abs: f64::NEG_INFINITY,
+                };
+            }
+            if p != k {
+                a.swap_rows(p, k);
+                phase = -phase;
+            }
+            let pivot = a[(k, k)];
+            log_abs += best.ln();
+            phase *= pivot.unscale(best);
+            for i in k + 1..n {
+                let f = a[(i, k)] / pivot;
+                if f.modulus() != 0.0 {
+                    for j in k + 1..n {
+                        let v = a[(k, j)];
+                        a[(i, j)] -= f * v;
+                    }
+                }
+            }
+        }
+        ScaledDet { phase, log_abs }
+    }
+}

@@ -1,0 +1,84 @@
+//! Errors of the solver.
+
+use mstmm_compiler::CompileError;
+use mstmm_topology::TopologyError;
+use thiserror::Error;
+
+/// A solve failed. No partial result is returned as if it were complete.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolveError {
+    /// The model could not be analysed.
+    #[error(transparent)]
+    Topology(#[from] TopologyError),
+    /// The equations could not be compiled.
+    #[error(transparent)]
+    Compile(#[from] CompileError),
+    /// A bracket given to the root finder has no sign change.
+    #[error("no sign change in [{a}, {b}]: f(a) = {fa}, f(b) = {fb}")]
+    NoSignChange {
+        /// Left end.
+        a: f64,
+        /// `f(a)`.
+        fa: f64,
+        /// Right end.
+        b: f64,
+        /// `f(b)`.
+        fb: f64,
+    },
+    /// An iteration did not converge.
+    #[error("{what} did not converge (last point {at})")]
+    NoConvergence {
+        /// What was iterating.
+        what: &'static str,
+        /// The last point.
+        at: f64,
+    },
+    /// The root count from the argument principle disagrees with the roots found, after all
+    /// refinements.
+    #[error(
+        "part {part}: the argument principle counts {counted} root(s) of Δ(ω²) in ω ∈ [{omega_lo:.6e}, {omega_hi:.6e}] \
+         rad/s but the search found {found}{hint}"
+    )]
+    Incomplete {
+        /// 1-based part.
+        part: usize,
+        /// Lower end of the interval (rad/s).
+        omega_lo: f64,
+        /// Upper end.
+        omega_hi: f64,
+        /// Zeros counted in the box around the interval.
+        counted: i64,
+        /// Roots found (with multiplicity).
+        found: usize,
+        /// A hint (complex roots, precision).
+        hint: String,
+    },
+    /// The phase of Δ along the counting contour could not be resolved.
+    #[error("part {part}: the phase of Δ could not be tracked near ω² = {at:.6e} (contour through a root?)")]
+    ContourUnresolved {
+        /// 1-based part.
+        part: usize,
+        /// Where.
+        at: f64,
+    },
+    /// An option is out of range.
+    #[error("invalid option `{option}`: {reason}")]
+    InvalidOption {
+        /// The option.
+        option: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// Fewer roots than asked exist below the search limit.
+    #[error("part {part}: only {found} natural frequencies found below {omega_limit:.6e} rad/s, {wanted} asked")]
+    TooFewRoots {
+        /// 1-based part.
+        part: usize,
+        /// Found.
+        found: usize,
+        /// Asked.
+        wanted: usize,
+        /// The search limit.
+        omega_limit: f64,
+    },
+}

@@ -1,0 +1,251 @@
+//! # mstmm-solver
+//!
+//! Natural frequencies and mode shapes from the overall transfer equation of MSTMM:
+//! boundary conditions and cut relations give the square reduced matrix `Ū_all(ω)`
+//! ([`mstmm_compiler::Stage::Reduced`]); its equilibrated determinant `Δ(ω)` stays finite and
+//! keeps its sign at every frequency ([`ScaledDet`]); the roots are bracketed on a grid and
+//! refined by Brent's method; and every result is checked by an independent count of the
+//! zeros of `Δ(ω²)` (the argument principle on a box around the searched interval in the
+//! complex `ω²` plane). Where the count and the roots found disagree the search refines, and
+//! a disagreement that remains is an error ([`SolveError::Incomplete`]), never a silent
+//! partial result. Rigid-body modes are reported at `ω = 0` with the multiplicity of the null
+//! space of `Ū_all(0)`.
+//!
+//! ```
+//! use mstmm_solver::{Solver, Target};
+//! use mstmm_topology::{AnalysisOptions, Model};
+//!
+//! // A uniform free-free beam: two rigid-body modes, then λL = 4.730041, 7.853205, ...
+//! let json = r#"{"beams": [{"name": "b", "start": "free", "end": "free",
+//!   "segments": [{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0}]}]}"#;
+//! let mut solver = Solver::new(Model::from_json(json)?, &AnalysisOptions::default())?;
+//! let spectrum = solver.solve(Target::Lowest(4))?;
+//! assert!(spectrum.modes[0].rigid_body && spectrum.modes[1].rigid_body);
+//! let lambda = spectrum.modes[2].omega.sqrt(); // λ = (ω²)^{1/4} for L = EI = m̄ = 1
+//! assert!((lambda - 4.730040745).abs() < 1e-8);
+//! assert!(spectrum.checks.iter().all(|c| c.counted as usize == c.found));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod brent;
+mod det;
+mod error;
+mod modes;
+mod part;
+
+pub use brent::{brent_min, brent_root};
+pub use det::{DetWorkspace, ScaledDet};
+pub use error::SolveError;
+pub use modes::{BeamShape, ModeShape};
+pub use part::{CompletenessCheck, PartSolver, Root, NULLITY_TOLERANCE};
+
+use mstmm_compiler::compile;
+use mstmm_topology::{analyse, Analysis, AnalysisOptions, ValidModel};
+
+/// Which natural frequencies to find.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Target {
+    /// The lowest `n`, rigid-body modes included (each counted with its multiplicity).
+    Lowest(usize),
+    /// Every natural frequency in `[0, ω_max]` (rad/s).
+    UpTo(f64),
+}
+
+/// One natural mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// 1-based index in the merged spectrum.
+    pub index: usize,
+    /// Angular frequency, rad/s.
+    pub omega: f64,
+    /// Whether it is a rigid-body mode (`ω = 0`).
+    pub rigid_body: bool,
+    /// 1-based part it belongs to.
+    pub part: usize,
+    /// Multiplicity of its root (the mode is listed that many times).
+    pub multiplicity: usize,
+    /// Which of the `multiplicity` modes of that root this is (0-based).
+    pub copy: usize,
+}
+
+impl Mode {
+    /// Frequency in Hz.
+    pub fn hz(&self) -> f64 {
+        self.omega / (2.0 * std::f64::consts::PI)
+    }
+}
+
+/// The merged spectrum of all parts, with each part's completeness check.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    /// Modes in ascending `ω`, each root listed once per multiplicity.
+    pub modes: Vec<Mode>,
+    /// The argument-principle check of every part.
+    pub checks: Vec<CompletenessCheck>,
+    /// Real `Δ` evaluations of the search.
+    pub real_evaluations: usize,
+    /// Complex `Δ` evaluations of the completeness checks.
+    pub complex_evaluations: usize,
+}
+
+/// A local minimum of `|Δ|` found by the seed's fMin1D-style search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Minimum {
+    /// Where, rad/s.
+    pub omega: f64,
+    /// `|Δ_scaled|` there.
+    pub abs_det: f64,
+    /// Whether `Ū` is singular there (a root) rather than a near miss.
+    pub is_root: bool,
+}
+
+/// The solver of a model: one [`PartSolver`] per connected part.
+#[derive(Debug)]
+pub struct Solver {
+    /// The analysed model.
+    pub analysis: Analysis,
+    /// Per part.
+    pub parts: Vec<PartSolver>,
+}
+
+impl Solver {
+    /// Analyses and compiles `model`.
+    ///
+    /// # Errors
+    /// [`SolveError::Topology`] or [`SolveError::Compile`].
+    pub fn new(model: ValidModel, options: &AnalysisOptions) -> Result<Self, SolveError> {
+        Self::from_analysis(analyse(model, options)?)
+    }
+
+    /// Compiles an analysed model.
+    ///
+    /// # Errors
+    /// [`SolveError::Compile`].
+    pub fn from_analysis(analysis: Analysis) -> Result<Self, SolveError> {
+        let compiled = compile(&analysis)?;
+        let parts = compiled
+            .parts
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| PartSolver::new(i + 1, p))
+            .collect();
+        Ok(Self { analysis, parts })
+    }
+
+    /// Finds the natural frequencies asked by `target`, with the completeness check.
+    ///
+    /// # Errors
+    /// [`SolveError::InvalidOption`] for a bad target; [`SolveError::Incomplete`] if the
+    /// argument-principle count disagrees with the roots found after refinement; root-finder
+    /// errors.
+    pub fn solve(&mut self, target: Target) -> Result<Spectrum, SolveError> {
+        match target {
+            Target::Lowest(0) => {
+                return Err(SolveError::InvalidOption {
+                    option: "modes",
+                    reason: "must be at least 1".into(),
+                })
+            }
+            Target::UpTo(w) if !(w.is_finite() && w > 0.0) => {
+                return Err(SolveError::InvalidOption {
+                    option: "omega_max",
+                    reason: format!("must be finite and > 0, got {w}"),
+                })
+            }
+            _ => {}
+        }
+        let mut all = Vec::new();
+        let mut checks = Vec::new();
+        let (r0, c0): (usize, usize) = self
+            .parts
+            .iter()
+            .map(|p| (p.real_evaluations, p.complex_evaluations))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        for p in self.parts.iter_mut() {
+            let (roots, check) = p.solve(target)?;
+            for r in roots {
+                for copy in 0..r.multiplicity {
+                    all.push(Mode {
+                        index: 0,
+                        omega: r.omega,
+                        rigid_body: r.rigid_body,
+                        part: p.index,
+                        multiplicity: r.multiplicity,
+                        copy,
+                    });
+                }
+            }
+            checks.push(check);
+        }
+        all.sort_by(|a, b| a.omega.total_cmp(&b.omega).then(a.part.cmp(&b.part)));
+        if let Target::Lowest(n) = target {
+            all.truncate(n);
+        }
+        for (i, m) in all.iter_mut().enumerate() {
+            m.index = i + 1;
+        }
+        let (r1, c1): (usize, usize) = self
+            .parts
+            .iter()
+            .map(|p| (p.real_evaluations, p.complex_evaluations))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        Ok(Spectrum {
+            modes: all,
+            checks,
+            real_evaluations: r1 - r0,
+            complex_evaluations: c1 - c0,
+        })
+    }
+
+    /// The mode shape of `mode`, sampled with about `points` points per beam and
+    /// mass-normalised (unit generalised mass, largest displacement positive).
+    ///
+    /// # Errors
+    /// [`SolveError::InvalidOption`] if `mode.part` does not exist or `points < 2`.
+    pub fn mode_shape(&mut self, mode: &Mode, points: usize) -> Result<ModeShape, SolveError> {
+        if points < 2 {
+            return Err(SolveError::InvalidOption {
+                option: "points",
+                reason: format!("must be at least 2, got {points}"),
+            });
+        }
+        let model = self.analysis.model.clone();
+        let part = self
+            .parts
+            .get_mut(mode.part.wrapping_sub(1))
+            .ok_or_else(|| SolveError::InvalidOption {
+                option: "mode",
+                reason: format!("no part {}", mode.part),
+            })?;
+        let shapes = modes::mode_shapes(&model, part, mode.omega, mode.multiplicity, points);
+        Ok(shapes
+            .into_iter()
+            .nth(mode.copy)
+            .unwrap_or_else(|| unreachable!("one shape per multiplicity")))
+    }
+
+    /// The seed's fMin1D-style search: `n_x0` samples of `|Δ|` on `[lo, hi]` in part `part`,
+    /// each local minimum refined by Brent's minimiser to `eps` (relative), with a singular
+    /// value test telling roots from near misses.
+    pub fn fmin1d(&mut self, part: usize, lo: f64, hi: f64, n_x0: usize, eps: f64) -> Vec<Minimum> {
+        let Some(p) = self.parts.get_mut(part.wrapping_sub(1)) else {
+            return Vec::new();
+        };
+        let n = n_x0.max(3);
+        let xs: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
+        let vals: Vec<f64> = xs.iter().map(|&x| p.det(x).log_abs).collect();
+        let mut out = Vec::new();
+        for i in 1..n - 1 {
+            if vals[i] <= vals[i - 1] && vals[i] <= vals[i + 1] {
+                let (x, fx, _) = brent_min(|w| p.det(w).log_abs, xs[i - 1], xs[i + 1], eps * xs[i + 1]);
+                let is_root = p.nullity(x) > 0;
+                out.push(Minimum {
+                    omega: x,
+                    abs_det: fx.exp(),
+                    is_root,
+                });
+            }
+        }
+        out
+    }
+}

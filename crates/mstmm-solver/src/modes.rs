@@ -1,0 +1,273 @@
+//! Mode shapes: the null vectors of `Ū_all` at a root, every boundary state recovered, the
+//! states propagated through the tree, and `Y, Θ, M, Q` sampled along every beam.
+
+use crate::part::PartSolver;
+use mstmm_compiler::Stage;
+use mstmm_elements::{BeamSegment, PointElement};
+use mstmm_topology::{ComponentKind, Upstream, ValidModel};
+use nalgebra::{DVector, Vector4};
+
+/// `Y, Θ, M, Q` sampled along one beam.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamShape {
+    /// Beam name.
+    pub beam: String,
+    /// Positions from the beam's start, m (a point where `M` or `Q` jumps appears twice).
+    pub x: Vec<f64>,
+    /// Displacement.
+    pub y: Vec<f64>,
+    /// Rotation.
+    pub theta: Vec<f64>,
+    /// Bending moment.
+    pub m: Vec<f64>,
+    /// Shear force.
+    pub q: Vec<f64>,
+}
+
+/// A mode shape of the whole model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeShape {
+    /// Angular frequency, rad/s.
+    pub omega: f64,
+    /// Every beam of the model (beams of other parts are at rest).
+    pub beams: Vec<BeamShape>,
+    /// Relative residual `‖Ū v‖ / (‖Ū‖·‖v‖)` of the null vector (equilibrated matrix).
+    pub residual: f64,
+    /// The generalised mass `Σ∫ m̄ Y² dx + Σ (m Y² + J Θ²)` before normalisation.
+    pub modal_mass: f64,
+}
+
+/// A beam piece with its state at `x0`.
+struct PieceState {
+    beam: usize,
+    x0: f64,
+    x1: f64,
+    z0: Vector4<f64>,
+    segments: Vec<BeamSegment>,
+}
+
+/// The `count` null vectors of the reduced matrix at `omega` (right singular vectors of the
+/// equilibrated matrix, column-scaling undone).
+fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVector<f64>>, f64) {
+    let u = solver.reduced_matrix(omega);
+    let n = u.ncols();
+    let mut col_scale = vec![1.0; n];
+    let mut a = u.clone();
+    for j in 0..n {
+        let s = a.column(j).norm();
+        if s > 0.0 {
+            a.column_mut(j).unscale_mut(s);
+            col_scale[j] = s;
+        }
+    }
+    for i in 0..n {
+        let s = a.row(i).norm();
+        if s > 0.0 {
+            a.row_mut(i).unscale_mut(s);
+        }
+    }
+    let svd = a.clone().svd(false, true);
+    let v_t = svd.v_t.expect("requested V");
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]));
+    let smax = svd.singular_values.max();
+    let mut out = Vec::new();
+    let mut residual: f64 = 0.0;
+    for &k in order.iter().take(count.max(1)) {
+        let y = v_t.row(k).transpose();
+        residual = residual.max((&a * &y).norm() / smax.max(1e-300));
+        // Undo the column scaling: Ū = A·D⁻¹… with A = R·Ū·Dc⁻¹, x = Dc⁻¹ y.
+        let x = DVector::from_iterator(n, (0..n).map(|j| y[j] / col_scale[j]));
+        out.push(x);
+    }
+    (out, residual)
+}
+
+/// Mode shapes of `solver`'s part at `omega` (as many as `multiplicity`), sampled with about
+/// `points` points per beam, mass-normalised.
+pub(crate) fn mode_shapes(
+    model: &ValidModel,
+    solver: &mut PartSolver,
+    omega: f64,
+    multiplicity: usize,
+    points: usize,
+) -> Vec<ModeShape> {
+    let (vectors, residual) = null_vectors(solver, omega, multiplicity);
+    vectors
+        .into_iter()
+        .map(|v| shape_from(model, solver, omega, &v, points, residual))
+        .collect()
+}
+
+fn shape_from(
+    model: &ValidModel,
+    solver: &mut PartSolver,
+    omega: f64,
+    v: &DVector<f64>,
+    points: usize,
+    residual: f64,
+) -> ModeShape {
+    let part = solver.compiled.part.clone();
+    // Element matrices at ω (the evaluator keeps them after an evaluation).
+    let ev = solver.evaluator();
+    ev.evaluate(omega * omega, Stage::Reduced);
+    // Boundary states.
+    let mut bstate: Vec<Vector4<f64>> = Vec::new();
+    for (b, bd) in part.boundaries.iter().enumerate() {
+        let mut z = Vector4::zeros();
+        for e in 0..bd.dim() {
+            if let Some((col, f)) = ev.column_of(Stage::Reduced, b, e) {
+                z[e] = f * v[col];
+            }
+        }
+        bstate.push(z);
+    }
+    // Propagate: outputs of components, children first (reverse depth-first pre-order).
+    let n = part.components.len();
+    let mut out: Vec<Vector4<f64>> = vec![Vector4::zeros(); n];
+    let mut pieces = Vec::new();
+    let mut point_states: Vec<(usize, Vector4<f64>)> = Vec::new();
+    for c in (0..n).rev() {
+        let comp = &part.components[c];
+        let mut z = Vector4::zeros();
+        let mut inputs = Vec::new();
+        for (k, u) in comp.inputs.iter().enumerate() {
+            let zin = match u {
+                Upstream::Component(i) => out[*i],
+                Upstream::Boundary(b) => bstate[*b],
+            };
+            inputs.push(zin);
+            z += ev.element(c, k) * zin;
+        }
+        out[c] = z;
+        match &comp.kind {
+            ComponentKind::Piece {
+                beam,
+                x0,
+                x1,
+                segments,
+                direction,
+            } => {
+                let z0 = if *direction == mstmm_elements::Direction::Along {
+                    inputs[0]
+                } else {
+                    z
+                };
+                pieces.push(PieceState {
+                    beam: *beam,
+                    x0: *x0,
+                    x1: *x1,
+                    z0,
+                    segments: segments.clone(),
+                });
+            }
+            ComponentKind::Point { item, .. } => point_states.push((*item, inputs[0])),
+            _ => {}
+        }
+    }
+    // Sample every beam and integrate the generalised mass.
+    let w2 = omega * omega;
+    let mut beams: Vec<BeamShape> = model
+        .beams
+        .iter()
+        .map(|b| BeamShape {
+            beam: b.name.clone(),
+            x: vec![],
+            y: vec![],
+            theta: vec![],
+            m: vec![],
+            q: vec![],
+        })
+        .collect();
+    pieces.sort_by(|a, b| (a.beam, a.x0).partial_cmp(&(b.beam, b.x0)).expect("finite"));
+    let mut modal_mass = 0.0;
+    for p in &pieces {
+        let len = model.beams[p.beam].length;
+        let n_pts = ((points as f64 * (p.x1 - p.x0) / len).ceil() as usize).max(2);
+        // State at the start of every segment of the piece.
+        let mut starts = vec![(p.x0, p.z0)];
+        for s in &p.segments {
+            let (x, z) = *starts.last().expect("non-empty");
+            starts.push((x + s.length(), s.transfer(w2) * z));
+        }
+        for i in 0..n_pts {
+            let x = p.x0 + (p.x1 - p.x0) * i as f64 / (n_pts - 1) as f64;
+            let k = (0..p.segments.len())
+                .find(|&k| x <= starts[k + 1].0)
+                .unwrap_or(p.segments.len() - 1);
+            let z = p.segments[k].transfer_over(x - starts[k].0, w2) * starts[k].1;
+            let bs = &mut beams[p.beam];
+            bs.x.push(x);
+            bs.y.push(z[0]);
+            bs.theta.push(z[1]);
+            bs.m.push(z[2]);
+            bs.q.push(z[3]);
+        }
+        // Generalised mass by Gauss–Legendre on sub-intervals of each segment.
+        for (s, &(_, z_start)) in p.segments.iter().zip(&starts) {
+            let k = (s.mass_per_length() * w2 / s.ei()).sqrt().sqrt();
+            let chunks = ((k * s.length()).ceil() as usize + 1).clamp(1, 10_000);
+            let h = s.length() / chunks as f64;
+            for c in 0..chunks {
+                for (t, wt) in GAUSS5 {
+                    let z = s.transfer_over((c as f64 + t) * h, w2) * z_start;
+                    modal_mass += wt * h * s.mass_per_length() * z[0] * z[0];
+                }
+            }
+        }
+    }
+    for (item, z) in &point_states {
+        if let PointElement::LumpedMass { mass, rotary_inertia } = model.points[*item].element {
+            modal_mass += mass * z[0] * z[0] + rotary_inertia * z[1] * z[1];
+        }
+    }
+    // Normalise: unit generalised mass, largest |Y| positive.
+    let mut peak = 0.0_f64;
+    for b in &beams {
+        for &y in &b.y {
+            if y.abs() > peak.abs() {
+                peak = y;
+            }
+        }
+    }
+    let scale = if modal_mass > 0.0 { 1.0 / modal_mass.sqrt() } else { 1.0 } * if peak < 0.0 { -1.0 } else { 1.0 };
+    for b in beams.iter_mut() {
+        for v in
+            b.y.iter_mut()
+                .chain(b.theta.iter_mut())
+                .chain(b.m.iter_mut())
+                .chain(b.q.iter_mut())
+        {
+            *v *= scale;
+        }
+        if b.x.is_empty() {
+            // A beam of another part: at rest.
+            let len = model
+                .beams
+                .iter()
+                .find(|m| m.name == b.beam)
+                .map(|m| m.length)
+                .unwrap_or(0.0);
+            b.x = vec![0.0, len];
+            b.y = vec![0.0; 2];
+            b.theta = vec![0.0; 2];
+            b.m = vec![0.0; 2];
+            b.q = vec![0.0; 2];
+        }
+    }
+    ModeShape {
+        omega,
+        beams,
+        residual,
+        modal_mass,
+    }
+}
+
+/// 5-point Gauss–Legendre rule on `[0, 1]`.
+const GAUSS5: [(f64, f64); 5] = [
+    (0.046_910_077_030_668_0, 0.118_463_442_528_094_5),
+    (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),
+    (0.5, 0.284_444_444_444_444_4),
+    (0.769_234_655_052_841_5, 0.239_314_335_249_683_2),
+    (0.953_089_922_969_332_0, 0.118_463_442_528_094_5),
+];
