@@ -32,8 +32,7 @@ pub fn brent_root(
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
-    let mut evals = 0;
-    for _ in 0..200 {
+    for evals in 0..200usize {
         if fb.signum() == fc.signum() {
             c = a;
             fc = fa;

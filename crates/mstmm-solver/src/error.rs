@@ -61,6 +61,14 @@ pub enum SolveError {
         /// Where.
         at: f64,
     },
+    /// `Δ` is not a finite number at this frequency (the transfer matrices overflow).
+    #[error("part {part}: Δ(ω) is not finite at ω = {omega:.6e} rad/s (transfer matrices overflow)")]
+    NotFinite {
+        /// 1-based part.
+        part: usize,
+        /// Where.
+        omega: f64,
+    },
     /// An option is out of range.
     #[error("invalid option `{option}`: {reason}")]
     InvalidOption {

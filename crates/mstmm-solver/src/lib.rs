@@ -51,6 +51,14 @@ pub enum Target {
     UpTo(f64),
 }
 
+/// Options of the root search.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SearchOptions {
+    /// For [`Target::Lowest`]: search no higher than this (rad/s); default `10⁸` × a frequency
+    /// scale of each part.
+    pub omega_limit: Option<f64>,
+}
+
 /// One natural mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mode {
@@ -139,6 +147,23 @@ impl Solver {
     /// argument-principle count disagrees with the roots found after refinement; root-finder
     /// errors.
     pub fn solve(&mut self, target: Target) -> Result<Spectrum, SolveError> {
+        self.solve_with(target, &SearchOptions::default())
+    }
+
+    /// [`solve`](Self::solve) with search options.
+    ///
+    /// # Errors
+    /// As [`solve`](Self::solve); [`SolveError::TooFewRoots`] if fewer than the asked number of
+    /// modes lie below `options.omega_limit`.
+    pub fn solve_with(&mut self, target: Target, options: &SearchOptions) -> Result<Spectrum, SolveError> {
+        if let Some(l) = options.omega_limit {
+            if !(l.is_finite() && l > 0.0) {
+                return Err(SolveError::InvalidOption {
+                    option: "omega_limit",
+                    reason: format!("must be finite and > 0, got {l}"),
+                });
+            }
+        }
         match target {
             Target::Lowest(0) => {
                 return Err(SolveError::InvalidOption {
@@ -162,7 +187,7 @@ impl Solver {
             .map(|p| (p.real_evaluations, p.complex_evaluations))
             .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
         for p in self.parts.iter_mut() {
-            let (roots, check) = p.solve(target)?;
+            let (roots, check) = p.solve(target, options.omega_limit)?;
             for r in roots {
                 for copy in 0..r.multiplicity {
                     all.push(Mode {

@@ -135,6 +135,17 @@ impl PartSolver {
         self.det(omega).value()
     }
 
+    /// [`f`](Self::f), with an error where `Δ` is not a finite number (overflow of the
+    /// transfer matrices far beyond the useful range).
+    fn f_checked(&mut self, omega: f64) -> Result<f64, SolveError> {
+        let v = self.f(omega);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(SolveError::NotFinite { part: self.index, omega })
+        }
+    }
+
     /// The scaled determinant at complex `ω²`.
     pub fn det_complex(&mut self, z: Complex<f64>) -> ScaledDet<Complex<f64>> {
         self.complex_evaluations += 1;
@@ -169,9 +180,14 @@ impl PartSolver {
         s.iter().filter(|&&v| v <= NULLITY_TOLERANCE * max).count()
     }
 
-    fn phase(&mut self, z: Complex<f64>) -> f64 {
+    fn phase(&mut self, z: Complex<f64>) -> Result<f64, SolveError> {
         let d = self.det_complex(z);
-        d.phase.arg()
+        let p = d.phase.arg();
+        if p.is_finite() {
+            Ok(p)
+        } else {
+            Err(SolveError::ContourUnresolved { part: self.index, at: z.re })
+        }
     }
 
     /// Phase change of `Δ` along the segment `z0 → z1`, sampled at most `step` apart and
@@ -184,15 +200,15 @@ impl PartSolver {
         let point = |t: f64| z0 + (z1 - z0) * t;
         let mut total = 0.0;
         let mut ta = 0.0;
-        let mut pa = self.phase(point(0.0));
+        let mut pa = self.phase(point(0.0))?;
         for i in 1..=n0 {
             let tb = i as f64 / n0 as f64;
-            let pb = self.phase(point(tb));
+            let pb = self.phase(point(tb))?;
             let mut stack = vec![(ta, pa, tb, pb, 0u32)];
             while let Some((a, p_a, b, p_b, depth)) = stack.pop() {
                 let d = wrap(p_b - p_a);
                 let m = 0.5 * (a + b);
-                let p_m = self.phase(point(m));
+                let p_m = self.phase(point(m))?;
                 let (d1, d2) = (wrap(p_m - p_a), wrap(p_b - p_m));
                 if d.abs() <= PI / 4.0 && d1.abs() <= PI / 4.0 && d2.abs() <= PI / 4.0 && (d1 + d2 - d).abs() < 1e-9 {
                     total += d;
@@ -237,10 +253,10 @@ impl PartSolver {
     /// (`lo > 0`), refined by Brent to a relative `1e-13`.
     fn scan(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
         let mut xa = lo;
-        let mut fa = self.f(xa);
+        let mut fa = self.f_checked(xa)?;
         for i in 1..=n {
             let xb = lo + (hi - lo) * i as f64 / n as f64;
-            let fb = self.f(xb);
+            let fb = self.f_checked(xb)?;
             if fa == 0.0 {
                 push_root(
                     roots,
@@ -294,7 +310,13 @@ impl PartSolver {
 
     /// The natural frequencies of this part in `[0, omega_max]`, or its lowest `n` (rigid-body
     /// roots included), with the argument-principle check.
-    pub fn solve(&mut self, target: crate::Target) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
+    /// `omega_limit` bounds the search for [`Target::Lowest`](crate::Target::Lowest)
+    /// (default `10⁸` × the part's frequency scale).
+    pub fn solve(
+        &mut self,
+        target: crate::Target,
+        omega_limit: Option<f64>,
+    ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
         let rigid = self.nullity(0.0);
         let mut roots: Vec<Root> = Vec::new();
         let base = 64;
@@ -302,11 +324,11 @@ impl PartSolver {
             crate::Target::UpTo(w) => (w, None),
             crate::Target::Lowest(n) => (4.0 * self.omega_scale, Some(n)),
         };
-        let mut lo = hi / (4.0 * base as f64);
+        let lo = hi / (4.0 * base as f64);
         // First scan; for Lowest(n) extend until n + 1 roots (rigid included) are known.
         self.scan(lo, hi, base, &mut roots)?;
         if let Some(n) = wanted {
-            let limit = 1e8 * self.omega_scale;
+            let limit = omega_limit.unwrap_or(1e8 * self.omega_scale);
             while rigid + total(&roots) < n + 1 {
                 if hi > limit {
                     return Err(SolveError::TooFewRoots {
@@ -317,11 +339,9 @@ impl PartSolver {
                     });
                 }
                 self.scan(hi, 2.0 * hi, base, &mut roots)?;
-                lo = lo.min(hi);
                 hi *= 2.0;
             }
         }
-        let _ = lo;
         // Completeness loop.
         let mut refinement = 1usize;
         loop {
