@@ -172,7 +172,7 @@ pub fn beam_transfer<T: Scalar>(ei: f64, mass_per_length: f64, axial_force: f64,
         // sign are never this close): the difference quotient would cancel, so integrate the
         // derivative, f[wa, wb] = ∫₀¹ f'(wb + t·(wa − wb)) dt, by 4-point Gauss–Legendre with
         // C' = Sh/2 and Sh' = (C − Sh)/(2w). Each derivative in w scales like 1/(2√w), so the
-        // rule's error is ~(0.05)⁸/3·10⁹ and the quotient's cancellation beyond the threshold
+        // rule's error is ~0.05⁸/1.8·10⁹ and the quotient's cancellation beyond the threshold
         // is ~2u/0.1.
         let dw = wa - wb;
         let (mut dc, mut ds) = (T::zero(), T::zero());

@@ -3,8 +3,9 @@
 //! hand-picked corners, in both directions (`dx = +l` and the reverse transfer `dx = −l`).
 //!
 //! The grid covers `ω ∈ [0, 10⁴] rad/s` (with `ω = 0` exactly and tiny `ω` down to 10⁻⁹),
-//! `λ = β₁l = (m̄ω²l⁴/EI)^{1/4}` from 0 to 30, and `a = S·l²/EI` equal to 0 exactly, tensile up
-//! to 900 and compressive up to 0.9 of the segment's pinned–pinned Euler load `π²EI/l²`.
+//! `λ = (m̄ω²l⁴/EI)^{1/4}` (the `β₁l` of an unloaded segment) from 0 to 30, and `a = S·l²/EI`
+//! equal to 0 exactly, tensile up to 900 and compressive up to 0.9 of the segment's
+//! pinned–pinned Euler load `π²EI/l²`.
 //!
 //! The comparison is made in the non-dimensional similarity form `D⁻¹·U·D` with
 //! `D = diag(1, 1/l, EI/l², EI/l³)`, norm-wise (Frobenius): the raw matrix mixes metres,
@@ -58,7 +59,7 @@ impl std::fmt::Display for Case {
         write!(
             f,
             "l = {:.6e} m, EI = {:.6e} N·m², m̄ = {:.6e} kg/m, ω = {:.6e} rad/s, S = {:.6e} N \
-             (λ = β₁l = {:.6}, a = S·l²/EI = {:.6e}, S/(π²EI/l²) = {:.4})",
+             (λ = (m̄ω²l⁴/EI)^¼ = {:.6}, a = S·l²/EI = {:.6e}, S/(π²EI/l²) = {:.4})",
             self.l,
             self.ei,
             self.m,

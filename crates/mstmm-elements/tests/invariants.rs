@@ -1,5 +1,6 @@
 //! Structural invariants of the beam transfer matrix `U(x) = exp(A·x)`, on seeded random
-//! segments (λ = β₁l up to 30, `a = S·l²/EI` from −0.9π² to 900, both transfer directions):
+//! segments (`λ = (m̄ω²l⁴/EI)^{1/4}` up to 30, `a = S·l²/EI` from −0.9π² to 900, both
+//! transfer directions):
 //!
 //! - `det U = 1`. A determinant by LU of a matrix whose entries grow like `e^{λ}` while its
 //!   determinant stays 1 is only meaningful while `u·κ(U)` is small, so the direct check is
