@@ -546,7 +546,8 @@ pub fn fmt_x(x: f64) -> String {
 ///
 /// # Errors
 /// [`TopologyError`] if an override names an unknown beam or spring, if the requested cuts do
-/// not open every loop exactly once, or if an input order does not list the body's inputs.
+/// not open every loop exactly once, or if an input order names no dummy body, names one twice
+/// or does not list exactly the body's inputs.
 pub fn analyse(model: ValidModel, options: &AnalysisOptions) -> Result<Analysis, TopologyError> {
     // Overrides in the model file apply where the caller sets none.
     let mut merged = options.clone();
@@ -562,6 +563,33 @@ pub fn analyse(model: ValidModel, options: &AnalysisOptions) -> Result<Analysis,
     let mg = build_graph(&model);
     let g = &mg.graph;
     let n = g.node_count();
+    // Every input order must name a dummy body, once; otherwise it would be silently ignored.
+    for (k, o) in options.input_orders.iter().enumerate() {
+        let beam = model.beam_index(&o.beam).ok_or_else(|| TopologyError::UnknownBeam {
+            item: format!("input order at {}@{}", o.beam, fmt_x(o.x)),
+            beam: o.beam.clone(),
+        })?;
+        let tol = 1e-9 * model.beams[beam].length;
+        let body = format!("{}@{}", o.beam, fmt_x(o.x));
+        let is_body = g
+            .node_weights()
+            .any(|w| matches!(*w, Proto::Body { beam: b, x, .. } if b == beam && (o.x - x).abs() <= tol));
+        if !is_body {
+            return Err(TopologyError::InvalidInputOrder {
+                body,
+                reason: "no dummy body here (no spring between beams attaches at this point)".to_string(),
+            });
+        }
+        if options.input_orders[..k]
+            .iter()
+            .any(|p| p.beam == o.beam && (p.x - o.x).abs() <= tol)
+        {
+            return Err(TopologyError::InvalidInputOrder {
+                body,
+                reason: "given more than once".to_string(),
+            });
+        }
+    }
     // Connected parts.
     let mut uf_all = UnionFind::<usize>::new(n);
     for e in g.edge_references() {
@@ -1099,9 +1127,13 @@ fn orient(
     })
 }
 
+/// Numeric labels first (by value), then the others (as strings): a total order also when only
+/// some labels are numbers.
 fn label_order(a: &str, b: &str) -> std::cmp::Ordering {
     match (a.parse::<f64>(), b.parse::<f64>()) {
         (Ok(x), Ok(y)) => x.total_cmp(&y),
-        _ => a.cmp(b),
+        (Ok(_), Err(_)) => std::cmp::Ordering::Less,
+        (Err(_), Ok(_)) => std::cmp::Ordering::Greater,
+        (Err(_), Err(_)) => a.cmp(b),
     }
 }

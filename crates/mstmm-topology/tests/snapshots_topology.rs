@@ -1,0 +1,180 @@
+//! Snapshots of the analysed topology (the readable dump and the JSON summary) for the models
+//! the issue lists: a multi-segment single beam, a beam on a ground spring with a lumped mass,
+//! two beams joined by one spring, the seed's two-beam example, the booster (default rule and
+//! seed numbering), a core with three boosters and a model with two disconnected parts. Each
+//! test also asserts the headline numbers explicitly and checks the tree invariants.
+
+mod common;
+
+use common::{analyse_json, check_tree, example};
+use mstmm_topology::{analyse, seed_booster_options, Analysis, AnalysisOptions, TopologyError};
+
+fn summary(a: &Analysis) -> String {
+    serde_json::to_string_pretty(&a.summary()).expect("summary serialises")
+}
+
+#[test]
+fn chain_clamped_free_three_segments() {
+    let a = analyse_json(
+        r#"{
+          "name": "clamped-free beam, three segments",
+          "beams": [{"name": "mast", "start": "clamped", "end": "free", "segments": [
+            {"length": 2.0, "EI": 3.0e6, "mass_per_length": 40.0},
+            {"length": 1.5, "EI": 2.0e6, "mass_per_length": 30.0, "axial_force": -1.0e3},
+            {"length": 0.5, "EI": 1.0e6, "mass_per_length": 20.0}]}]
+        }"#,
+    );
+    check_tree(&a);
+    assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 2, 4));
+    assert_eq!(a.parts[0].components.len(), 1, "one piece of three segments");
+    insta::assert_snapshot!("chain_dump", format!("{a}"));
+    insta::assert_snapshot!("chain_summary", summary(&a));
+}
+
+#[test]
+fn beam_on_ground_spring_with_mass() {
+    let a = analyse_json(
+        r#"{
+          "name": "free-free beam on a ground spring, lumped mass at the tip",
+          "beams": [{"name": "beam", "start": "free", "end": "free",
+                     "segments": [{"length": 4.0, "EI": 1.0e5, "mass_per_length": 10.0}]}],
+          "springs": [{"name": "ground", "stiffness": 5.0e4, "a": {"beam": "beam", "x": 1.5}}],
+          "masses": [{"name": "tip", "beam": "beam", "x": 4.0, "mass": 12.0, "rotary_inertia": 0.3}]
+        }"#,
+    );
+    check_tree(&a);
+    assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 2, 4));
+    // Point elements are chain components: two pieces, the ground spring and the mass.
+    assert_eq!(a.parts[0].components.len(), 4);
+    assert!(a.parts[0].bodies.is_empty(), "no spring between beams, no dummy body");
+    insta::assert_snapshot!("ground_spring_dump", format!("{a}"));
+    insta::assert_snapshot!("ground_spring_summary", summary(&a));
+}
+
+#[test]
+fn two_beams_one_spring_tree() {
+    let a = analyse_json(
+        r#"{
+          "name": "two beams, one spring",
+          "beams": [
+            {"name": "left", "start": "pinned", "end": "free",
+             "segments": [{"length": 2.0, "EI": 1.0e4, "mass_per_length": 2.0}]},
+            {"name": "right", "start": "free", "end": "clamped",
+             "segments": [{"length": 3.0, "EI": 2.0e4, "mass_per_length": 3.0}]}],
+          "springs": [{"name": "k", "stiffness": 1.0e3, "a": {"beam": "left", "x": 1.2}, "b": {"beam": "right", "x": 0.7}}]
+        }"#,
+    );
+    check_tree(&a);
+    assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 4, 8));
+    assert!(a.parts[0].cuts.is_empty());
+    insta::assert_snapshot!("tree_dump", format!("{a}"));
+    insta::assert_snapshot!("tree_summary", summary(&a));
+}
+
+#[test]
+fn two_beam_three_springs_example() {
+    let a = analyse(example("two_beam_three_springs"), &AnalysisOptions::default()).unwrap();
+    check_tree(&a);
+    assert_eq!(a.loops(), 2);
+    assert_eq!(a.parts[0].cuts.len(), 2);
+    assert_eq!(a.unknowns(), 12, "the seed's 12×12 reduced matrix");
+    assert_eq!(a.boundaries(), 8);
+    insta::assert_snapshot!("two_beam_dump", format!("{a}"));
+    insta::assert_snapshot!("two_beam_summary", summary(&a));
+}
+
+#[test]
+fn booster_default_rule() {
+    let a = analyse(example("triple_beam_booster"), &AnalysisOptions::default()).unwrap();
+    check_tree(&a);
+    assert_eq!((a.loops(), a.boundaries(), a.unknowns()), (2, 10, 16));
+    assert_eq!(a.parts[0].components.len(), 19, "the seed's 19 components");
+    insta::assert_snapshot!("booster_default_dump", format!("{a}"));
+    insta::assert_snapshot!("booster_default_summary", summary(&a));
+}
+
+#[test]
+fn booster_seed_numbering() {
+    let model = example("triple_beam_booster");
+    let options = seed_booster_options(&model).unwrap();
+    let a = analyse(model, &options).unwrap();
+    check_tree(&a);
+    assert_eq!((a.loops(), a.boundaries(), a.unknowns()), (2, 10, 16));
+    // The boundary columns of the seed's Eq. (10), root first.
+    let labels: Vec<&str> = a.parts[0].boundaries.iter().map(|b| b.label.as_str()).collect();
+    assert_eq!(
+        labels,
+        ["1,0", "12,0", "8,0", "7,0", "19,0", "15,0", "9,0", "9,3", "2,0", "2,13"]
+    );
+    insta::assert_snapshot!("booster_seed_dump", format!("{a}"));
+    insta::assert_snapshot!("booster_seed_summary", summary(&a));
+}
+
+#[test]
+fn core_with_three_boosters() {
+    let model = example("core_three_boosters");
+    // The seed numbering is for exactly two boosters.
+    assert!(matches!(
+        seed_booster_options(&model),
+        Err(TopologyError::NotSeedBooster { .. })
+    ));
+    let a = analyse(model, &AnalysisOptions::default()).unwrap();
+    check_tree(&a);
+    // Component graph: 4 beams × (2 ends + 3 pieces + 2 bodies) + 6 springs = 34 vertices;
+    // 4 × 6 chain edges + 6 × 2 spring edges = 36 edges; E − V + 1 = 3.
+    let (v, e) = (4 * 7 + 6, 4 * 6 + 6 * 2);
+    assert_eq!(a.parts.len(), 1);
+    assert_eq!(a.loops(), e + 1 - v);
+    assert_eq!(a.loops(), 3);
+    assert_eq!(
+        a.parts[0].components.len(),
+        v - 8,
+        "beam ends are boundaries, not components"
+    );
+    assert_eq!(a.boundaries(), 1 + 7 + 2 * 3);
+    assert_eq!(a.unknowns(), 8 * 2 + 3 * 2);
+    insta::assert_snapshot!("three_boosters_dump", format!("{a}"));
+    insta::assert_snapshot!("three_boosters_summary", summary(&a));
+}
+
+#[test]
+fn two_disconnected_parts() {
+    let a = analyse_json(
+        r#"{
+          "name": "two independent pairs of beams",
+          "beams": [
+            {"name": "p1", "start": "free", "end": "free", "segments": [{"length": 1.0, "EI": 100.0, "mass_per_length": 1.0}]},
+            {"name": "q1", "start": "pinned", "end": "pinned", "segments": [{"length": 1.0, "EI": 100.0, "mass_per_length": 1.0}]},
+            {"name": "p2", "start": "free", "end": "free", "segments": [{"length": 1.0, "EI": 100.0, "mass_per_length": 1.0}]},
+            {"name": "q2", "start": "clamped", "end": "free", "segments": [{"length": 2.0, "EI": 100.0, "mass_per_length": 1.0}]}],
+          "springs": [
+            {"name": "a1", "stiffness": 10.0, "a": {"beam": "p1", "x": 0.2}, "b": {"beam": "p2", "x": 0.2}},
+            {"name": "b1", "stiffness": 10.0, "a": {"beam": "q1", "x": 0.3}, "b": {"beam": "q2", "x": 0.3}},
+            {"name": "a2", "stiffness": 10.0, "a": {"beam": "p1", "x": 0.5}, "b": {"beam": "p2", "x": 0.5}},
+            {"name": "a3", "stiffness": 10.0, "a": {"beam": "p1", "x": 0.8}, "b": {"beam": "p2", "x": 0.8}},
+            {"name": "b2", "stiffness": 10.0, "a": {"beam": "q1", "x": 0.6}, "b": {"beam": "q2", "x": 1.6}}]
+        }"#,
+    );
+    check_tree(&a);
+    assert_eq!(a.parts.len(), 2);
+    let names = |p: usize| -> Vec<&str> {
+        a.parts[p]
+            .beams
+            .iter()
+            .map(|&b| a.model.beams[b].name.as_str())
+            .collect()
+    };
+    assert_eq!(names(0), ["p1", "p2"], "parts are ordered by their first beam");
+    assert_eq!(names(1), ["q1", "q2"]);
+    assert_eq!((a.parts[0].loops, a.parts[1].loops), (2, 1));
+    assert_eq!(a.loops(), 3, "loops add up over parts: E − V + parts");
+    assert_eq!(
+        a.parts[1].root().label,
+        "q1.start",
+        "each part has its own default root"
+    );
+    assert_eq!(a.unknowns(), a.parts[0].unknowns() + a.parts[1].unknowns());
+    assert_eq!((a.parts[0].unknowns(), a.parts[1].unknowns()), (12, 10));
+    insta::assert_snapshot!("two_parts_dump", format!("{a}"));
+    insta::assert_snapshot!("two_parts_summary", summary(&a));
+}

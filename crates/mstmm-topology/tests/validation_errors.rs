@@ -1,0 +1,389 @@
+//! Every error that reading a model can produce names the offending item: malformed JSON
+//! (line and column), unknown fields, no beams, duplicate names, unknown beams, attachments
+//! outside a beam (and the tolerance that is accepted), empty segments, non-physical numbers
+//! (naming beam and segment, or the spring, mass or rotational spring), thrust together with an
+//! axial force, a spring from a point to itself, and the seed numbering on a non-booster model.
+
+mod common;
+
+use mstmm_elements::ElementError;
+use mstmm_topology::{seed_booster_options, Model, TopologyError};
+use serde_json::{json, Value};
+
+/// A valid two-beam model to break in one place.
+fn base() -> Value {
+    json!({
+        "name": "base",
+        "beams": [
+            {"name": "upper", "start": "free", "end": "free",
+             "segments": [{"length": 1.0, "EI": 100.0, "mass_per_length": 1.0},
+                          {"length": 1.0, "EI": 100.0, "mass_per_length": 1.0}]},
+            {"name": "lower", "start": "pinned", "end": "pinned",
+             "segments": [{"length": 2.0, "EI": 100.0, "mass_per_length": 1.0}]}
+        ],
+        "springs": [
+            {"name": "k1", "stiffness": 10.0, "a": {"beam": "upper", "x": 0.5}, "b": {"beam": "lower", "x": 0.5}},
+            {"name": "g1", "stiffness": 10.0, "a": {"beam": "lower", "x": 1.5}}
+        ],
+        "masses": [{"name": "m1", "beam": "upper", "x": 2.0, "mass": 1.0}],
+        "rotational_springs": [{"name": "r1", "beam": "lower", "x": 0.0, "stiffness": 5.0}]
+    })
+}
+
+#[track_caller]
+fn read(v: &Value) -> Result<mstmm_topology::ValidModel, TopologyError> {
+    Model::from_json(&v.to_string())
+}
+
+#[track_caller]
+fn err(v: &Value) -> TopologyError {
+    match read(v) {
+        Ok(_) => panic!("model accepted: {v}"),
+        Err(e) => e,
+    }
+}
+
+#[track_caller]
+fn element_error(v: &Value) -> (String, ElementError) {
+    match err(v) {
+        TopologyError::Element { item, source } => (item, source),
+        e => panic!("expected an element error, got {e:?}"),
+    }
+}
+
+#[test]
+fn the_base_model_is_valid() {
+    let m = read(&base()).unwrap();
+    assert_eq!((m.beams.len(), m.springs.len(), m.points.len()), (2, 1, 3));
+}
+
+#[test]
+fn malformed_json_gives_line_and_column() {
+    let text = "{\n  \"beams\": [\n    {\"name\": \"b\" \"start\": \"free\"}\n  ]\n}";
+    let e = Model::from_json(text).unwrap_err();
+    let TopologyError::Json { line, column, message } = &e else {
+        panic!("{e:?}")
+    };
+    // The missing comma is found at the second key, line 3, column 18.
+    assert_eq!((*line, *column), (3, 18), "{message}");
+    assert!(e.to_string().starts_with("model file, line 3, column 18:"), "{e}");
+    // Truncated input: the error is at the end.
+    let e = Model::from_json("{\"beams\": [").unwrap_err();
+    assert!(
+        matches!(
+            e,
+            TopologyError::Json {
+                line: 1,
+                column: 11,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // A wrong type names the expectation.
+    let e = Model::from_json(r#"{"beams": [{"name": 3}]}"#).unwrap_err();
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("expected a string")),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn unknown_fields_are_named() {
+    let text = r#"{"beams": [{"name": "b", "start": "free", "end": "free",
+        "segments": [{"length": 1, "EIx": 1, "mass_per_length": 1}]}]}"#;
+    let e = Model::from_json(text).unwrap_err();
+    let TopologyError::Json { line, message, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert!(message.contains("unknown field `EIx`"), "{message}");
+    assert_eq!(*line, 2);
+    let mut v = base();
+    v["springs"][0]["stifness"] = json!(10.0);
+    let e = err(&v);
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("`stifness`")),
+        "{e:?}"
+    );
+    let mut v = base();
+    v["version"] = json!(2);
+    let e = err(&v);
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("`version`")),
+        "{e:?}"
+    );
+    // A misspelt end condition names the value and the variants.
+    let mut v = base();
+    v["beams"][0]["end"] = json!("fixed");
+    let e = err(&v);
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("`fixed`") && message.contains("clamped")),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn missing_or_empty_beams() {
+    let e = Model::from_json(r#"{"name": "nothing"}"#).unwrap_err();
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("missing field `beams`")),
+        "{e:?}"
+    );
+    let e = Model::from_json(r#"{"beams": []}"#).unwrap_err();
+    assert_eq!(e, TopologyError::NoBeams);
+}
+
+#[test]
+fn duplicate_names() {
+    let mut v = base();
+    v["beams"][1]["name"] = json!("upper");
+    v["springs"] = json!([]);
+    v["masses"] = json!([]);
+    v["rotational_springs"] = json!([]);
+    assert_eq!(
+        err(&v),
+        TopologyError::DuplicateName {
+            name: "upper".into(),
+            first: "beam",
+            second: "beam"
+        }
+    );
+    let mut v = base();
+    v["springs"][0]["name"] = json!("lower");
+    let e = err(&v);
+    assert_eq!(
+        e,
+        TopologyError::DuplicateName {
+            name: "lower".into(),
+            first: "beam",
+            second: "spring"
+        }
+    );
+    assert!(e.to_string().contains("`lower`"), "{e}");
+    // A default name (`spring<N>`, 1-based) also counts.
+    let mut v = base();
+    v["springs"][0]["name"] = json!("spring2");
+    v["springs"][1].as_object_mut().unwrap().remove("name");
+    assert!(matches!(err(&v), TopologyError::DuplicateName { name, .. } if name == "spring2"));
+    let mut v = base();
+    v["masses"][0]["name"] = json!("k1");
+    assert!(matches!(err(&v), TopologyError::DuplicateName { name, first: "spring", second: "mass" } if name == "k1"));
+}
+
+#[test]
+fn unknown_beam() {
+    let mut v = base();
+    v["springs"][0]["b"]["beam"] = json!("middle");
+    let e = err(&v);
+    assert_eq!(
+        e,
+        TopologyError::UnknownBeam {
+            item: "spring `k1`".into(),
+            beam: "middle".into()
+        }
+    );
+    assert_eq!(e.to_string(), "spring `k1`: unknown beam `middle`");
+    let mut v = base();
+    v["masses"][0]["beam"] = json!("nowhere");
+    assert!(matches!(err(&v), TopologyError::UnknownBeam { item, beam } if item == "mass `m1`" && beam == "nowhere"));
+    let mut v = base();
+    v["rotational_springs"][0]["beam"] = json!("nowhere");
+    assert!(matches!(err(&v), TopologyError::UnknownBeam { item, .. } if item == "rotational spring `r1`"));
+}
+
+#[test]
+fn attachment_outside_the_beam() {
+    // `upper` is 2 m long; the tolerance is 1e-9 relative.
+    let mut v = base();
+    v["springs"][0]["a"]["x"] = json!(2.0 * (1.0 + 1e-8));
+    let e = err(&v);
+    let TopologyError::OutsideBeam { item, beam, x, length } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!((item.as_str(), beam.as_str(), *length), ("spring `k1`", "upper", 2.0));
+    assert!(*x > 2.0);
+    assert!(
+        e.to_string().contains("spring `k1`") && e.to_string().contains("`upper`"),
+        "{e}"
+    );
+    let mut v = base();
+    v["springs"][1]["a"]["x"] = json!(-0.01);
+    assert!(
+        matches!(err(&v), TopologyError::OutsideBeam { item, beam, .. } if item == "spring `g1`" && beam == "lower")
+    );
+    let mut v = base();
+    v["masses"][0]["x"] = json!(2.5);
+    assert!(matches!(err(&v), TopologyError::OutsideBeam { item, .. } if item == "mass `m1`"));
+
+    // Just inside the tolerance is accepted and clamped onto the beam.
+    let mut v = base();
+    v["springs"][0]["a"]["x"] = json!(2.0 * (1.0 + 0.5e-9));
+    v["springs"][1]["a"]["x"] = json!(-0.5e-9);
+    let m = read(&v).unwrap();
+    assert_eq!(m.springs[0].a.x, 2.0);
+    assert_eq!(m.points[0].at.x, 0.0);
+}
+
+#[test]
+fn empty_segments() {
+    let mut v = base();
+    v["beams"][1]["segments"] = json!([]);
+    let e = err(&v);
+    assert_eq!(e, TopologyError::EmptySegments { beam: "lower".into() });
+    assert!(e.to_string().contains("`lower`"));
+}
+
+#[test]
+fn non_physical_segment_numbers_name_beam_and_segment() {
+    for (field, value, parameter) in [
+        ("EI", 0.0, "EI"),
+        ("EI", -5.0, "EI"),
+        ("length", 0.0, "length"),
+        ("length", -1.0, "length"),
+        ("mass_per_length", -1.0, "mass_per_length"),
+    ] {
+        let mut v = base();
+        v["beams"][0]["segments"][1][field] = json!(value);
+        let (item, source) = element_error(&v);
+        assert_eq!(item, "beam `upper`, segment 2", "{field} = {value}");
+        match source {
+            ElementError::NonPositive {
+                parameter: p, value: x, ..
+            }
+            | ElementError::Negative {
+                parameter: p, value: x, ..
+            } => {
+                assert_eq!((p, x), (parameter, value))
+            }
+            e => panic!("{field} = {value}: {e:?}"),
+        }
+    }
+    // Also when the axial force comes from a thrust.
+    let mut v = base();
+    v["beams"][0]["thrust"] = json!(100.0);
+    v["beams"][0]["segments"][0]["length"] = json!(-2.0);
+    let (item, source) = element_error(&v);
+    assert_eq!(item, "beam `upper`, segment 1");
+    assert!(
+        matches!(
+            source,
+            ElementError::NonPositive {
+                parameter: "length",
+                ..
+            }
+        ),
+        "{source:?}"
+    );
+    // Zero mass is allowed without thrust; with thrust the beam has no mass to accelerate.
+    let mut v = base();
+    v["beams"][1]["segments"][0]["mass_per_length"] = json!(0.0);
+    read(&v).unwrap();
+    v["beams"][1]["thrust"] = json!(10.0);
+    let (item, source) = element_error(&v);
+    assert_eq!(item, "beam `lower`");
+    assert!(
+        matches!(source, ElementError::NonPositive { element: "thrust", .. }),
+        "{source:?}"
+    );
+    // A number beyond f64 is not a number JSON can give us.
+    let text = base().to_string().replace("\"EI\":100.0", "\"EI\":1e999");
+    assert!(matches!(Model::from_json(&text), Err(TopologyError::Json { .. })));
+}
+
+#[test]
+fn non_physical_point_element_and_spring_numbers() {
+    for (path, value, item, parameter) in [
+        (("springs", 0, "stiffness"), 0.0, "spring `k1`", "stiffness"),
+        (("springs", 0, "stiffness"), -1.0, "spring `k1`", "stiffness"),
+        (("springs", 1, "stiffness"), 0.0, "spring `g1`", "stiffness"),
+        (("masses", 0, "mass"), -1.0, "mass `m1`", "mass"),
+        (("masses", 0, "rotary_inertia"), -0.1, "mass `m1`", "rotary_inertia"),
+        (
+            ("rotational_springs", 0, "stiffness"),
+            -2.0,
+            "rotational spring `r1`",
+            "stiffness",
+        ),
+    ] {
+        let mut v = base();
+        v[path.0][path.1][path.2] = json!(value);
+        let (got, source) = element_error(&v);
+        assert_eq!(got, item);
+        match source {
+            ElementError::NonPositive {
+                parameter: p, value: x, ..
+            }
+            | ElementError::Negative {
+                parameter: p, value: x, ..
+            } => {
+                assert_eq!((p, x), (parameter, value), "{item}")
+            }
+            e => panic!("{item}: {e:?}"),
+        }
+    }
+}
+
+#[test]
+fn thrust_and_axial_force() {
+    let mut v = base();
+    v["beams"][0]["thrust"] = json!(1.0e3);
+    v["beams"][0]["segments"][1]["axial_force"] = json!(-5.0);
+    let e = err(&v);
+    assert_eq!(
+        e,
+        TopologyError::ThrustAndAxialForce {
+            beam: "upper".into(),
+            segment: 2
+        }
+    );
+    assert!(
+        e.to_string().contains("`upper`") && e.to_string().contains("segment 2"),
+        "{e}"
+    );
+    // An explicit zero axial force counts as given.
+    v["beams"][0]["segments"][1]["axial_force"] = json!(0.0);
+    assert!(matches!(err(&v), TopologyError::ThrustAndAxialForce { .. }));
+}
+
+#[test]
+fn spring_from_a_point_to_itself() {
+    let mut v = base();
+    v["springs"][0]["b"] = json!({"beam": "upper", "x": 0.5});
+    assert_eq!(err(&v), TopologyError::SpringToSamePoint { spring: "k1".into() });
+    // Within the tolerance is the same point too.
+    v["springs"][0]["b"] = json!({"beam": "upper", "x": 0.5 + 1e-10});
+    assert_eq!(err(&v), TopologyError::SpringToSamePoint { spring: "k1".into() });
+    // The same x on two beams, or two points of one beam, is fine.
+    v["springs"][0]["b"] = json!({"beam": "upper", "x": 1.5});
+    read(&v).unwrap();
+}
+
+#[test]
+fn seed_numbering_on_a_non_booster_model() {
+    let m = read(&base()).unwrap();
+    let e = seed_booster_options(&m).unwrap_err();
+    let TopologyError::NotSeedBooster { reason } = &e else {
+        panic!("{e:?}")
+    };
+    assert!(reason.contains("3 beams") && reason.contains("found 2"), "{reason}");
+    let two_beam = common::example("two_beam_three_springs");
+    assert!(matches!(
+        seed_booster_options(&two_beam),
+        Err(TopologyError::NotSeedBooster { .. })
+    ));
+    // Three beams but a booster with a single spring.
+    let mut v: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!(
+            "{}/../../examples/models/triple_beam_booster.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    v["springs"][3]["b"]["beam"] = json!("booster_a");
+    let e = seed_booster_options(&read(&v).unwrap()).unwrap_err();
+    assert!(
+        matches!(&e, TopologyError::NotSeedBooster { reason } if reason.contains("booster_")),
+        "{e:?}"
+    );
+}
