@@ -1,0 +1,88 @@
+//! # mstmm-fem
+//!
+//! An independent finite-element oracle for the plane transverse vibration of Euler–Bernoulli
+//! beams coupled by springs, used by the tests of the transfer-matrix (MSTMM) crates. It
+//! shares no code with them: only the physics and the sign conventions are common.
+//!
+//! ## The model
+//!
+//! A [`FeModel`] holds beams ([`FeBeam`]), each running from `x = 0` (its start) to `x = L`
+//! (its end) and made of property segments ([`FeSegment`]: length, `EI`, `m̄`, constant axial
+//! force `S`, tension positive), with a [`FeBoundary`] at each end (free, pinned `Y = 0`,
+//! clamped `Y = Θ = 0`, sliding `Θ = 0`); springs between two beam points, translational and
+//! rotational springs to the ground, and lumped masses with rotary inertia. Points are
+//! `(beam index, x)` ([`FePoint`]).
+//!
+//! ## The equations
+//!
+//! In each segment `EI Y'''' − S Y'' = m̄ ω² Y` for `y = Y e^{iωt}`. The force state is the
+//! project's (the seed paper's) `Q = EI·Y'''`, continuous across segment boundaries and zero
+//! at a free end — not the conservative `V = EI·Y''' − S·Y'`. Multiplying by a test function
+//! `δY` and integrating by parts over a segment `[x_{k−1}, x_k]`:
+//!
+//! ```text
+//! ∫ EI Y''δY'' + S_k ∫ Y'δY' − S_k [Y' δY]_{x_{k−1}}^{x_k} + [Q δY − M δY']_{x_{k−1}}^{x_k} = ω² ∫ m̄ Y δY
+//! ```
+//!
+//! The `[Q δY − M δY']` terms telescope (continuity of `Q` and `M`) to the beam ends, where the
+//! boundary conditions remove them, and to attachment points, where the jump of `Q` is the
+//! spring or inertia force. The `S_k` boundary term does not telescope where `S` jumps: it adds
+//! the non-symmetric entries `K[v(x_k), θ(x_k)] −= S_k` and `K[v(x_{k−1}), θ(x_{k−1})] += S_k`
+//! (row: deflection, column: rotation) for every segment. With them a free–free beam under any
+//! piecewise-constant axial force has `K·1 = 0` and `K·x = 0` exactly: its two rigid-body modes
+//! stay at `ω = 0`.
+//!
+//! Discretisation: Hermite-cubic elements (`v`, `θ` per node), consistent mass
+//! `m̄h/420·[156, 22h, 54, −13h; …]`, elastic stiffness `EI/h³·[12, 6h, −12, 6h; …]`,
+//! consistent geometric stiffness `S/(30h)·[36, 3h, −36, 3h; …]` (tension stiffens). A node
+//! lies on every segment boundary and attachment point ([`Mesh`]). `ω²` converges like `h⁴`.
+//!
+//! `K φ = ω² M φ` is solved by shift-invert with a small negative shift `σ`: the operator
+//! `(K − σM)⁻¹M` is applied through a banded LU factorisation (after reverse Cuthill–McKee
+//! ordering), and either formed densely and reduced by Hessenberg QR ([`Modes::All`]) or
+//! iterated on a block of vectors ([`Modes::Lowest`]). `M` must be positive definite (checked
+//! by a Cholesky factorisation; a massless segment gives [`FeError::SingularMass`]). Complex or
+//! clearly negative `λ = ω²` are returned in [`FeSpectrum::non_real`], not dropped.
+//!
+//! [`frequencies_with_error`] solves on the mesh and on its halved copy and
+//! Richardson-extrapolates `ω²_R = (16 ω²_{h/2} − ω²_h)/15`, with the error estimate
+//! `|ω_R − ω_{h/2}|` plus the rounding level. Double-precision rounding limits a Hermite mesh
+//! to an absolute error of about `ε·λ_max` in `λ` (`λ_max ∝ EI/(m̄ h⁴)`), which is included in
+//! every error estimate ([`FeSpectrum::lambda_rounding`]).
+//!
+//! ## Example
+//!
+//! ```
+//! use mstmm_fem::{frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions};
+//!
+//! // A uniform free–free beam: two rigid-body modes, then λL = 4.730041, 7.853205, …
+//! // with λ⁴ = m̄ω²L⁴/EI.
+//! let (l, ei, m) = (2.0, 3.0e4, 5.0);
+//! let mut model = FeModel::new();
+//! model.add_beam(FeBeam::uniform("beam", FeBoundary::Free, FeBoundary::Free, l, ei, m, 0.0));
+//! let est = frequencies_with_error(&model, &FeOptions::lowest(4, 16))?;
+//! assert_eq!(est.zero_modes, 2);
+//! let first = est.modes[2];
+//! let lambda_l = (m * first.omega.powi(2) * l.powi(4) / ei).powf(0.25);
+//! assert!((lambda_l - 4.730041).abs() < 1e-6);
+//! assert!(first.error < 1e-6 * first.omega);
+//! # Ok::<(), mstmm_fem::FeError>(())
+//! ```
+
+mod dense;
+mod eigen;
+mod error;
+mod mesh;
+mod model;
+mod solve;
+mod sparse;
+
+pub use error::{FeError, Item};
+pub use mesh::{assemble, Dof, DofKind, FeSystem, Mesh, MAX_DOFS};
+pub use model::{
+    FeBeam, FeBoundary, FeGroundSpring, FeMass, FeModel, FePoint, FeRotationalSpring, FeSegment, FeSpring,
+};
+pub use solve::{frequencies, frequencies_with_error, FeEstimate, FeOptions, FeSpectrum, FrequencyEstimate, Modes};
+
+/// Complex numbers (for complex eigenvalues), re-exported from nalgebra.
+pub use nalgebra::Complex;

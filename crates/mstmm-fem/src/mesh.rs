@@ -1,0 +1,416 @@
+//! Meshing and assembly of the stiffness and mass matrices.
+
+use std::fmt;
+
+use nalgebra::DMatrix;
+
+use crate::error::{FeError, Item};
+use crate::model::{point_tolerance, FeModel};
+use crate::sparse::Csr;
+
+/// Largest number of degrees of freedom a mesh may have.
+pub const MAX_DOFS: usize = 100_000;
+
+/// How finely each piece of beam is meshed.
+///
+/// A *piece* is the part of a beam between two consecutive breakpoints, the breakpoints being
+/// the segment boundaries and every attachment point; a node lies on every breakpoint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mesh {
+    /// This many equal elements in every piece (≥ 1).
+    PerPiece(usize),
+    /// In every piece, the fewest equal elements no longer than this (> 0, in metres).
+    MaxElementLength(f64),
+}
+
+impl Default for Mesh {
+    fn default() -> Self {
+        Mesh::PerPiece(8)
+    }
+}
+
+impl Mesh {
+    pub(crate) fn validate(self) -> Result<(), FeError> {
+        match self {
+            Mesh::PerPiece(0) => Err(FeError::InvalidMesh {
+                reason: "PerPiece(0): at least one element per piece".into(),
+            }),
+            Mesh::MaxElementLength(h) if !(h.is_finite() && h > 0.0) => Err(FeError::InvalidMesh {
+                reason: format!("MaxElementLength({h}) must be finite and > 0"),
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// Elements in a piece of length `len`, before refinement.
+    fn elements(self, len: f64) -> f64 {
+        match self {
+            Mesh::PerPiece(n) => n as f64,
+            Mesh::MaxElementLength(h) => (len / h * (1.0 - 1e-12)).ceil().max(1.0),
+        }
+    }
+}
+
+/// Which degree of freedom of a node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DofKind {
+    /// Transverse deflection `v = Y`.
+    Deflection,
+    /// Rotation `θ = Y'`.
+    Rotation,
+}
+
+impl fmt::Display for DofKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DofKind::Deflection => write!(f, "deflection"),
+            DofKind::Rotation => write!(f, "rotation"),
+        }
+    }
+}
+
+/// A free (unconstrained) degree of freedom of the mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dof {
+    /// Beam index.
+    pub beam: usize,
+    /// Node coordinate on the beam.
+    pub x: f64,
+    /// Deflection or rotation.
+    pub kind: DofKind,
+}
+
+/// The assembled finite-element system `K φ = ω² M φ` over the free degrees of freedom.
+#[derive(Debug, Clone)]
+pub struct FeSystem {
+    pub(crate) k: Csr,
+    pub(crate) m: Csr,
+    dofs: Vec<Dof>,
+    elements: usize,
+    /// For every beam, its node coordinates.
+    nodes: Vec<Vec<f64>>,
+    /// For every beam and node, the index of its `(v, θ)` DOFs (None where constrained).
+    node_dofs: Vec<Vec<[Option<usize>; 2]>>,
+}
+
+impl FeSystem {
+    /// Number of free degrees of freedom.
+    pub fn len(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// Whether there is no free degree of freedom.
+    pub fn is_empty(&self) -> bool {
+        self.dofs.is_empty()
+    }
+
+    /// Number of beam elements.
+    pub fn elements(&self) -> usize {
+        self.elements
+    }
+
+    /// The free degrees of freedom, in matrix order.
+    pub fn dofs(&self) -> &[Dof] {
+        &self.dofs
+    }
+
+    /// Node coordinates of beam `beam` (empty for an unknown beam).
+    pub fn nodes(&self, beam: usize) -> &[f64] {
+        self.nodes.get(beam).map_or(&[], Vec::as_slice)
+    }
+
+    /// Index of a degree of freedom at a node of beam `beam` at `x` (within `1e-9·L`), or
+    /// `None` if there is no node there or the DOF is constrained.
+    pub fn dof_index(&self, beam: usize, x: f64, kind: DofKind) -> Option<usize> {
+        let nodes = self.nodes.get(beam)?;
+        let len = *nodes.last()?;
+        let i = nearest(nodes, x)?;
+        if (nodes[i] - x).abs() > point_tolerance(len) {
+            return None;
+        }
+        self.node_dofs[beam][i][kind as usize]
+    }
+
+    /// The stiffness matrix `K` (dense copy; non-symmetric when axial forces are present).
+    pub fn stiffness(&self) -> DMatrix<f64> {
+        self.k.to_dense()
+    }
+
+    /// The mass matrix `M` (dense copy).
+    pub fn mass(&self) -> DMatrix<f64> {
+        self.m.to_dense()
+    }
+}
+
+fn nearest(sorted: &[f64], x: f64) -> Option<usize> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let i = sorted.partition_point(|&v| v < x);
+    let mut best = i.min(sorted.len() - 1);
+    if i > 0 && (sorted[i - 1] - x).abs() <= (sorted[best] - x).abs() {
+        best = i - 1;
+    }
+    Some(best)
+}
+
+/// Hermite-cubic element matrices `[v1, θ1, v2, θ2]`: elastic + geometric stiffness, and
+/// consistent mass.
+fn element_matrices(h: f64, ei: f64, mbar: f64, s: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+    let (h2, h3) = (h * h, h * h * h);
+    let ke = [
+        [12.0, 6.0 * h, -12.0, 6.0 * h],
+        [6.0 * h, 4.0 * h2, -6.0 * h, 2.0 * h2],
+        [-12.0, -6.0 * h, 12.0, -6.0 * h],
+        [6.0 * h, 2.0 * h2, -6.0 * h, 4.0 * h2],
+    ];
+    let kg = [
+        [36.0, 3.0 * h, -36.0, 3.0 * h],
+        [3.0 * h, 4.0 * h2, -3.0 * h, -h2],
+        [-36.0, -3.0 * h, 36.0, -3.0 * h],
+        [3.0 * h, -h2, -3.0 * h, 4.0 * h2],
+    ];
+    let me = [
+        [156.0, 22.0 * h, 54.0, -13.0 * h],
+        [22.0 * h, 4.0 * h2, 13.0 * h, -3.0 * h2],
+        [54.0, 13.0 * h, 156.0, -22.0 * h],
+        [-13.0 * h, -3.0 * h2, -22.0 * h, 4.0 * h2],
+    ];
+    let (ce, cg, cm) = (ei / h3, s / (30.0 * h), mbar * h / 420.0);
+    let mut k = [[0.0; 4]; 4];
+    let mut m = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            k[i][j] = ce * ke[i][j] + cg * kg[i][j];
+            m[i][j] = cm * me[i][j];
+        }
+    }
+    (k, m)
+}
+
+/// Meshes and assembles `model`; every element of the mesh is split into `refine` equal parts
+/// (1 for the mesh itself, 2 for the half-size mesh of a Richardson pair).
+pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Result<FeSystem, FeError> {
+    model.validate()?;
+    mesh.validate()?;
+    let attachments = model.attachment_points();
+
+    // Breakpoints of every beam, each with the index of the segment boundary it is (if any).
+    let mut beam_pieces: Vec<(Vec<f64>, Vec<usize>)> = Vec::with_capacity(model.beams.len());
+    let mut total_nodes = 0f64;
+    for (b, beam) in model.beams.iter().enumerate() {
+        let len = beam.length();
+        let tol = point_tolerance(len);
+        let mut bounds = vec![0.0];
+        let mut acc = 0.0;
+        for (k, s) in beam.segments.iter().enumerate() {
+            acc += s.length;
+            let prev = *bounds.last().expect("bounds starts with 0");
+            if acc - prev <= tol {
+                return Err(FeError::InvalidSegment {
+                    beam: b,
+                    name: beam.name.clone(),
+                    segment: k,
+                    parameter: "length",
+                    requirement: "must exceed 1e-9 times the beam length",
+                    value: s.length,
+                });
+            }
+            bounds.push(acc);
+        }
+        // Breakpoints: segment bounds plus attachment points not within tol of one.
+        let mut points = bounds.clone();
+        for (item, p) in attachments.iter().filter(|(_, p)| p.beam == b) {
+            let x = model.locate(*item, *p)?;
+            points.push(x);
+        }
+        points.sort_by(|a, c| a.partial_cmp(c).expect("finite coordinates"));
+        let mut merged: Vec<f64> = Vec::with_capacity(points.len());
+        for x in points {
+            match merged.last() {
+                Some(&last) if x - last <= tol => {
+                    // Keep a segment bound rather than an attachment coordinate.
+                    if bounds.contains(&x) {
+                        *merged.last_mut().expect("non-empty") = x;
+                    }
+                }
+                _ => merged.push(x),
+            }
+        }
+        // Segment of each piece.
+        let mut piece_segment = Vec::with_capacity(merged.len().saturating_sub(1));
+        let mut k = 0;
+        for w in merged.windows(2) {
+            let mid = 0.5 * (w[0] + w[1]);
+            while k + 1 < beam.segments.len() && mid > bounds[k + 1] {
+                k += 1;
+            }
+            piece_segment.push(k);
+            total_nodes += mesh.elements(w[1] - w[0]) * refine as f64;
+        }
+        total_nodes += 1.0;
+        beam_pieces.push((merged, piece_segment));
+    }
+    if 2.0 * total_nodes > MAX_DOFS as f64 {
+        return Err(FeError::TooManyDofs {
+            dofs: (2.0 * total_nodes).min(usize::MAX as f64) as usize,
+            limit: MAX_DOFS,
+        });
+    }
+
+    // Nodes and DOF numbering.
+    let mut dofs = Vec::new();
+    let mut nodes_all = Vec::with_capacity(model.beams.len());
+    let mut node_dofs_all = Vec::with_capacity(model.beams.len());
+    let mut elements = Vec::new(); // (beam, node a, node b, h, segment)
+    for (b, beam) in model.beams.iter().enumerate() {
+        let (points, piece_segment) = &beam_pieces[b];
+        let mut nodes = vec![points[0]];
+        for (pi, w) in points.windows(2).enumerate() {
+            let ne = mesh.elements(w[1] - w[0]) as usize * refine;
+            for e in 1..=ne {
+                let x = if e == ne {
+                    w[1]
+                } else {
+                    w[0] + (w[1] - w[0]) * e as f64 / ne as f64
+                };
+                let a = nodes.len() - 1;
+                elements.push((b, a, a + 1, x - nodes[a], piece_segment[pi]));
+                nodes.push(x);
+            }
+        }
+        let last = nodes.len() - 1;
+        let mut nd = Vec::with_capacity(nodes.len());
+        for (i, &x) in nodes.iter().enumerate() {
+            let bc = if i == 0 {
+                Some(beam.start)
+            } else if i == last {
+                Some(beam.end)
+            } else {
+                None
+            };
+            let mut pair = [None, None];
+            if !bc.is_some_and(|c| c.fixes_deflection()) {
+                pair[0] = Some(dofs.len());
+                dofs.push(Dof {
+                    beam: b,
+                    x,
+                    kind: DofKind::Deflection,
+                });
+            }
+            if !bc.is_some_and(|c| c.fixes_rotation()) {
+                pair[1] = Some(dofs.len());
+                dofs.push(Dof {
+                    beam: b,
+                    x,
+                    kind: DofKind::Rotation,
+                });
+            }
+            nd.push(pair);
+        }
+        nodes_all.push(nodes);
+        node_dofs_all.push(nd);
+    }
+    if dofs.is_empty() {
+        return Err(FeError::NoDegreesOfFreedom);
+    }
+    let n = dofs.len();
+
+    let mut kt: Vec<(usize, usize, f64)> = Vec::with_capacity(elements.len() * 16 + 64);
+    let mut mt: Vec<(usize, usize, f64)> = Vec::with_capacity(elements.len() * 16 + 64);
+    for &(b, na, nb, h, seg) in &elements {
+        let s = model.beams[b].segments[seg];
+        let (ke, me) = element_matrices(h, s.ei, s.mass_per_length, s.axial_force);
+        let nd = &node_dofs_all[b];
+        let loc = [nd[na][0], nd[na][1], nd[nb][0], nd[nb][1]];
+        for i in 0..4 {
+            let Some(gi) = loc[i] else { continue };
+            for j in 0..4 {
+                let Some(gj) = loc[j] else { continue };
+                kt.push((gi, gj, ke[i][j]));
+                mt.push((gi, gj, me[i][j]));
+            }
+        }
+    }
+
+    // Non-symmetric end terms of the Q = EI·Y''' convention: the boundary term −[S Y' δY] of
+    // each segment, i.e. K[v, θ] += S at the segment's start node and −= S at its end node.
+    let node_at = |b: usize, x: f64| -> usize { nearest(&nodes_all[b], x).expect("beam has nodes") };
+    for (b, beam) in model.beams.iter().enumerate() {
+        let mut x0 = 0.0;
+        for s in &beam.segments {
+            let x1 = x0 + s.length;
+            if s.axial_force != 0.0 {
+                for (x, sign) in [(x0, 1.0), (x1, -1.0)] {
+                    let i = node_at(b, x);
+                    if let [Some(v), Some(t)] = node_dofs_all[b][i] {
+                        kt.push((v, t, sign * s.axial_force));
+                    }
+                }
+            }
+            x0 = x1;
+        }
+    }
+
+    let dof_of = |item: Item, p: crate::model::FePoint, kind: DofKind| -> Result<Option<usize>, FeError> {
+        let x = model.locate(item, p)?;
+        let i = node_at(p.beam, x);
+        Ok(node_dofs_all[p.beam][i][kind as usize])
+    };
+    for (i, sp) in model.springs.iter().enumerate() {
+        let a = dof_of(Item::Spring(i), sp.a, DofKind::Deflection)?;
+        let b = dof_of(Item::Spring(i), sp.b, DofKind::Deflection)?;
+        let k = sp.stiffness;
+        if let Some(a) = a {
+            kt.push((a, a, k));
+        }
+        if let Some(b) = b {
+            kt.push((b, b, k));
+        }
+        if let (Some(a), Some(b)) = (a, b) {
+            kt.push((a, b, -k));
+            kt.push((b, a, -k));
+        }
+    }
+    for (i, sp) in model.ground_springs.iter().enumerate() {
+        if let Some(a) = dof_of(Item::GroundSpring(i), sp.at, DofKind::Deflection)? {
+            kt.push((a, a, sp.stiffness));
+        }
+    }
+    for (i, sp) in model.rotational_ground_springs.iter().enumerate() {
+        if let Some(a) = dof_of(Item::RotationalGroundSpring(i), sp.at, DofKind::Rotation)? {
+            kt.push((a, a, sp.stiffness));
+        }
+    }
+    for (i, m) in model.masses.iter().enumerate() {
+        if let Some(a) = dof_of(Item::Mass(i), m.at, DofKind::Deflection)? {
+            mt.push((a, a, m.mass));
+        }
+        if let Some(a) = dof_of(Item::Mass(i), m.at, DofKind::Rotation)? {
+            mt.push((a, a, m.rotary_inertia));
+        }
+    }
+    // Keep the patterns of K and M identical (zeros included), so that K − σM has no
+    // entries outside the bandwidth of either.
+    let pattern: Vec<(usize, usize, f64)> = kt.iter().map(|&(i, j, _)| (i, j, 0.0)).collect();
+    mt.extend(pattern);
+    let mpattern: Vec<(usize, usize, f64)> = mt.iter().map(|&(i, j, _)| (i, j, 0.0)).collect();
+    kt.extend(mpattern);
+
+    Ok(FeSystem {
+        k: Csr::from_triplets(n, kt),
+        m: Csr::from_triplets(n, mt),
+        dofs,
+        elements: elements.len(),
+        nodes: nodes_all,
+        node_dofs: node_dofs_all,
+    })
+}
+
+/// Meshes `model` with `mesh` and assembles `K` and `M` over the free degrees of freedom.
+///
+/// Mostly useful to inspect the discretisation (e.g. to check that `K` annihilates the
+/// rigid-body modes); [`frequencies`](crate::frequencies) does this internally.
+pub fn assemble(model: &FeModel, mesh: Mesh) -> Result<FeSystem, FeError> {
+    assemble_refined(model, mesh, 1)
+}

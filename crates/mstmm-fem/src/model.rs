@@ -1,0 +1,339 @@
+//! The model: beams made of property segments, and the point elements that couple them.
+
+use crate::error::{FeError, Item};
+
+/// Boundary condition at one end of a beam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FeBoundary {
+    /// No constraint (`M = Q = 0` is natural).
+    #[default]
+    Free,
+    /// `Y = 0` (and `M = 0` natural).
+    Pinned,
+    /// `Y = Θ = 0`.
+    Clamped,
+    /// `Θ = 0` (and `Q = 0` natural).
+    Sliding,
+}
+
+impl FeBoundary {
+    /// Whether the deflection `Y` is prescribed to zero.
+    pub fn fixes_deflection(self) -> bool {
+        matches!(self, FeBoundary::Pinned | FeBoundary::Clamped)
+    }
+
+    /// Whether the rotation `Θ` is prescribed to zero.
+    pub fn fixes_rotation(self) -> bool {
+        matches!(self, FeBoundary::Clamped | FeBoundary::Sliding)
+    }
+}
+
+/// A piece of beam with constant properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeSegment {
+    /// Length `l` (m), > 0.
+    pub length: f64,
+    /// Bending stiffness `EI` (N·m²), > 0.
+    pub ei: f64,
+    /// Mass per unit length `m̄` (kg/m), ≥ 0. Zero is accepted but makes the mass matrix
+    /// singular unless lumped masses cover every node of the segment.
+    pub mass_per_length: f64,
+    /// Constant axial force `S` (N), tension positive.
+    pub axial_force: f64,
+}
+
+impl FeSegment {
+    /// A segment with the given length, `EI`, `m̄` and axial force `S` (tension positive).
+    pub fn new(length: f64, ei: f64, mass_per_length: f64, axial_force: f64) -> Self {
+        FeSegment {
+            length,
+            ei,
+            mass_per_length,
+            axial_force,
+        }
+    }
+}
+
+/// A beam along its own axis `x ∈ [0, L]`, from its start to its end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeBeam {
+    /// Name used in error messages.
+    pub name: String,
+    /// Boundary condition at `x = 0`.
+    pub start: FeBoundary,
+    /// Boundary condition at `x = L`.
+    pub end: FeBoundary,
+    /// Property segments, in order from the start; `L` is the sum of their lengths.
+    pub segments: Vec<FeSegment>,
+}
+
+impl FeBeam {
+    /// A beam made of the given segments.
+    pub fn new(name: impl Into<String>, start: FeBoundary, end: FeBoundary, segments: Vec<FeSegment>) -> Self {
+        FeBeam {
+            name: name.into(),
+            start,
+            end,
+            segments,
+        }
+    }
+
+    /// A uniform beam: one segment of length `length`.
+    pub fn uniform(
+        name: impl Into<String>,
+        start: FeBoundary,
+        end: FeBoundary,
+        length: f64,
+        ei: f64,
+        mass_per_length: f64,
+        axial_force: f64,
+    ) -> Self {
+        FeBeam::new(
+            name,
+            start,
+            end,
+            vec![FeSegment::new(length, ei, mass_per_length, axial_force)],
+        )
+    }
+
+    /// Total length `L`, the sum of the segment lengths.
+    pub fn length(&self) -> f64 {
+        self.segments.iter().map(|s| s.length).sum()
+    }
+}
+
+/// A point on a beam: beam index in [`FeModel::beams`] and coordinate `x` from its start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FePoint {
+    /// Index of the beam in [`FeModel::beams`].
+    pub beam: usize,
+    /// Coordinate along the beam, `0 ≤ x ≤ L`.
+    pub x: f64,
+}
+
+impl FePoint {
+    /// The point at `x` on beam `beam`.
+    pub fn new(beam: usize, x: f64) -> Self {
+        FePoint { beam, x }
+    }
+}
+
+impl From<(usize, f64)> for FePoint {
+    fn from((beam, x): (usize, f64)) -> Self {
+        FePoint { beam, x }
+    }
+}
+
+/// A massless translational spring between two beam points (transverse deflections).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeSpring {
+    /// First end.
+    pub a: FePoint,
+    /// Second end.
+    pub b: FePoint,
+    /// Stiffness `K` (N/m), ≥ 0.
+    pub stiffness: f64,
+}
+
+/// A translational spring from a beam point to the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeGroundSpring {
+    /// Attachment point.
+    pub at: FePoint,
+    /// Stiffness `K` (N/m), ≥ 0.
+    pub stiffness: f64,
+}
+
+/// A rotational spring from a beam point to the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeRotationalSpring {
+    /// Attachment point.
+    pub at: FePoint,
+    /// Stiffness `k` (N·m/rad), ≥ 0.
+    pub stiffness: f64,
+}
+
+/// A lumped mass with rotary inertia at a beam point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeMass {
+    /// Attachment point.
+    pub at: FePoint,
+    /// Mass `m` (kg), ≥ 0, acting on the deflection.
+    pub mass: f64,
+    /// Rotary inertia `J` (kg·m²), ≥ 0, acting on the rotation.
+    pub rotary_inertia: f64,
+}
+
+/// A structure of beams coupled by springs, with ground springs and lumped masses.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FeModel {
+    /// The beams.
+    pub beams: Vec<FeBeam>,
+    /// Springs between two beam points.
+    pub springs: Vec<FeSpring>,
+    /// Translational springs to the ground.
+    pub ground_springs: Vec<FeGroundSpring>,
+    /// Rotational springs to the ground.
+    pub rotational_ground_springs: Vec<FeRotationalSpring>,
+    /// Lumped masses with rotary inertia.
+    pub masses: Vec<FeMass>,
+}
+
+impl FeModel {
+    /// An empty model.
+    pub fn new() -> Self {
+        FeModel::default()
+    }
+
+    /// Adds a beam and returns its index.
+    pub fn add_beam(&mut self, beam: FeBeam) -> usize {
+        self.beams.push(beam);
+        self.beams.len() - 1
+    }
+
+    /// Adds a spring of stiffness `stiffness` between points `a` and `b`.
+    pub fn add_spring(&mut self, a: impl Into<FePoint>, b: impl Into<FePoint>, stiffness: f64) -> &mut Self {
+        self.springs.push(FeSpring {
+            a: a.into(),
+            b: b.into(),
+            stiffness,
+        });
+        self
+    }
+
+    /// Adds a translational spring to the ground at `at`.
+    pub fn add_ground_spring(&mut self, at: impl Into<FePoint>, stiffness: f64) -> &mut Self {
+        self.ground_springs.push(FeGroundSpring {
+            at: at.into(),
+            stiffness,
+        });
+        self
+    }
+
+    /// Adds a rotational spring to the ground at `at`.
+    pub fn add_rotational_ground_spring(&mut self, at: impl Into<FePoint>, stiffness: f64) -> &mut Self {
+        self.rotational_ground_springs.push(FeRotationalSpring {
+            at: at.into(),
+            stiffness,
+        });
+        self
+    }
+
+    /// Adds a lumped mass `mass` with rotary inertia `rotary_inertia` at `at`.
+    pub fn add_mass(&mut self, at: impl Into<FePoint>, mass: f64, rotary_inertia: f64) -> &mut Self {
+        self.masses.push(FeMass {
+            at: at.into(),
+            mass,
+            rotary_inertia,
+        });
+        self
+    }
+
+    /// Every attachment point with the item it belongs to.
+    pub(crate) fn attachment_points(&self) -> Vec<(Item, FePoint)> {
+        let mut out = Vec::new();
+        for (i, s) in self.springs.iter().enumerate() {
+            out.push((Item::Spring(i), s.a));
+            out.push((Item::Spring(i), s.b));
+        }
+        for (i, s) in self.ground_springs.iter().enumerate() {
+            out.push((Item::GroundSpring(i), s.at));
+        }
+        for (i, s) in self.rotational_ground_springs.iter().enumerate() {
+            out.push((Item::RotationalGroundSpring(i), s.at));
+        }
+        for (i, m) in self.masses.iter().enumerate() {
+            out.push((Item::Mass(i), m.at));
+        }
+        out
+    }
+
+    /// Checks every parameter; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), FeError> {
+        if self.beams.is_empty() {
+            return Err(FeError::NoBeams);
+        }
+        for (b, beam) in self.beams.iter().enumerate() {
+            if beam.segments.is_empty() {
+                return Err(FeError::NoSegments {
+                    beam: b,
+                    name: beam.name.clone(),
+                });
+            }
+            for (k, s) in beam.segments.iter().enumerate() {
+                let bad = |parameter: &'static str, requirement: &'static str, value: f64| FeError::InvalidSegment {
+                    beam: b,
+                    name: beam.name.clone(),
+                    segment: k,
+                    parameter,
+                    requirement,
+                    value,
+                };
+                if !(s.length.is_finite() && s.length > 0.0) {
+                    return Err(bad("length", "must be finite and > 0", s.length));
+                }
+                if !(s.ei.is_finite() && s.ei > 0.0) {
+                    return Err(bad("ei", "must be finite and > 0", s.ei));
+                }
+                if !(s.mass_per_length.is_finite() && s.mass_per_length >= 0.0) {
+                    return Err(bad("mass_per_length", "must be finite and >= 0", s.mass_per_length));
+                }
+                if !s.axial_force.is_finite() {
+                    return Err(bad("axial_force", "must be finite", s.axial_force));
+                }
+            }
+        }
+        let check = |item: Item, parameter: &'static str, value: f64| {
+            if value.is_finite() && value >= 0.0 {
+                Ok(())
+            } else {
+                Err(FeError::InvalidParameter { item, parameter, value })
+            }
+        };
+        for (i, s) in self.springs.iter().enumerate() {
+            check(Item::Spring(i), "stiffness", s.stiffness)?;
+        }
+        for (i, s) in self.ground_springs.iter().enumerate() {
+            check(Item::GroundSpring(i), "stiffness", s.stiffness)?;
+        }
+        for (i, s) in self.rotational_ground_springs.iter().enumerate() {
+            check(Item::RotationalGroundSpring(i), "stiffness", s.stiffness)?;
+        }
+        for (i, m) in self.masses.iter().enumerate() {
+            check(Item::Mass(i), "mass", m.mass)?;
+            check(Item::Mass(i), "rotary_inertia", m.rotary_inertia)?;
+        }
+        for (item, p) in self.attachment_points() {
+            self.locate(item, p)?;
+        }
+        Ok(())
+    }
+
+    /// Validates a point and returns its coordinate clamped into `[0, L]`.
+    pub(crate) fn locate(&self, item: Item, p: FePoint) -> Result<f64, FeError> {
+        let beam = self.beams.get(p.beam).ok_or(FeError::UnknownBeam {
+            item,
+            beam: p.beam,
+            beams: self.beams.len(),
+        })?;
+        let length = beam.length();
+        let tol = point_tolerance(length);
+        if !(p.x.is_finite() && p.x >= -tol && p.x <= length + tol) {
+            return Err(FeError::PointOutsideBeam {
+                item,
+                beam: p.beam,
+                name: beam.name.clone(),
+                x: p.x,
+                length,
+            });
+        }
+        Ok(p.x.clamp(0.0, length))
+    }
+}
+
+/// Two coordinates on a beam of length `length` closer than this are the same point; a point
+/// this far outside `[0, L]` is still accepted (and clamped), so that sums of segment lengths
+/// that round differently do not reject a point placed at the end.
+pub(crate) fn point_tolerance(length: f64) -> f64 {
+    1e-9 * length
+}
