@@ -10,7 +10,7 @@ use crate::error::SolveError;
 ///
 /// # Errors
 /// [`SolveError::NoSignChange`] if `fa·fb > 0`; [`SolveError::NoConvergence`] after 200
-/// iterations.
+/// iterations or when `f` returns a non-finite value.
 pub fn brent_root(
     mut f: impl FnMut(f64) -> f64,
     a: f64,
@@ -85,7 +85,12 @@ pub fn brent_root(
         fa = fb;
         b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
         fb = f(b);
-        evals += 1;
+        if !fb.is_finite() {
+            return Err(SolveError::NoConvergence {
+                what: "Brent root refinement (non-finite value)",
+                at: b,
+            });
+        }
     }
     Err(SolveError::NoConvergence {
         what: "Brent root refinement",

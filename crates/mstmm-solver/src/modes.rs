@@ -264,6 +264,7 @@ fn shape_from(
 }
 
 /// 5-point Gauss–Legendre rule on `[0, 1]`.
+#[allow(clippy::excessive_precision)]
 const GAUSS5: [(f64, f64); 5] = [
     (0.046_910_077_030_668_0, 0.118_463_442_528_094_5),
     (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),

@@ -142,7 +142,10 @@ impl PartSolver {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(SolveError::NotFinite { part: self.index, omega })
+            Err(SolveError::NotFinite {
+                part: self.index,
+                omega,
+            })
         }
     }
 
@@ -186,7 +189,10 @@ impl PartSolver {
         if p.is_finite() {
             Ok(p)
         } else {
-            Err(SolveError::ContourUnresolved { part: self.index, at: z.re })
+            Err(SolveError::ContourUnresolved {
+                part: self.index,
+                at: z.re,
+            })
         }
     }
 
@@ -320,28 +326,40 @@ impl PartSolver {
         let rigid = self.nullity(0.0);
         let mut roots: Vec<Root> = Vec::new();
         let base = 64;
+        let limit = omega_limit.unwrap_or(1e8 * self.omega_scale);
         let (mut hi, wanted) = match target {
             crate::Target::UpTo(w) => (w, None),
-            crate::Target::Lowest(n) => (4.0 * self.omega_scale, Some(n)),
+            crate::Target::Lowest(n) => ((4.0 * self.omega_scale).min(limit), Some(n)),
         };
         let lo = hi / (4.0 * base as f64);
-        // First scan; for Lowest(n) extend until n + 1 roots (rigid included) are known.
+        // First scan; for Lowest(n) extend until n + 1 roots (rigid included) are known, or up
+        // to the limit, which then becomes the right edge of the counting box.
         self.scan(lo, hi, base, &mut roots)?;
+        let mut edge_at_limit = false;
         if let Some(n) = wanted {
-            let limit = omega_limit.unwrap_or(1e8 * self.omega_scale);
             while rigid + total(&roots) < n + 1 {
-                if hi > limit {
-                    return Err(SolveError::TooFewRoots {
-                        part: self.index,
-                        found: rigid + total(&roots),
-                        wanted: n,
-                        omega_limit: hi,
-                    });
+                if hi >= limit {
+                    if rigid + total(&roots) < n {
+                        return Err(SolveError::TooFewRoots {
+                            part: self.index,
+                            found: rigid + total(&roots),
+                            wanted: n,
+                            omega_limit: limit,
+                        });
+                    }
+                    edge_at_limit = true;
+                    break;
                 }
-                self.scan(hi, 2.0 * hi, base, &mut roots)?;
-                hi *= 2.0;
+                let next = (2.0 * hi).min(limit);
+                self.scan(hi, next, base, &mut roots)?;
+                hi = next;
             }
         }
+        let target = if edge_at_limit {
+            crate::Target::UpTo(limit)
+        } else {
+            target
+        };
         // Completeness loop.
         let mut refinement = 1usize;
         loop {

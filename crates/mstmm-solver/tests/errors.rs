@@ -1,0 +1,152 @@
+//! Every error path of the solver: bad options, a search limit below the asked modes, a
+//! non-finite Δ far beyond the useful range, an unresolvable contour, the root finder's own
+//! errors, topology and compile errors passed through, and — from the physics — the two
+//! situations the completeness check must refuse: a follower-loaded (Beck) column past its
+//! flutter load (complex frequencies: the count exceeds the real roots) and a pinned–pinned
+//! column past its Euler load (a root at ω² < 0).
+
+use mstmm_elements::Complex;
+use mstmm_solver::{brent_root, SearchOptions, SolveError, Solver, Target};
+use mstmm_topology::{AnalysisOptions, Model, TopologyError};
+
+fn beam(start: &str, end: &str, s: f64) -> Solver {
+    let json = format!(
+        r#"{{"beams": [{{"name": "b", "start": "{start}", "end": "{end}",
+            "segments": [{{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0, "axial_force": {s}}}]}}]}}"#
+    );
+    Solver::new(Model::from_json(&json).unwrap(), &AnalysisOptions::default()).unwrap()
+}
+
+#[test]
+fn invalid_options() {
+    let mut s = beam("free", "free", 0.0);
+    assert!(matches!(
+        s.solve(Target::Lowest(0)),
+        Err(SolveError::InvalidOption { option: "modes", .. })
+    ));
+    for w in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            s.solve(Target::UpTo(w)),
+            Err(SolveError::InvalidOption {
+                option: "omega_max",
+                ..
+            })
+        ));
+    }
+    let bad = SearchOptions {
+        omega_limit: Some(-3.0),
+    };
+    assert!(matches!(
+        s.solve_with(Target::Lowest(3), &bad),
+        Err(SolveError::InvalidOption {
+            option: "omega_limit",
+            ..
+        })
+    ));
+    let sp = s.solve(Target::Lowest(3)).unwrap();
+    assert!(matches!(
+        s.mode_shape(&sp.modes[2], 1),
+        Err(SolveError::InvalidOption { option: "points", .. })
+    ));
+    let mut other = sp.modes[2];
+    other.part = 7;
+    let e = s.mode_shape(&other, 10).unwrap_err();
+    assert!(e.to_string().contains("no part 7"), "{e}");
+}
+
+#[test]
+fn too_few_roots_below_the_limit() {
+    let mut s = beam("pinned", "pinned", 0.0);
+    // ω₁ = π² ≈ 9.87, ω₂ ≈ 39.5: three modes are not below 50 rad/s.
+    let e = s
+        .solve_with(
+            Target::Lowest(3),
+            &SearchOptions {
+                omega_limit: Some(50.0),
+            },
+        )
+        .unwrap_err();
+    match e {
+        SolveError::TooFewRoots { wanted: 3, found, .. } => assert!(found < 3),
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn non_finite_determinant_far_beyond_the_useful_range() {
+    // βl = √ω > 710 overflows cosh: ω ≈ 5e5 rad/s and above.
+    let mut s = beam("pinned", "pinned", 0.0);
+    let e = s.solve(Target::UpTo(1e7)).unwrap_err();
+    assert!(matches!(e, SolveError::NotFinite { part: 1, .. }), "{e:?}");
+    assert!(e.to_string().contains("not finite"));
+}
+
+#[test]
+fn unresolved_contour() {
+    let mut s = beam("pinned", "pinned", 0.0);
+    let e = s.parts[0].count_boxes(&[1e13, 2e13], 1e12).unwrap_err();
+    assert!(matches!(e, SolveError::ContourUnresolved { part: 1, .. }), "{e:?}");
+    // A sane box counts exactly: ω ∈ (0, 50) holds ω₁ = π² and ω₂ = 4π².
+    let c = s.parts[0].count_boxes(&[-10.0, 2500.0], 100.0).unwrap();
+    assert!((c[0] - 2.0).abs() < 1e-6, "{c:?}");
+    let _ = Complex::new(0.0, 0.0);
+}
+
+#[test]
+fn root_finder_errors() {
+    let e = brent_root(|x| x * x + 1.0, -1.0, 1.0, 2.0, 2.0, 1e-12).unwrap_err();
+    assert!(matches!(e, SolveError::NoSignChange { .. }));
+    assert!(e.to_string().contains("no sign change"));
+    let e = brent_root(|_| f64::NAN, -1.0, 1.0, -1.0, 1.0, 0.0).unwrap_err();
+    assert!(matches!(e, SolveError::NoConvergence { .. }), "{e:?}");
+    let (r, _) = brent_root(|x| x * x - 2.0, 0.0, 2.0, -2.0, 2.0, 1e-15).unwrap();
+    assert!((r - 2f64.sqrt()).abs() < 1e-14);
+}
+
+#[test]
+fn topology_and_compile_errors_pass_through() {
+    let model = Model::from_json(
+        r#"{"beams": [{"name": "b", "start": "free", "end": "free",
+            "segments": [{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0}]}]}"#,
+    )
+    .unwrap();
+    let options = AnalysisOptions {
+        root: Some(mstmm_topology::EndRef {
+            beam: "nope".into(),
+            end: mstmm_topology::BeamEnd::Start,
+        }),
+        ..Default::default()
+    };
+    let e = Solver::new(model, &options).unwrap_err();
+    assert!(matches!(e, SolveError::Topology(TopologyError::UnknownBeam { .. })));
+    assert!(e.to_string().contains("nope"));
+}
+
+/// Beck's column: clamped–free with a compressive axial force that the seed's convention
+/// (Q = EI·Y''' = 0 at the free end) turns into a follower load. Its flutter load is
+/// P = 20.05·EI/L² (Beck 1952): below it the frequencies are real, above it the first two
+/// coalesce into a complex pair and the argument principle counts two zeros that no real
+/// root accounts for.
+#[test]
+fn beck_column_below_and_above_flutter() {
+    let mut below = beam("clamped", "free", -15.0);
+    let sp = below.solve(Target::Lowest(3)).unwrap();
+    assert_eq!(sp.checks[0].counted, 3);
+    // The first two frequencies approach each other as P grows (at P = 0: 3.516, 22.03).
+    assert!(sp.modes[1].omega / sp.modes[0].omega < 4.0, "{:?}", sp.modes);
+    let mut above = beam("clamped", "free", -25.0);
+    let e = above.solve(Target::Lowest(3)).unwrap_err();
+    assert!(matches!(e, SolveError::Incomplete { .. }), "{e:?}");
+    assert!(e.to_string().contains("argument principle counts"), "{e}");
+}
+
+/// A pinned–pinned column past its Euler load π²EI/L²: ω₁² < 0 (static instability).
+#[test]
+fn pinned_column_past_its_euler_load() {
+    let mut s = beam("pinned", "pinned", -1.5 * std::f64::consts::PI.powi(2));
+    let e = s.solve(Target::Lowest(3)).unwrap_err();
+    match &e {
+        SolveError::Incomplete { hint, .. } => assert!(hint.contains("ω² < 0"), "{hint}"),
+        other => panic!("unexpected {other:?}"),
+    }
+}
