@@ -1,0 +1,485 @@
+//! The `mstmm` command line: topology dump, equations, natural frequencies, mode shapes and
+//! the characteristic determinant of a model file.
+//!
+//! Exit codes: 0 on success; 2 for bad arguments or a bad model (the message on stderr names
+//! the offending item; nothing is printed on stdout); 1 when the solve itself fails (for
+//! example when the completeness check cannot be passed) or an output file cannot be
+//! written. Nothing partial is printed on stdout on failure.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use mstmm::compiler::{compile, Flavour};
+use mstmm::output::{self, fmt_sig, SpectrumRecord};
+use mstmm::solver::{Mode, ModeShape, SolveError, Solver, Target};
+use mstmm::svg::{self, Chart, Marker, Series, VLine};
+use mstmm::topology::{analyse, seed_booster_options, AnalysisOptions, ValidModel};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "mstmm",
+    version,
+    about = "Natural vibration of coupled Euler–Bernoulli beams by the transfer matrix method of linear multibody systems (MSTMM) with virtual cutting of closed loops",
+    after_help = "Exit codes: 0 success; 2 bad arguments or bad model file; 1 the solve failed or an output could not be written."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// The analysed topology: parts, components, root, loops, virtual cuts, boundaries.
+    Topology(TopologyArgs),
+    /// The overall transfer equation: T, G and S block rows, cut relations, sizes of U_all.
+    Equations(EquationsArgs),
+    /// Natural frequencies, ascending, with the completeness check of every part.
+    Solve(SolveArgs),
+    /// Mode shapes: one CSV per mode and one SVG figure of all of them.
+    Modes(ModesArgs),
+    /// The scaled characteristic determinant |Δ(ω)| on a grid, with the roots marked.
+    Det(DetArgs),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum NumberingArg {
+    /// Components named after beams, positions and springs (the default rule).
+    Names,
+    /// The seed paper's numbering 1–19 of the core with two boosters (its Fig. 6).
+    Seed,
+}
+
+#[derive(Debug, Args)]
+struct ModelArgs {
+    /// Model file (JSON, model format v1).
+    model: PathBuf,
+    /// Component numbering, root, cuts and input orders: the default rule or the seed's.
+    #[arg(long, value_enum, default_value_t = NumberingArg::Names)]
+    numbering: NumberingArg,
+}
+
+#[derive(Debug, Args)]
+struct TopologyArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Print a JSON summary {root, loops, cuts, boundaries, unknowns, parts}.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Args)]
+struct EquationsArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// LaTeX instead of plain text.
+    #[arg(long)]
+    latex: bool,
+}
+
+#[derive(Debug, Args)]
+struct TargetArgs {
+    /// The lowest N natural frequencies, rigid-body modes included (default 10).
+    #[arg(long, value_name = "N", conflicts_with = "omega_max")]
+    modes: Option<usize>,
+    /// Every natural frequency up to W rad/s.
+    #[arg(long, value_name = "W")]
+    omega_max: Option<f64>,
+}
+
+impl TargetArgs {
+    fn target(&self) -> Result<Target, Failure> {
+        match (self.modes, self.omega_max) {
+            (Some(0), _) => Err(Failure::Input("--modes: must be at least 1".into())),
+            (Some(n), _) => Ok(Target::Lowest(n)),
+            (None, Some(w)) if !(w.is_finite() && w > 0.0) => Err(Failure::Input(format!(
+                "--omega-max: must be a finite number > 0, got {w}"
+            ))),
+            (None, Some(w)) => Ok(Target::UpTo(w)),
+            (None, None) => Ok(Target::Lowest(10)),
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+struct SolveArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    target: TargetArgs,
+    /// JSON: {"model", "modes": [{index, omega, hz, rigid_body, part, multiplicity}], "checks"}.
+    #[arg(long, conflicts_with = "csv")]
+    json: bool,
+    /// CSV: index,omega,hz,rigid_body,part,multiplicity.
+    #[arg(long)]
+    csv: bool,
+}
+
+#[derive(Debug, Args)]
+struct ModesArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    target: TargetArgs,
+    /// Output folder (created if missing): mode_NN.csv per mode, modes.csv, modes.svg.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Sample points per beam.
+    #[arg(long, value_name = "P", default_value_t = 201)]
+    points: usize,
+}
+
+#[derive(Debug, Args)]
+struct DetArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Lower end of the ω grid, rad/s.
+    #[arg(long, value_name = "A")]
+    omega_min: f64,
+    /// Upper end of the ω grid, rad/s.
+    #[arg(long, value_name = "B")]
+    omega_max: f64,
+    /// Grid points.
+    #[arg(long, value_name = "P", default_value_t = 1000)]
+    points: usize,
+    /// Which connected part: a 1-based number or `all`.
+    #[arg(long, value_name = "N|all", default_value = "1")]
+    part: String,
+    /// Output file: .svg (figure) or .csv (part,omega,abs_det,log10_abs_det,sign).
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+}
+
+/// Why a command failed, with its exit code.
+#[derive(Debug)]
+enum Failure {
+    /// Bad arguments or a bad model: exit 2.
+    Input(String),
+    /// The solve failed or an output could not be written: exit 1.
+    Run(String),
+}
+
+impl From<mstmm::Error> for Failure {
+    fn from(e: mstmm::Error) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+
+fn solve_failure(path: &Path, e: SolveError) -> Failure {
+    let msg = format!("{}: {e}", path.display());
+    match e {
+        SolveError::Topology(_) | SolveError::Compile(_) | SolveError::InvalidOption { .. } => Failure::Input(msg),
+        _ => Failure::Run(msg),
+    }
+}
+
+fn options(model: &ValidModel, args: &ModelArgs) -> Result<AnalysisOptions, Failure> {
+    match args.numbering {
+        NumberingArg::Names => Ok(AnalysisOptions::default()),
+        NumberingArg::Seed => seed_booster_options(model)
+            .map_err(|e| Failure::Input(format!("{}: --numbering seed: {e}", args.model.display()))),
+    }
+}
+
+fn solver(args: &ModelArgs) -> Result<Solver, Failure> {
+    let model = mstmm::read_model(&args.model)?;
+    let opts = options(&model, args)?;
+    Solver::new(model, &opts).map_err(|e| solve_failure(&args.model, e))
+}
+
+fn write_file(path: &Path, contents: &str) -> Result<(), Failure> {
+    std::fs::write(path, contents).map_err(|e| Failure::Run(format!("cannot write {}: {e}", path.display())))
+}
+
+fn topology(a: &TopologyArgs) -> Result<String, Failure> {
+    let model = mstmm::read_model(&a.model.model)?;
+    let opts = options(&model, &a.model)?;
+    let analysis = analyse(model, &opts).map_err(|e| Failure::Input(format!("{}: {e}", a.model.model.display())))?;
+    if a.json {
+        let mut s = serde_json::to_string_pretty(&analysis.summary()).expect("the summary serialises");
+        s.push('\n');
+        Ok(s)
+    } else {
+        Ok(analysis.to_string())
+    }
+}
+
+fn equations(a: &EquationsArgs) -> Result<String, Failure> {
+    let model = mstmm::read_model(&a.model.model)?;
+    let opts = options(&model, &a.model)?;
+    let path = a.model.model.display();
+    let analysis = analyse(model, &opts).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
+    let compiled = compile(&analysis).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
+    let mut s = compiled.dump(if a.latex { Flavour::Latex } else { Flavour::Text });
+    if !s.ends_with('\n') {
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+fn solve(a: &SolveArgs) -> Result<String, Failure> {
+    let target = a.target.target()?;
+    let mut solver = solver(&a.model)?;
+    let spectrum = solver.solve(target).map_err(|e| solve_failure(&a.model.model, e))?;
+    let name = solver.analysis.model.spec.name.clone();
+    Ok(if a.json {
+        let mut s = serde_json::to_string_pretty(&SpectrumRecord::new(&name, &spectrum)).expect("serialises");
+        s.push('\n');
+        s
+    } else if a.csv {
+        output::spectrum_csv(&spectrum)
+    } else {
+        output::spectrum_table(&name, &spectrum)
+    })
+}
+
+fn modes(a: &ModesArgs) -> Result<String, Failure> {
+    let target = a.target.target()?;
+    if a.points < 2 {
+        return Err(Failure::Input(format!(
+            "--points: must be at least 2, got {}",
+            a.points
+        )));
+    }
+    let mut solver = solver(&a.model)?;
+    let path = &a.model.model;
+    let spectrum = solver.solve(target).map_err(|e| solve_failure(path, e))?;
+    let mut shapes: Vec<(Mode, ModeShape)> = Vec::new();
+    for m in &spectrum.modes {
+        let shape = solver.mode_shape(m, a.points).map_err(|e| solve_failure(path, e))?;
+        shapes.push((*m, shape));
+    }
+    let model = &solver.analysis.model;
+    let name = if model.spec.name.is_empty() {
+        path.display().to_string()
+    } else {
+        model.spec.name.clone()
+    };
+    let figure = svg::mode_shapes_figure(model, &shapes, &format!("Mode shapes: {name}"));
+    std::fs::create_dir_all(&a.out).map_err(|e| Failure::Run(format!("cannot create {}: {e}", a.out.display())))?;
+    let mut report = output::spectrum_table(&model.spec.name, &spectrum);
+    let width = spectrum.modes.len().to_string().len().max(2);
+    for (m, shape) in &shapes {
+        let file = a.out.join(format!("mode_{:0width$}.csv", m.index));
+        write_file(&file, &output::mode_csv(shape))?;
+        report.push_str(&format!(
+            "wrote {} (mode {}, {} Hz)\n",
+            file.display(),
+            m.index,
+            fmt_sig(m.hz(), 5)
+        ));
+    }
+    let list = a.out.join("modes.csv");
+    write_file(&list, &output::spectrum_csv(&spectrum))?;
+    report.push_str(&format!("wrote {}\n", list.display()));
+    let fig = a.out.join("modes.svg");
+    write_file(&fig, &figure)?;
+    report.push_str(&format!("wrote {}\n", fig.display()));
+    Ok(report)
+}
+
+/// `(ω, log10 |Δ_scaled|, sign of Δ)`.
+type DetSample = (f64, f64, f64);
+
+fn det(a: &DetArgs) -> Result<String, Failure> {
+    let (lo, hi) = (a.omega_min, a.omega_max);
+    if !(lo.is_finite() && lo >= 0.0) {
+        return Err(Failure::Input(format!(
+            "--omega-min: must be a finite number >= 0, got {lo}"
+        )));
+    }
+    if !(hi.is_finite() && hi > lo) {
+        return Err(Failure::Input(format!(
+            "--omega-max: must be a finite number > --omega-min ({lo}), got {hi}"
+        )));
+    }
+    if a.points < 2 {
+        return Err(Failure::Input(format!(
+            "--points: must be at least 2, got {}",
+            a.points
+        )));
+    }
+    let ext = a
+        .out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    let svg_out = match ext.as_deref() {
+        Some("svg") => true,
+        Some("csv") => false,
+        _ => {
+            return Err(Failure::Input(format!(
+                "--out {}: the file name must end in .svg or .csv",
+                a.out.display()
+            )))
+        }
+    };
+    let mut solver = solver(&a.model)?;
+    let n_parts = solver.parts.len();
+    let parts: Vec<usize> = if a.part.eq_ignore_ascii_case("all") {
+        (1..=n_parts).collect()
+    } else {
+        match a.part.parse::<usize>() {
+            Ok(p) if (1..=n_parts).contains(&p) => vec![p],
+            _ => {
+                return Err(Failure::Input(format!(
+                    "--part {}: must be `all` or a part number from 1 to {n_parts}",
+                    a.part
+                )))
+            }
+        }
+    };
+    let path = &a.model.model;
+    // Roots in [lo, hi] of the chosen parts, from the certified solve.
+    let spectrum = solver.solve(Target::UpTo(hi)).map_err(|e| solve_failure(path, e))?;
+    let roots: Vec<&Mode> = spectrum
+        .modes
+        .iter()
+        .filter(|m| parts.contains(&m.part) && m.copy == 0 && m.omega >= lo && m.omega <= hi)
+        .collect();
+    let n = a.points;
+    let omegas: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
+    // The figure also samples every root, so that each dip reaches its root.
+    let mut plotted = omegas.clone();
+    if svg_out {
+        plotted.extend(roots.iter().map(|r| r.omega));
+        plotted.sort_by(f64::total_cmp);
+    }
+    let mut samples: Vec<(usize, Vec<DetSample>)> = Vec::new();
+    for &p in &parts {
+        let ps = &mut solver.parts[p - 1];
+        let v: Vec<DetSample> = plotted
+            .iter()
+            .map(|&w| {
+                let d = ps.det(w);
+                (w, d.log_abs / std::f64::consts::LN_10, d.phase)
+            })
+            .collect();
+        samples.push((p, v));
+    }
+    let contents = if svg_out {
+        let finite_min = samples
+            .iter()
+            .flat_map(|(_, v)| v.iter().map(|s| s.1))
+            .filter(|v| v.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let floor = if finite_min.is_finite() {
+            finite_min.floor()
+        } else {
+            -16.0
+        };
+        let series = samples
+            .iter()
+            .enumerate()
+            .map(|(i, (p, v))| Series {
+                name: if parts.len() > 1 {
+                    format!("part {p}")
+                } else {
+                    String::new()
+                },
+                color: svg::PALETTE[i % svg::PALETTE.len()].to_string(),
+                points: v
+                    .iter()
+                    .map(|&(w, l, _)| (w, if l.is_finite() { l } else { floor }))
+                    .collect(),
+                line: true,
+                marker: Marker::None,
+            })
+            .collect();
+        let mut root_series = Series {
+            name: "roots (certified)".into(),
+            color: "#c0392b".into(),
+            points: Vec::new(),
+            line: false,
+            marker: Marker::OpenCircle,
+        };
+        let mut vlines = Vec::new();
+        for r in &roots {
+            root_series.points.push((r.omega, floor));
+            vlines.push(VLine {
+                x: r.omega,
+                label: format!("{}", r.index),
+            });
+        }
+        let mut series: Vec<Series> = series;
+        series.push(root_series);
+        let name = &solver.analysis.model.spec.name;
+        let chart = Chart {
+            title: "Scaled characteristic determinant |Δ(ω)|".to_string(),
+            caption: format!(
+                "{name}: {} grid points, ω ∈ [{}, {}] rad/s; dashed lines: roots found (mode index); part(s) {}",
+                n,
+                fmt_sig(lo, 5),
+                fmt_sig(hi, 5),
+                parts.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
+            ),
+            x_label: "ω [rad/s]".into(),
+            y_label: "|Δ| (log scale)".into(),
+            log_y: true,
+            series,
+            vlines,
+            x_range: Some((lo, hi)),
+            y_range: None,
+            ..Chart::default()
+        };
+        chart.to_svg()
+    } else {
+        let mut s = String::from("part,omega,abs_det,log10_abs_det,sign\n");
+        for (p, v) in &samples {
+            for &(w, l, sign) in v {
+                s.push_str(&format!("{p},{w},{},{l},{sign}\n", 10f64.powf(l)));
+            }
+        }
+        s
+    };
+    write_file(&a.out, &contents)?;
+    let root_list: Vec<String> = roots.iter().map(|r| format!("{} rad/s", fmt_sig(r.omega, 8))).collect();
+    Ok(format!(
+        "wrote {} ({} points, parts {}); roots in [{}, {}] rad/s: {}\n",
+        a.out.display(),
+        n,
+        parts.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", "),
+        fmt_sig(lo, 5),
+        fmt_sig(hi, 5),
+        if root_list.is_empty() {
+            "none".to_string()
+        } else {
+            root_list.join(", ")
+        }
+    ))
+}
+
+fn run(cli: &Cli) -> Result<String, Failure> {
+    match &cli.command {
+        Command::Topology(a) => topology(a),
+        Command::Equations(a) => equations(a),
+        Command::Solve(a) => solve(a),
+        Command::Modes(a) => modes(a),
+        Command::Det(a) => det(a),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(out) => {
+            let mut stdout = std::io::stdout().lock();
+            match stdout.write_all(out.as_bytes()).and_then(|_| stdout.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: cannot write to stdout: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Err(Failure::Input(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

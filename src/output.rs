@@ -1,0 +1,235 @@
+//! Text, CSV and JSON renderings of a spectrum and of mode shapes (what `mstmm solve` and
+//! `mstmm modes` print or write).
+
+use mstmm_solver::{CompletenessCheck, ModeShape, Spectrum};
+use serde::Serialize;
+use std::fmt::Write;
+
+/// `v` with `digits` significant digits, in plain notation for moderate magnitudes and in
+/// scientific notation otherwise (`0` prints as `0`).
+pub fn fmt_sig(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = digits.max(1);
+    let exp = v.abs().log10().floor() as i32;
+    if (-4..9).contains(&exp) {
+        let decimals = (digits as i32 - 1 - exp).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{:.*e}", digits - 1, v)
+    }
+}
+
+/// One mode as printed by `mstmm solve --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeRecord {
+    /// 1-based index in the merged spectrum.
+    pub index: usize,
+    /// Angular frequency, rad/s.
+    pub omega: f64,
+    /// Frequency, Hz.
+    pub hz: f64,
+    /// Whether it is a rigid-body mode (`ω = 0`).
+    pub rigid_body: bool,
+    /// 1-based connected part.
+    pub part: usize,
+    /// Multiplicity of its root (the mode is listed that many times).
+    pub multiplicity: usize,
+}
+
+/// One part's completeness check as printed by `mstmm solve --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckRecord {
+    /// 1-based connected part.
+    pub part: usize,
+    /// Zeros of `Δ(ω²)` counted by the argument principle in the box.
+    pub counted: i64,
+    /// Roots found in the box, with multiplicity.
+    pub found: usize,
+    /// Whether the two agree.
+    pub complete: bool,
+    /// Left edge of the box in `ω²` (rad²/s²).
+    pub omega_sq_left: f64,
+    /// Right edge of the box in `ω²` (rad²/s²).
+    pub omega_sq_right: f64,
+    /// Half height of the box in `ω²`.
+    pub omega_sq_height: f64,
+    /// `√(right edge)`: every root with `ω` below this is accounted for (rad/s).
+    pub omega_limit: f64,
+    /// Largest distance of a sub-box winding number from an integer.
+    pub worst_rounding: f64,
+}
+
+impl From<&CompletenessCheck> for CheckRecord {
+    fn from(c: &CompletenessCheck) -> Self {
+        Self {
+            part: c.part,
+            counted: c.counted,
+            found: c.found,
+            complete: c.counted >= 0 && c.counted as usize == c.found,
+            omega_sq_left: c.z_left,
+            omega_sq_right: c.z_right,
+            omega_sq_height: c.height,
+            omega_limit: c.z_right.max(0.0).sqrt(),
+            worst_rounding: c.worst_rounding,
+        }
+    }
+}
+
+/// The whole `mstmm solve --json` document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpectrumRecord {
+    /// The model's name.
+    pub model: String,
+    /// Modes, ascending.
+    pub modes: Vec<ModeRecord>,
+    /// One completeness check per connected part.
+    pub checks: Vec<CheckRecord>,
+}
+
+impl SpectrumRecord {
+    /// Builds the record of `spectrum` for the model called `model`.
+    pub fn new(model: &str, spectrum: &Spectrum) -> Self {
+        Self {
+            model: model.to_string(),
+            modes: spectrum
+                .modes
+                .iter()
+                .map(|m| ModeRecord {
+                    index: m.index,
+                    omega: m.omega,
+                    hz: m.hz(),
+                    rigid_body: m.rigid_body,
+                    part: m.part,
+                    multiplicity: m.multiplicity,
+                })
+                .collect(),
+            checks: spectrum.checks.iter().map(CheckRecord::from).collect(),
+        }
+    }
+}
+
+/// The completeness line of one part, e.g.
+/// `check part 1: argument principle counts 12 root(s) with ω < 1.95e2 rad/s, found 12: complete`.
+pub fn check_line(c: &CompletenessCheck) -> String {
+    let r = CheckRecord::from(c);
+    format!(
+        "check part {}: the argument principle counts {} root(s) of Δ(ω²) with ω < {} rad/s (box ω² ∈ [{}, {}] ± {}i), found {}: {}",
+        r.part,
+        r.counted,
+        fmt_sig(r.omega_limit, 6),
+        fmt_sig(r.omega_sq_left, 4),
+        fmt_sig(r.omega_sq_right, 4),
+        fmt_sig(r.omega_sq_height, 3),
+        r.found,
+        if r.complete { "complete" } else { "INCOMPLETE" }
+    )
+}
+
+/// The readable table of `mstmm solve`: index, ω, f, rigid-body flag (and the part when the
+/// model has several), then one completeness line per part.
+pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
+    let parts = spectrum.checks.len();
+    let mut s = String::new();
+    if !model.is_empty() {
+        let _ = writeln!(s, "model: {model}");
+    }
+    let _ = write!(
+        s,
+        "{:>5}  {:>18}  {:>16}  {:<10}",
+        "mode", "omega [rad/s]", "f [Hz]", "rigid body"
+    );
+    if parts > 1 {
+        let _ = write!(s, "  part");
+    }
+    s.push('\n');
+    for m in &spectrum.modes {
+        let _ = write!(
+            s,
+            "{:>5}  {:>18.6}  {:>16.6}  {:<10}",
+            m.index,
+            m.omega,
+            m.hz(),
+            if m.rigid_body { "yes" } else { "no" }
+        );
+        if parts > 1 {
+            let _ = write!(s, "  {:>4}", m.part);
+        }
+        s.push('\n');
+    }
+    for c in &spectrum.checks {
+        let _ = writeln!(s, "{}", check_line(c));
+    }
+    s
+}
+
+/// `mstmm solve --csv`: a header `index,omega,hz,rigid_body,part,multiplicity` and one line per
+/// mode (ω in rad/s).
+pub fn spectrum_csv(spectrum: &Spectrum) -> String {
+    let mut s = String::from("index,omega,hz,rigid_body,part,multiplicity\n");
+    for m in &spectrum.modes {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{}",
+            m.index,
+            m.omega,
+            m.hz(),
+            m.rigid_body,
+            m.part,
+            m.multiplicity
+        );
+    }
+    s
+}
+
+/// One mode shape as CSV: `beam,x,Y,Theta,M,Q`, every beam in model order, `x` from the beam's
+/// start in metres (a point where `M` or `Q` jumps appears twice).
+pub fn mode_csv(shape: &ModeShape) -> String {
+    let mut s = String::from("beam,x,Y,Theta,M,Q\n");
+    for b in &shape.beams {
+        for i in 0..b.x.len() {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{}",
+                csv_field(&b.beam),
+                b.x[i],
+                b.y[i],
+                b.theta[i],
+                b.m[i],
+                b.q[i]
+            );
+        }
+    }
+    s
+}
+
+/// Quotes a CSV field when it contains a comma, a quote or a line break.
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(fmt_sig(0.0, 5), "0");
+        assert_eq!(fmt_sig(2.849384, 5), "2.8494");
+        assert_eq!(fmt_sig(123.456, 4), "123.5");
+        assert_eq!(fmt_sig(1.5e-7, 3), "1.50e-7");
+        assert_eq!(fmt_sig(-42.0, 3), "-42.0");
+    }
+
+    #[test]
+    fn csv_fields_are_quoted_when_needed() {
+        assert_eq!(csv_field("core"), "core");
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+    }
+}
