@@ -69,9 +69,12 @@ pub struct FeSpectrum {
     pub dofs: usize,
     /// Beam elements of the mesh.
     pub elements: usize,
-    /// Estimated absolute rounding level of every `λ` (`0.1·ε·λ_max` of the discrete
-    /// problem): the accuracy floor of a Hermite mesh in double precision. Zero modes are
-    /// those with `|λ|` below it (plus the iteration's error estimate).
+    /// `0.1·ε·λ_max` of the discrete problem: a global (pessimistic) rounding level, used for
+    /// eigenvalues without an eigenvector (complex ones of [`Modes::All`]). Every other mode
+    /// has its own level, from its eigenvector: `ε·(|x|ᵀ|K||x| + |λ|·|x|ᵀ|M||x|)/|xᴴMx|`,
+    /// the sensitivity of `λ` to a relative perturbation `ε` of every matrix entry, which is
+    /// what double precision limits a Hermite mesh to. A mode is a zero mode when `|λ|` is
+    /// below its level plus the iteration's error.
     pub lambda_rounding: f64,
 }
 
@@ -109,12 +112,6 @@ impl FeEstimate {
         self.modes.iter().map(|m| m.omega).collect()
     }
 }
-
-/// Multiplier `C` of the rounding level `C·ε·λ_max`. The spread of `λ` over problems that
-/// differ only in rounding (scaled `EI`, `m̄`, `L`) was measured at 1e-3..5e-3·ε·λ_max for
-/// meshes of 32 to 512 elements, for shift-invert and for dense symmetric solvers alike: it is
-/// the conditioning of the assembled double-precision matrices, not of the solver.
-const ROUNDING_FACTOR: f64 = 0.1;
 
 /// The shift is `σ = −τ` with `τ = 100·min EI/(m̄ L⁴)` over the beams (mass per length
 /// averaged over the beam, lumped masses included): of the order of the first flexible
@@ -161,8 +158,7 @@ fn solve_system(model: &FeModel, sys: &FeSystem, modes: Modes) -> Result<FeSpect
         }
         Modes::Lowest(k) => Some(k.min(n)),
     };
-    let rounding = |lambda_max: f64| ROUNDING_FACTOR * f64::EPSILON * lambda_max;
-    let raw = eigen::solve(sys, wanted, shift_scale(model), rounding).map_err(|e| match e {
+    let raw = eigen::solve(sys, wanted, shift_scale(model)).map_err(|e| match e {
         FeError::SingularMass { beam, x, dof, .. } => FeError::SingularMass {
             beam,
             name: model.beams[beam].name.clone(),
@@ -171,8 +167,7 @@ fn solve_system(model: &FeModel, sys: &FeSystem, modes: Modes) -> Result<FeSpect
         },
         other => other,
     })?;
-    let floor = rounding(raw.lambda_max);
-    Ok(classify(&raw.eigen, floor, sys))
+    Ok(classify(&raw.eigen, 0.1 * f64::EPSILON * raw.lambda_max, sys))
 }
 
 fn classify(eigen: &[RawEigen], floor: f64, sys: &FeSystem) -> FeSpectrum {
@@ -184,7 +179,7 @@ fn classify(eigen: &[RawEigen], floor: f64, sys: &FeSystem) -> FeSpectrum {
         if !e.lambda.re.is_finite() {
             continue;
         }
-        let d = floor + e.error + 4.0 * f64::EPSILON * e.lambda.norm();
+        let d = e.rounding + e.error + 4.0 * f64::EPSILON * e.lambda.norm();
         if e.lambda.norm() <= d {
             zero += 1;
             zero_lambdas.push(e.lambda);

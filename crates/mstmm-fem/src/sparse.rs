@@ -64,6 +64,15 @@ impl Csr {
         Csr::from_triplets(self.n, t)
     }
 
+    /// The transpose.
+    pub fn transpose(&self) -> Csr {
+        let mut t = Vec::with_capacity(self.val.len());
+        for i in 0..self.n {
+            t.extend(self.row(i).map(|(j, v)| (j, i, v)));
+        }
+        Csr::from_triplets(self.n, t)
+    }
+
     /// Lower and upper bandwidths.
     pub fn bandwidths(&self) -> (usize, usize) {
         let (mut kl, mut ku) = (0, 0);
@@ -182,7 +191,11 @@ pub(crate) struct BandLu {
     a: Vec<f64>,
     lmul: Vec<f64>,
     piv: Vec<usize>,
-    /// Smallest and largest |pivot|.
+    /// Symmetric diagonal scaling `D`: `D A D` is factored (`D_ii = |A_ii|^{-1/2}`). Without
+    /// it a mesh with very short elements (where `EI/h³` and `EI/h` entries meet entries of
+    /// longer elements) loses most of its digits in the pivoting.
+    scale: Vec<f64>,
+    /// Smallest and largest |pivot| (of the scaled matrix).
     pub pivot_range: (f64, f64),
 }
 
@@ -194,9 +207,27 @@ impl BandLu {
         let w = 2 * kl + ku + 1;
         let mut s = vec![0.0; n * w];
         let idx = |i: usize, j: usize| i * w + (j + kl - i);
+        let mut diag = vec![0.0f64; n];
         for i in 0..n {
             for (j, v) in a.row(i) {
-                s[idx(i, j)] += v;
+                if j == i {
+                    diag[i] += v;
+                }
+            }
+        }
+        let scale: Vec<f64> = diag
+            .iter()
+            .map(|&d| {
+                if d != 0.0 && d.is_finite() {
+                    1.0 / d.abs().sqrt()
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        for i in 0..n {
+            for (j, v) in a.row(i) {
+                s[idx(i, j)] += scale[i] * v * scale[j];
             }
         }
         let mut lmul = vec![0.0; n * kl.max(1)];
@@ -246,6 +277,7 @@ impl BandLu {
             a: s,
             lmul,
             piv,
+            scale,
             pivot_range: (pmin, pmax),
         })
     }
@@ -253,6 +285,9 @@ impl BandLu {
     /// Solves `A x = b` in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let (n, kl, ku, w) = (self.n, self.kl, self.ku, self.w);
+        for (v, d) in b.iter_mut().zip(&self.scale) {
+            *v *= d;
+        }
         for i in 0..n {
             let p = self.piv[i];
             if p != i {
@@ -274,6 +309,9 @@ impl BandLu {
                 sum -= row[c + kl - i] * b[c];
             }
             b[i] = sum / row[kl];
+        }
+        for (v, d) in b.iter_mut().zip(&self.scale) {
+            *v *= d;
         }
     }
 }
