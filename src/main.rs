@@ -83,7 +83,7 @@ struct TargetArgs {
     #[arg(long, value_name = "N", conflicts_with = "omega_max")]
     modes: Option<usize>,
     /// Every natural frequency up to W rad/s.
-    #[arg(long, value_name = "W")]
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
     omega_max: Option<f64>,
 }
 
@@ -134,10 +134,10 @@ struct DetArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// Lower end of the ω grid, rad/s.
-    #[arg(long, value_name = "A")]
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
     omega_min: f64,
     /// Upper end of the ω grid, rad/s.
-    #[arg(long, value_name = "B")]
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
     omega_max: f64,
     /// Grid points.
     #[arg(long, value_name = "P", default_value_t = 1000)]

@@ -278,6 +278,20 @@ pub struct VLine {
     pub label: String,
 }
 
+/// Where a [`Chart`] draws its legend, inside the plot area.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Legend {
+    /// Top right corner.
+    #[default]
+    TopRight,
+    /// Bottom right corner.
+    BottomRight,
+    /// Bottom left corner.
+    BottomLeft,
+    /// Top left corner.
+    TopLeft,
+}
+
 /// An x–y chart.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chart {
@@ -299,6 +313,8 @@ pub struct Chart {
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range (default: the data's, padded).
     pub y_range: Option<(f64, f64)>,
+    /// Legend position.
+    pub legend: Legend,
     /// Width in pixels.
     pub width: f64,
     /// Height in pixels.
@@ -317,6 +333,7 @@ impl Default for Chart {
             vlines: Vec::new(),
             x_range: None,
             y_range: None,
+            legend: Legend::TopRight,
             width: 820.0,
             height: 500.0,
         }
@@ -439,7 +456,14 @@ impl Chart {
                     .map(|s| s.name.chars().count() as f64 * 6.6)
                     .fold(0.0, f64::max);
             let lh = 8.0 + 18.0 * named.len() as f64;
-            let (lx, ly) = (left + pw - lw - 8.0, top + 8.0);
+            let lx = match self.legend {
+                Legend::TopRight | Legend::BottomRight => left + pw - lw - 8.0,
+                Legend::TopLeft | Legend::BottomLeft => left + 8.0,
+            };
+            let ly = match self.legend {
+                Legend::TopRight | Legend::TopLeft => top + 8.0,
+                Legend::BottomRight | Legend::BottomLeft => top + ph - lh - 8.0,
+            };
             svg.rect(lx, ly, lw, lh, "legend-box");
             for (i, s) in named.iter().enumerate() {
                 let y = ly + 16.0 + 18.0 * i as f64;

@@ -1,0 +1,215 @@
+//! Exit codes and messages of `mstmm`: 2 for a malformed model file, an unknown field, an
+//! invalid model, a missing file and bad arguments (the message names the offending item);
+//! 1 when the solve itself fails (a pinned–pinned column past its Euler load, where the
+//! completeness check counts a root at ω² < 0); stdout stays empty on every failure and no
+//! output file is written.
+
+mod common;
+
+use common::{fails, model, scratch};
+use std::path::PathBuf;
+
+fn write_model(test: &str, text: &str) -> PathBuf {
+    let dir = scratch(test);
+    let path = dir.join("model.json");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const BEAM: &str = r#"{"name": "b", "start": "free", "end": "free", "segments": [{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0}]}"#;
+
+#[test]
+fn malformed_json_names_line_and_column() {
+    let path = write_model("malformed", "{\n  \"beams\": [\n    {\"name\": \"b\",,}\n  ]\n}\n");
+    let p = path.to_str().unwrap();
+    for cmd in ["topology", "equations", "solve"] {
+        fails(&[cmd, p], 2, &[p, "line 3, column"]);
+    }
+}
+
+#[test]
+fn unknown_field_is_named() {
+    let text = format!(r#"{{"beams": [{BEAM}], "springz": []}}"#);
+    let path = write_model("unknown_field", &text);
+    let p = path.to_str().unwrap();
+    fails(&["solve", p], 2, &[p, "unknown field `springz`"]);
+    fails(&["topology", p, "--json"], 2, &["springz"]);
+}
+
+#[test]
+fn invalid_models_name_the_item() {
+    let spring_outside = format!(
+        r#"{{"beams": [{BEAM}], "springs": [{{"name": "k9", "stiffness": 10.0, "a": {{"beam": "b", "x": 2.5}}}}]}}"#
+    );
+    let p = write_model("outside", &spring_outside);
+    fails(&["solve", p.to_str().unwrap()], 2, &["spring `k9`", "outside beam `b`"]);
+    let bad_segment = r#"{"beams": [{"name": "core", "start": "free", "end": "free",
+        "segments": [{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0}, {"length": -2.0, "EI": 1.0, "mass_per_length": 1.0}]}]}"#;
+    let p = write_model("bad_segment", bad_segment);
+    fails(
+        &["modes", p.to_str().unwrap(), "--out", "/nonexistent"],
+        2,
+        &["beam `core`, segment 2"],
+    );
+    let unknown_beam = format!(
+        r#"{{"beams": [{BEAM}], "springs": [{{"name": "k1", "stiffness": 10.0, "a": {{"beam": "b", "x": 0.5}}, "b": {{"beam": "nope", "x": 0.5}}}}]}}"#
+    );
+    let p = write_model("unknown_beam", &unknown_beam);
+    fails(
+        &["equations", p.to_str().unwrap()],
+        2,
+        &["spring `k1`", "unknown beam `nope`"],
+    );
+}
+
+#[test]
+fn missing_file_names_the_path() {
+    for cmd in ["topology", "equations", "solve"] {
+        fails(&[cmd, "no/such/model.json"], 2, &["no/such/model.json"]);
+    }
+    fails(
+        &[
+            "det",
+            "no/such/model.json",
+            "--omega-min",
+            "1",
+            "--omega-max",
+            "2",
+            "--out",
+            "x.svg",
+        ],
+        2,
+        &["no/such/model.json"],
+    );
+}
+
+#[test]
+fn bad_arguments_exit_2() {
+    let two = model("two_beam_three_springs");
+    // clap's own errors.
+    fails(&[], 2, &["Usage"]);
+    fails(&["frobnicate", &two], 2, &["frobnicate"]);
+    fails(&["solve", &two, "--modes", "many"], 2, &["--modes"]);
+    fails(
+        &["solve", &two, "--modes", "3", "--omega-max", "50"],
+        2,
+        &["--omega-max"],
+    );
+    fails(&["solve", &two, "--json", "--csv"], 2, &["--csv"]);
+    fails(&["solve", &two, "--numbering", "roman"], 2, &["roman"]);
+    fails(&["modes", &two], 2, &["--out"]);
+    fails(
+        &["det", &two, "--omega-max", "5", "--out", "x.svg"],
+        2,
+        &["--omega-min"],
+    );
+    // Ours.
+    fails(&["solve", &two, "--modes", "0"], 2, &["--modes"]);
+    fails(&["solve", &two, "--omega-max", "-5"], 2, &["--omega-max"]);
+    fails(
+        &["modes", &two, "--out", "/nonexistent", "--points", "1"],
+        2,
+        &["--points"],
+    );
+    fails(
+        &["det", &two, "--omega-min", "5", "--omega-max", "1", "--out", "x.svg"],
+        2,
+        &["--omega-max"],
+    );
+    fails(
+        &["det", &two, "--omega-min", "1", "--omega-max", "5", "--out", "x.png"],
+        2,
+        &["x.png", ".svg or .csv"],
+    );
+    fails(
+        &[
+            "det",
+            &two,
+            "--omega-min",
+            "1",
+            "--omega-max",
+            "5",
+            "--part",
+            "2",
+            "--out",
+            "x.svg",
+        ],
+        2,
+        &["--part 2"],
+    );
+    // The seed numbering needs the booster's structure.
+    fails(
+        &["topology", &two, "--numbering", "seed"],
+        2,
+        &["--numbering seed", "3 beams"],
+    );
+}
+
+/// A pinned–pinned column under 1.5 times its Euler load: `ω₁² < 0`, which the
+/// argument-principle count sees and no real root accounts for.
+#[test]
+fn solve_failure_exits_1_with_nothing_written() {
+    let s = -1.5 * std::f64::consts::PI.powi(2);
+    let text = format!(
+        r#"{{"name": "column past its Euler load", "beams": [{{"name": "column", "start": "pinned", "end": "pinned",
+            "segments": [{{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0, "axial_force": {s}}}]}}]}}"#
+    );
+    let path = write_model("euler", &text);
+    let p = path.to_str().unwrap();
+    fails(
+        &["solve", p, "--modes", "3"],
+        1,
+        &[p, "argument principle counts", "ω² < 0"],
+    );
+    fails(
+        &["solve", p, "--modes", "3", "--json"],
+        1,
+        &["argument principle counts"],
+    );
+    let out = path.parent().unwrap().join("modes_out");
+    fails(
+        &["modes", p, "--modes", "3", "--out", out.to_str().unwrap()],
+        1,
+        &["argument principle counts"],
+    );
+    assert!(!out.exists(), "nothing written on failure");
+    let fig = path.parent().unwrap().join("det.svg");
+    fails(
+        &[
+            "det",
+            p,
+            "--omega-min",
+            "1",
+            "--omega-max",
+            "30",
+            "--out",
+            fig.to_str().unwrap(),
+        ],
+        1,
+        &["argument principle counts"],
+    );
+    assert!(!fig.exists(), "nothing written on failure");
+    // The topology and the equations of that model are fine.
+    common::ok(&["topology", p]);
+    common::ok(&["equations", p]);
+}
+
+#[test]
+fn unwritable_output_exits_1() {
+    let dir = scratch("unwritable");
+    let blocker = dir.join("file");
+    std::fs::write(&blocker, "not a folder").unwrap();
+    let out = blocker.join("sub");
+    fails(
+        &[
+            "modes",
+            &model("two_beam_three_springs"),
+            "--modes",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        1,
+        &["cannot create"],
+    );
+}

@@ -1,0 +1,97 @@
+//! `mstmm modes`: one CSV per mode (beam,x,Y,Theta,M,Q) matching the library's mode shapes,
+//! and one SVG figure that parses as SVG, has one panel per mode whose title carries the
+//! frequency in Hz and rad/s, labels every beam and draws every spring.
+
+mod common;
+
+use common::{close, library_spectrum, model, ok, scratch, svg_count, svg_texts, MODELS};
+use mstmm::output::fmt_sig;
+use mstmm::solver::Target;
+
+#[test]
+fn csv_and_svg_for_both_models() {
+    for name in MODELS {
+        let dir = scratch(&format!("modes_{name}"));
+        let out = ok(&[
+            "modes",
+            &model(name),
+            "--out",
+            dir.to_str().unwrap(),
+            "--modes",
+            "5",
+            "--points",
+            "41",
+        ]);
+        let (mut solver, lib) = library_spectrum(name, Target::Lowest(5));
+        assert!(out.contains("modes.svg"), "{out}");
+        for m in &lib.modes {
+            let file = dir.join(format!("mode_{:02}.csv", m.index));
+            assert!(out.contains(&file.display().to_string()), "{out}");
+            let csv = std::fs::read_to_string(&file).unwrap();
+            let mut lines = csv.lines();
+            assert_eq!(lines.next(), Some("beam,x,Y,Theta,M,Q"));
+            let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+            let shape = solver.mode_shape(m, 41).unwrap();
+            let expected: Vec<(String, f64, f64)> = shape
+                .beams
+                .iter()
+                .flat_map(|b| b.x.iter().zip(&b.y).map(|(&x, &y)| (b.beam.clone(), x, y)))
+                .collect();
+            assert_eq!(rows.len(), expected.len(), "{name} mode {}", m.index);
+            let peak = expected.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
+            for (r, (beam, x, y)) in rows.iter().zip(&expected) {
+                assert_eq!(r.len(), 6);
+                assert_eq!(r[0], beam);
+                close(r[1].parse().unwrap(), *x, 1e-12);
+                let got: f64 = r[2].parse().unwrap();
+                assert!(
+                    (got - y).abs() <= 1e-9 * peak,
+                    "{name} mode {} {beam} x={x}: {got} vs {y}",
+                    m.index
+                );
+            }
+        }
+        // The figure.
+        let svg = std::fs::read_to_string(dir.join("modes.svg")).unwrap();
+        let titles = svg_texts(&svg, "panel-title");
+        assert_eq!(titles.len(), lib.modes.len());
+        for (t, m) in titles.iter().zip(&lib.modes) {
+            assert!(t.starts_with(&format!("Mode {}", m.index)), "{t}");
+            assert!(t.contains(&format!("{} Hz", fmt_sig(m.hz(), 5))), "{t}");
+            assert!(t.contains(&format!("{} rad/s", fmt_sig(m.omega, 5))), "{t}");
+            assert_eq!(t.contains("rigid body"), m.rigid_body, "{t}");
+        }
+        let labels = svg_texts(&svg, "beam-label");
+        let model_beams = &solver.analysis.model.beams;
+        assert_eq!(labels.len(), model_beams.len() * lib.modes.len());
+        for b in model_beams {
+            assert!(labels.contains(&b.name), "label {}", b.name);
+        }
+        assert_eq!(
+            svg_count(&svg, "spring"),
+            solver.analysis.model.springs.len() * lib.modes.len()
+        );
+        assert_eq!(svg_count(&svg, "undeformed"), model_beams.len() * lib.modes.len());
+        // The frequency list.
+        let list = std::fs::read_to_string(dir.join("modes.csv")).unwrap();
+        assert_eq!(list.lines().count(), 1 + lib.modes.len());
+    }
+}
+
+#[test]
+fn booster_figure_has_twelve_panels() {
+    let dir = scratch("modes_booster_12");
+    ok(&[
+        "modes",
+        &model("triple_beam_booster"),
+        "--out",
+        dir.to_str().unwrap(),
+        "--modes",
+        "12",
+    ]);
+    let svg = std::fs::read_to_string(dir.join("modes.svg")).unwrap();
+    let titles = svg_texts(&svg, "panel-title");
+    assert_eq!(titles.len(), 12);
+    assert!(titles[0].contains("rigid body") && titles[1].contains("rigid body") && !titles[2].contains("rigid"));
+    assert!(dir.join("mode_12.csv").exists());
+}
