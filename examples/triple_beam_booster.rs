@@ -6,7 +6,8 @@
 //! (`U_all: 16x32 -> 16x28 -> 16x16`), the lowest 12 natural frequencies with the completeness
 //! check, and writes the mode-shape figure `booster_modes.svg` (and `booster_modes.csv`, the
 //! frequencies) into the folder given as the first argument (default
-//! `target/examples/booster`).
+//! `target/examples/booster`; the copies in `docs/figures/` were made with
+//! `cargo run --release --example triple_beam_booster docs/figures`).
 //!
 //! ```text
 //! cargo run --release --example triple_beam_booster [OUT_DIR]

@@ -9,8 +9,10 @@
 //!   symmetric or antisymmetric about `x = L/2` by the sign of `Σ∫ Y(x)·Y(L−x) dx` over both
 //!   beams ([`mstmm::shapes::symmetry`]).
 //!
-//! Writes `fig8a.svg`, `fig8a.csv`, `fig8b.svg` and `fig8b.csv` into the folder given as the
-//! first argument (default `target/examples/two_beam`).
+//! Writes `two_beam_fig8a.svg`, `two_beam_fig8a.csv`, `two_beam_fig8b.svg` and
+//! `two_beam_fig8b.csv` into the folder given as the first argument (default
+//! `target/examples/two_beam`; the copies in `docs/figures/` were made with
+//! `cargo run --release --example two_beam_three_springs docs/figures`).
 //!
 //! ```text
 //! cargo run --release --example two_beam_three_springs [OUT_DIR]
@@ -164,7 +166,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let l = log10_det(part, b);
         csv.push_str(&format!("{b},{},{},{l}\n", omega_of(b), 10f64.powf(l)));
     }
-    std::fs::write(out.join("fig8a.csv"), csv)?;
+    std::fs::write(out.join("two_beam_fig8a.csv"), csv)?;
     let floor = curve
         .iter()
         .map(|p| p.1)
@@ -209,7 +211,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         x_range: Some((bar_lo, bar_hi)),
         ..Chart::default()
     };
-    std::fs::write(out.join("fig8a.svg"), chart.to_svg())?;
+    std::fs::write(out.join("two_beam_fig8a.svg"), chart.to_svg())?;
 
     // The seed's fMin1D over the same range: local minima of |Δ|, told apart by the singular
     // value test.
@@ -263,7 +265,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     progress.show(steps, "done");
     progress.finish();
-    std::fs::write(out.join("fig8b.csv"), csv)?;
+    std::fs::write(out.join("two_beam_fig8b.csv"), csv)?;
 
     // Curves: the j-th symmetric and the j-th antisymmetric mode of each ξ₁ (modes of one
     // symmetry class do not cross).
@@ -307,7 +309,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         height: 560.0,
         ..Chart::default()
     };
-    std::fs::write(out.join("fig8b.svg"), chart.to_svg())?;
+    std::fs::write(out.join("two_beam_fig8b.svg"), chart.to_svg())?;
     let first = &rows[0].1;
     let last = &rows[rows.len() - 1].1;
     let fmt_row = |m: &[(f64, f64)]| {
@@ -320,7 +322,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("    xi1 = 0.0: {}", fmt_row(first));
     println!("    xi1 = 0.5: {}", fmt_row(last));
     println!(
-        "\n  wrote fig8a.svg, fig8a.csv, fig8b.svg, fig8b.csv into {} ({:.2} s)",
+        "\n  wrote two_beam_fig8a.svg, two_beam_fig8a.csv, two_beam_fig8b.svg, two_beam_fig8b.csv into {} ({:.2} s)",
         out.display(),
         start.elapsed().as_secs_f64()
     );

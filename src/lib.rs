@@ -71,6 +71,11 @@ pub mod output;
 pub mod shapes;
 pub mod svg;
 
+/// The Rust snippets of `README.md`, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 use mstmm_topology::{Model, TopologyError, ValidModel};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
