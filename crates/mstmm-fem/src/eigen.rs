@@ -33,10 +33,11 @@ pub(crate) struct RawEigen {
 
 /// Multiplier of the entrywise sensitivity `ε·(|z|ᵀ|K||x| + |λ|·|z|ᵀ|M||x|)/|zᵀMx|` (right
 /// and left eigenvectors `x`, `z`) that gives the rounding level of an eigenvalue. The spread
-/// of the refined `λ` over problems that differ only in rounding (`EI`, `m̄`, `S` scaled
-/// together; 16 to 512 elements, with and without axial force) stayed 7 to 30 times below
-/// the sensitivity itself.
-pub(crate) const ROUNDING_FACTOR: f64 = 2.0;
+/// of the refined `λ` over problems that differ only in rounding (`EI`, `m̄`, `S`, `K` scaled
+/// together) was measured at 0.15 times the sensitivity for uniform beams (16 to 512
+/// elements, with and without axial force) and at 0.003 to 0.1 times it for a booster-like
+/// three-beam model under thrust; 0.5 keeps the estimate above the worst seen.
+pub(crate) const ROUNDING_FACTOR: f64 = 0.5;
 
 /// Result of [`solve`].
 #[derive(Debug, Clone)]
@@ -218,7 +219,7 @@ fn refine(k: &Csr, kt: &Csr, m: &Csr, lambda: Complex<f64>, tau: f64) -> Option<
     let den: f64 = z.iter().zip(&mx).map(|(a, b)| a * b).sum();
     let mx_norm = mx.iter().map(|v| v * v).sum::<f64>().sqrt();
     // z ⊥ Mx (possible inside a multiple eigenvalue): the quotient is meaningless.
-    if !(den.abs() > 1e-8 * mx_norm) {
+    if den.is_nan() || den.abs() <= 1e-8 * mx_norm {
         return None;
     }
     let refined = num / den;
@@ -281,7 +282,9 @@ fn dense_shift_invert(m: &Csr, lu: &BandLu, n: usize, sigma: f64) -> Result<Vec<
         .into_iter()
         .map(|mu| {
             let a = mu.norm();
-            if a == 0.0 {
+            // |μ| within a hundred times its own rounding: λ = σ + 1/μ is not resolved (the
+            // top of the spectrum of a mesh with very short elements). Marked infinite.
+            if a <= 100.0 * dmu {
                 RawEigen {
                     lambda: Complex::new(f64::INFINITY, 0.0),
                     error: f64::INFINITY,

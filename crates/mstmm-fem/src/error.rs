@@ -102,6 +102,9 @@ pub enum FeError {
         /// What is wrong.
         reason: String,
     },
+    /// [`Modes::Lowest`](crate::Modes::Lowest)`(0)`: no mode was asked for.
+    #[error("Modes::Lowest(0) asks for no mode")]
+    NoModesRequested,
     /// The mesh would have more degrees of freedom than [`MAX_DOFS`](crate::MAX_DOFS).
     #[error("the mesh has {dofs} degrees of freedom, more than the limit {limit}")]
     TooManyDofs {

@@ -37,18 +37,31 @@
 //! consistent geometric stiffness `S/(30h)·[36, 3h, −36, 3h; …]` (tension stiffens). A node
 //! lies on every segment boundary and attachment point ([`Mesh`]). `ω²` converges like `h⁴`.
 //!
-//! `K φ = ω² M φ` is solved by shift-invert with a small negative shift `σ`: the operator
-//! `(K − σM)⁻¹M` is applied through a banded LU factorisation (after reverse Cuthill–McKee
-//! ordering), and either formed densely and reduced by Hessenberg QR ([`Modes::All`]) or
-//! iterated on a block of vectors ([`Modes::Lowest`]). `M` must be positive definite (checked
-//! by a Cholesky factorisation; a massless segment gives [`FeError::SingularMass`]). Complex or
-//! clearly negative `λ = ω²` are returned in [`FeSpectrum::non_real`], not dropped.
+//! `K φ = ω² M φ` is solved by shift-invert with the negative shift
+//! `σ = −100·min EI/(m̄L⁴)`: the operator `(K − σM)⁻¹M` is applied through a banded LU
+//! factorisation (reverse Cuthill–McKee ordering, symmetric diagonal scaling, partial
+//! pivoting), and either formed densely and reduced by Hessenberg QR ([`Modes::All`]) or
+//! iterated on a block of `max(2k, k+10)` vectors with a Rayleigh–Ritz step ([`Modes::Lowest`],
+//! which finds multiple eigenvalues such as the double rigid-body zero). Every real eigenvalue
+//! is then refined by a two-sided Rayleigh quotient `zᵀKx/zᵀMx` with right and left
+//! eigenvectors from inverse iteration. `M` must be positive definite (checked by a Cholesky
+//! factorisation; a massless segment gives [`FeError::SingularMass`]). Complex or clearly
+//! negative `λ = ω²` are returned in [`FeSpectrum::non_real`], not dropped.
 //!
 //! [`frequencies_with_error`] solves on the mesh and on its halved copy and
 //! Richardson-extrapolates `ω²_R = (16 ω²_{h/2} − ω²_h)/15`, with the error estimate
-//! `|ω_R − ω_{h/2}|` plus the rounding level. Double-precision rounding limits a Hermite mesh
-//! to an absolute error of about `ε·λ_max` in `λ` (`λ_max ∝ EI/(m̄ h⁴)`), which is included in
-//! every error estimate ([`FeSpectrum::lambda_rounding`]).
+//! `|ω_R − ω_{h/2}|` plus the rounding level.
+//!
+//! ## Accuracy
+//!
+//! Double precision limits a Hermite mesh: the lowest eigenvalues are sensitive to rounding of
+//! the matrix entries like `ε·EI/(m̄h⁴)/λ` (the condition of the discrete problem grows like
+//! `h⁻⁴`). Each mode carries its own rounding level `ε·(|z|ᵀ|K||x| + |λ||z|ᵀ|M||x|)/|zᵀMx|`
+//! ([`FeSpectrum::rounding_errors`]), measured to lie 3 to 200 times above the actual rounding
+//! noise; it is part of every error estimate. In practice: a uniform beam at 16 to 40 elements
+//! gives 8 to 10 digits after extrapolation; very short elements (an attachment point close to
+//! a segment boundary with [`Mesh::PerPiece`]) and very stiff beams under soft springs cost
+//! digits, and the error estimates say so. Zero modes are those whose `|λ|` is below that level.
 //!
 //! ## Example
 //!

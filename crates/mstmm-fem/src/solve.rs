@@ -65,6 +65,10 @@ pub struct FeSpectrum {
     /// Eigenvalues `λ = ω²` that are complex (flutter) or clearly negative (divergence),
     /// ascending by modulus. They are reported here rather than dropped.
     pub non_real: Vec<Complex<f64>>,
+    /// [`Modes::All`] only: eigenvalues at the top of the spectrum that the shift-invert
+    /// solution cannot resolve (`|μ| = 1/|λ − σ|` within a hundred times its rounding error,
+    /// which happens with very short elements); they are omitted from the lists above.
+    pub unresolved: usize,
     /// Free degrees of freedom of the mesh.
     pub dofs: usize,
     /// Beam elements of the mesh.
@@ -151,11 +155,7 @@ fn solve_system(model: &FeModel, sys: &FeSystem, modes: Modes) -> Result<FeSpect
     let n = sys.len();
     let wanted = match modes {
         Modes::All => None,
-        Modes::Lowest(0) => {
-            return Err(FeError::InvalidMesh {
-                reason: "Modes::Lowest(0) asks for no mode".into(),
-            })
-        }
+        Modes::Lowest(0) => return Err(FeError::NoModesRequested),
         Modes::Lowest(k) => Some(k.min(n)),
     };
     let raw = eigen::solve(sys, wanted, shift_scale(model)).map_err(|e| match e {
@@ -175,8 +175,10 @@ fn classify(eigen: &[RawEigen], floor: f64, sys: &FeSystem) -> FeSpectrum {
     let mut zero = 0;
     let mut zero_lambdas = Vec::new();
     let mut non_real = Vec::new();
+    let mut unresolved = 0;
     for e in eigen {
         if !e.lambda.re.is_finite() {
+            unresolved += 1;
             continue;
         }
         let d = e.rounding + e.error + 4.0 * f64::EPSILON * e.lambda.norm();
@@ -199,6 +201,7 @@ fn classify(eigen: &[RawEigen], floor: f64, sys: &FeSystem) -> FeSpectrum {
         zero_modes: zero,
         zero_mode_lambdas: zero_lambdas,
         non_real,
+        unresolved,
         dofs: sys.len(),
         elements: sys.elements(),
         lambda_rounding: floor,
@@ -233,6 +236,9 @@ pub fn frequencies(model: &FeModel, options: &FeOptions) -> Result<FeSpectrum, F
 /// [`Modes::Lowest`]`(k)` a few extra modes are computed on both meshes so that a near-tie
 /// at the cut cannot pair different modes, and the `k` lowest pairs are returned.
 pub fn frequencies_with_error(model: &FeModel, options: &FeOptions) -> Result<FeEstimate, FeError> {
+    if options.modes == Modes::Lowest(0) {
+        return Err(FeError::NoModesRequested);
+    }
     let coarse_sys = assemble_refined(model, options.mesh, 1)?;
     let fine_sys = assemble_refined(model, options.mesh, 2)?;
     let (modes, keep) = match options.modes {

@@ -1,0 +1,226 @@
+//! Invalid input gives a typed error naming the offending item, never a panic.
+
+use mstmm_fem::{
+    assemble, frequencies, frequencies_with_error, DofKind, FeBeam, FeBoundary, FeError, FeModel, FeOptions, FeSegment,
+    Item, Mesh, Modes,
+};
+
+fn beam() -> FeBeam {
+    FeBeam::uniform("main", FeBoundary::Free, FeBoundary::Free, 2.0, 10.0, 1.0, 0.0)
+}
+
+fn model_with(f: impl FnOnce(&mut FeModel)) -> FeModel {
+    let mut m = FeModel::new();
+    m.add_beam(beam());
+    m.add_beam(FeBeam::uniform(
+        "second",
+        FeBoundary::Pinned,
+        FeBoundary::Pinned,
+        1.0,
+        5.0,
+        1.0,
+        0.0,
+    ));
+    f(&mut m);
+    m
+}
+
+#[track_caller]
+fn err(model: &FeModel) -> FeError {
+    frequencies(model, &FeOptions::default()).expect_err("must be rejected")
+}
+
+#[test]
+fn empty_model_and_beams() {
+    assert_eq!(err(&FeModel::new()), FeError::NoBeams);
+    let m = model_with(|m| m.beams[1].segments.clear());
+    assert_eq!(
+        err(&m),
+        FeError::NoSegments {
+            beam: 1,
+            name: "second".into()
+        }
+    );
+}
+
+#[test]
+fn bad_segment_parameters_name_beam_segment_and_field() {
+    type Setter = fn(&mut FeSegment);
+    let cases: [(&str, Setter); 6] = [
+        ("length", |s| s.length = 0.0),
+        ("length", |s| s.length = f64::NAN),
+        ("ei", |s| s.ei = -1.0),
+        ("ei", |s| s.ei = f64::INFINITY),
+        ("mass_per_length", |s| s.mass_per_length = -0.5),
+        ("axial_force", |s| s.axial_force = f64::NAN),
+    ];
+    for (field, set) in cases {
+        let m = model_with(|m| {
+            m.beams[1].segments.push(FeSegment::new(0.5, 5.0, 1.0, 0.0));
+            set(&mut m.beams[1].segments[1]);
+        });
+        match err(&m) {
+            FeError::InvalidSegment {
+                beam: 1,
+                name,
+                segment: 1,
+                parameter,
+                ..
+            } => {
+                assert_eq!(name, "second");
+                assert_eq!(parameter, field);
+            }
+            other => panic!("{field}: unexpected {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_attachments_name_the_item() {
+    let m = model_with(|m| {
+        m.add_spring((0, 1.0), (1, 1.5), 10.0);
+    });
+    assert!(matches!(err(&m), FeError::PointOutsideBeam { item: Item::Spring(0), beam: 1, x, .. } if x == 1.5));
+    let m = model_with(|m| {
+        m.add_ground_spring((0, 1.0), 1.0);
+        m.add_ground_spring((7, 1.0), 1.0);
+    });
+    assert_eq!(
+        err(&m),
+        FeError::UnknownBeam {
+            item: Item::GroundSpring(1),
+            beam: 7,
+            beams: 2
+        }
+    );
+    let m = model_with(|m| {
+        m.add_rotational_ground_spring((0, f64::NAN), 1.0);
+    });
+    assert!(matches!(
+        err(&m),
+        FeError::PointOutsideBeam {
+            item: Item::RotationalGroundSpring(0),
+            ..
+        }
+    ));
+    let m = model_with(|m| {
+        m.add_spring((0, 1.0), (1, 0.5), -3.0);
+    });
+    assert_eq!(
+        err(&m),
+        FeError::InvalidParameter {
+            item: Item::Spring(0),
+            parameter: "stiffness",
+            value: -3.0
+        }
+    );
+    let m = model_with(|m| {
+        m.add_mass((0, 2.0), 1.0, f64::NAN);
+    });
+    assert!(matches!(
+        err(&m),
+        FeError::InvalidParameter {
+            item: Item::Mass(0),
+            parameter: "rotary_inertia",
+            ..
+        }
+    ));
+    // A point a rounding error beyond the end is accepted (clamped).
+    let m = model_with(|m| {
+        m.add_spring((0, 2.0 + 1e-13), (1, -1e-14), 10.0);
+    });
+    assert!(frequencies(&m, &FeOptions::default()).is_ok());
+}
+
+#[test]
+fn bad_options() {
+    let m = model_with(|_| {});
+    for mesh in [
+        Mesh::PerPiece(0),
+        Mesh::MaxElementLength(0.0),
+        Mesh::MaxElementLength(f64::NAN),
+    ] {
+        let e = frequencies(
+            &m,
+            &FeOptions {
+                mesh,
+                modes: Modes::Lowest(3),
+            },
+        )
+        .expect_err("invalid mesh");
+        assert!(matches!(e, FeError::InvalidMesh { .. }), "{e:?}");
+    }
+    let e = frequencies(
+        &m,
+        &FeOptions {
+            mesh: Mesh::MaxElementLength(1e-9),
+            modes: Modes::Lowest(3),
+        },
+    );
+    assert!(matches!(e, Err(FeError::TooManyDofs { .. })), "{e:?}");
+    let e = frequencies_with_error(
+        &m,
+        &FeOptions {
+            mesh: Mesh::PerPiece(4),
+            modes: Modes::Lowest(0),
+        },
+    );
+    assert_eq!(e, Err(FeError::NoModesRequested));
+}
+
+#[test]
+fn fully_constrained_and_massless() {
+    let mut m = FeModel::new();
+    m.add_beam(FeBeam::uniform(
+        "cc",
+        FeBoundary::Clamped,
+        FeBoundary::Clamped,
+        1.0,
+        1.0,
+        1.0,
+        0.0,
+    ));
+    let e = frequencies(
+        &m,
+        &FeOptions {
+            mesh: Mesh::PerPiece(1),
+            modes: Modes::All,
+        },
+    );
+    assert_eq!(e, Err(FeError::NoDegreesOfFreedom));
+    // A massless middle segment: the inner nodes have no mass.
+    let mut m = FeModel::new();
+    m.add_beam(FeBeam::new(
+        "light",
+        FeBoundary::Free,
+        FeBoundary::Free,
+        vec![
+            FeSegment::new(1.0, 1.0, 1.0, 0.0),
+            FeSegment::new(1.0, 1.0, 0.0, 0.0),
+            FeSegment::new(1.0, 1.0, 1.0, 0.0),
+        ],
+    ));
+    match frequencies(&m, &FeOptions::lowest(3, 4)) {
+        Err(FeError::SingularMass { beam: 0, name, x, .. }) => {
+            assert_eq!(name, "light");
+            assert!(x > 1.0 && x < 2.0, "x = {x}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    // With one element the massless segment's nodes are shared with massive ones: fine.
+    assert!(frequencies(&m, &FeOptions::lowest(3, 1)).is_ok());
+}
+
+#[test]
+fn dof_lookup() {
+    let m = model_with(|m| {
+        m.add_spring((0, 0.5), (1, 0.25), 1.0);
+    });
+    let sys = assemble(&m, Mesh::PerPiece(2)).expect("assembles");
+    assert!(sys.dof_index(0, 0.5, DofKind::Deflection).is_some());
+    assert!(sys.dof_index(1, 0.0, DofKind::Deflection).is_none(), "pinned end");
+    assert!(sys.dof_index(1, 0.0, DofKind::Rotation).is_some());
+    assert!(sys.dof_index(0, 0.3, DofKind::Deflection).is_none(), "no node there");
+    assert!(sys.dof_index(5, 0.0, DofKind::Deflection).is_none(), "no such beam");
+    assert_eq!(sys.nodes(1).len(), 2 * 2 + 1);
+}
