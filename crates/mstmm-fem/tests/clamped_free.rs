@@ -11,6 +11,7 @@ const LAMBDA_L: [f64; 3] = [1.875_104_069, 4.694_091_133, 7.854_757_438];
 #[test]
 fn cantilever_matches_classical_values() {
     let mut rng = fastrand::Rng::with_seed(0xCF);
+    let mut worst: f64 = 0.0;
     for case in 0..4 {
         let (l, ei, m) = (
             0.3 + 4.0 * rng.f64(),
@@ -35,7 +36,9 @@ fn cantilever_matches_classical_values() {
                 );
                 let exact = (want / l).powi(2) * (ei / m).sqrt();
                 assert!((mode.omega - exact).abs() <= mode.error, "{mode:?} vs {exact}");
+                worst = worst.max((lambda_l(mode.omega, l, ei, m) / want - 1.0).abs());
             }
         }
     }
+    eprintln!("clamped-free worst relative error in λL: {worst:e}");
 }

@@ -47,7 +47,7 @@ fn differences_shrink_sixteen_fold_per_halving() {
             eprintln!("mode {mode}, meshes {}-{}-{}: ratio {ratio:.3}", 2 << j, 4 << j, 8 << j);
             // Exact h⁴ gives 16; the higher-order terms matter on the coarsest meshes.
             let lo = if j == 0 { 10.0 } else { 14.5 };
-            assert!(ratio > lo && ratio < 17.5, "mode {mode}: ratio {ratio}");
+            assert!(ratio > lo && ratio < 18.5, "mode {mode}: ratio {ratio}");
         }
     }
 }

@@ -12,6 +12,7 @@ const LAMBDA_L: [f64; 4] = [4.730_040_745, 7.853_204_624, 10.995_607_838, 14.137
 #[test]
 fn free_free_beam_matches_classical_values() {
     let mut rng = fastrand::Rng::with_seed(0xF1EE);
+    let mut worst: f64 = 0.0;
     for case in 0..5 {
         let (l, ei, m) = if case == 0 {
             (1.0, 1.0, 1.0)
@@ -33,6 +34,7 @@ fn free_free_beam_matches_classical_values() {
             let mode = est.modes[2 + i];
             let got = lambda_l(mode.omega, l, ei, m);
             assert_rel(got, *want, 1e-8, &format!("case {case}, mode {i}"));
+            worst = worst.max((got / want - 1.0).abs());
             // The error estimate covers the actual error.
             let exact_omega = (want / l).powi(2) * (ei / m).sqrt();
             assert!(
@@ -41,4 +43,5 @@ fn free_free_beam_matches_classical_values() {
             );
         }
     }
+    eprintln!("free-free worst relative error in λL: {worst:e}");
 }
