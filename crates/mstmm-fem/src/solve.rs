@@ -54,8 +54,10 @@ pub struct FeSpectrum {
     /// Natural angular frequencies `ω` (rad/s) of the modes with real non-negative `λ = ω²`,
     /// ascending; rigid-body (zero) modes are reported as exactly `0.0`.
     pub omegas: Vec<f64>,
-    /// For each entry of `omegas`, an estimate of the eigensolver's rounding error in `ω`
-    /// (not the discretisation error; see [`frequencies_with_error`] for that).
+    /// For each entry of `omegas`, an estimate of its floating-point error in `ω`: the mode's
+    /// rounding level `δλ` (see `lambda_rounding`) plus the iteration's convergence error,
+    /// as `δλ/(ω + √δλ)` (`√δλ` for a zero mode). Not the discretisation error; see
+    /// [`frequencies_with_error`] for that.
     pub rounding_errors: Vec<f64>,
     /// How many entries of `omegas` are zero modes (`|λ|` within the rounding level).
     pub zero_modes: usize,
@@ -74,11 +76,12 @@ pub struct FeSpectrum {
     /// Beam elements of the mesh.
     pub elements: usize,
     /// `0.1·ε·λ_max` of the discrete problem: a global (pessimistic) rounding level, used for
-    /// eigenvalues without an eigenvector (complex ones of [`Modes::All`]). Every other mode
-    /// has its own level, from its eigenvector: `ε·(|x|ᵀ|K||x| + |λ|·|x|ᵀ|M||x|)/|xᴴMx|`,
-    /// the sensitivity of `λ` to a relative perturbation `ε` of every matrix entry, which is
-    /// what double precision limits a Hermite mesh to. A mode is a zero mode when `|λ|` is
-    /// below its level plus the iteration's error.
+    /// the complex eigenvalues, which are not refined. Every real mode has its own level,
+    /// from its right and left eigenvectors `x`, `z`:
+    /// `0.5·ε·(|z|ᵀ|K||x| + |λ|·|z|ᵀ|M||x|)/|zᵀMx|`, half the sensitivity of `λ` to a
+    /// relative perturbation `ε` of every matrix entry, which is what double precision limits
+    /// a Hermite mesh to (the measured noise stayed below it). A mode is a zero mode when `|λ|`
+    /// is below its level plus the iteration's error.
     pub lambda_rounding: f64,
 }
 
