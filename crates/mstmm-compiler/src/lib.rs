@@ -19,7 +19,7 @@
 //! let analysis = analyse(Model::from_json(json)?, &AnalysisOptions::default())?;
 //! let compiled = compile(&analysis)?;
 //! let part = &compiled.parts[0];
-//! assert_eq!(part.sizes.to_string(), "U_all: 8x20 -> 8x20 -> 8x8");
+//! assert_eq!(part.sizes.to_string(), "U_all: 8x16 -> 8x16 -> 8x8");
 //! assert!(compiled.dump(Flavour::Text).contains("T_{b(1,2)-a(0,1)}"));
 //! // The reduced matrix is square and real at a real ω.
 //! let mut eval = part.evaluator::<f64>();

@@ -154,7 +154,10 @@ fn compile_part(index: usize, part: &Part) -> Result<PartEquations, CompileError
             .collect();
         let n_beam = ports.iter().filter(|p| matches!(p, Port::Beam(_))).count();
         let n_spring = ports.len() - n_beam;
-        let relations = 3 * n_beam + n_spring - if n_beam > 0 { 2 } else { 0 };
+        // Every port's Y and every beam port's Θ equal the junction's (ports − 1 and
+        // beam ports − 1 relations), one force balance and, with a beam port, one moment
+        // balance: 2·(beam ports) + (spring ports).
+        let relations = 2 * n_beam + n_spring;
         let equations = body.output().dim() + ge.iter().map(|g| g.entries.len()).sum::<usize>() + se.len();
         if equations != relations {
             return Err(CompileError::BodyBalance {

@@ -1,0 +1,92 @@
+//! Snapshots (insta) of the plain-text and LaTeX dumps of the overall transfer equation for:
+//! the booster in the seed's numbering and with the default choices, the seed's two-beam
+//! example (12 rows, 12×12 after the boundary conditions), a core with three boosters, a chain
+//! (one clamped–free beam of three segments with point elements) and a tree (two beams, one
+//! spring). Each test also asserts the size line, whose numbers come from the seed (16×32 →
+//! 16×28 → 16×16 for the booster, 12×12 for the two-beam example) or from counting by hand
+//! (stated next to each). The snapshots were reviewed line by line against the seed's notation;
+//! `seed_equations.rs` checks the seed-numbered one term by term.
+
+mod common;
+
+use common::*;
+use mstmm_compiler::{compile, Flavour};
+use mstmm_topology::Analysis;
+
+/// Snapshots both flavours and returns the text dump.
+#[track_caller]
+fn snapshot(name: &str, a: &Analysis) -> String {
+    let c = compile(a).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let text = c.dump(Flavour::Text);
+    let latex = c.dump(Flavour::Latex);
+    insta::assert_snapshot!(format!("{name}_text"), text);
+    insta::assert_snapshot!(format!("{name}_latex"), latex);
+    text
+}
+
+#[test]
+fn booster_seed_numbering() {
+    let text = snapshot("booster_seed", &booster_seed());
+    assert!(text.starts_with("U_all: 16x32 -> 16x28 -> 16x16\n"));
+}
+
+#[test]
+fn booster_default_choices() {
+    let text = snapshot("booster_default", &analyse_default(example("triple_beam_booster")));
+    // The same sizes whichever root, cuts and input orders are chosen.
+    assert!(text.starts_with("U_all: 16x32 -> 16x28 -> 16x16\n"));
+}
+
+#[test]
+fn two_beam_example() {
+    let text = snapshot("two_beam", &analyse_default(example("two_beam_three_springs")));
+    // Sect. 3: 12 rows and Ū_all 12×12; 4 beam ends and 2 cuts give 4·4 + 4·2 = 24 columns,
+    // 20 after the cut relations.
+    assert!(text.starts_with("U_all: 12x24 -> 12x20 -> 12x12\n"));
+}
+
+#[test]
+fn core_with_three_boosters() {
+    let text = snapshot("three_boosters", &analyse_default(three_boosters()));
+    // 4 beams × 2 ends and 3 cuts (6 springs, 4 beams: 6 − 4 + 1 loops): 8·4 + 6·2 = 44
+    // columns, 38 after the cut relations, 8·2 + 3·2 = 22 unknowns.
+    assert!(text.starts_with("U_all: 22x44 -> 22x38 -> 22x22\n"));
+}
+
+#[test]
+fn chain() {
+    let a = analyse_default(from_json(
+        r#"{
+          "name": "clamped-free mast: three segments, a rotational spring, a tip mass",
+          "beams": [{"name": "mast", "start": "clamped", "end": "free", "segments": [
+            {"length": 2.0, "EI": 3.0e6, "mass_per_length": 40.0},
+            {"length": 1.5, "EI": 2.0e6, "mass_per_length": 30.0, "axial_force": -1.0e3},
+            {"length": 0.5, "EI": 1.0e6, "mass_per_length": 20.0}]}],
+          "rotational_springs": [{"name": "hinge", "beam": "mast", "x": 2.0, "stiffness": 5.0e5}],
+          "masses": [{"name": "tip", "beam": "mast", "x": 4.0, "mass": 12.0, "rotary_inertia": 0.3}]
+        }"#,
+    ));
+    let text = snapshot("chain", &a);
+    // Only transfer rows: 4 × (4 + 4), 4 unknowns.
+    assert!(text.starts_with("U_all: 4x8 -> 4x8 -> 4x4\n"));
+    assert!(text.contains("T_{tip-mast(0,2)} = U_mast(0,2) U_hinge U_mast(2,4) U_tip"));
+}
+
+#[test]
+fn tree() {
+    let a = analyse_default(from_json(
+        r#"{
+          "name": "two beams, one spring",
+          "beams": [
+            {"name": "left", "start": "pinned", "end": "free",
+             "segments": [{"length": 2.0, "EI": 1.0e4, "mass_per_length": 2.0}]},
+            {"name": "right", "start": "free", "end": "clamped",
+             "segments": [{"length": 3.0, "EI": 2.0e4, "mass_per_length": 3.0}]}],
+          "springs": [{"name": "k", "stiffness": 1.0e3, "a": {"beam": "left", "x": 1.2}, "b": {"beam": "right", "x": 0.7}}]
+        }"#,
+    ));
+    let text = snapshot("tree", &a);
+    // 4 beam ends, no cut: 16 columns; body left@1.2: one Y row; body right@0.7 (spring output):
+    // Y and Θ rows and a moment balance; 4 + 1 + 2 + 1 = 8 rows = 4·2 unknowns.
+    assert!(text.starts_with("U_all: 8x16 -> 8x16 -> 8x8\n"));
+}
