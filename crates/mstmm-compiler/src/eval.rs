@@ -22,8 +22,9 @@ pub enum Stage {
     Reduced,
 }
 
+/// An ω-dependent element matrix.
 #[derive(Debug, Clone)]
-enum Elem {
+pub(crate) enum Elem {
     Piece {
         segments: Vec<BeamSegment>,
         direction: Direction,
@@ -32,7 +33,6 @@ enum Elem {
         element: mstmm_elements::PointElement,
         direction: Direction,
     },
-    Constant,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -82,55 +82,7 @@ const IDENTITY: usize = 0;
 impl<T: Scalar> Evaluator<T> {
     /// Builds the evaluator of `part` from its compiled rows.
     pub fn new(part: &Part, eq: &PartEquations) -> Self {
-        let mut mats: Vec<Matrix4<T>> = vec![Matrix4::identity()];
-        let mut elems = Vec::new();
-        let mut elem_slot = Vec::new();
-        let real = |m: &Matrix4<f64>| m.map(T::from_real);
-        for (c, comp) in part.components.iter().enumerate() {
-            let mut slots = Vec::new();
-            match &comp.kind {
-                ComponentKind::Piece {
-                    segments, direction, ..
-                } => {
-                    slots.push(mats.len());
-                    mats.push(Matrix4::identity());
-                    elems.push((
-                        slots[0],
-                        Elem::Piece {
-                            segments: segments.clone(),
-                            direction: *direction,
-                        },
-                    ));
-                }
-                ComponentKind::Point { element, direction, .. } => {
-                    slots.push(mats.len());
-                    mats.push(Matrix4::identity());
-                    elems.push((
-                        slots[0],
-                        Elem::Point {
-                            element: *element,
-                            direction: *direction,
-                        },
-                    ));
-                }
-                ComponentKind::Spring { element, .. } => {
-                    slots.push(mats.len());
-                    let mut m = Matrix4::zeros();
-                    m.fixed_view_mut::<2, 2>(0, 0).copy_from(&element.transfer::<T>());
-                    mats.push(m);
-                    elems.push((slots[0], Elem::Constant));
-                }
-                ComponentKind::Body { body, .. } => {
-                    for k in 0..body.inputs().len() {
-                        slots.push(mats.len());
-                        mats.push(real(&body.transfer_block(k).data));
-                        elems.push((slots[k], Elem::Constant));
-                    }
-                }
-            }
-            elem_slot.push(slots);
-            let _ = c;
-        }
+        let (elems, elem_slot, mut mats) = build_elements::<T>(part);
         // W slots: for every anchor (root = None, or body input (j, k)) and tip below it, the
         // matrix mapping the tip state to the state entering the anchor.
         let mut ops = Vec::new();
@@ -242,28 +194,7 @@ impl<T: Scalar> Evaluator<T> {
 
     /// Computes the element matrices at `ω²`.
     pub fn update_elements(&mut self, omega_sq: T) {
-        for (slot, e) in &self.elems {
-            match e {
-                Elem::Piece { segments, direction } => {
-                    let mut m = Matrix4::identity();
-                    match direction {
-                        Direction::Along => {
-                            for s in segments {
-                                m = s.transfer(omega_sq) * m;
-                            }
-                        }
-                        Direction::Against => {
-                            for s in segments.iter().rev() {
-                                m = s.reverse_transfer(omega_sq) * m;
-                            }
-                        }
-                    }
-                    self.mats[*slot] = m;
-                }
-                Elem::Point { element, direction } => self.mats[*slot] = element.transfer(*direction, omega_sq),
-                Elem::Constant => {}
-            }
-        }
+        update_elements(&self.elems, &mut self.mats, omega_sq);
     }
 
     /// Evaluates `U_all(ω²)` at `stage`; the returned matrix lives in the evaluator.
@@ -292,6 +223,86 @@ impl<T: Scalar> Evaluator<T> {
             }
         }
         &self.out[s]
+    }
+}
+
+/// `(ω-dependent elements, slots per component input, arena)` of [`build_elements`].
+pub(crate) type Elements<T> = (Vec<(usize, Elem)>, Vec<Vec<usize>>, Vec<Matrix4<T>>);
+
+/// Element matrices of every component: `(slot, kind)` of the ω-dependent ones, the slot of
+/// each `(component, input)`, and the arena (slot 0 is the identity).
+pub(crate) fn build_elements<T: Scalar>(part: &Part) -> Elements<T> {
+    let mut mats: Vec<Matrix4<T>> = vec![Matrix4::identity()];
+    let mut elems = Vec::new();
+    let mut elem_slot = Vec::new();
+    let real = |m: &Matrix4<f64>| m.map(T::from_real);
+    for comp in &part.components {
+        let mut slots = Vec::new();
+        match &comp.kind {
+            ComponentKind::Piece {
+                segments, direction, ..
+            } => {
+                slots.push(mats.len());
+                mats.push(Matrix4::identity());
+                elems.push((
+                    slots[0],
+                    Elem::Piece {
+                        segments: segments.clone(),
+                        direction: *direction,
+                    },
+                ));
+            }
+            ComponentKind::Point { element, direction, .. } => {
+                slots.push(mats.len());
+                mats.push(Matrix4::identity());
+                elems.push((
+                    slots[0],
+                    Elem::Point {
+                        element: *element,
+                        direction: *direction,
+                    },
+                ));
+            }
+            ComponentKind::Spring { element, .. } => {
+                slots.push(mats.len());
+                let mut m = Matrix4::zeros();
+                m.fixed_view_mut::<2, 2>(0, 0).copy_from(&element.transfer::<T>());
+                mats.push(m);
+            }
+            ComponentKind::Body { body, .. } => {
+                for k in 0..body.inputs().len() {
+                    slots.push(mats.len());
+                    mats.push(real(&body.transfer_block(k).data));
+                }
+            }
+        }
+        elem_slot.push(slots);
+    }
+    (elems, elem_slot, mats)
+}
+
+/// Recomputes the ω-dependent element matrices in `mats`.
+pub(crate) fn update_elements<T: Scalar>(elems: &[(usize, Elem)], mats: &mut [Matrix4<T>], omega_sq: T) {
+    for (slot, e) in elems {
+        match e {
+            Elem::Piece { segments, direction } => {
+                let mut m = Matrix4::identity();
+                match direction {
+                    Direction::Along => {
+                        for s in segments {
+                            m = s.transfer(omega_sq) * m;
+                        }
+                    }
+                    Direction::Against => {
+                        for s in segments.iter().rev() {
+                            m = s.reverse_transfer(omega_sq) * m;
+                        }
+                    }
+                }
+                mats[*slot] = m;
+            }
+            Elem::Point { element, direction } => mats[*slot] = element.transfer(*direction, omega_sq),
+        }
     }
 }
 

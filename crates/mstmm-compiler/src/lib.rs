@@ -30,10 +30,12 @@
 
 mod error;
 mod eval;
+mod stacked;
 mod symbolic;
 
 pub use error::CompileError;
 pub use eval::{Evaluator, Stage};
+pub use stacked::{PieceNode, StackedEvaluator, SUB_PIECE_GROWTH};
 pub use symbolic::{
     compile_rows, dump_part, sizes, BlockRow, Factor, Flavour, PartEquations, RowKind, Selector, Sizes, Term,
 };
@@ -63,6 +65,16 @@ impl CompiledPart {
     /// A numeric evaluator over scalar `T` (`f64`, or `Complex<f64>` for complex `ω²`).
     pub fn evaluator<T: Scalar>(&self) -> Evaluator<T> {
         Evaluator::new(&self.part, &self.equations)
+    }
+
+    /// The stacked (uncondensed) evaluator over scalar `T`, with sub-pieces sized for
+    /// frequencies up to `omega_design`: the same determinant up to the sign `(−1)^n_conn`,
+    /// full precision at high frequency, a larger matrix.
+    pub fn stacked_evaluator<T: Scalar>(&self, omega_design: f64) -> StackedEvaluator<T> {
+        let condensed = Evaluator::<f64>::new(&self.part, &self.equations);
+        StackedEvaluator::new(&self.part, &self.equations, omega_design, |b, e| {
+            condensed.column_of(Stage::Reduced, b, e)
+        })
     }
 }
 

@@ -74,6 +74,9 @@ pub struct Mode {
     pub multiplicity: usize,
     /// Which of the `multiplicity` modes of that root this is (0-based).
     pub copy: usize,
+    /// Estimated error of `omega` (rad/s) from the rounding noise of `Δ` near the root
+    /// ([`PartSolver::root_error`]); `0` for rigid-body modes.
+    pub error: f64,
 }
 
 impl Mode {
@@ -197,6 +200,7 @@ impl Solver {
                         part: p.index,
                         multiplicity: r.multiplicity,
                         copy,
+                        error: r.error,
                     });
                 }
             }

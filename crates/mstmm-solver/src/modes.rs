@@ -42,17 +42,18 @@ struct PieceState {
     beam: usize,
     x0: f64,
     x1: f64,
-    z0: Vector4<f64>,
+    /// States at the piece's ends and sub-piece nodes, ascending in `x`.
+    nodes: Vec<(f64, Vector4<f64>)>,
     segments: Vec<BeamSegment>,
 }
 
-/// The `count` null vectors of the reduced matrix at `omega` (right singular vectors of the
-/// equilibrated matrix, column-scaling undone).
+/// The `count` null vectors of the stacked matrix at `omega` (right singular vectors of the
+/// equilibrated matrix, column scaling undone), and the relative residual.
 fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVector<f64>>, f64) {
-    let u = solver.reduced_matrix(omega);
-    let n = u.ncols();
+    solver.design_for(omega);
+    let mut a = solver.stacked_matrix(omega);
+    let n = a.ncols();
     let mut col_scale = vec![1.0; n];
-    let mut a = u.clone();
     for j in 0..n {
         let s = a.column(j).norm();
         if s > 0.0 {
@@ -73,12 +74,12 @@ fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVect
     let smax = svd.singular_values.max();
     let mut out = Vec::new();
     let mut residual: f64 = 0.0;
+
     for &k in order.iter().take(count.max(1)) {
         let y = v_t.row(k).transpose();
         residual = residual.max((&a * &y).norm() / smax.max(1e-300));
-        // Undo the column scaling: Ū = A·D⁻¹… with A = R·Ū·Dc⁻¹, x = Dc⁻¹ y.
-        let x = DVector::from_iterator(n, (0..n).map(|j| y[j] / col_scale[j]));
-        out.push(x);
+        // A = R·S·D⁻¹ with column scales D: the null vector of S is x = D⁻¹·y.
+        out.push(DVector::from_iterator(n, (0..n).map(|j| y[j] / col_scale[j])));
     }
     (out, residual)
 }
@@ -108,38 +109,47 @@ fn shape_from(
     residual: f64,
 ) -> ModeShape {
     let part = solver.compiled.part.clone();
+    let n_conn = solver.stacked_connections();
     // Element matrices at ω (the evaluator keeps them after an evaluation).
     let ev = solver.evaluator();
     ev.evaluate(omega * omega, Stage::Reduced);
-    // Boundary states.
+    // Boundary states: the boundary unknowns follow the connection unknowns.
     let mut bstate: Vec<Vector4<f64>> = Vec::new();
     for (b, bd) in part.boundaries.iter().enumerate() {
         let mut z = Vector4::zeros();
         for e in 0..bd.dim() {
             if let Some((col, f)) = ev.column_of(Stage::Reduced, b, e) {
-                z[e] = f * v[col];
+                z[e] = f * v[n_conn + col];
             }
         }
         bstate.push(z);
     }
-    // Propagate: outputs of components, children first (reverse depth-first pre-order).
+    // Output states and piece nodes from the stacked unknowns; the root component's output
+    // is the root boundary.
     let n = part.components.len();
     let mut out: Vec<Vector4<f64>> = vec![Vector4::zeros(); n];
+    out[0] = bstate[0];
+    let mut inner: Vec<Vec<(f64, Vector4<f64>)>> = vec![Vec::new(); n];
+    {
+        let st = solver.stacked();
+        for (c, comp) in part.components.iter().enumerate() {
+            if let Some(col) = st.output_column(c) {
+                for e in 0..comp.output_dim() {
+                    out[c][e] = v[col + e];
+                }
+            }
+            for node in st.piece_nodes(c) {
+                inner[c].push((node.x, Vector4::from_fn(|i, _| v[node.column + i])));
+            }
+        }
+    }
     let mut pieces = Vec::new();
     let mut point_states: Vec<(usize, Vector4<f64>)> = Vec::new();
-    for c in (0..n).rev() {
-        let comp = &part.components[c];
-        let mut z = Vector4::zeros();
-        let mut inputs = Vec::new();
-        for (k, u) in comp.inputs.iter().enumerate() {
-            let zin = match u {
-                Upstream::Component(i) => out[*i],
-                Upstream::Boundary(b) => bstate[*b],
-            };
-            inputs.push(zin);
-            z += ev.element(c, k) * zin;
-        }
-        out[c] = z;
+    for (c, comp) in part.components.iter().enumerate() {
+        let input = |k: usize| match comp.inputs[k] {
+            Upstream::Component(i) => out[i],
+            Upstream::Boundary(b) => bstate[b],
+        };
         match &comp.kind {
             ComponentKind::Piece {
                 beam,
@@ -148,20 +158,23 @@ fn shape_from(
                 segments,
                 direction,
             } => {
-                let z0 = if *direction == mstmm_elements::Direction::Along {
-                    inputs[0]
+                let (z0, z1) = if *direction == mstmm_elements::Direction::Along {
+                    (input(0), out[c])
                 } else {
-                    z
+                    (out[c], input(0))
                 };
+                let mut nodes = vec![(*x0, z0), (*x1, z1)];
+                nodes.extend(inner[c].iter().copied());
+                nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
                 pieces.push(PieceState {
                     beam: *beam,
                     x0: *x0,
                     x1: *x1,
-                    z0,
+                    nodes,
                     segments: segments.clone(),
                 });
             }
-            ComponentKind::Point { item, .. } => point_states.push((*item, inputs[0])),
+            ComponentKind::Point { item, .. } => point_states.push((*item, input(0))),
             _ => {}
         }
     }
@@ -184,18 +197,33 @@ fn shape_from(
     for p in &pieces {
         let len = model.beams[p.beam].length;
         let n_pts = ((points as f64 * (p.x1 - p.x0) / len).ceil() as usize).max(2);
-        // State at the start of every segment of the piece.
-        let mut starts = vec![(p.x0, p.z0)];
+        // Every point is reached from the nearest node (piece end or sub-piece node), with the
+        // matrix of the segment that holds the interval.
+        let mut seg_ends = Vec::new();
+        let mut xe = p.x0;
         for s in &p.segments {
-            let (x, z) = *starts.last().expect("non-empty");
-            starts.push((x + s.length(), s.transfer(w2) * z));
+            xe += s.length();
+            seg_ends.push(xe);
         }
+        let state_at = |x: f64| -> Vector4<f64> {
+            let i = p.nodes.partition_point(|nd| nd.0 < x).min(p.nodes.len() - 1);
+            let (a, b) = if i == 0 {
+                (0, 1.min(p.nodes.len() - 1))
+            } else {
+                (i - 1, i)
+            };
+            let near = if (x - p.nodes[a].0).abs() <= (p.nodes[b].0 - x).abs() {
+                a
+            } else {
+                b
+            };
+            let mid = 0.5 * (p.nodes[a].0 + p.nodes[b].0);
+            let k = seg_ends.iter().position(|&e| mid <= e).unwrap_or(p.segments.len() - 1);
+            p.segments[k].transfer_over(x - p.nodes[near].0, w2) * p.nodes[near].1
+        };
         for i in 0..n_pts {
             let x = p.x0 + (p.x1 - p.x0) * i as f64 / (n_pts - 1) as f64;
-            let k = (0..p.segments.len())
-                .find(|&k| x <= starts[k + 1].0)
-                .unwrap_or(p.segments.len() - 1);
-            let z = p.segments[k].transfer_over(x - starts[k].0, w2) * starts[k].1;
+            let z = state_at(x);
             let bs = &mut beams[p.beam];
             bs.x.push(x);
             bs.y.push(z[0]);
@@ -204,13 +232,14 @@ fn shape_from(
             bs.q.push(z[3]);
         }
         // Generalised mass by Gauss–Legendre on sub-intervals of each segment.
-        for (s, &(_, z_start)) in p.segments.iter().zip(&starts) {
-            let k = (s.mass_per_length() * w2 / s.ei()).sqrt().sqrt();
-            let chunks = ((k * s.length()).ceil() as usize + 1).clamp(1, 10_000);
+        for (k, s) in p.segments.iter().enumerate() {
+            let kk = (s.mass_per_length() * w2 / s.ei()).sqrt().sqrt();
+            let chunks = ((kk * s.length()).ceil() as usize + 1).clamp(1, 10_000);
             let h = s.length() / chunks as f64;
+            let start = seg_ends[k] - s.length();
             for c in 0..chunks {
                 for (t, wt) in GAUSS5 {
-                    let z = s.transfer_over((c as f64 + t) * h, w2) * z_start;
+                    let z = state_at(start + (c as f64 + t) * h);
                     modal_mass += wt * h * s.mass_per_length() * z[0] * z[0];
                 }
             }

@@ -5,11 +5,15 @@
 use crate::brent::{brent_min, brent_root};
 use crate::det::{DetWorkspace, ScaledDet};
 use crate::error::SolveError;
-use mstmm_compiler::{CompiledPart, Evaluator, Stage};
+use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
 use mstmm_elements::Complex;
 use mstmm_topology::ComponentKind;
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
+
+/// Growth `Σβl` of a condensed transfer product above which `Δ` is taken from the stacked
+/// matrix.
+pub const STACKED_GROWTH: f64 = 10.0;
 
 /// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
 pub const NULLITY_TOLERANCE: f64 = 1e-9;
@@ -23,6 +27,9 @@ pub struct Root {
     pub multiplicity: usize,
     /// Whether this is the rigid-body root at `ω = 0`.
     pub rigid_body: bool,
+    /// Estimated error of `omega` (rad/s) from the rounding noise of `Δ` near the root (see
+    /// [`PartSolver::root_error`]); `0` for rigid-body roots.
+    pub error: f64,
 }
 
 /// The argument-principle check of one part.
@@ -56,6 +63,15 @@ pub struct PartSolver {
     complex: Evaluator<Complex<f64>>,
     det_real: DetWorkspace<f64>,
     det_complex: DetWorkspace<Complex<f64>>,
+    stacked_real: StackedEvaluator<f64>,
+    stacked_complex: StackedEvaluator<Complex<f64>>,
+    det_stacked_real: DetWorkspace<f64>,
+    det_stacked_complex: DetWorkspace<Complex<f64>>,
+    /// `(−1)^n_conn`: `det(stacked) = stacked_sign · det(Ū_all)`.
+    stacked_sign: f64,
+    /// Growth of the transfer products: the largest `Σ l·(m̄/EI)^{1/4}` over the paths from the
+    /// tips to the root (`Σβl = growth·√ω`), and `Σ l·√(|S|/EI)` on that path.
+    growth: (f64, f64),
     /// Real `Δ` evaluations so far.
     pub real_evaluations: usize,
     /// Complex `Δ` evaluations so far.
@@ -89,6 +105,25 @@ impl PartSolver {
         let real = compiled.evaluator::<f64>();
         let complex = compiled.evaluator::<Complex<f64>>();
         let n = real.columns(Stage::Reduced);
+        let stacked_real = compiled.stacked_evaluator::<f64>(0.0);
+        let stacked_complex = compiled.stacked_evaluator::<Complex<f64>>(0.0);
+        let n_stacked = stacked_real.size();
+        let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
+        let mut growth = (0.0_f64, 0.0_f64);
+        for path in &compiled.equations.paths {
+            let mut g = (0.0, 0.0);
+            for f in path {
+                if let ComponentKind::Piece { segments, .. } = &compiled.part.components[f.component].kind {
+                    for s in segments {
+                        g.0 += s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt();
+                        g.1 += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                    }
+                }
+            }
+            if g.0 + g.1 > growth.0 + growth.1 {
+                growth = g;
+            }
+        }
         // Frequency scale: 22.37·sqrt(EI/(m L⁴)) of each piece's beam, smallest over beams.
         let mut scale = f64::INFINITY;
         let mut lengths: std::collections::BTreeMap<usize, (f64, f64, f64)> = Default::default();
@@ -117,17 +152,92 @@ impl PartSolver {
             complex,
             det_real: DetWorkspace::new(n),
             det_complex: DetWorkspace::new(n),
+            stacked_real,
+            stacked_complex,
+            det_stacked_real: DetWorkspace::new(n_stacked),
+            det_stacked_complex: DetWorkspace::new(n_stacked),
+            stacked_sign,
+            growth,
             real_evaluations: 0,
             complex_evaluations: 0,
             omega_scale: scale,
         }
     }
 
-    /// The scaled characteristic determinant at real `ω`.
+    /// Sizes the stacked matrix's sub-pieces for frequencies up to at least `omega` (rebuilt
+    /// with 50 % margin when needed). Sub-pieces add four unknowns each, so the sign
+    /// `(−1)^n_conn` does not change.
+    pub fn design_for(&mut self, omega: f64) {
+        if omega > self.stacked_real.omega_design() {
+            let design = 1.5 * omega;
+            self.stacked_real = self.compiled.stacked_evaluator::<f64>(design);
+            self.stacked_complex = self.compiled.stacked_evaluator::<Complex<f64>>(design);
+            let n = self.stacked_real.size();
+            self.det_stacked_real = DetWorkspace::new(n);
+            self.det_stacked_complex = DetWorkspace::new(n);
+            debug_assert_eq!(
+                if self.stacked_real.connections() % 2 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                },
+                self.stacked_sign
+            );
+        }
+    }
+
+    /// The stacked evaluator (for mode shapes).
+    pub fn stacked(&self) -> &StackedEvaluator<f64> {
+        &self.stacked_real
+    }
+
+    /// Whether `Δ` at `|ω|` is taken from the stacked matrix: where the largest growth of a
+    /// condensed transfer product, `cosh(Σβl)`, would cost more than about `e^{10} ≈ 2·10⁴`
+    /// ulps (see `docs/theory.md`, precision).
+    pub fn uses_stacked(&self, omega_abs: f64) -> bool {
+        self.growth.0 * omega_abs.sqrt() + self.growth.1 > STACKED_GROWTH
+    }
+
+    /// The scaled characteristic determinant at real `ω`: from the condensed `Ū_all` where it
+    /// is accurate, from the stacked matrix (same roots and sign) above that.
     pub fn det(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.real_evaluations += 1;
+        if self.uses_stacked(omega.abs()) {
+            let u = self.stacked_real.evaluate(omega * omega);
+            let mut d = self.det_stacked_real.scaled_det(u);
+            d.phase *= self.stacked_sign;
+            d
+        } else {
+            let u = self.real.evaluate(omega * omega, Stage::Reduced);
+            self.det_real.scaled_det(u)
+        }
+    }
+
+    /// The scaled determinant of the condensed `Ū_all` only (for comparisons).
+    pub fn det_condensed(&mut self, omega: f64) -> ScaledDet<f64> {
         self.real_evaluations += 1;
         let u = self.real.evaluate(omega * omega, Stage::Reduced);
         self.det_real.scaled_det(u)
+    }
+
+    /// The scaled determinant of the stacked matrix only, with the sign of `Ū_all`.
+    pub fn det_stacked(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.real_evaluations += 1;
+        let u = self.stacked_real.evaluate(omega * omega);
+        let mut d = self.det_stacked_real.scaled_det(u);
+        d.phase *= self.stacked_sign;
+        d
+    }
+
+    /// The stacked matrix at real `ω` (a copy).
+    pub fn stacked_matrix(&mut self, omega: f64) -> DMatrix<f64> {
+        self.stacked_real.evaluate(omega * omega).clone()
+    }
+
+    /// Number of connection unknowns of the stacked matrix (they come first; the boundary
+    /// unknowns follow in the reduced column order).
+    pub fn stacked_connections(&self) -> usize {
+        self.stacked_real.connections()
     }
 
     /// `Δ_scaled(ω) ∈ [−1, 1]`.
@@ -152,8 +262,15 @@ impl PartSolver {
     /// The scaled determinant at complex `ω²`.
     pub fn det_complex(&mut self, z: Complex<f64>) -> ScaledDet<Complex<f64>> {
         self.complex_evaluations += 1;
-        let u = self.complex.evaluate(z, Stage::Reduced);
-        self.det_complex.scaled_det(u)
+        if self.uses_stacked(z.norm().sqrt()) {
+            let u = self.stacked_complex.evaluate(z);
+            let mut d = self.det_stacked_complex.scaled_det(u);
+            d.phase *= Complex::new(self.stacked_sign, 0.0);
+            d
+        } else {
+            let u = self.complex.evaluate(z, Stage::Reduced);
+            self.det_complex.scaled_det(u)
+        }
     }
 
     /// The reduced matrix `Ū_all` at real `ω` (a copy).
@@ -166,11 +283,17 @@ impl PartSolver {
         &mut self.real
     }
 
-    /// Singular values (descending) of the equilibrated `Ū(ω)`.
+    /// Singular values (descending) of the equilibrated `Ū(ω)` (of the stacked matrix where
+    /// [`uses_stacked`](Self::uses_stacked)); the null-space dimensions agree.
     pub fn singular_values(&mut self, omega: f64) -> Vec<f64> {
         self.real_evaluations += 1;
-        let u = self.real.evaluate(omega * omega, Stage::Reduced).clone();
-        let eq = self.det_real.equilibrate(&u).clone();
+        let eq = if self.uses_stacked(omega.abs()) {
+            let u = self.stacked_real.evaluate(omega * omega).clone();
+            self.det_stacked_real.equilibrate(&u).clone()
+        } else {
+            let u = self.real.evaluate(omega * omega, Stage::Reduced).clone();
+            self.det_real.equilibrate(&u).clone()
+        };
         let mut s: Vec<f64> = eq.singular_values().iter().copied().collect();
         s.sort_by(|a, b| b.total_cmp(a));
         s
@@ -240,6 +363,8 @@ impl PartSolver {
     /// upper half of each box is traversed: count = (1/π)·Δarg along `x_{i+1} → x_{i+1} + ih →
     /// x_i + ih → x_i`.
     pub fn count_boxes(&mut self, xs: &[f64], h: f64) -> Result<Vec<f64>, SolveError> {
+        let reach = xs.iter().map(|x| x.abs()).fold(0.0_f64, f64::max);
+        self.design_for(Complex::new(reach, h).norm().sqrt());
         let c = |re: f64, im: f64| Complex::new(re, im);
         let width = xs.last().copied().unwrap_or(0.0) - xs.first().copied().unwrap_or(0.0);
         let step = (0.5 * h).min(width / (16.0 * xs.len() as f64));
@@ -258,6 +383,7 @@ impl PartSolver {
     /// Roots with a sign change of `Δ` on a uniform grid of `n` intervals over `[lo, hi]`
     /// (`lo > 0`), refined by Brent to a relative `1e-13`.
     fn scan(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
+        self.design_for(hi);
         let mut xa = lo;
         let mut fa = self.f_checked(xa)?;
         for i in 1..=n {
@@ -270,6 +396,7 @@ impl PartSolver {
                         omega: xa,
                         multiplicity: 1,
                         rigid_body: false,
+                        error: 0.0,
                     },
                 );
             } else if fa.signum() != fb.signum() && fb != 0.0 {
@@ -281,6 +408,7 @@ impl PartSolver {
                         omega: r,
                         multiplicity: 1,
                         rigid_body: false,
+                        error: 0.0,
                     },
                 );
             }
@@ -290,28 +418,54 @@ impl PartSolver {
         Ok(())
     }
 
-    /// Searches local minima of `|Δ|` in `[lo, hi]` that are roots of even multiplicity
-    /// (no sign change): a minimum is accepted when `Ū` is singular there (null space of
-    /// dimension ≥ 1), with that dimension as multiplicity.
-    fn even_roots(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) {
+    /// Zooms into the local minima of `|Δ|` on a grid of `n` intervals over `[lo, hi]`: a pair
+    /// of close roots shows as a dip of `|Δ|` between two grid points with no sign change, so
+    /// each dip is rescanned on a 64-interval grid of its own (twice, nested); a dip that
+    /// still shows no sign change is minimised (Brent) and accepted as a root of even
+    /// multiplicity where `Ū` is singular there — its null-space dimension, at least 2, is
+    /// the multiplicity.
+    fn zoom_minima(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
         let xs: Vec<f64> = (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect();
         let vals: Vec<f64> = xs.iter().map(|&x| self.det(x).log_abs).collect();
         for i in 1..n {
-            if vals[i] <= vals[i - 1] && vals[i] <= vals[i + 1] {
-                let (x, _, _) = brent_min(|w| self.det(w).log_abs, xs[i - 1], xs[i + 1], 1e-14 * xs[i + 1]);
-                let m = self.nullity(x);
-                if m >= 1 && !roots.iter().any(|r| (r.omega - x).abs() <= 1e-9 * x) {
-                    push_root(
-                        roots,
-                        Root {
-                            omega: x,
-                            multiplicity: m,
-                            rigid_body: false,
-                        },
-                    );
+            if !(vals[i] <= vals[i - 1] && vals[i] <= vals[i + 1]) {
+                continue;
+            }
+            let (mut a, mut b) = (xs[i - 1], xs[i + 1]);
+            let before = roots.len();
+            for _ in 0..2 {
+                self.scan(a, b, 64, roots)?;
+                if roots.len() > before {
+                    break;
                 }
+                // Narrow to the dip of the finer grid.
+                let fine: Vec<f64> = (0..=64).map(|k| a + (b - a) * k as f64 / 64.0).collect();
+                let v: Vec<f64> = fine.iter().map(|&x| self.det(x).log_abs).collect();
+                let k = (0..=64)
+                    .min_by(|&p, &q| v[p].total_cmp(&v[q]))
+                    .unwrap_or(32)
+                    .clamp(1, 63);
+                a = fine[k - 1];
+                b = fine[k + 1];
+            }
+            if roots.len() > before {
+                continue;
+            }
+            let (x, _, _) = brent_min(|w| self.det(w).log_abs, a, b, 1e-14 * b);
+            let m = self.nullity(x);
+            if m >= 1 && !roots.iter().any(|r| (r.omega - x).abs() <= 1e-9 * x) {
+                push_root(
+                    roots,
+                    Root {
+                        omega: x,
+                        multiplicity: m.max(2),
+                        rigid_body: false,
+                        error: 0.0,
+                    },
+                );
             }
         }
+        Ok(())
     }
 
     /// The natural frequencies of this part in `[0, omega_max]`, or its lowest `n` (rigid-body
@@ -405,9 +559,13 @@ impl PartSolver {
                         omega: 0.0,
                         multiplicity: rigid,
                         rigid_body: true,
+                        error: 0.0,
                     });
                 }
-                out.extend(inc);
+                for mut r in inc {
+                    r.error = self.root_error(r.omega, r.multiplicity);
+                    out.push(r);
+                }
                 return Ok((out, check));
             }
             if refinement > 6 {
@@ -437,11 +595,38 @@ impl PartSolver {
                 let b = xs[i + 1].max(0.0).sqrt();
                 let n = 16 << refinement.min(6);
                 self.scan(a, b, n, &mut roots)?;
-                if refinement >= 2 {
-                    self.even_roots(a, b, n, &mut roots);
-                }
+                self.zoom_minima(a, b, n, &mut roots)?;
             }
             refinement += 1;
+        }
+    }
+
+    /// Estimated error of a root at `omega` from the rounding noise of `Δ`: the spread of
+    /// `Δ_scaled` over seven points `1e-9·ω` apart about the root, around the straight line of
+    /// slope `Δ'` (taken from `ω ± 1e-5·ω`), divided by that slope (for a multiple root, the
+    /// square root of the spread over the curvature). Its floor is `4ε·ω`.
+    pub fn root_error(&mut self, omega: f64, multiplicity: usize) -> f64 {
+        let h = 1e-5 * omega;
+        let (fp, f0, fm) = (self.f(omega + h), self.f(omega), self.f(omega - h));
+        let slope = (fp - fm) / (2.0 * h);
+        let curvature = (fp + fm - 2.0 * f0) / (2.0 * h * h);
+        let pts: Vec<(f64, f64)> = (-3..=3)
+            .map(|k| {
+                let w = omega * (1.0 + k as f64 * 1e-9);
+                (w - omega, self.f(w))
+            })
+            .collect();
+        let floor = 4.0 * f64::EPSILON * omega;
+        if multiplicity == 1 && slope != 0.0 {
+            let intercept = pts.iter().map(|(d, f)| f - slope * d).sum::<f64>() / pts.len() as f64;
+            let spread = pts
+                .iter()
+                .map(|(d, f)| (f - intercept - slope * d).abs())
+                .fold(0.0, f64::max);
+            ((spread + intercept.abs()) / slope.abs()).max(floor)
+        } else {
+            let spread = pts.iter().map(|(_, f)| f.abs()).fold(0.0, f64::max);
+            (spread / curvature.abs().max(1e-300)).sqrt().max(floor)
         }
     }
 
@@ -483,7 +668,7 @@ fn total(roots: &[Root]) -> usize {
 fn push_root(roots: &mut Vec<Root>, r: Root) {
     if !roots
         .iter()
-        .any(|x| (x.omega - r.omega).abs() <= 1e-10 * r.omega.abs().max(1e-300))
+        .any(|x| (x.omega - r.omega).abs() <= 1e-9 * r.omega.abs().max(1e-300))
     {
         roots.push(r);
     }

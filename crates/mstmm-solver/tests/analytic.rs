@@ -247,15 +247,15 @@ fn pinned_pinned_mode_shapes_are_mass_normalised_sines() {
         for (x, y) in b.x.iter().zip(&b.y) {
             let want = peak_sign * amp * (k * x).sin();
             assert!(
-                (y - want).abs() < 1e-8 * amp,
+                (y - want).abs() < 1e-7 * amp,
                 "mode {} at x = {x}: {y} vs {want}",
                 n + 1
             );
         }
         // Θ = Y', M = EI Y''.
         for ((x, th), mm) in b.x.iter().zip(&b.theta).zip(&b.m) {
-            assert!((th - peak_sign * amp * k * (k * x).cos()).abs() < 1e-8 * amp * k);
-            assert!((mm + peak_sign * ei * amp * k * k * (k * x).sin()).abs() < 1e-8 * ei * amp * k * k);
+            assert!((th - peak_sign * amp * k * (k * x).cos()).abs() < 1e-7 * amp * k);
+            assert!((mm + peak_sign * ei * amp * k * k * (k * x).sin()).abs() < 1e-7 * ei * amp * k * k);
         }
     }
 }

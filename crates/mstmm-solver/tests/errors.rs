@@ -74,9 +74,11 @@ fn too_few_roots_below_the_limit() {
 
 #[test]
 fn non_finite_determinant_far_beyond_the_useful_range() {
-    // βl = √ω > 710 overflows cosh: ω ≈ 5e5 rad/s and above.
+    // The stacked matrix splits the beam into at most MAX_SUB_PIECES sub-pieces; at
+    // ω = 4e10 rad/s (the first point of a scan up to 1e13) each spans βl ≈ √ω/160 > 710 and
+    // cosh overflows.
     let mut s = beam("pinned", "pinned", 0.0);
-    let e = s.solve(Target::UpTo(1e7)).unwrap_err();
+    let e = s.solve(Target::UpTo(1e13)).unwrap_err();
     assert!(matches!(e, SolveError::NotFinite { part: 1, .. }), "{e:?}");
     assert!(e.to_string().contains("not finite"));
 }
@@ -84,7 +86,7 @@ fn non_finite_determinant_far_beyond_the_useful_range() {
 #[test]
 fn unresolved_contour() {
     let mut s = beam("pinned", "pinned", 0.0);
-    let e = s.parts[0].count_boxes(&[1e13, 2e13], 1e12).unwrap_err();
+    let e = s.parts[0].count_boxes(&[1e30, 2e30], 1e29).unwrap_err();
     assert!(matches!(e, SolveError::ContourUnresolved { part: 1, .. }), "{e:?}");
     // A sane box counts exactly: ω ∈ (0, 50) holds ω₁ = π² and ω₂ = 4π².
     let c = s.parts[0].count_boxes(&[-10.0, 2500.0], 100.0).unwrap();

@@ -1,0 +1,424 @@
+//! The stacked evaluator: the same equations as [`Evaluator`](crate::Evaluator) without
+//! condensing the states between components, and with long beam pieces split into short
+//! sub-pieces.
+//!
+//! Every component's output state, and the state at every sub-piece node, is kept as an
+//! unknown. The rows are, per element (a body, a spring, a point element or a sub-piece), its
+//! transfer equation `Σ_k U_{c,Ik} Z_{c,Ik} − Z_{c,O} = 0` (for the root component `Z_{c,O}` is
+//! the root boundary: these are the T rows, placed after all the others), then the geometric
+//! and supplementary rows of the bodies on their input states, in the order of
+//! [`PartEquations`]. The connection unknowns are ordered so that their block is upper
+//! triangular with `−I` on the diagonal (components in depth-first pre-order; within a piece
+//! its output first, then its nodes from the output end towards the input end). The Schur
+//! complement onto the boundary unknowns is therefore exactly the reduced `Ū_all`, and
+//!
+//! `det(stacked) = (−1)^n_conn · det(Ū_all)`
+//!
+//! with `n_conn` the number of connection unknowns: the same roots, a constant sign. Every
+//! block is one element's matrix, and a sub-piece spans at most `β₁l ≈ 2` at the design
+//! frequency, so no entry grows beyond `cosh 2` there: factorised with pivoting, the
+//! determinant and the null vectors keep full precision where the condensed products
+//! (entries like `cosh Σβl` of a whole transfer path) have lost it.
+
+use crate::eval::{build_elements, update_elements, Elem};
+use crate::symbolic::{PartEquations, RowKind};
+use mstmm_elements::{BeamSegment, Direction, Scalar};
+use mstmm_topology::{ComponentKind, Part, Upstream};
+use nalgebra::{DMatrix, Matrix4};
+
+/// Largest `β₁·l` of a sub-piece at the design frequency.
+pub const SUB_PIECE_GROWTH: f64 = 2.0;
+
+/// Most sub-pieces in one part (each adds four unknowns): beyond it the sub-pieces grow
+/// longer than [`SUB_PIECE_GROWTH`] and the precision falls off gracefully instead of the
+/// matrix growing without bound at absurd design frequencies.
+pub const MAX_SUB_PIECES: usize = 160;
+
+/// Where a state lives.
+#[derive(Debug, Clone)]
+enum Source {
+    /// Columns `col..col+dim`.
+    Columns(usize),
+    /// Per entry: `(column, factor)` or `None` (known zero).
+    Boundary(Vec<Option<(usize, f64)>>),
+}
+
+/// One block row: `Σ_k M_k·in_k − own = 0`.
+#[derive(Debug, Clone)]
+struct BlockRow {
+    row: usize,
+    dim: usize,
+    inputs: Vec<(usize, Source, usize)>,
+    own: Source,
+}
+
+/// A selector row of a G or S block: `sign · e_entry(Z_in(body, input))`.
+#[derive(Debug, Clone, Copy)]
+struct Pick {
+    row: usize,
+    component: usize,
+    input: usize,
+    entry: usize,
+    sign: f64,
+}
+
+/// A node of a beam piece in the stacked unknowns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PieceNode {
+    /// Position on the beam, m.
+    pub x: f64,
+    /// First of the node's four columns.
+    pub column: usize,
+}
+
+/// The stacked (uncondensed, sub-divided) matrix of one part at any `ω²`.
+#[derive(Debug, Clone)]
+pub struct StackedEvaluator<T: Scalar> {
+    points: Vec<(usize, Elem)>,
+    subs: Vec<(usize, BeamSegment, f64)>,
+    mats: Vec<Matrix4<T>>,
+    blocks: Vec<BlockRow>,
+    /// Per component and input: where the input state lives (for the G and S picks).
+    inputs: Vec<Vec<Source>>,
+    picks: Vec<Pick>,
+    nodes: Vec<Vec<PieceNode>>,
+    outputs: Vec<Option<usize>>,
+    n_conn: usize,
+    omega_design: f64,
+    out: DMatrix<T>,
+}
+
+/// `β₁·l` of a segment of `length` at `omega`.
+fn growth(s: &BeamSegment, length: f64, omega: f64) -> f64 {
+    let sa = s.axial_force() / s.ei();
+    let k4 = s.mass_per_length() * omega * omega / s.ei();
+    (0.5 * (sa + (sa * sa + 4.0 * k4).sqrt())).max(0.0).sqrt() * length
+}
+
+impl<T: Scalar> StackedEvaluator<T> {
+    /// Builds the stacked evaluator of `part`, with sub-pieces sized for frequencies up to
+    /// `omega_design` (rad/s); `reduced_column(b, e)` is the reduced column map of the condensed
+    /// evaluator (both share the boundary unknowns' order).
+    pub fn new(
+        part: &Part,
+        eq: &PartEquations,
+        omega_design: f64,
+        reduced_column: impl Fn(usize, usize) -> Option<(usize, f64)>,
+    ) -> Self {
+        let (elems, elem_slot, mut mats) = build_elements::<T>(part);
+        let points: Vec<(usize, Elem)> = elems
+            .into_iter()
+            .filter(|(_, e)| matches!(e, Elem::Point { .. }))
+            .collect();
+        let n = part.components.len();
+        // Sub-pieces of every piece, in transfer order: (segment, signed length, x at its
+        // output end).
+        let mut piece_subs: Vec<Vec<(BeamSegment, f64, f64)>> = vec![Vec::new(); n];
+        let total: f64 = part
+            .components
+            .iter()
+            .filter_map(|c| match &c.kind {
+                ComponentKind::Piece { segments, .. } => Some(
+                    segments
+                        .iter()
+                        .map(|s| growth(s, s.length(), omega_design))
+                        .sum::<f64>(),
+                ),
+                _ => None,
+            })
+            .sum();
+        let step = SUB_PIECE_GROWTH.max(total / MAX_SUB_PIECES as f64);
+        for (c, comp) in part.components.iter().enumerate() {
+            if let ComponentKind::Piece {
+                segments,
+                direction,
+                x0,
+                x1,
+                ..
+            } = &comp.kind
+            {
+                let mut list = Vec::new();
+                let mut x = *x0;
+                for s in segments {
+                    let m = ((growth(s, s.length(), omega_design) / step).ceil() as usize).max(1);
+                    for _ in 0..m {
+                        x += s.length() / m as f64;
+                        list.push((*s, s.length() / m as f64, x));
+                    }
+                }
+                if *direction == Direction::Against {
+                    // From x1 back to x0: reverse order, negative lengths, output ends at the
+                    // smaller x.
+                    let mut rev = Vec::new();
+                    let mut x = *x1;
+                    for (s, l, _) in list.iter().rev() {
+                        x -= l;
+                        rev.push((*s, -l, x));
+                    }
+                    list = rev;
+                }
+                piece_subs[c] = list;
+            }
+        }
+        // Columns: per component in pre-order, its output (non-root), then its piece nodes from
+        // the output end towards the input end.
+        let mut outputs = vec![None; n];
+        let mut nodes = vec![Vec::new(); n];
+        let mut col = 0;
+        for (c, comp) in part.components.iter().enumerate() {
+            if c > 0 {
+                outputs[c] = Some(col);
+                col += comp.output_dim();
+            }
+            let subs = &piece_subs[c];
+            for j in (0..subs.len().saturating_sub(1)).rev() {
+                nodes[c].push(PieceNode {
+                    x: subs[j].2,
+                    column: col,
+                });
+                col += 4;
+            }
+        }
+        let n_conn = col;
+        let boundary = |b: usize| -> Source {
+            let dim = part.boundaries[b].dim();
+            Source::Boundary(
+                (0..dim)
+                    .map(|e| reduced_column(b, e).map(|(c, f)| (n_conn + c, f)))
+                    .collect(),
+            )
+        };
+        let root_own = boundary(0);
+        let inputs: Vec<Vec<Source>> = part
+            .components
+            .iter()
+            .map(|comp| {
+                comp.inputs
+                    .iter()
+                    .map(|u| match u {
+                        Upstream::Component(ch) => Source::Columns(outputs[*ch].expect("a child is not the root")),
+                        Upstream::Boundary(b) => boundary(*b),
+                    })
+                    .collect()
+            })
+            .collect();
+        // Block rows, in the order of the columns they own; the root's own row last.
+        let mut blocks = Vec::new();
+        let mut subs_slots = Vec::new();
+        let mut row = 0;
+        let mut root_blocks = Vec::new();
+        for (c, comp) in part.components.iter().enumerate() {
+            let own_out = match outputs[c] {
+                Some(col) => Source::Columns(col),
+                None => root_own.clone(),
+            };
+            let subs = &piece_subs[c];
+            if subs.is_empty() {
+                let ins = (0..comp.inputs.len())
+                    .map(|k| (elem_slot[c][k], inputs[c][k].clone(), comp.input_dim(k)))
+                    .collect();
+                let b = BlockRow {
+                    row: 0,
+                    dim: comp.output_dim(),
+                    inputs: ins,
+                    own: own_out,
+                };
+                if c == 0 {
+                    root_blocks.push(b);
+                } else {
+                    blocks.push(b);
+                    row += comp.output_dim();
+                }
+                continue;
+            }
+            // Sub-piece j maps node j−1 (or the input) to node j (or the output).
+            let m = subs.len();
+            let node_col = |j: usize| nodes[c][m - 2 - j].column;
+            for j in (0..m).rev() {
+                let slot = mats.len();
+                mats.push(Matrix4::identity());
+                subs_slots.push((slot, subs[j].0, subs[j].1));
+                let input = if j == 0 {
+                    inputs[c][0].clone()
+                } else {
+                    Source::Columns(node_col(j - 1))
+                };
+                let own = if j == m - 1 {
+                    own_out.clone()
+                } else {
+                    Source::Columns(node_col(j))
+                };
+                let b = BlockRow {
+                    row: 0,
+                    dim: 4,
+                    inputs: vec![(slot, input, 4)],
+                    own,
+                };
+                if c == 0 && j == m - 1 {
+                    root_blocks.push(b);
+                } else {
+                    blocks.push(b);
+                    row += 4;
+                }
+            }
+        }
+        for (b, r) in blocks.iter_mut().scan(0, |acc, b| {
+            let r = *acc;
+            *acc += b.dim;
+            Some((b, r))
+        }) {
+            b.row = r;
+        }
+        debug_assert_eq!(row, n_conn);
+        for mut b in root_blocks {
+            b.row = row;
+            row += b.dim;
+            blocks.push(b);
+        }
+        // G and S rows: selectors on body input states, from the compiled rows.
+        let mut picks = Vec::new();
+        for r in eq.rows.iter().filter(|r| r.kind != RowKind::Transfer) {
+            let j = r.body.expect("G and S rows belong to a body");
+            let ComponentKind::Body { body, .. } = &part.components[j].kind else {
+                continue;
+            };
+            match r.kind {
+                RowKind::Geometric => {
+                    let (a, b) = r.pair.expect("a geometric row has a pair");
+                    let g = body
+                        .geometric_equations()
+                        .into_iter()
+                        .find(|g| g.reference == a && g.input == b)
+                        .expect("the compiled row comes from this body");
+                    for i in 0..g.entries.len() {
+                        for (k, sign, h) in [(a, -1.0, &g.h_reference), (b, 1.0, &g.h_input)] {
+                            let e = (0..h.cols).find(|&m| h.get(i, m) != 0.0).expect("selector");
+                            picks.push(Pick {
+                                row: row + i,
+                                component: j,
+                                input: k,
+                                entry: e,
+                                sign,
+                            });
+                        }
+                    }
+                }
+                RowKind::Supplementary => {
+                    let se = body.supplementary_equations();
+                    for (k, sign, e) in &se[0].terms {
+                        let m = (0..e.cols).find(|&m| e.get(0, m) != 0.0).expect("selector");
+                        picks.push(Pick {
+                            row,
+                            component: j,
+                            input: *k,
+                            entry: m,
+                            sign: *sign,
+                        });
+                    }
+                }
+                RowKind::Transfer => {}
+            }
+            row += r.height();
+        }
+        let size = n_conn + part.unknowns();
+        debug_assert_eq!(row, size, "the stacked matrix is square");
+        Self {
+            points,
+            subs: subs_slots,
+            mats,
+            blocks,
+            inputs,
+            picks,
+            nodes,
+            outputs,
+            n_conn,
+            omega_design,
+            out: DMatrix::zeros(size, size),
+        }
+    }
+
+    /// Size of the (square) stacked matrix.
+    pub fn size(&self) -> usize {
+        self.out.nrows()
+    }
+
+    /// Number of connection unknowns (they come first; the boundary unknowns follow in the
+    /// reduced column order): `det(stacked) = (−1)^n_conn · det(Ū_all)`.
+    pub fn connections(&self) -> usize {
+        self.n_conn
+    }
+
+    /// The frequency the sub-pieces were sized for.
+    pub fn omega_design(&self) -> f64 {
+        self.omega_design
+    }
+
+    /// The first column of component `c`'s output state (`None` for the root component, whose
+    /// output is the root boundary).
+    pub fn output_column(&self, c: usize) -> Option<usize> {
+        self.outputs[c]
+    }
+
+    /// The inner nodes of piece `c` (empty for other components and unsplit pieces).
+    pub fn piece_nodes(&self, c: usize) -> &[PieceNode] {
+        &self.nodes[c]
+    }
+
+    /// Assembles the stacked matrix at `ω²`; the returned matrix lives in the evaluator.
+    pub fn evaluate(&mut self, omega_sq: T) -> &DMatrix<T> {
+        update_elements(&self.points, &mut self.mats, omega_sq);
+        for (slot, s, l) in &self.subs {
+            self.mats[*slot] = s.transfer_over(*l, omega_sq);
+        }
+        let out = &mut self.out;
+        out.fill(T::zero());
+        for b in &self.blocks {
+            for (slot, src, din) in &b.inputs {
+                let m = &self.mats[*slot];
+                match src {
+                    Source::Columns(col) => {
+                        for i in 0..b.dim {
+                            for e in 0..*din {
+                                out[(b.row + i, col + e)] += m[(i, e)];
+                            }
+                        }
+                    }
+                    Source::Boundary(cols) => {
+                        for (e, ce) in cols.iter().enumerate() {
+                            if let Some((col, f)) = ce {
+                                for i in 0..b.dim {
+                                    out[(b.row + i, *col)] += m[(i, e)] * T::from_real(*f);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            match &b.own {
+                Source::Columns(col) => {
+                    for i in 0..b.dim {
+                        out[(b.row + i, col + i)] -= T::one();
+                    }
+                }
+                Source::Boundary(cols) => {
+                    for (i, ce) in cols.iter().enumerate() {
+                        if let Some((col, f)) = ce {
+                            out[(b.row + i, *col)] -= T::from_real(*f);
+                        }
+                    }
+                }
+            }
+        }
+        for p in &self.picks {
+            match &self.inputs[p.component][p.input] {
+                Source::Columns(col) => out[(p.row, col + p.entry)] += T::from_real(p.sign),
+                Source::Boundary(cols) => {
+                    if let Some((col, f)) = cols[p.entry] {
+                        out[(p.row, col)] += T::from_real(p.sign * f);
+                    }
+                }
+            }
+        }
+        &self.out
+    }
+}

@@ -1,0 +1,111 @@
+//! Benchmark (not a test): the booster's lowest 20 modes by MSTMM — wall time, Δ evaluations
+//! per converged root, and the cost of one Δ(ω) evaluation — against the in-repo FE oracle
+//! solving the same booster (two meshes and Richardson extrapolation), measured in the same run.
+//!
+//! Run: `cargo bench -p mstmm-solver --bench booster` (release profile).
+
+use mstmm_fem::{frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions, FePoint, FeSegment};
+use mstmm_solver::{Solver, Target};
+use mstmm_topology::{AnalysisOptions, Model, ValidModel};
+use std::time::{Duration, Instant};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> (Duration, T) {
+    let mut times = Vec::new();
+    let mut out = None;
+    for _ in 0..reps {
+        let t = Instant::now();
+        out = Some(f());
+        times.push(t.elapsed());
+    }
+    (median(times), out.expect("at least one repetition"))
+}
+
+fn fe_model(m: &ValidModel) -> FeModel {
+    let mut fe = FeModel::new();
+    for b in &m.beams {
+        let segs = b
+            .segments
+            .iter()
+            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
+            .collect();
+        fe.add_beam(FeBeam::new(b.name.clone(), FeBoundary::Free, FeBoundary::Free, segs));
+    }
+    for s in &m.springs {
+        fe.add_spring(
+            FePoint::new(s.a.beam, s.a.x),
+            FePoint::new(s.b.beam, s.b.x),
+            s.element.stiffness(),
+        );
+    }
+    fe
+}
+
+fn main() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/models/triple_beam_booster.json"
+    ))
+    .expect("booster model");
+    let model = Model::from_json(&text).expect("valid booster");
+    let reps = 20;
+
+    let (t_solve, (spectrum, real_evals, complex_evals)) = time(reps, || {
+        let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).expect("compiles");
+        let sp = solver.solve(Target::Lowest(20)).expect("solves");
+        let (r, c) = (sp.real_evaluations, sp.complex_evaluations);
+        (sp, r, c)
+    });
+    let flexible = spectrum.modes.iter().filter(|m| !m.rigid_body).count();
+
+    let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).expect("compiles");
+    let n_eval = 2000;
+    let (t_eval, _) = time(5, || {
+        let mut acc = 0.0;
+        for i in 0..n_eval {
+            acc += solver.parts[0].det(1.0 + i as f64 * 0.17).log_abs;
+        }
+        acc
+    });
+
+    let fe = fe_model(&model);
+    let (t_fe, est) = time(3, || {
+        frequencies_with_error(&fe, &FeOptions::lowest(22, 16)).expect("FE solves")
+    });
+    let worst_fe_vs_tmm = spectrum
+        .modes
+        .iter()
+        .zip(&est.modes)
+        .filter(|(t, _)| !t.rigid_body)
+        .map(|(t, f)| (t.omega - f.omega).abs() / t.omega)
+        .fold(0.0_f64, f64::max);
+
+    println!("booster, lowest 20 modes (2 rigid-body + {flexible} flexible), median of {reps} runs");
+    println!(
+        "  MSTMM solve (analysis + compile + search + completeness check): {:>10.3} ms",
+        t_solve.as_secs_f64() * 1e3
+    );
+    println!(
+        "  Δ evaluations: {real_evals} real ({:.1} per flexible root) + {complex_evals} complex (argument-principle count)",
+        real_evals as f64 / flexible as f64
+    );
+    println!(
+        "  one real Δ(ω) evaluation (16x16 reduced matrix): {:>10.3} µs",
+        t_eval.as_secs_f64() * 1e6 / n_eval as f64
+    );
+    println!(
+        "  FE baseline (16 elements per piece and its halving, Richardson; {} and {} DOFs): {:>10.3} ms",
+        est.coarse.dofs,
+        est.fine.dofs,
+        t_fe.as_secs_f64() * 1e3
+    );
+    println!("  worst relative difference FE vs MSTMM over the 18 flexible modes: {worst_fe_vs_tmm:.2e}");
+    println!(
+        "  speed ratio FE : MSTMM = {:.1}",
+        t_fe.as_secs_f64() / t_solve.as_secs_f64()
+    );
+}
