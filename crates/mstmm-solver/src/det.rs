@@ -23,7 +23,7 @@ impl<T: Scalar> ScaledDet<T> {
     }
 }
 
-/// Workspace for [`scaled_det`]; holds the copy the LU factorisation overwrites.
+/// Workspace for [`DetWorkspace::scaled_det`]; holds the copy the LU factorisation overwrites.
 #[derive(Debug, Clone)]
 pub struct DetWorkspace<T: Scalar> {
     work: DMatrix<T>,
