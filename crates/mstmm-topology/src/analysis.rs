@@ -889,6 +889,15 @@ fn orient(
     }
     // Pending cut boundaries: (cut, body side) → component.
     let mut cut_owner: HashMap<(usize, bool), usize> = HashMap::new();
+    // Tip inputs whose boundary index is known only once all boundaries are numbered:
+    // (component, input, which boundary).
+    enum Pending {
+        /// The `i`-th beam-end tip in depth-first order.
+        End(usize),
+        /// A cut's body side (`true`) or spring side.
+        Cut(usize, bool),
+    }
+    let mut pending: Vec<(usize, usize, Pending)> = Vec::new();
     for (node, parent, out_link, ins) in &order {
         let Some(&id) = index_of.get(node) else {
             continue;
@@ -1022,16 +1031,16 @@ fn orient(
                             kind: BoundaryKind::BeamEnd { beam, end, condition },
                             component: id,
                         });
-                        inputs.push(Upstream::Boundary(usize::MAX - (tip_ends.len() - 1)));
+                        pending.push((id, inputs.len(), Pending::End(tip_ends.len() - 1)));
+                        inputs.push(Upstream::Boundary(0));
                     }
                     _ => inputs.push(Upstream::Component(index_of[c])),
                 },
                 In::Cut(c, _) => {
                     let body_side = matches!(g[*node], Proto::Body { .. });
                     cut_owner.insert((*c, body_side), id);
-                    inputs.push(Upstream::Boundary(
-                        usize::MAX / 2 + 2 * cut_local[c] + usize::from(!body_side),
-                    ));
+                    pending.push((id, inputs.len(), Pending::Cut(cut_local[c], body_side)));
+                    inputs.push(Upstream::Boundary(0));
                 }
             }
         }
@@ -1092,23 +1101,13 @@ fn orient(
             component: cut.spring_component,
         });
     }
-    // Resolve the placeholder boundary indices.
-    for c in components.iter_mut() {
-        for i in c.inputs.iter_mut() {
-            if let Upstream::Boundary(b) = i {
-                if *b > usize::MAX / 2 + usize::MAX / 4 {
-                    *b = 1 + (usize::MAX - *b);
-                } else if *b >= usize::MAX / 2 {
-                    let k = *b - usize::MAX / 2;
-                    let cut = &cuts[k / 2];
-                    *b = if k % 2 == 0 {
-                        cut.body_boundary
-                    } else {
-                        cut.spring_boundary
-                    };
-                }
-            }
-        }
+    // Now that the boundaries are numbered, point the tip inputs at them.
+    for (c, k, p) in pending {
+        components[c].inputs[k] = Upstream::Boundary(match p {
+            Pending::End(i) => 1 + i,
+            Pending::Cut(l, true) => cuts[l].body_boundary,
+            Pending::Cut(l, false) => cuts[l].spring_boundary,
+        });
     }
     debug_assert!(n_ends + 1 + 2 * cuts.len() == boundaries.len());
     let mut bodies: Vec<usize> = (0..components.len())
