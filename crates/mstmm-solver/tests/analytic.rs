@@ -4,10 +4,10 @@
 //! (`ω_n = (nπ/L)²·√(EI/m̄)·√(1 + S L²/(n²π² EI))`), on seeded random beams, some split into
 //! several identical segments.
 //!
-//! The first four modes are checked to 1e-10. Higher modes lose precision like `ε·cosh(λL)`
-//! (the 2×2 minors of a transfer matrix whose entries grow like `cosh λL` cancel down to
-//! `O(cosh λL)`: the known weakness of the transfer matrix method, see docs/theory.md), so
-//! modes 5 and 6 are checked against that bound, `64·ε·cosh(λL)`.
+//! Every mode is checked to 1e-10, up to λL ≈ 30: the condensed transfer matrix would lose
+//! precision like `ε·cosh(λL)` there (its 2×2 minors cancel down to `O(cosh λL)`), and the
+//! solver switches to the stacked formulation, whose short sub-pieces keep full precision
+//! (docs/theory.md, section 9.2).
 
 use mstmm_solver::{Solver, Target};
 use mstmm_topology::model::{BeamSpec, SegmentSpec};
@@ -60,14 +60,8 @@ fn beam(start: BoundaryCondition, end: BoundaryCondition, l: f64, ei: f64, m: f6
     }
 }
 
-/// The tolerance of mode `k` (0-based) with `λL = lambda_l`.
-fn tol(k: usize, lambda_l: f64) -> f64 {
-    if k < 4 {
-        1e-10
-    } else {
-        (64.0 * f64::EPSILON * lambda_l.cosh()).max(1e-10)
-    }
-}
+/// The tolerance of every mode.
+const TOL: f64 = 1e-10;
 
 #[track_caller]
 fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
@@ -89,7 +83,7 @@ fn solve(model: Model, target: Target) -> (Vec<f64>, Vec<bool>) {
 
 #[test]
 fn free_free_uniform_beam() {
-    let roots = beam_roots(1.0, 6);
+    let roots = beam_roots(1.0, 9);
     // The rounded values.
     for (r, want) in roots.iter().zip([4.730041, 7.853205, 10.995608, 14.137165]) {
         assert!((r - want).abs() < 1e-6);
@@ -104,24 +98,19 @@ fn free_free_uniform_beam() {
         let pieces = 1 + case % 4;
         let (w, rigid) = solve(
             beam(BoundaryCondition::Free, BoundaryCondition::Free, l, ei, m, 0.0, pieces),
-            Target::Lowest(8),
+            Target::Lowest(11),
         );
         assert!(rigid[0] && rigid[1] && !rigid[2], "two rigid-body modes first");
         for (k, r) in roots.iter().enumerate() {
             let want = (r / l).powi(2) * (ei / m).sqrt();
-            assert_rel(
-                w[2 + k],
-                want,
-                tol(k, *r),
-                &format!("free-free case {case} mode {}", k + 1),
-            );
+            assert_rel(w[2 + k], want, TOL, &format!("free-free case {case} mode {}", k + 1));
         }
     }
 }
 
 #[test]
 fn clamped_free_uniform_beam() {
-    let roots = beam_roots(-1.0, 6);
+    let roots = beam_roots(-1.0, 9);
     for (r, want) in roots.iter().zip([1.8751041, 4.6940911, 7.8547574]) {
         assert!((r - want).abs() < 1e-6);
     }
@@ -137,13 +126,13 @@ fn clamped_free_uniform_beam() {
         } else {
             (BoundaryCondition::Free, BoundaryCondition::Clamped)
         };
-        let (w, rigid) = solve(beam(start, end, l, ei, m, 0.0, 1 + case % 3), Target::Lowest(6));
+        let (w, rigid) = solve(beam(start, end, l, ei, m, 0.0, 1 + case % 3), Target::Lowest(9));
         assert!(rigid.iter().all(|r| !r));
         for (k, r) in roots.iter().enumerate() {
             assert_rel(
                 w[k],
                 (r / l).powi(2) * (ei / m).sqrt(),
-                tol(k, *r),
+                TOL,
                 &format!("clamped-free case {case}"),
             );
         }
@@ -181,11 +170,10 @@ fn pinned_pinned_beam_in_tension_and_compression() {
         for n in 1..=6 {
             let nf = n as f64;
             let want = (nf * PI / l).powi(2) * (ei / m).sqrt() * (1.0 + s * l * l / (nf * nf * PI * PI * ei)).sqrt();
-            let lambda_l = (m * want * want / ei).sqrt().sqrt() * l;
             assert_rel(
                 w[n - 1],
                 want,
-                tol(n - 1, lambda_l),
+                TOL,
                 &format!("pinned-pinned case {case}, S = {s}, mode {n}"),
             );
         }
@@ -208,8 +196,7 @@ fn up_to_omega_max_finds_the_same_roots() {
         .collect();
     assert_eq!(w.len(), want.len());
     for (g, e) in w.iter().zip(&want) {
-        let lambda_l = (m * e * e / ei).sqrt().sqrt() * l;
-        assert_rel(*g, *e, (64.0 * f64::EPSILON * lambda_l.cosh()).max(1e-10), "UpTo");
+        assert_rel(*g, *e, TOL, "UpTo");
     }
 }
 
