@@ -15,6 +15,10 @@ use std::f64::consts::PI;
 /// matrix.
 pub const STACKED_GROWTH: f64 = 10.0;
 
+/// Growth up to which the condensed `Δ` serves where only its sign (the scan grid) or its
+/// phase (the count) matters: a relative error of about `ε·e^30/2 ≈ 10⁻³`.
+pub const COARSE_GROWTH: f64 = 30.0;
+
 /// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
 pub const NULLITY_TOLERANCE: f64 = 1e-9;
 
@@ -195,14 +199,31 @@ impl PartSolver {
     /// condensed transfer product, `cosh(Σβl)`, would cost more than about `e^{10} ≈ 2·10⁴`
     /// ulps (see `docs/theory.md`, precision).
     pub fn uses_stacked(&self, omega_abs: f64) -> bool {
-        self.growth.0 * omega_abs.sqrt() + self.growth.1 > STACKED_GROWTH
+        self.growth_at(omega_abs) > STACKED_GROWTH
+    }
+
+    /// The largest growth `Σβl` of a condensed transfer product at `|ω|`.
+    fn growth_at(&self, omega_abs: f64) -> f64 {
+        self.growth.0 * omega_abs.sqrt() + self.growth.1
     }
 
     /// The scaled characteristic determinant at real `ω`: from the condensed `Ū_all` where it
     /// is accurate, from the stacked matrix (same roots and sign) above that.
     pub fn det(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.det_below(omega, STACKED_GROWTH)
+    }
+
+    /// `Δ` for the scan grid, where only its sign matters: the condensed matrix is used up to
+    /// a growth of [`COARSE_GROWTH`] (a relative error of about `10⁻³`).
+    fn det_coarse(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.det_below(omega, COARSE_GROWTH)
+    }
+
+    /// `Δ` from the condensed matrix while its growth is at most `limit`, else from the stacked
+    /// one.
+    fn det_below(&mut self, omega: f64, limit: f64) -> ScaledDet<f64> {
         self.real_evaluations += 1;
-        if self.uses_stacked(omega.abs()) {
+        if self.growth_at(omega.abs()) > limit {
             let u = self.stacked_real.evaluate(omega * omega);
             let mut d = self.det_stacked_real.scaled_det(u);
             d.phase *= self.stacked_sign;
@@ -245,10 +266,10 @@ impl PartSolver {
         self.det(omega).value()
     }
 
-    /// [`f`](Self::f), with an error where `Δ` is not a finite number (overflow of the
-    /// transfer matrices far beyond the useful range).
+    /// The coarse `Δ` of the scan grid, with an error where it is not a finite number
+    /// (overflow of the transfer matrices far beyond the useful range).
     fn f_checked(&mut self, omega: f64) -> Result<f64, SolveError> {
-        let v = self.f(omega);
+        let v = self.det_coarse(omega).value();
         if v.is_finite() {
             Ok(v)
         } else {
@@ -262,7 +283,8 @@ impl PartSolver {
     /// The scaled determinant at complex `ω²`.
     pub fn det_complex(&mut self, z: Complex<f64>) -> ScaledDet<Complex<f64>> {
         self.complex_evaluations += 1;
-        if self.uses_stacked(z.norm().sqrt()) {
+        // Only the phase is used (the count): the condensed matrix serves up to COARSE_GROWTH.
+        if self.growth_at(z.norm().sqrt()) > COARSE_GROWTH {
             let u = self.stacked_complex.evaluate(z);
             let mut d = self.det_stacked_complex.scaled_det(u);
             d.phase *= Complex::new(self.stacked_sign, 0.0);
@@ -400,8 +422,16 @@ impl PartSolver {
                     },
                 );
             } else if fa.signum() != fb.signum() && fb != 0.0 {
+                // Refine with the precise Δ; a sign change the precise Δ does not confirm was
+                // rounding noise of the coarse one near a root (the count catches the rest).
+                let (pa, pb) = (self.f(xa), self.f(xb));
+                if pa.signum() == pb.signum() && pa != 0.0 && pb != 0.0 {
+                    xa = xb;
+                    fa = fb;
+                    continue;
+                }
                 let tol = 1e-13 * xb;
-                let (r, _) = brent_root(|w| self.f(w), xa, xb, fa, fb, tol)?;
+                let (r, _) = brent_root(|w| self.f(w), xa, xb, pa, pb, tol)?;
                 push_root(
                     roots,
                     Root {
@@ -426,7 +456,7 @@ impl PartSolver {
     /// the multiplicity.
     fn zoom_minima(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
         let xs: Vec<f64> = (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect();
-        let vals: Vec<f64> = xs.iter().map(|&x| self.det(x).log_abs).collect();
+        let vals: Vec<f64> = xs.iter().map(|&x| self.det_coarse(x).log_abs).collect();
         for i in 1..n {
             if !(vals[i] <= vals[i - 1] && vals[i] <= vals[i + 1]) {
                 continue;
@@ -440,7 +470,7 @@ impl PartSolver {
                 }
                 // Narrow to the dip of the finer grid.
                 let fine: Vec<f64> = (0..=64).map(|k| a + (b - a) * k as f64 / 64.0).collect();
-                let v: Vec<f64> = fine.iter().map(|&x| self.det(x).log_abs).collect();
+                let v: Vec<f64> = fine.iter().map(|&x| self.det_coarse(x).log_abs).collect();
                 let k = (0..=64)
                     .min_by(|&p, &q| v[p].total_cmp(&v[q]))
                     .unwrap_or(32)

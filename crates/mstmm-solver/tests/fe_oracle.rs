@@ -175,7 +175,7 @@ fn random_model(rng: &mut fastrand::Rng) -> Model {
 /// Compares the first `n` frequencies; returns the worst relative difference, or `None` when
 /// the FE oracle itself cannot give an estimate (its two meshes disagree on the number of zero
 /// modes, or its iteration does not converge): the model is then not counted.
-fn compare(model: &ValidModel, n: usize, label: &str) -> Option<f64> {
+fn compare(model: &ValidModel, n: usize, label: &str) -> Option<(f64, f64)> {
     let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
     let sp = solver
         .solve(Target::Lowest(n))
@@ -197,6 +197,7 @@ fn compare(model: &ValidModel, n: usize, label: &str) -> Option<f64> {
     assert_eq!(sp.modes.len(), n, "{label}: number of modes");
     assert!(fe.modes.len() >= n, "{label}: FE modes");
     let mut worst = 0.0_f64;
+    let mut worst_ratio = 0.0_f64;
     for (k, (t, f)) in sp.modes.iter().zip(&fe.modes).enumerate() {
         if t.rigid_body && f.omega == 0.0 {
             continue;
@@ -215,26 +216,31 @@ fn compare(model: &ValidModel, n: usize, label: &str) -> Option<f64> {
             f.omega,
             f.error
         );
+        worst_ratio = worst_ratio.max(diff / tol);
         if f.omega > 0.0 && t.omega > 0.0 {
             worst = worst.max(diff / f.omega);
         }
     }
-    Some(worst)
+    Some((worst, worst_ratio))
 }
 
 #[test]
 fn two_hundred_random_models_agree_with_fe() {
     let mut rng = fastrand::Rng::with_seed(2026);
     let mut worst = (0.0, 0);
+    let mut worst_ratio = 0.0_f64;
+    let mut median_pool = Vec::new();
     let (mut n_models, mut skipped, mut index) = (0, 0, 0);
     while n_models < 200 {
         let spec = random_model(&mut rng);
         let Ok(model) = spec.validate() else { continue };
         match compare(&model, 10, &format!("random model {index}")) {
-            Some(w) => {
+            Some((w, r)) => {
                 if w > worst.0 {
                     worst = (w, index);
                 }
+                worst_ratio = worst_ratio.max(r);
+                median_pool.push(w);
                 n_models += 1;
             }
             None => skipped += 1,
@@ -242,6 +248,12 @@ fn two_hundred_random_models_agree_with_fe() {
         index += 1;
     }
     assert!(skipped <= 10, "the FE oracle failed on {skipped} models");
+    median_pool.sort_by(f64::total_cmp);
+    println!(
+        "median over models of the worst relative difference: {:e}; largest difference in units of the \
+         combined error bound: {worst_ratio:.3}",
+        median_pool[median_pool.len() / 2]
+    );
     println!(
         "worst relative difference MSTMM vs FE over {n_models} models: {:e} (model {}); \
          {skipped} model(s) without an FE estimate",
@@ -288,6 +300,6 @@ fn booster_agrees_with_fe() {
         "/../../examples/models/triple_beam_booster.json"
     ))
     .unwrap();
-    let w = compare(&Model::from_json(&text).unwrap(), 20, "booster").expect("the FE oracle solves the booster");
-    println!("booster, lowest 20: worst relative difference MSTMM vs FE {w:e}");
+    let (w, r) = compare(&Model::from_json(&text).unwrap(), 20, "booster").expect("the FE oracle solves the booster");
+    println!("booster, lowest 20: worst relative difference MSTMM vs FE {w:e} ({r:.3} of the combined error bound)");
 }

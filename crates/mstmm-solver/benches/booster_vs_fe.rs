@@ -1,0 +1,291 @@
+//! Benchmark (not a test): the booster's lowest 20 modes by MSTMM — wall time, and `Δ`
+//! evaluations per converged root, real (search) and complex (completeness count) separately —
+//! against the in-repo FE oracle (`mstmm-fem`) on the same booster, with the mesh refined until
+//! its first 20 frequencies agree with MSTMM to 1e-8 relative, or as far as its rounding allows,
+//! all measured in the same run. Reports the speed ratio at equal accuracy; asserts nothing
+//! about speed.
+//!
+//! Run (release profile): `cargo bench -p mstmm-solver --bench booster_vs_fe`.
+
+use mstmm_fem::{
+    frequencies, frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions, FePoint, FeSegment, Mesh, Modes,
+};
+use mstmm_solver::{Solver, Spectrum, Target};
+use mstmm_topology::{AnalysisOptions, Model, ValidModel};
+use std::time::{Duration, Instant};
+
+const MODES: usize = 20;
+const GOAL: f64 = 1e-8;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median wall time (s) of `f` over repetitions: at least `min_reps`, more while the total stays
+/// under `budget`; returns the last result too.
+fn time<T>(min_reps: usize, budget: Duration, mut f: impl FnMut() -> T) -> (f64, usize, T) {
+    let mut times = Vec::new();
+    let start = Instant::now();
+    let mut out;
+    loop {
+        let t = Instant::now();
+        out = f();
+        times.push(t.elapsed().as_secs_f64());
+        if times.len() >= min_reps && (start.elapsed() > budget || times.len() >= 51) {
+            break;
+        }
+    }
+    let n = times.len();
+    (median(times), n, out)
+}
+
+fn fe_model(m: &ValidModel) -> FeModel {
+    let mut fe = FeModel::new();
+    for b in &m.beams {
+        let segs = b
+            .segments
+            .iter()
+            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
+            .collect();
+        fe.add_beam(FeBeam::new(b.name.clone(), FeBoundary::Free, FeBoundary::Free, segs));
+    }
+    for s in &m.springs {
+        fe.add_spring(
+            FePoint::new(s.a.beam, s.a.x),
+            FePoint::new(s.b.beam, s.b.x),
+            s.element.stiffness(),
+        );
+    }
+    fe
+}
+
+/// Worst relative difference of the flexible modes, and whether the rigid-body count agrees.
+fn worst(reference: &Spectrum, omegas: &[f64], zero_modes: usize) -> (f64, bool) {
+    let rigid = reference.modes.iter().filter(|m| m.rigid_body).count();
+    let w = reference
+        .modes
+        .iter()
+        .zip(omegas)
+        .filter(|(t, _)| !t.rigid_body)
+        .map(|(t, f)| (t.omega - f).abs() / t.omega)
+        .fold(0.0_f64, f64::max);
+    let complete = omegas.len() >= reference.modes.len() && zero_modes == rigid;
+    (if complete { w } else { f64::INFINITY }, zero_modes == rigid)
+}
+
+struct FeRow {
+    method: &'static str,
+    h: f64,
+    dofs: usize,
+    time: f64,
+    reps: usize,
+    worst: f64,
+    own_error: f64,
+}
+
+fn main() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/models/triple_beam_booster.json"
+    ))
+    .expect("booster model");
+    let model = Model::from_json(&text).expect("valid booster");
+
+    // --- MSTMM -----------------------------------------------------------------------------
+    let (t_build, _, _) = time(20, Duration::from_millis(500), || {
+        Solver::new(model.clone(), &AnalysisOptions::default()).expect("compiles")
+    });
+    let mut solve_times = Vec::new();
+    let mut spectrum = None;
+    let start = Instant::now();
+    while solve_times.len() < 20 || (start.elapsed().as_secs_f64() < 2.0 && solve_times.len() < 51) {
+        let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).expect("compiles");
+        let t = Instant::now();
+        let sp = solver.solve(Target::Lowest(MODES)).expect("solves");
+        solve_times.push(t.elapsed().as_secs_f64());
+        spectrum = Some(sp);
+    }
+    let reps = solve_times.len();
+    let t_solve = median(solve_times);
+    let t_mstmm = t_build + t_solve;
+    let spectrum = spectrum.expect("solved");
+    let rigid = spectrum.modes.iter().filter(|m| m.rigid_body).count();
+    let flexible = spectrum.modes.len() - rigid;
+    let flexible_roots = spectrum.modes.iter().filter(|m| !m.rigid_body && m.copy == 0).count();
+    let check = &spectrum.checks[0];
+    // The share of the per-root error estimate (PartSolver::root_error) in the real count.
+    let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).expect("compiles");
+    let part = &mut solver.parts[0];
+    let before = part.real_evaluations;
+    let _ = part.root_error(spectrum.modes[rigid].omega, 1);
+    let per_root_error = part.real_evaluations - before;
+    let worst_mstmm_err = spectrum
+        .modes
+        .iter()
+        .filter(|m| !m.rigid_body)
+        .map(|m| m.error / m.omega)
+        .fold(0.0_f64, f64::max);
+
+    println!("booster, lowest {MODES} modes by MSTMM ({rigid} rigid-body + {flexible} flexible, {flexible_roots} distinct flexible roots)");
+    println!("| quantity | value |");
+    println!("|---|---|");
+    println!(
+        "| analysis + compile (`Solver::new`), median of 20+ | {:.3} ms |",
+        t_build * 1e3
+    );
+    println!(
+        "| `solve(Target::Lowest(20))` (search + completeness check + error estimates), median of {reps} | {:.3} ms |",
+        t_solve * 1e3
+    );
+    println!("| total | {:.3} ms |", t_mstmm * 1e3);
+    println!(
+        "| real Δ evaluations | {} ({:.1} per flexible root, {:.1} per mode; of these {} per root are the error estimate) |",
+        spectrum.real_evaluations,
+        spectrum.real_evaluations as f64 / flexible_roots as f64,
+        spectrum.real_evaluations as f64 / MODES as f64,
+        per_root_error
+    );
+    println!(
+        "| complex Δ evaluations (argument-principle count, box Re ω² ∈ [{:.3e}, {:.3e}]) | {} ({:.1} per flexible root) |",
+        check.z_left,
+        check.z_right,
+        spectrum.complex_evaluations,
+        spectrum.complex_evaluations as f64 / flexible_roots as f64
+    );
+    println!(
+        "| count: zeros counted / roots found, worst rounding | {} / {}, {:.2e} |",
+        check.counted, check.found, check.worst_rounding
+    );
+    println!("| largest estimated relative error of a flexible ω | {worst_mstmm_err:.1e} |");
+    println!(
+        "| ω₃ … ω₂₀ (rad/s) | {:.6} … {:.6} |",
+        spectrum.modes[rigid].omega,
+        spectrum.modes.last().expect("modes").omega
+    );
+
+    // --- FE oracle --------------------------------------------------------------------------
+    let fe = fe_model(&model);
+    let mut rows: Vec<FeRow> = Vec::new();
+    // Single mesh: h halved until the agreement stops improving (rounding) or the goal is met
+    // twice in a row.
+    let budget = Duration::from_secs(3);
+    for (method, richardson) in [("single mesh", false), ("Richardson pair h, h/2", true)] {
+        let mut best = f64::INFINITY;
+        let mut worse = 0;
+        let mut met = 0;
+        let mut h = 4.0;
+        while h > 1e-3 {
+            let opts = FeOptions {
+                mesh: Mesh::MaxElementLength(h),
+                modes: Modes::Lowest(MODES),
+            };
+            let row = if richardson {
+                let (t, n, est) = time(3, budget, || frequencies_with_error(&fe, &opts).expect("FE solves"));
+                let (w, _) = worst(&spectrum, &est.omegas(), est.zero_modes);
+                let own = est
+                    .modes
+                    .iter()
+                    .skip(est.zero_modes)
+                    .map(|m| m.error / m.omega)
+                    .fold(0.0_f64, f64::max);
+                FeRow {
+                    method,
+                    h,
+                    dofs: est.fine.dofs,
+                    time: t,
+                    reps: n,
+                    worst: w,
+                    own_error: own,
+                }
+            } else {
+                let (t, n, sp) = time(3, budget, || frequencies(&fe, &opts).expect("FE solves"));
+                let (w, _) = worst(&spectrum, &sp.omegas, sp.zero_modes);
+                let own = sp
+                    .omegas
+                    .iter()
+                    .zip(&sp.rounding_errors)
+                    .skip(sp.zero_modes)
+                    .map(|(w, e)| e / w)
+                    .fold(0.0_f64, f64::max);
+                FeRow {
+                    method,
+                    h,
+                    dofs: sp.dofs,
+                    time: t,
+                    reps: n,
+                    worst: w,
+                    own_error: own,
+                }
+            };
+            eprintln!(
+                "  FE {method}, h = {h}: {} DOFs, {:.3} ms, worst {:.2e}",
+                row.dofs,
+                row.time * 1e3,
+                row.worst
+            );
+            let w = row.worst;
+            rows.push(row);
+            if w <= GOAL {
+                met += 1;
+            }
+            if w < best {
+                best = w;
+                worse = 0;
+            } else {
+                worse += 1;
+            }
+            if met >= 2 || worse >= 2 {
+                break;
+            }
+            h /= 2.0;
+        }
+    }
+
+    println!();
+    println!("FE oracle on the same booster, lowest {MODES} modes (`Mesh::MaxElementLength(h)`, `Modes::Lowest(20)`)");
+    println!("| method | h (m) | DOFs (finest mesh) | time (median) | reps | worst rel. diff. vs MSTMM (18 flexible) | FE's own rounding / error estimate (rel.) | FE : MSTMM time |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for r in &rows {
+        println!(
+            "| {} | {} | {} | {:.3} ms | {} | {:.2e} | {:.1e} | {:.1} |",
+            r.method,
+            r.h,
+            r.dofs,
+            r.time * 1e3,
+            r.reps,
+            r.worst,
+            r.own_error,
+            r.time / t_mstmm
+        );
+    }
+    println!();
+    for method in ["single mesh", "Richardson pair h, h/2"] {
+        let candidates: Vec<&FeRow> = rows.iter().filter(|r| r.method == method).collect();
+        let reached: Vec<&&FeRow> = candidates.iter().filter(|r| r.worst <= GOAL).collect();
+        match reached.iter().min_by(|a, b| a.time.total_cmp(&b.time)) {
+            Some(r) => println!(
+                "{method}: cheapest mesh within {GOAL:.0e}: h = {} ({} DOFs), {:.3} ms; MSTMM : FE speed = {:.1} : 1 (FE takes {:.1}× the MSTMM time)",
+                r.h,
+                r.dofs,
+                r.time * 1e3,
+                r.time / t_mstmm,
+                r.time / t_mstmm
+            ),
+            None => {
+                let r = candidates
+                    .iter()
+                    .min_by(|a, b| a.worst.total_cmp(&b.worst))
+                    .expect("at least one mesh");
+                println!(
+                    "{method}: {GOAL:.0e} not reached; best agreement {:.2e} at h = {} ({} DOFs), {:.3} ms; MSTMM : FE speed at that accuracy = {:.1} : 1",
+                    r.worst,
+                    r.h,
+                    r.dofs,
+                    r.time * 1e3,
+                    r.time / t_mstmm
+                );
+            }
+        }
+    }
+}
