@@ -37,6 +37,32 @@ pub struct ModeShape {
     pub modal_mass: f64,
 }
 
+impl ModeShape {
+    /// The same shape scaled so that its largest displacement `|Y|` is 1 (positive), instead
+    /// of the default unit generalised mass; its generalised mass is then `1/Y_peak²`, with
+    /// `Y_peak` the largest displacement of the mass-normalised shape.
+    pub fn normalised_to_peak(&self) -> ModeShape {
+        let peak = self
+            .beams
+            .iter()
+            .flat_map(|b| &b.y)
+            .fold(0.0_f64, |a, &y| if y.abs() > a.abs() { y } else { a });
+        let k = if peak != 0.0 { 1.0 / peak } else { 1.0 };
+        let mut out = self.clone();
+        for b in out.beams.iter_mut() {
+            for v in
+                b.y.iter_mut()
+                    .chain(b.theta.iter_mut())
+                    .chain(b.m.iter_mut())
+                    .chain(b.q.iter_mut())
+            {
+                *v *= k;
+            }
+        }
+        out
+    }
+}
+
 /// A beam piece with its state at `x0`.
 struct PieceState {
     beam: usize,
