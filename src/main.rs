@@ -110,7 +110,7 @@ struct SolveArgs {
     /// JSON: {"model", "modes": [{index, omega, hz, rigid_body, part, multiplicity}], "checks"}.
     #[arg(long, conflicts_with = "csv")]
     json: bool,
-    /// CSV: index,omega,hz,rigid_body,part,multiplicity.
+    /// CSV: index,omega,hz,rigid_body,part,multiplicity,omega_error.
     #[arg(long)]
     csv: bool,
 }

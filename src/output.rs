@@ -36,6 +36,8 @@ pub struct ModeRecord {
     pub part: usize,
     /// Multiplicity of its root (the mode is listed that many times).
     pub multiplicity: usize,
+    /// Estimated error of `omega` (rad/s) from the rounding noise of Δ at the root.
+    pub omega_error: f64,
 }
 
 /// One part's completeness check as printed by `mstmm solve --json`.
@@ -103,6 +105,7 @@ impl SpectrumRecord {
                     rigid_body: m.rigid_body,
                     part: m.part,
                     multiplicity: m.multiplicity,
+                    omega_error: m.error,
                 })
                 .collect(),
             checks: spectrum.checks.iter().map(CheckRecord::from).collect(),
@@ -137,8 +140,8 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
     }
     let _ = write!(
         s,
-        "{:>5}  {:>18}  {:>16}  {:<10}",
-        "mode", "omega [rad/s]", "f [Hz]", "rigid body"
+        "{:>5}  {:>18}  {:>16}  {:<10}  {:>10}",
+        "mode", "omega [rad/s]", "f [Hz]", "rigid body", "± [rad/s]"
     );
     if parts > 1 {
         let _ = write!(s, "  part");
@@ -147,11 +150,12 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
     for m in &spectrum.modes {
         let _ = write!(
             s,
-            "{:>5}  {:>18.6}  {:>16.6}  {:<10}",
+            "{:>5}  {:>18.6}  {:>16.6}  {:<10}  {:>10.1e}",
             m.index,
             m.omega,
             m.hz(),
-            if m.rigid_body { "yes" } else { "no" }
+            if m.rigid_body { "yes" } else { "no" },
+            m.error
         );
         if parts > 1 {
             let _ = write!(s, "  {:>4}", m.part);
@@ -164,20 +168,21 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
     s
 }
 
-/// `mstmm solve --csv`: a header `index,omega,hz,rigid_body,part,multiplicity` and one line per
-/// mode (ω in rad/s).
+/// `mstmm solve --csv`: a header `index,omega,hz,rigid_body,part,multiplicity,omega_error` and
+/// one line per mode (ω and its estimated error in rad/s).
 pub fn spectrum_csv(spectrum: &Spectrum) -> String {
-    let mut s = String::from("index,omega,hz,rigid_body,part,multiplicity\n");
+    let mut s = String::from("index,omega,hz,rigid_body,part,multiplicity,omega_error\n");
     for m in &spectrum.modes {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{}",
             m.index,
             m.omega,
             m.hz(),
             m.rigid_body,
             m.part,
-            m.multiplicity
+            m.multiplicity,
+            m.error
         );
     }
     s

@@ -31,6 +31,11 @@ fn json_matches_the_library_for_both_models() {
             close(j["omega"].as_f64().unwrap(), m.omega, 1e-14);
             close(j["hz"].as_f64().unwrap(), m.hz(), 1e-14);
             assert_eq!(j["rigid_body"].as_bool().unwrap(), m.rigid_body);
+            // The error estimate is printed, and for these well-conditioned models it is far
+            // below the distance to the FE reference (2e-6 in ω̄).
+            let err = j["omega_error"].as_f64().unwrap();
+            assert_eq!(err, m.error);
+            assert!(err >= 0.0 && err <= 1e-9 * m.omega.max(1.0), "{name}: ω error {err}");
         }
         let checks = v["checks"].as_array().unwrap();
         assert_eq!(checks.len(), lib.checks.len());
