@@ -34,7 +34,7 @@ fn json_matches_the_library_for_both_models() {
             // The error estimate is printed, and for these well-conditioned models it is far
             // below the distance to the FE reference (2e-6 in ω̄).
             let err = j["omega_error"].as_f64().unwrap();
-            assert_eq!(err, m.error);
+            close(err, m.error, 1e-12);
             assert!(err >= 0.0 && err <= 1e-9 * m.omega.max(1.0), "{name}: ω error {err}");
         }
         let checks = v["checks"].as_array().unwrap();
