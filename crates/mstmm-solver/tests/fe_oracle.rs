@@ -262,38 +262,6 @@ fn two_hundred_random_models_agree_with_fe() {
 }
 
 #[test]
-#[ignore]
-fn debug_model() {
-    let which: usize = std::env::var("MODEL").map(|v| v.parse().unwrap()).unwrap_or(0);
-    let mut rng = fastrand::Rng::with_seed(2026);
-    let mut n_models = 0;
-    loop {
-        let spec = random_model(&mut rng);
-        let Ok(model) = spec.validate() else { continue };
-        if n_models == which {
-            println!("{:?}", model.spec);
-            let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
-            for p in solver.parts.iter_mut() {
-                let sv = p.singular_values(0.0);
-                println!("part {} sv at 0: {:?}", p.index, sv);
-            }
-            let sp = solver.solve(Target::Lowest(10)).unwrap();
-            println!(
-                "tmm {:?}",
-                sp.modes.iter().map(|m| (m.omega, m.error)).collect::<Vec<_>>()
-            );
-            let fe = frequencies_with_error(&fe_model(&model), &FeOptions::lowest(12, 12)).unwrap();
-            println!(
-                "fe: {:?}",
-                fe.modes.iter().map(|m| (m.omega, m.error)).collect::<Vec<_>>()
-            );
-            break;
-        }
-        n_models += 1;
-    }
-}
-
-#[test]
 fn booster_agrees_with_fe() {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
