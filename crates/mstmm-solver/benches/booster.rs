@@ -94,7 +94,7 @@ fn main() {
         real_evals as f64 / flexible as f64
     );
     println!(
-        "  one real Δ(ω) evaluation (16x16 reduced matrix): {:>10.3} µs",
+        "  one real Δ(ω) evaluation, hybrid `det` over ω = 1 … 341 rad/s (condensed 16x16 below about 68 rad/s, stacked above; see the delta_scaling bench for each alone): {:>10.3} µs",
         t_eval.as_secs_f64() * 1e6 / n_eval as f64
     );
     println!(

@@ -120,6 +120,22 @@ fn main() {
     let before = part.real_evaluations;
     let _ = part.root_error(spectrum.modes[rigid].omega, 1);
     let per_root_error = part.real_evaluations - before;
+    // Where the precise real Δ switches from the condensed to the stacked matrix.
+    let (mut lo, mut hi) = (0.0_f64, 1e5_f64);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if part.uses_stacked(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let omega_stacked = hi;
+    let above = spectrum
+        .modes
+        .iter()
+        .filter(|m| !m.rigid_body && m.omega > omega_stacked)
+        .count();
     let worst_mstmm_err = spectrum
         .modes
         .iter()
@@ -158,6 +174,9 @@ fn main() {
         check.counted, check.found, check.worst_rounding
     );
     println!("| largest estimated relative error of a flexible ω | {worst_mstmm_err:.1e} |");
+    println!(
+        "| precise real Δ from the stacked matrix above | {omega_stacked:.1} rad/s ({above} of the {flexible} flexible roots) |"
+    );
     println!(
         "| ω₃ … ω₂₀ (rad/s) | {:.6} … {:.6} |",
         spectrum.modes[rigid].omega,
@@ -244,7 +263,7 @@ fn main() {
 
     println!();
     println!("FE oracle on the same booster, lowest {MODES} modes (`Mesh::MaxElementLength(h)`, `Modes::Lowest(20)`)");
-    println!("| method | h (m) | DOFs (finest mesh) | time (median) | reps | worst rel. diff. vs MSTMM (18 flexible) | FE's own rounding / error estimate (rel.) | FE : MSTMM time |");
+    println!("| method | h (m) | DOFs (finest mesh) | time (median) | reps | worst rel. diff. vs MSTMM (18 flexible) | FE's own rounding / error estimate (rel.) | t_FE / t_MSTMM |");
     println!("|---|---|---|---|---|---|---|---|");
     for r in &rows {
         println!(
@@ -265,11 +284,11 @@ fn main() {
         let reached: Vec<&&FeRow> = candidates.iter().filter(|r| r.worst <= GOAL).collect();
         match reached.iter().min_by(|a, b| a.time.total_cmp(&b.time)) {
             Some(r) => println!(
-                "{method}: cheapest mesh within {GOAL:.0e}: h = {} ({} DOFs), {:.3} ms; MSTMM : FE speed = {:.1} : 1 (FE takes {:.1}× the MSTMM time)",
+                "{method}: cheapest mesh within {GOAL:.0e}: h = {} ({} DOFs), {:.3} ms against MSTMM {:.3} ms; speed MSTMM : FE = t_FE / t_MSTMM = {:.2}",
                 r.h,
                 r.dofs,
                 r.time * 1e3,
-                r.time / t_mstmm,
+                t_mstmm * 1e3,
                 r.time / t_mstmm
             ),
             None => {
@@ -278,7 +297,7 @@ fn main() {
                     .min_by(|a, b| a.worst.total_cmp(&b.worst))
                     .expect("at least one mesh");
                 println!(
-                    "{method}: {GOAL:.0e} not reached; best agreement {:.2e} at h = {} ({} DOFs), {:.3} ms; MSTMM : FE speed at that accuracy = {:.1} : 1",
+                    "{method}: {GOAL:.0e} not reached; best agreement {:.2e} at h = {} ({} DOFs), {:.3} ms; speed MSTMM : FE at that accuracy = t_FE / t_MSTMM = {:.2}",
                     r.worst,
                     r.h,
                     r.dofs,

@@ -12,7 +12,9 @@
 //! `cargo bench -p mstmm-solver --bench delta_scaling`. Set `MSTMM_BENCH_MAX_STACKED` (default
 //! 1000) to the largest `N` whose stacked matrix is timed.
 
-use mstmm_solver::{PartSolver, Solver};
+use mstmm_compiler::Stage;
+use mstmm_elements::Complex;
+use mstmm_solver::{DetWorkspace, PartSolver, Solver};
 use mstmm_topology::model::SegmentSpec;
 use mstmm_topology::{AnalysisOptions, ComponentKind, Model, ValidModel};
 use std::time::{Duration, Instant};
@@ -117,7 +119,7 @@ struct Row {
     t_condensed: f64,
     t_complex: f64,
     t_stacked: Option<f64>,
-    agree: Option<f64>,
+    agree: Option<(usize, usize)>,
 }
 
 fn elements_of(part: &PartSolver) -> usize {
@@ -132,7 +134,7 @@ fn elements_of(part: &PartSolver) -> usize {
         .sum()
 }
 
-fn measure(label: &str, model: ValidModel, time_stacked: bool) -> Row {
+fn measure(label: &str, model: ValidModel, time_stacked: bool, design: Option<f64>) -> Row {
     let per_beam = model
         .beams
         .iter()
@@ -142,6 +144,9 @@ fn measure(label: &str, model: ValidModel, time_stacked: bool) -> Row {
     let mut solver = Solver::new(model, &AnalysisOptions::default()).expect("compiles");
     assert_eq!(solver.parts.len(), 1, "the booster is one connected part");
     let part = &mut solver.parts[0];
+    if let Some(w) = design {
+        part.design_for(w);
+    }
     let components = part.compiled.part.components.len();
     let elements = elements_of(part);
     let condensed_n = part.reduced_matrix(1.0).nrows();
@@ -149,20 +154,39 @@ fn measure(label: &str, model: ValidModel, time_stacked: bool) -> Row {
     let (t_condensed, _) = per_call(15, Duration::from_millis(40), |i| {
         part.det_condensed(OMEGAS[i % OMEGAS.len()]).log_abs
     });
+    // The complex condensed evaluation of the completeness count (`PartSolver::det_complex`
+    // switches to the stacked matrix above a growth threshold, so the condensed branch is
+    // driven directly here).
+    let mut complex = part.compiled.evaluator::<Complex<f64>>();
+    let mut complex_ws = DetWorkspace::<Complex<f64>>::new(condensed_n);
     let (t_complex, _) = per_call(15, Duration::from_millis(40), |i| {
         let w = OMEGAS[i % OMEGAS.len()];
-        part.det_complex(mstmm_elements::Complex::new(w * w, 0.05 * w * w))
+        complex_ws
+            .scaled_det(complex.evaluate(Complex::new(w * w, 0.05 * w * w), Stage::Reduced))
             .log_abs
     });
     let (t_stacked, agree) = if time_stacked {
-        let reps = if stacked_n > 4000 { 1 } else { 7 };
-        let (t, _) = per_call(reps, Duration::from_millis(40), |i| {
-            part.det_stacked(OMEGAS[i % OMEGAS.len()]).log_abs
-        });
-        // Same determinant up to the constant sign: compare ln|Δ| at a low frequency, where the
-        // condensed one is accurate.
-        let d = (part.det_condensed(OMEGAS[1]).log_abs - part.det_stacked(OMEGAS[1]).log_abs).abs();
-        (Some(t), Some(d))
+        let accurate: Vec<f64> = OMEGAS.iter().copied().filter(|&w| !part.uses_stacked(w)).collect();
+        if stacked_n > 4000 {
+            // Tens of seconds per call: one timed call, which also checks the sign.
+            let w = accurate.first().copied().unwrap_or(OMEGAS[0]);
+            let t = Instant::now();
+            let s = part.det_stacked(w).phase;
+            let t = t.elapsed().as_secs_f64();
+            let same = usize::from(part.det_condensed(w).phase == s);
+            (Some(t), Some((same, 1)))
+        } else {
+            let (t, _) = per_call(7, Duration::from_millis(40), |i| {
+                part.det_stacked(OMEGAS[i % OMEGAS.len()]).log_abs
+            });
+            // Same roots and sign (the scalings differ, so |Δ_scaled| does not compare): the
+            // signs agree where the condensed Δ is accurate.
+            let same = accurate
+                .iter()
+                .filter(|&&w| part.det_condensed(w).phase == part.det_stacked(w).phase)
+                .count();
+            (Some(t), Some((same, accurate.len())))
+        }
     } else {
         (None, None)
     };
@@ -186,17 +210,27 @@ fn main() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(1000);
     let base = booster();
-    let mut rows = vec![measure("booster", base.clone(), true)];
+    let mut rows = vec![
+        measure("booster", base.clone(), true, None),
+        // The stacked matrix as the lowest-20 solve sizes it (its count reaches about 390 rad/s;
+        // sub-pieces are sized for 1.5 times that).
+        measure(
+            "booster, stacked designed for 400 rad/s",
+            base.clone(),
+            true,
+            Some(400.0),
+        ),
+    ];
     for n in [10, 30, 100, 300, 1000] {
         let t = Instant::now();
         let m = refined(&base, n);
-        rows.push(measure(&format!("N = {n}"), m, n <= max_stacked));
+        rows.push(measure(&format!("N = {n}"), m, n <= max_stacked, None));
         eprintln!("  (N = {n} done in {:.1} s)", t.elapsed().as_secs_f64());
     }
 
     println!("One Δ(ω) evaluation (median time per call; ω cycled over {OMEGAS:?} rad/s)");
     println!(
-        "| model | segments per beam | components | transfer elements | condensed Ū | real condensed | complex condensed | stacked size | real stacked | |ln|Δc| − ln|Δs|| |"
+        "| model | segments per beam | components | transfer elements | condensed Ū | real condensed | complex condensed | stacked size | real stacked | sign agrees (condensed accurate) |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for r in &rows {
@@ -217,7 +251,7 @@ fn main() {
             } else {
                 format!("{:.1} µs", t * 1e6)
             }),
-            r.agree.map_or("–".to_string(), |d| format!("{d:.1e}")),
+            r.agree.map_or("–".to_string(), |(a, b)| format!("{a}/{b}")),
         );
     }
     let base_t = rows[0].t_condensed;
@@ -236,7 +270,7 @@ fn main() {
     }
 
     // Slopes over the refined models (N = 10 … 1000).
-    let refined_rows: Vec<&Row> = rows[1..].iter().collect();
+    let refined_rows: Vec<&Row> = rows[2..].iter().collect();
     let x: Vec<f64> = refined_rows.iter().map(|r| r.elements as f64).collect();
     let y: Vec<f64> = refined_rows.iter().map(|r| r.t_condensed).collect();
     let (b, a) = fit(&x, &y);
