@@ -26,13 +26,18 @@ use mstmm_elements::{BeamSegment, Direction, Scalar};
 use mstmm_topology::{ComponentKind, Part, Upstream};
 use nalgebra::{DMatrix, Matrix4};
 
-/// Largest `β₁·l` of a sub-piece at the design frequency.
+/// Largest `β₁·l` of a sub-piece at the design frequency (consecutive short segments share
+/// a sub-piece, long ones are split).
 pub const SUB_PIECE_GROWTH: f64 = 2.0;
 
 /// Most sub-pieces in one part (each adds four unknowns): beyond it the sub-pieces grow
 /// longer than [`SUB_PIECE_GROWTH`] and the precision falls off gracefully instead of the
 /// matrix growing without bound at absurd design frequencies.
 pub const MAX_SUB_PIECES: usize = 160;
+
+/// A sub-piece: its segment parts with signed lengths in transfer order, and the `x` of its
+/// output end.
+type SubPiece = (Vec<(BeamSegment, f64)>, f64);
 
 /// Where a state lives.
 #[derive(Debug, Clone)]
@@ -75,7 +80,8 @@ pub struct PieceNode {
 #[derive(Debug, Clone)]
 pub struct StackedEvaluator<T: Scalar> {
     points: Vec<(usize, Elem)>,
-    subs: Vec<(usize, BeamSegment, f64)>,
+    /// Sub-pieces: arena slot and the segment parts (signed lengths, in transfer order).
+    subs: Vec<(usize, Vec<(BeamSegment, f64)>)>,
     mats: Vec<Matrix4<T>>,
     blocks: Vec<BlockRow>,
     /// Per component and input: where the input state lives (for the G and S picks).
@@ -111,9 +117,10 @@ impl<T: Scalar> StackedEvaluator<T> {
             .filter(|(_, e)| matches!(e, Elem::Point { .. }))
             .collect();
         let n = part.components.len();
-        // Sub-pieces of every piece, in transfer order: (segment, signed length, x at its
-        // output end).
-        let mut piece_subs: Vec<Vec<(BeamSegment, f64, f64)>> = vec![Vec::new(); n];
+        // Sub-pieces of every piece, in transfer order: (its segment parts with signed lengths,
+        // x at its output end). A sub-piece gathers consecutive segments, and splits long ones,
+        // so that its growth β₁l stays at most `step`.
+        let mut piece_subs: Vec<Vec<SubPiece>> = vec![Vec::new(); n];
         let total: f64 = part
             .components
             .iter()
@@ -137,23 +144,42 @@ impl<T: Scalar> StackedEvaluator<T> {
                 ..
             } = &comp.kind
             {
-                let mut list = Vec::new();
-                let mut x = *x0;
+                // Along the axis first: (parts, x at the sub-piece's far end).
+                let mut list: Vec<SubPiece> = Vec::new();
+                let mut cur: Vec<(BeamSegment, f64)> = Vec::new();
+                let (mut g, mut x) = (0.0, *x0);
+                let tol = 1e-9 * (x1 - x0);
                 for s in segments {
-                    let m = ((growth(s, s.length(), omega_design) / step).ceil() as usize).max(1);
-                    for _ in 0..m {
-                        x += s.length() / m as f64;
-                        list.push((*s, s.length() / m as f64, x));
+                    let rate = growth(s, 1.0, omega_design);
+                    let mut remaining = s.length();
+                    while remaining > 0.0 {
+                        let fit = if rate > 0.0 { (step - g) / rate } else { f64::INFINITY };
+                        if fit >= remaining - tol {
+                            cur.push((*s, remaining));
+                            g += rate * remaining;
+                            x += remaining;
+                            remaining = 0.0;
+                        } else {
+                            cur.push((*s, fit));
+                            x += fit;
+                            remaining -= fit;
+                            list.push((std::mem::take(&mut cur), x));
+                            g = 0.0;
+                        }
                     }
                 }
+                if !cur.is_empty() {
+                    list.push((cur, *x1));
+                }
                 if *direction == Direction::Against {
-                    // From x1 back to x0: reverse order, negative lengths, output ends at the
-                    // smaller x.
+                    // From x1 back to x0: reverse order, negative lengths; each sub-piece's output
+                    // end is its smaller x.
                     let mut rev = Vec::new();
                     let mut x = *x1;
-                    for (s, l, _) in list.iter().rev() {
-                        x -= l;
-                        rev.push((*s, -l, x));
+                    for (parts, _) in list.iter().rev() {
+                        let len: f64 = parts.iter().map(|p| p.1).sum();
+                        x -= len;
+                        rev.push((parts.iter().rev().map(|&(s, l)| (s, -l)).collect(), x));
                     }
                     list = rev;
                 }
@@ -173,7 +199,7 @@ impl<T: Scalar> StackedEvaluator<T> {
             let subs = &piece_subs[c];
             for j in (0..subs.len().saturating_sub(1)).rev() {
                 nodes[c].push(PieceNode {
-                    x: subs[j].2,
+                    x: subs[j].1,
                     column: col,
                 });
                 col += 4;
@@ -237,7 +263,7 @@ impl<T: Scalar> StackedEvaluator<T> {
             for j in (0..m).rev() {
                 let slot = mats.len();
                 mats.push(Matrix4::identity());
-                subs_slots.push((slot, subs[j].0, subs[j].1));
+                subs_slots.push((slot, subs[j].0.clone()));
                 let input = if j == 0 {
                     inputs[c][0].clone()
                 } else {
@@ -367,8 +393,12 @@ impl<T: Scalar> StackedEvaluator<T> {
     /// Assembles the stacked matrix at `ω²`; the returned matrix lives in the evaluator.
     pub fn evaluate(&mut self, omega_sq: T) -> &DMatrix<T> {
         update_elements(&self.points, &mut self.mats, omega_sq);
-        for (slot, s, l) in &self.subs {
-            self.mats[*slot] = s.transfer_over(*l, omega_sq);
+        for (slot, parts) in &self.subs {
+            let mut m = Matrix4::identity();
+            for (s, l) in parts {
+                m = s.transfer_over(*l, omega_sq) * m;
+            }
+            self.mats[*slot] = m;
         }
         let out = &mut self.out;
         out.fill(T::zero());

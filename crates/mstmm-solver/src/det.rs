@@ -27,6 +27,8 @@ impl<T: Scalar> ScaledDet<T> {
 #[derive(Debug, Clone)]
 pub struct DetWorkspace<T: Scalar> {
     work: DMatrix<T>,
+    row_norms: Vec<f64>,
+    cols: Vec<usize>,
 }
 
 impl<T: Scalar> DetWorkspace<T> {
@@ -34,6 +36,8 @@ impl<T: Scalar> DetWorkspace<T> {
     pub fn new(n: usize) -> Self {
         Self {
             work: DMatrix::zeros(n, n),
+            row_norms: vec![0.0; n],
+            cols: Vec::with_capacity(n),
         }
     }
 
@@ -41,28 +45,44 @@ impl<T: Scalar> DetWorkspace<T> {
     pub fn equilibrate(&mut self, u: &DMatrix<T>) -> &DMatrix<T> {
         let n = u.nrows();
         self.work.copy_from(u);
+        // Columns (contiguous in nalgebra's column-major storage), then rows, accumulated in one
+        // column-major pass instead of strided row views.
         for j in 0..n {
             let norm = self.work.column(j).norm();
             if norm > 0.0 {
                 self.work.column_mut(j).unscale_mut(norm);
             }
         }
-        for i in 0..n {
-            let norm = self.work.row(i).norm();
-            if norm > 0.0 {
-                self.work.row_mut(i).unscale_mut(norm);
+        self.row_norms.iter_mut().for_each(|r| *r = 0.0);
+        for j in 0..n {
+            for (r, v) in self.row_norms.iter_mut().zip(self.work.column(j).iter()) {
+                *r += v.modulus_squared();
+            }
+        }
+        for j in 0..n {
+            for (v, r) in self.work.column_mut(j).iter_mut().zip(&self.row_norms) {
+                if *r > 0.0 {
+                    *v = v.unscale(r.sqrt());
+                }
             }
         }
         &self.work
     }
 
     /// The scaled determinant of the square matrix `u`.
+    ///
+    /// LU with partial pivoting that works only on nonzeros: at every step the columns where
+    /// the pivot row is nonzero are listed once, and only rows with a nonzero in the pivot
+    /// column are updated, on those columns only. The stacked matrix is block-sparse and
+    /// upper block-triangular but for its last rows, so this costs about `O(n²)` instead of
+    /// `O(n³)`; on a dense matrix it is the ordinary algorithm.
     pub fn scaled_det(&mut self, u: &DMatrix<T>) -> ScaledDet<T> {
         self.equilibrate(u);
         let a = &mut self.work;
         let n = a.nrows();
         let mut phase = T::one();
         let mut log_abs = 0.0;
+        let cols = &mut self.cols;
         for k in 0..n {
             // Partial pivoting.
             let mut p = k;
@@ -87,10 +107,12 @@ impl<T: Scalar> DetWorkspace<T> {
             let pivot = a[(k, k)];
             log_abs += best.ln();
             phase *= pivot.unscale(best);
+            cols.clear();
+            cols.extend((k + 1..n).filter(|&j| a[(k, j)].modulus() != 0.0));
             for i in k + 1..n {
                 let f = a[(i, k)] / pivot;
                 if f.modulus() != 0.0 {
-                    for j in k + 1..n {
+                    for &j in cols.iter() {
                         let v = a[(k, j)];
                         a[(i, j)] -= f * v;
                     }

@@ -243,9 +243,7 @@ fn shape_from(
             } else {
                 b
             };
-            let mid = 0.5 * (p.nodes[a].0 + p.nodes[b].0);
-            let k = seg_ends.iter().position(|&e| mid <= e).unwrap_or(p.segments.len() - 1);
-            p.segments[k].transfer_over(x - p.nodes[near].0, w2) * p.nodes[near].1
+            transfer_along(&p.segments, p.x0, p.nodes[near].0, x, w2, p.nodes[near].1)
         };
         for i in 0..n_pts {
             let x = p.x0 + (p.x1 - p.x0) * i as f64 / (n_pts - 1) as f64;
@@ -316,6 +314,33 @@ fn shape_from(
         residual,
         modal_mass,
     }
+}
+
+/// Transfers the state `z` at `from` to `to` (either way) across the segments of a piece that
+/// starts at `x0`.
+fn transfer_along(segments: &[BeamSegment], x0: f64, from: f64, to: f64, w2: f64, z: Vector4<f64>) -> Vector4<f64> {
+    let mut z = z;
+    let mut start = x0;
+    let (lo, hi) = (from.min(to), from.max(to));
+    let mut pieces = Vec::new();
+    for s in segments {
+        let end = start + s.length();
+        let (a, b) = (start.max(lo), end.min(hi));
+        if b > a {
+            pieces.push((s, b - a));
+        }
+        start = end;
+    }
+    if to >= from {
+        for (s, l) in pieces {
+            z = s.transfer_over(l, w2) * z;
+        }
+    } else {
+        for (s, l) in pieces.into_iter().rev() {
+            z = s.transfer_over(-l, w2) * z;
+        }
+    }
+    z
 }
 
 /// 5-point Gauss–Legendre rule on `[0, 1]`.
