@@ -45,25 +45,26 @@ impl<T: Scalar> DetWorkspace<T> {
     pub fn equilibrate(&mut self, u: &DMatrix<T>) -> &DMatrix<T> {
         let n = u.nrows();
         self.work.copy_from(u);
-        // Columns (contiguous in nalgebra's column-major storage), then rows, accumulated in one
-        // column-major pass instead of strided row views.
-        for j in 0..n {
-            let norm = self.work.column(j).norm();
-            if norm > 0.0 {
-                self.work.column_mut(j).unscale_mut(norm);
-            }
-        }
+        // Column-major storage: columns are contiguous. Scale the columns, accumulate the row
+        // norms in the same pass, then scale the rows: one square root per column and per row.
+        let data = self.work.as_mut_slice();
         self.row_norms.iter_mut().for_each(|r| *r = 0.0);
-        for j in 0..n {
-            for (r, v) in self.row_norms.iter_mut().zip(self.work.column(j).iter()) {
-                *r += v.modulus_squared();
+        for col in data.chunks_exact_mut(n) {
+            let sq: f64 = col.iter().map(|v| v.modulus_squared()).sum();
+            if sq > 0.0 {
+                let inv = 1.0 / sq.sqrt();
+                for (v, r) in col.iter_mut().zip(self.row_norms.iter_mut()) {
+                    *v = v.scale(inv);
+                    *r += v.modulus_squared();
+                }
             }
         }
-        for j in 0..n {
-            for (v, r) in self.work.column_mut(j).iter_mut().zip(&self.row_norms) {
-                if *r > 0.0 {
-                    *v = v.unscale(r.sqrt());
-                }
+        for r in self.row_norms.iter_mut() {
+            *r = if *r > 0.0 { 1.0 / r.sqrt() } else { 1.0 };
+        }
+        for col in data.chunks_exact_mut(n) {
+            for (v, r) in col.iter_mut().zip(&self.row_norms) {
+                *v = v.scale(*r);
             }
         }
         &self.work
