@@ -1,0 +1,54 @@
+//! The FE oracle's model of a validated MSTMM model, built from the same physical data only
+//! (beams with their resolved axial forces, springs, point elements), and the comparison rule
+//! the robustness tests use.
+
+use mstmm_elements::PointElement;
+use mstmm_fem::{FeBeam, FeBoundary, FeModel, FePoint, FeSegment};
+use mstmm_topology::{BoundaryCondition, ValidModel};
+
+/// The FE model of `m`.
+pub fn fe_model(m: &ValidModel) -> FeModel {
+    let bc = |c: BoundaryCondition| match c {
+        BoundaryCondition::Free => FeBoundary::Free,
+        BoundaryCondition::Pinned => FeBoundary::Pinned,
+        BoundaryCondition::Clamped => FeBoundary::Clamped,
+        BoundaryCondition::Sliding => FeBoundary::Sliding,
+    };
+    let mut fe = FeModel::new();
+    for b in &m.beams {
+        let segs = b
+            .segments
+            .iter()
+            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
+            .collect();
+        fe.add_beam(FeBeam::new(b.name.clone(), bc(b.start), bc(b.end), segs));
+    }
+    for s in &m.springs {
+        fe.add_spring(
+            FePoint::new(s.a.beam, s.a.x),
+            FePoint::new(s.b.beam, s.b.x),
+            s.element.stiffness(),
+        );
+    }
+    for p in &m.points {
+        let at = FePoint::new(p.at.beam, p.at.x);
+        match p.element {
+            PointElement::GroundSpring { stiffness } => {
+                fe.add_ground_spring(at, stiffness);
+            }
+            PointElement::RotationalGroundSpring { stiffness } => {
+                fe.add_rotational_ground_spring(at, stiffness);
+            }
+            PointElement::LumpedMass { mass, rotary_inertia } => {
+                fe.add_mass(at, mass, rotary_inertia);
+            }
+        }
+    }
+    fe
+}
+
+/// The agreement rule of the robustness tests: `|ω_tmm − ω_ref| ≤ 3·(e_ref + e_tmm) + 1e-9·ω`,
+/// with the two methods' own error estimates.
+pub fn within(omega_tmm: f64, error_tmm: f64, omega_ref: f64, error_ref: f64) -> bool {
+    (omega_tmm - omega_ref).abs() <= 3.0 * (error_ref + error_tmm) + 1e-9 * omega_ref.abs()
+}

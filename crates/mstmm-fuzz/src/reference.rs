@@ -1,0 +1,677 @@
+//! An extended-precision reference of the natural frequencies: the boundary-value problem of
+//! the model assembled in double-double ([`Dd`]) and its determinant by banded LU with partial
+//! pivoting, roots by a bracketing (Illinois) iteration on that determinant.
+//!
+//! # The equations
+//!
+//! These are the equations the MSTMM solver's stacked matrix holds (every element's transfer
+//! equation, no condensation, long pieces split), assembled here from the validated model
+//! directly — not from the topology analysis or the compiler — so that the reference shares
+//! no code with the solver beyond the model reader:
+//!
+//! - Every beam gets nodes at `x = 0`, `x = L`, its segment boundaries and its attachment
+//!   points (positions within `1e-9·L` are one point), and between them enough extra nodes
+//!   that every sub-piece has `κ·h ≤ 1/2` at the design frequency, `κ = max((m̄ω²/EI)^{1/4},
+//!   √(|S|/EI))`.
+//! - The unknowns are the four entries `[Y, Θ, M, Q]` of the state at every node, taken just
+//!   before the node (`x⁻`); at `x = 0` this is the state outside the beam, where the start
+//!   condition holds.
+//! - Per sub-piece from node `i` to node `i + 1`: `U(h)·J_i·Z_i − Z_{i+1} = 0`, with
+//!   `U(h) = exp(A·h)` and `A = [[0,1,0,0],[0,0,1/EI,0],[0,0,0,1],[m̄ω²,0,S/EI,0]]`
+//!   (`docs/theory.md` §2.1), summed as a Taylor series in double-double (`‖A·h‖ ≤ 1` in the
+//!   natural scaling, 32 terms, truncation below `10⁻³³`); `J_i` is the jump at the node:
+//!   `ΔQ = (m ω² − K_ground)·Y + Σ K·(Y_other − Y)` (lumped masses, ground springs, springs
+//!   between beams, the force each puts on the beam) and `ΔM = (k_rot − Jω²)·Θ`
+//!   (`docs/theory.md` §4: `Q⁺ − Q⁻ = F`, `M⁺ − M⁻ = −C` for a point force `F` and couple `C`).
+//! - The start condition on `Z_0`, and the end condition on `J_N·Z_N` (the state outside the
+//!   end): two known-zero entries each (free `M = Q = 0`, pinned `Y = M = 0`, clamped
+//!   `Y = Θ = 0`, sliding `Θ = Q = 0`).
+//!
+//! That is `4(N+1)` equations for `4(N+1)` unknowns per beam. Its determinant is an entire
+//! function of `ω²` that vanishes exactly at the natural frequencies (a non-trivial null vector
+//! is a non-trivial mode and conversely), so its sign changes at every simple root. Columns are
+//! ordered by `x` over all beams and rows by the first column they touch, which keeps the
+//! matrix banded for models whose springs join nearby points (the booster's join equal `x`);
+//! rows and columns are scaled by powers of two (exact) chosen once per root.
+
+use crate::dd::{exponent, Dd};
+use mstmm_elements::PointElement;
+use mstmm_topology::model::ValidModel;
+use mstmm_topology::BoundaryCondition;
+
+/// Largest `κ·h` of a sub-piece at the design frequency.
+pub const SUB_PIECE_KAPPA_L: f64 = 0.5;
+/// Taylor terms of `exp(A·h)`.
+const TAYLOR_TERMS: usize = 32;
+
+/// A determinant `sign · mantissa · 2^exponent` with `1 ≤ mantissa < 2` (or zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DdDet {
+    /// `+1`, `−1`, or `0` for a singular matrix.
+    pub sign: f64,
+    /// `|det| / 2^exponent`, in `[1, 2)`.
+    pub mantissa: Dd,
+    /// Binary exponent.
+    pub exponent: i64,
+}
+
+impl DdDet {
+    /// The value scaled by `2^(−shift)`, as an `f64` (for secant steps).
+    pub fn scaled(&self, shift: i64) -> f64 {
+        if self.sign == 0.0 {
+            return 0.0;
+        }
+        let e = (self.exponent - shift).clamp(-1000, 1000) as i32;
+        self.sign * self.mantissa.to_f64() * crate::dd::pow2(e)
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Jump {
+    /// Σ ground spring stiffness.
+    k_ground: f64,
+    /// Σ lumped mass.
+    mass: f64,
+    /// Σ rotational spring stiffness.
+    k_rot: f64,
+    /// Σ rotary inertia.
+    inertia: f64,
+    /// Springs to other nodes: `(first column of the other node, K)`.
+    springs: Vec<(usize, f64)>,
+}
+
+impl Jump {
+    fn empty() -> Self {
+        Jump {
+            k_ground: 0.0,
+            mass: 0.0,
+            k_rot: 0.0,
+            inertia: 0.0,
+            springs: Vec::new(),
+        }
+    }
+    /// `(f, c)`: `ΔQ = f·Y + Σ K·Y_other`, `ΔM = c·Θ`.
+    fn coefficients(&self, omega_sq: Dd) -> (Dd, Dd) {
+        let k_springs: Dd = self.springs.iter().fold(Dd::ZERO, |a, (_, k)| a + Dd::new(*k));
+        let f = omega_sq * Dd::new(self.mass) - Dd::new(self.k_ground) - k_springs;
+        let c = Dd::new(self.k_rot) - omega_sq * Dd::new(self.inertia);
+        (f, c)
+    }
+}
+
+#[derive(Debug, Clone)]
+enum Group {
+    /// Known-zero entries of the state at column `col`.
+    Start { col: usize, zero: [bool; 4] },
+    /// Sub-piece from the node at `from` to the node at `to`.
+    Transfer {
+        from: usize,
+        to: usize,
+        node: usize,
+        ei: Dd,
+        mass: Dd,
+        axial: Dd,
+        length: Dd,
+    },
+    /// Known-zero entries of `J·Z` at the end node `col`.
+    End { col: usize, node: usize, zero: [bool; 4] },
+}
+
+/// The reference system of one model at frequencies up to a design frequency.
+#[derive(Debug, Clone)]
+pub struct Reference {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    groups: Vec<(usize, Group)>,
+    jumps: Vec<Jump>,
+    band: Vec<Dd>,
+    row_scale: Vec<i32>,
+    col_scale: Vec<i32>,
+    omega_design: f64,
+    /// Determinant evaluations so far.
+    pub evaluations: usize,
+}
+
+fn known_zero(bc: BoundaryCondition) -> [bool; 4] {
+    bc.known_zero()
+}
+
+impl Reference {
+    /// Builds the reference of `model` for frequencies up to `omega_design` (rad/s).
+    pub fn new(model: &ValidModel, omega_design: f64) -> Self {
+        let w2 = omega_design * omega_design;
+        // Stations: attachment positions per beam, merged within 1e-9·L.
+        let mut stations: Vec<Vec<f64>> = vec![Vec::new(); model.beams.len()];
+        let station_of = |beam: usize, x: f64, stations: &mut Vec<Vec<f64>>| -> f64 {
+            let tol = 1e-9 * model.beams[beam].length;
+            if let Some(s) = stations[beam].iter().find(|s| (**s - x).abs() <= tol) {
+                return *s;
+            }
+            stations[beam].push(x);
+            x
+        };
+        // Resolve every attachment to its station first.
+        let mut spring_points = Vec::new();
+        for s in &model.springs {
+            let a = station_of(s.a.beam, s.a.x, &mut stations);
+            let b = station_of(s.b.beam, s.b.x, &mut stations);
+            spring_points.push(((s.a.beam, a), (s.b.beam, b), s.element.stiffness()));
+        }
+        let mut point_items = Vec::new();
+        for p in &model.points {
+            let x = station_of(p.at.beam, p.at.x, &mut stations);
+            point_items.push(((p.at.beam, x), p.element));
+        }
+        // Nodes per beam: (position, segment index of the interval that starts here).
+        let mut nodes: Vec<Vec<(Dd, f64)>> = Vec::new();
+        let mut node_segment: Vec<Vec<usize>> = Vec::new();
+        for (b, beam) in model.beams.iter().enumerate() {
+            let mut bounds = vec![Dd::ZERO];
+            for s in &beam.segments {
+                let last = *bounds.last().unwrap_or(&Dd::ZERO);
+                bounds.push(last + Dd::new(s.length()));
+            }
+            // Breakpoints: segment boundaries and stations, ascending, deduplicated.
+            let mut pts: Vec<(Dd, f64)> = bounds.iter().map(|d| (*d, d.to_f64())).collect();
+            for &x in &stations[b] {
+                if !pts.iter().any(|(_, f)| *f == x) {
+                    pts.push((Dd::new(x), x));
+                }
+            }
+            pts.sort_by(|p, q| (p.0 - q.0).hi.total_cmp(&0.0));
+            // Refine every interval.
+            let mut list: Vec<(Dd, f64)> = Vec::new();
+            let mut segs = Vec::new();
+            for w in pts.windows(2) {
+                let (x0, x1) = (w[0].0, w[1].0);
+                let h = x1 - x0;
+                if h.hi <= 0.0 {
+                    continue;
+                }
+                let mid = (x0 + h.mul_pow2(-1)).to_f64();
+                let k = bounds
+                    .windows(2)
+                    .position(|bw| mid >= bw[0].to_f64() && mid <= bw[1].to_f64())
+                    .unwrap_or(beam.segments.len() - 1);
+                let s = &beam.segments[k];
+                let kappa = (s.mass_per_length() * w2 / s.ei())
+                    .sqrt()
+                    .sqrt()
+                    .max((s.axial_force().abs() / s.ei()).sqrt());
+                let m = ((kappa * h.to_f64() / SUB_PIECE_KAPPA_L).ceil() as usize).max(1);
+                let step = h.div_f64(m as f64);
+                for j in 0..m {
+                    let x = x0 + step * Dd::new(j as f64);
+                    list.push((x, if j == 0 { w[0].1 } else { x.to_f64() }));
+                    segs.push(k);
+                }
+            }
+            let end = *pts.last().unwrap_or(&(Dd::ZERO, 0.0));
+            list.push(end);
+            nodes.push(list);
+            node_segment.push(segs);
+        }
+        // Columns: nodes of all beams ordered by x, then beam.
+        let mut order: Vec<(f64, usize, usize)> = Vec::new();
+        for (b, list) in nodes.iter().enumerate() {
+            for (i, (x, _)) in list.iter().enumerate() {
+                order.push((x.to_f64(), b, i));
+            }
+        }
+        order.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
+        let mut col: Vec<Vec<usize>> = nodes.iter().map(|l| vec![0; l.len()]).collect();
+        for (rank, &(_, b, i)) in order.iter().enumerate() {
+            col[b][i] = 4 * rank;
+        }
+        let n = 4 * order.len();
+        let node_at = |b: usize, x: f64| -> usize {
+            nodes[b]
+                .iter()
+                .position(|(_, f)| *f == x)
+                .expect("every station is a node")
+        };
+        // Jumps per node (indexed by column / 4).
+        let mut jumps = vec![Jump::empty(); order.len()];
+        for &((ba, xa), (bb, xb), k) in &spring_points {
+            let (ca, cb) = (col[ba][node_at(ba, xa)], col[bb][node_at(bb, xb)]);
+            jumps[ca / 4].springs.push((cb, k));
+            jumps[cb / 4].springs.push((ca, k));
+        }
+        for &((b, x), e) in &point_items {
+            let j = &mut jumps[col[b][node_at(b, x)] / 4];
+            match e {
+                PointElement::GroundSpring { stiffness } => j.k_ground += stiffness,
+                PointElement::RotationalGroundSpring { stiffness } => j.k_rot += stiffness,
+                PointElement::LumpedMass { mass, rotary_inertia } => {
+                    j.mass += mass;
+                    j.inertia += rotary_inertia;
+                }
+            }
+        }
+        // Row groups.
+        let mut groups = Vec::new();
+        for (b, beam) in model.beams.iter().enumerate() {
+            let list = &nodes[b];
+            groups.push(Group::Start {
+                col: col[b][0],
+                zero: known_zero(beam.start),
+            });
+            for i in 0..list.len() - 1 {
+                let s = &beam.segments[node_segment[b][i]];
+                groups.push(Group::Transfer {
+                    from: col[b][i],
+                    to: col[b][i + 1],
+                    node: col[b][i] / 4,
+                    ei: Dd::new(s.ei()),
+                    mass: Dd::new(s.mass_per_length()),
+                    axial: Dd::new(s.axial_force()),
+                    length: list[i + 1].0 - list[i].0,
+                });
+            }
+            let last = col[b][list.len() - 1];
+            groups.push(Group::End {
+                col: last,
+                node: last / 4,
+                zero: known_zero(beam.end),
+            });
+        }
+        // Structural columns of each group, the row order and the bandwidths.
+        let cols_of = |g: &Group| -> Vec<usize> {
+            match g {
+                Group::Start { col, .. } => (0..4).map(|e| col + e).collect(),
+                Group::Transfer { from, to, node, .. } => {
+                    let mut c: Vec<usize> = (0..4).map(|e| from + e).chain((0..4).map(|e| to + e)).collect();
+                    c.extend(jumps[*node].springs.iter().map(|(o, _)| *o));
+                    c
+                }
+                Group::End { col, node, .. } => {
+                    let mut c: Vec<usize> = (0..4).map(|e| col + e).collect();
+                    c.extend(jumps[*node].springs.iter().map(|(o, _)| *o));
+                    c
+                }
+            }
+        };
+        let height = |g: &Group| -> usize {
+            match g {
+                Group::Start { zero, .. } | Group::End { zero, .. } => zero.iter().filter(|z| **z).count(),
+                Group::Transfer { .. } => 4,
+            }
+        };
+        let mut keyed: Vec<(usize, usize, Group)> = groups
+            .into_iter()
+            .enumerate()
+            .map(|(i, g)| (cols_of(&g).into_iter().min().unwrap_or(0), i, g))
+            .collect();
+        keyed.sort_by_key(|(k, i, _)| (*k, *i));
+        let mut placed = Vec::new();
+        let mut row = 0;
+        let (mut kl, mut ku) = (0usize, 0usize);
+        for (_, _, g) in keyed {
+            let h = height(&g);
+            for c in cols_of(&g) {
+                for r in row..row + h {
+                    if r > c {
+                        kl = kl.max(r - c);
+                    } else {
+                        ku = ku.max(c - r);
+                    }
+                }
+            }
+            placed.push((row, g));
+            row += h;
+        }
+        assert_eq!(row, n, "the reference system is square");
+        let width = 2 * kl + ku + 1;
+        let mut me = Reference {
+            n,
+            kl,
+            ku,
+            groups: placed,
+            jumps,
+            band: vec![Dd::ZERO; n * width],
+            row_scale: vec![0; n],
+            col_scale: vec![0; n],
+            omega_design,
+            evaluations: 0,
+        };
+        me.rescale(omega_design);
+        me
+    }
+
+    /// Size of the square system.
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// Lower and upper bandwidth before pivoting.
+    pub fn bandwidths(&self) -> (usize, usize) {
+        (self.kl, self.ku)
+    }
+
+    /// The design frequency.
+    pub fn omega_design(&self) -> f64 {
+        self.omega_design
+    }
+
+    #[inline]
+    fn idx(&self, r: usize, c: usize) -> usize {
+        let w = 2 * self.kl + self.ku + 1;
+        debug_assert!(c + self.kl >= r && c <= r + self.kl + self.ku);
+        r * w + (c + self.kl - r)
+    }
+
+    fn put(&mut self, r: usize, c: usize, v: Dd) {
+        let i = self.idx(r, c);
+        self.band[i] += v;
+    }
+
+    /// Assembles the (unscaled) matrix at `ω` into the band storage.
+    fn assemble(&mut self, omega: f64) {
+        self.band.iter_mut().for_each(|v| *v = Dd::ZERO);
+        let w2 = Dd::new(omega) * Dd::new(omega);
+        let groups = std::mem::take(&mut self.groups);
+        let jumps = std::mem::take(&mut self.jumps);
+        for (row, g) in &groups {
+            match g {
+                Group::Start { col, zero } => {
+                    let mut r = *row;
+                    for e in 0..4 {
+                        if zero[e] {
+                            self.put(r, col + e, Dd::ONE);
+                            r += 1;
+                        }
+                    }
+                }
+                Group::Transfer {
+                    from,
+                    to,
+                    node,
+                    ei,
+                    mass,
+                    axial,
+                    length,
+                } => {
+                    let u = expm_beam(*ei, *mass, *axial, *length, w2);
+                    let (f, c) = jumps[*node].coefficients(w2);
+                    let springs = &jumps[*node].springs;
+                    for q in 0..4 {
+                        let r = row + q;
+                        for e in 0..4 {
+                            let mut v = u[q][e];
+                            if e == 0 {
+                                v += u[q][3] * f;
+                            }
+                            if e == 1 {
+                                v += u[q][2] * c;
+                            }
+                            self.put(r, from + e, v);
+                        }
+                        self.put(r, to + q, -Dd::ONE);
+                        for (other, k) in springs {
+                            self.put(r, *other, u[q][3].mul_f64(*k));
+                        }
+                    }
+                }
+                Group::End { col, node, zero } => {
+                    let (f, c) = jumps[*node].coefficients(w2);
+                    let springs = &jumps[*node].springs;
+                    let mut r = *row;
+                    for e in 0..4 {
+                        if !zero[e] {
+                            continue;
+                        }
+                        self.put(r, col + e, Dd::ONE);
+                        if e == 2 {
+                            self.put(r, col + 1, c);
+                        }
+                        if e == 3 {
+                            self.put(r, *col, f);
+                            for (other, k) in springs {
+                                self.put(r, *other, Dd::new(*k));
+                            }
+                        }
+                        r += 1;
+                    }
+                }
+            }
+        }
+        self.groups = groups;
+        self.jumps = jumps;
+    }
+
+    fn band_range(&self, r: usize) -> std::ops::Range<usize> {
+        r.saturating_sub(self.kl)..(r + self.kl + self.ku + 1).min(self.n)
+    }
+
+    /// Chooses the power-of-two row and column scales from the matrix at `omega` (rows first,
+    /// then columns of the row-scaled matrix). They stay fixed until the next call, so that
+    /// the determinant is a smooth function of `ω` between calls.
+    pub fn rescale(&mut self, omega: f64) {
+        self.assemble(omega);
+        for r in 0..self.n {
+            let m = self
+                .band_range(r)
+                .map(|c| self.band[self.idx(r, c)].hi.abs())
+                .fold(0.0, f64::max);
+            self.row_scale[r] = if m > 0.0 { -exponent(m) } else { 0 };
+        }
+        let mut cmax = vec![0.0_f64; self.n];
+        for r in 0..self.n {
+            for c in self.band_range(r) {
+                let v = self.band[self.idx(r, c)].hi.abs() * crate::dd::pow2(self.row_scale[r].clamp(-1000, 1000));
+                cmax[c] = cmax[c].max(v);
+            }
+        }
+        for c in 0..self.n {
+            self.col_scale[c] = if cmax[c] > 0.0 { -exponent(cmax[c]) } else { 0 };
+        }
+    }
+
+    /// The determinant of the scaled system at `ω` (rad/s): banded LU with partial pivoting in
+    /// double-double.
+    pub fn det(&mut self, omega: f64) -> DdDet {
+        self.evaluations += 1;
+        self.assemble(omega);
+        for r in 0..self.n {
+            for c in self.band_range(r) {
+                let i = self.idx(r, c);
+                self.band[i] = self.band[i].mul_pow2(self.row_scale[r] + self.col_scale[c]);
+            }
+        }
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        let w = 2 * kl + ku + 1;
+        let mut sign = 1.0;
+        let mut mant = Dd::ONE;
+        let mut exp: i64 = 0;
+        for k in 0..n {
+            let last_row = (k + kl + 1).min(n);
+            let last_col = (k + kl + ku + 1).min(n);
+            let mut p = k;
+            let mut best = self.band[self.idx(k, k)].abs();
+            for r in k + 1..last_row {
+                let v = self.band[self.idx(r, k)].abs();
+                if v.hi > best.hi || (v.hi == best.hi && v.lo > best.lo) {
+                    best = v;
+                    p = r;
+                }
+            }
+            if best.is_zero() {
+                return DdDet {
+                    sign: 0.0,
+                    mantissa: Dd::ZERO,
+                    exponent: 0,
+                };
+            }
+            if p != k {
+                sign = -sign;
+                for c in k..last_col {
+                    let (a, b) = (self.idx(k, c), self.idx(p, c));
+                    self.band.swap(a, b);
+                }
+            }
+            let pivot = self.band[self.idx(k, k)];
+            if pivot.hi < 0.0 {
+                sign = -sign;
+            }
+            mant *= pivot.abs();
+            let e = exponent(mant.hi);
+            mant = mant.mul_pow2(-e);
+            exp += e as i64;
+            let inv = Dd::ONE / pivot;
+            let base_k = k * w + kl - k;
+            for r in k + 1..last_row {
+                let base_r = r * w + kl - r;
+                let l = self.band[base_r + k] * inv;
+                if l.is_zero() {
+                    continue;
+                }
+                for c in k + 1..last_col {
+                    let t = self.band[base_k + c];
+                    if !t.is_zero() {
+                        self.band[base_r + c] -= l * t;
+                    }
+                }
+            }
+        }
+        let shift: i64 = self.row_scale.iter().map(|&s| s as i64).sum::<i64>()
+            + self.col_scale.iter().map(|&s| s as i64).sum::<i64>();
+        DdDet {
+            sign,
+            mantissa: mant,
+            exponent: exp - shift,
+        }
+    }
+
+    /// The root in `[a, b]` (a sign change of the determinant, checked), refined by the
+    /// Illinois variant of regula falsi with bisection safeguards until the bracket is a few
+    /// ulps wide. Returns `None` when the determinant has the same sign at both ends.
+    pub fn root_in(&mut self, a: f64, b: f64) -> Option<f64> {
+        self.rescale(0.5 * (a + b));
+        let (mut a, mut b) = (a, b);
+        let (mut fa, mut fb) = (self.det(a), self.det(b));
+        if fa.sign == 0.0 {
+            return Some(a);
+        }
+        if fb.sign == 0.0 {
+            return Some(b);
+        }
+        if fa.sign == fb.sign {
+            return None;
+        }
+        let (mut wa, mut wb) = (1.0_f64, 1.0_f64);
+        let mut side = 0;
+        for iter in 0..400 {
+            let mid = 0.5 * (a + b);
+            if mid <= a || mid >= b {
+                break;
+            }
+            let shift = fa.exponent.max(fb.exponent);
+            let (va, vb) = (wa * fa.scaled(shift), wb * fb.scaled(shift));
+            let mut c = if iter % 8 == 7 || va == vb {
+                0.5 * (a + b)
+            } else {
+                a + (b - a) * (va / (va - vb))
+            };
+            // A secant step below one ulp lands on an end: step one ulp inside instead, which
+            // decides between the end and its neighbour.
+            if c <= a {
+                c = next_toward(a, b);
+            } else if c >= b {
+                c = next_toward(b, a);
+            }
+            if !(c > a && c < b) {
+                c = 0.5 * (a + b);
+            }
+            let fc = self.det(c);
+            if std::env::var("DD_TRACE").is_ok() {
+                eprintln!(
+                    "{iter}: a {a:e} b {b:e} c {c:e} va {va:e} vb {vb:e} fc {:e}",
+                    fc.scaled(shift)
+                );
+            }
+            if fc.sign == 0.0 {
+                return Some(c);
+            }
+            if fc.sign == fb.sign {
+                b = c;
+                fb = fc;
+                wb = 1.0;
+                if side == 1 {
+                    wa *= 0.5;
+                }
+                side = 1;
+            } else {
+                a = c;
+                fa = fc;
+                wa = 1.0;
+                if side == -1 {
+                    wb *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        // Adjacent floats: the one with the smaller |Δ|.
+        let shift = fa.exponent.max(fb.exponent);
+        Some(if fa.scaled(shift).abs() <= fb.scaled(shift).abs() {
+            a
+        } else {
+            b
+        })
+    }
+}
+
+/// The float next to `x` in the direction of `y`.
+fn next_toward(x: f64, y: f64) -> f64 {
+    if x == y || !x.is_finite() {
+        return x;
+    }
+    let bits = x.to_bits();
+    let up = y > x;
+    let next = if x == 0.0 {
+        if up {
+            1
+        } else {
+            1 | (1 << 63)
+        }
+    } else if (x > 0.0) == up {
+        bits + 1
+    } else {
+        bits - 1
+    };
+    f64::from_bits(next)
+}
+
+type DdMat4 = [[Dd; 4]; 4];
+
+/// `exp(A·h)` of a beam segment in double-double by its Taylor series (Horner-free: each term
+/// is the previous one times `A·h/n`, `A` sparse).
+pub fn expm_beam(ei: Dd, mass: Dd, axial: Dd, h: Dd, omega_sq: Dd) -> DdMat4 {
+    let b01 = h;
+    let b12 = h / ei;
+    let b23 = h;
+    let b30 = mass * omega_sq * h;
+    let b32 = axial * h / ei;
+    let mut sum: DdMat4 = [[Dd::ZERO; 4]; 4];
+    let mut term: DdMat4 = [[Dd::ZERO; 4]; 4];
+    for i in 0..4 {
+        sum[i][i] = Dd::ONE;
+        term[i][i] = Dd::ONE;
+    }
+    for n in 1..=TAYLOR_TERMS {
+        let mut next: DdMat4 = [[Dd::ZERO; 4]; 4];
+        for i in 0..4 {
+            let t = term[i];
+            next[i][0] = t[3] * b30;
+            next[i][1] = t[0] * b01;
+            next[i][2] = t[1] * b12 + t[3] * b32;
+            next[i][3] = t[2] * b23;
+            for j in 0..4 {
+                next[i][j] = next[i][j].div_f64(n as f64);
+                sum[i][j] += next[i][j];
+            }
+        }
+        term = next;
+    }
+    sum
+}

@@ -1,0 +1,103 @@
+//! Helpers of the robustness tests: solve with timing, and the two independent checks of a
+//! spectrum (the FE oracle within both error estimates; a sign change of the double-double
+//! reference determinant within each mode's tolerance).
+
+#![allow(dead_code)]
+
+use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
+use mstmm_fuzz::fe::{fe_model, within};
+use mstmm_fuzz::reference::Reference;
+use mstmm_solver::{SolveError, Solver, Spectrum, Target};
+use mstmm_topology::{AnalysisOptions, Model, ValidModel};
+use std::time::Instant;
+
+/// Reads a model that must be valid.
+#[track_caller]
+pub fn model(json: &str) -> ValidModel {
+    Model::from_json(json).unwrap_or_else(|e| panic!("invalid test model: {e}\n{json}"))
+}
+
+/// Solves the lowest `n` modes; returns the result and the wall time in seconds.
+pub fn solve(model: &ValidModel, n: usize) -> (Result<Spectrum, SolveError>, f64) {
+    let t = Instant::now();
+    let r = Solver::new(model.clone(), &AnalysisOptions::default()).and_then(|mut s| s.solve(Target::Lowest(n)));
+    (r, t.elapsed().as_secs_f64())
+}
+
+/// Solves and unwraps, checking the completeness count.
+#[track_caller]
+pub fn solved(label: &str, model: &ValidModel, n: usize) -> (Spectrum, f64) {
+    let (r, t) = solve(model, n);
+    let sp = r.unwrap_or_else(|e| panic!("{label}: {e}"));
+    assert_eq!(sp.modes.len(), n, "{label}: number of modes");
+    for c in &sp.checks {
+        assert_eq!(c.counted as usize, c.found, "{label}: completeness check");
+    }
+    (sp, t)
+}
+
+/// The spectrum against the FE oracle on `mesh` (and its halves): every mode within
+/// `3·(e_fe + e_tmm) + 1e-9·ω`, rigid-body modes against FE zero modes. Returns the worst
+/// relative difference of the flexible modes.
+#[track_caller]
+pub fn agrees_with_fe(label: &str, model: &ValidModel, sp: &Spectrum, mesh: Mesh) -> f64 {
+    let n = sp.modes.len();
+    let fe = frequencies_with_error(
+        &fe_model(model),
+        &FeOptions {
+            mesh,
+            modes: Modes::Lowest(n + 2),
+        },
+    )
+    .unwrap_or_else(|e| panic!("{label}: the FE oracle gives no estimate: {e}"));
+    assert!(fe.non_real.is_empty(), "{label}: FE has complex eigenvalues");
+    let mut worst = 0.0_f64;
+    for (k, (t, f)) in sp.modes.iter().zip(&fe.modes).enumerate() {
+        if t.rigid_body && f.omega == 0.0 {
+            continue;
+        }
+        assert!(
+            within(t.omega, t.error, f.omega, f.error),
+            "{label}: mode {}: MSTMM {} ± {:e} vs FE {} ± {:e}",
+            k + 1,
+            t.omega,
+            t.error,
+            f.omega,
+            f.error
+        );
+        worst = worst.max((t.omega - f.omega).abs() / f.omega);
+    }
+    worst
+}
+
+/// Every flexible simple mode is a root of the double-double reference: its determinant
+/// changes sign between `ω ∓ (3·e_tmm + 1e-9·ω)`. Rigid-body and multiple roots are skipped.
+#[track_caller]
+pub fn roots_of_reference(label: &str, model: &ValidModel, sp: &Spectrum) {
+    let top = sp.modes.iter().map(|m| m.omega).fold(0.0, f64::max);
+    let mut r = Reference::new(model, 1.05 * top);
+    for m in sp.modes.iter().filter(|m| !m.rigid_body && m.multiplicity == 1) {
+        let tol = 3.0 * m.error + 1e-9 * m.omega;
+        r.rescale(m.omega);
+        let (a, b) = (r.det(m.omega - tol), r.det(m.omega + tol));
+        assert!(
+            a.sign != b.sign || a.sign == 0.0,
+            "{label}: mode {} at {} ± {tol:e}: no sign change of the reference determinant",
+            m.index,
+            m.omega
+        );
+    }
+}
+
+/// Sign changes of the double-double reference determinant on a uniform grid of `points`
+/// over `(0, omega_max]`: a lower bound of the number of natural frequencies there, exact
+/// when no two roots share a grid interval (a completeness count independent of the solver).
+/// The power-of-two scales are positive, so one set serves the whole grid.
+pub fn reference_sign_changes(model: &ValidModel, omega_max: f64, points: usize) -> usize {
+    let mut r = Reference::new(model, 1.05 * omega_max);
+    let signs: Vec<f64> = (1..=points)
+        .map(|i| r.det(omega_max * i as f64 / points as f64).sign)
+        .filter(|s| *s != 0.0)
+        .collect();
+    signs.windows(2).filter(|w| w[0] != w[1]).count()
+}

@@ -1,0 +1,463 @@
+//! Extreme but valid models: each is either solved correctly or refused with a clear error.
+//! "Correctly" is checked against independent sources only: closed-form spectra (free–free
+//! `cos λL cosh λL = 1`, pinned–pinned under axial force, rigid bodies on soft springs), the FE
+//! oracle within both error estimates (`|ω_tmm − ω_fe| ≤ 3·(e_fe + e_tmm) + 1e-9·ω`), and the
+//! double-double reference (its determinant changes sign within each mode's tolerance).
+//! Cases: stiffness ratios `K·L³/EI` from 1e-6 to 1e12 between springs and beams (two beams on
+//! three springs, loops cut; a beam on two ground springs); compression up to 0.9999 of the
+//! Euler load, and just past it; several springs, a mass and a rotational spring at one point;
+//! attachments at beam ends; a beam held only by springs; segments from 1e-3 m to 1e2 m in one
+//! beam; 1,000 equal segments on one beam; the lowest 50 modes of the seed's two-beam model. Each test prints its run time. Failures found are kept as `#[ignore = "bug: …"]`
+//! tests that assert the correct behaviour.
+
+mod common;
+
+use common::{agrees_with_fe, model, reference_sign_changes, roots_of_reference, solve, solved};
+use mstmm_fem::Mesh;
+use mstmm_solver::SolveError;
+use std::f64::consts::PI;
+
+/// Roots of `cos x · cosh x = 1` as `cos x = sech x`, Newton from `(n + ½)π`.
+fn free_free_lambda(n: usize) -> f64 {
+    let mut x = (n as f64 + 0.5) * PI;
+    for _ in 0..50 {
+        let sech = 1.0 / x.cosh();
+        let dx = (x.cos() - sech) / (-x.sin() - sech * x.tanh());
+        x -= dx;
+        if dx.abs() < 1e-16 * x {
+            break;
+        }
+    }
+    x
+}
+
+fn two_beams(k: f64) -> String {
+    format!(
+        r#"{{"beams": [
+          {{"name": "upper", "start": "free", "end": "free",
+            "segments": [{{"length": 1.0, "EI": 166.67, "mass_per_length": 0.78}}]}},
+          {{"name": "lower", "start": "pinned", "end": "pinned",
+            "segments": [{{"length": 1.0, "EI": 166.67, "mass_per_length": 0.78, "axial_force": 666.68}}]}}],
+          "springs": [
+          {{"stiffness": {k}, "a": {{"beam": "upper", "x": 0.2}}, "b": {{"beam": "lower", "x": 0.2}}}},
+          {{"stiffness": {k}, "a": {{"beam": "upper", "x": 0.5}}, "b": {{"beam": "lower", "x": 0.5}}}},
+          {{"stiffness": {k}, "a": {{"beam": "upper", "x": 0.8}}, "b": {{"beam": "lower", "x": 0.8}}}}]}}"#
+    )
+}
+
+/// The seed's two-beam system (two loops, cut) with `K·L³/EI` from 1e-3 to 1e12: the FE oracle
+/// and the reference agree. At 1e-6 the upper beam is a rigid body on three soft springs over a
+/// beam 10⁶ times stiffer: bounce `√(3K/m)` and rocking `√(ΣK d²/J)`, `J = m̄L³/12`, to
+/// `O(K L³/EI)`; the FE cannot tell its two meshes' zero modes apart there, so the reference
+/// checks the flexible modes.
+#[test]
+fn spring_to_beam_stiffness_ratios_two_beams() {
+    let ei = 166.67;
+    for ratio in [1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9, 1e12] {
+        let m = model(&two_beams(ratio * ei));
+        let label = format!("two beams, K L³/EI = {ratio:e}");
+        let (sp, t) = solved(&label, &m, 6);
+        roots_of_reference(&label, &m, &sp);
+        if ratio >= 1e-3 {
+            let w = agrees_with_fe(&label, &m, &sp, Mesh::PerPiece(16));
+            println!("{label}: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+        } else {
+            let k = ratio * ei;
+            let (mass, j) = (0.78, 0.78 / 12.0);
+            let rocking = (k * (0.3f64.powi(2) * 2.0) / j).sqrt();
+            let bounce = (3.0 * k / mass).sqrt();
+            for (got, exact) in [(sp.modes[0].omega, rocking), (sp.modes[1].omega, bounce)] {
+                assert!((got / exact - 1.0).abs() < 1e-5, "{label}: {got} vs rigid-body {exact}");
+            }
+            println!("{label}: solved in {t:.3} s, rigid-body modes on the soft springs within 1e-5");
+        }
+    }
+}
+
+fn beam_on_ground_springs(ratio: f64) -> String {
+    let (l, ei) = (4.0_f64, 1.0e5);
+    let k = ratio * ei / l.powi(3);
+    format!(
+        r#"{{"beams": [{{"name": "b", "start": "free", "end": "free",
+            "segments": [{{"length": {l}, "EI": {ei}, "mass_per_length": 10.0}}]}}],
+            "springs": [{{"stiffness": {k}, "a": {{"beam": "b", "x": 1.0}}}},
+                        {{"stiffness": {k}, "a": {{"beam": "b", "x": 3.0}}}}]}}"#
+    )
+}
+
+/// A free–free beam on two ground springs, `K·L³/EI` from 1 to 1e6: solved, FE and reference
+/// agree (at 1e6 the solver's own error estimate grows to ~4e-8 relative, and covers it).
+#[test]
+fn spring_to_beam_stiffness_ratios_ground_springs() {
+    for ratio in [1.0, 1e3, 1e6] {
+        let m = model(&beam_on_ground_springs(ratio));
+        let label = format!("ground springs, K L³/EI = {ratio:e}");
+        let (sp, t) = solved(&label, &m, 5);
+        roots_of_reference(&label, &m, &sp);
+        let w = agrees_with_fe(&label, &m, &sp, Mesh::PerPiece(16));
+        println!("{label}: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+    }
+}
+
+/// Bug: a beam on two soft ground springs (`K·L³/EI` = 1e-3, 1e-6) is refused with
+/// `Incomplete` and the hint "a root may lie at ω² < 0: static instability under the axial
+/// forces?" — the model has no axial force; its two lowest modes (bounce `√(2K/(m̄L))` and
+/// rocking `√(24K/(m̄L³))`, here 0.2795 and 0.2421 rad/s at 1e-3) lie below the first scan and
+/// are not found by the refinement. Stiff ground springs (1e9, 1e12: the beam is nearly
+/// pinned at both points) are refused with `ContourUnresolved` ("contour through a root?").
+/// The FE oracle solves all four (PerPiece(16): errors below 1e-5 relative).
+#[test]
+#[ignore = "bug: soft (K·L³/EI ≤ 1e-3) and stiff (≥ 1e9) ground springs are refused (Incomplete with a misleading ω² < 0 hint; ContourUnresolved)"]
+fn soft_and_stiff_ground_springs_are_solved() {
+    for ratio in [1e-3, 1e-6, 1e9, 1e12] {
+        let m = model(&beam_on_ground_springs(ratio));
+        let label = format!("ground springs, K L³/EI = {ratio:e}");
+        let (sp, _) = solved(&label, &m, 5);
+        if ratio < 1.0 {
+            let k = ratio * 1.0e5 / 64.0;
+            let (rocking, bounce) = ((24.0 * k / 640.0_f64).sqrt(), (2.0 * k / 40.0_f64).sqrt());
+            assert!(
+                (sp.modes[0].omega / rocking - 1.0).abs() < 10.0 * ratio,
+                "{label}: {:?}",
+                sp.modes[0]
+            );
+            assert!(
+                (sp.modes[1].omega / bounce - 1.0).abs() < 10.0 * ratio,
+                "{label}: {:?}",
+                sp.modes[1]
+            );
+        } else {
+            agrees_with_fe(&label, &m, &sp, Mesh::PerPiece(16));
+        }
+    }
+}
+
+fn pinned_column(ratio_of_euler: f64) -> (String, f64) {
+    let (l, ei, m) = (2.0_f64, 5.0e4, 8.0);
+    let s = -ratio_of_euler * PI * PI * ei / (l * l);
+    (
+        format!(
+            r#"{{"beams": [{{"name": "b", "start": "pinned", "end": "pinned", "segments": [
+                {{"length": 0.5, "EI": {ei}, "mass_per_length": {m}, "axial_force": {s}}},
+                {{"length": 1.5, "EI": {ei}, "mass_per_length": {m}, "axial_force": {s}}}]}}]}}"#
+        ),
+        s,
+    )
+}
+
+/// A pinned–pinned column (two segments) at 0.9 to 0.9999 of its Euler load `π²EI/L²`:
+/// `ω_n = (nπ/L)²√(EI/m̄)√(1 + S L²/(n²π²EI))`; its first frequency falls to 1 % of the
+/// unloaded one. Just past the load (1.001) `ω₁² < 0`, and the solve is refused naming it.
+#[test]
+fn compression_close_to_buckling() {
+    let (l, ei, m) = (2.0_f64, 5.0e4_f64, 8.0_f64);
+    for r in [0.9, 0.95, 0.99, 0.999, 0.9999] {
+        let (json, s) = pinned_column(r);
+        let (sp, t) = solved(&format!("{r} of the Euler load"), &model(&json), 4);
+        for (k, mode) in sp.modes.iter().enumerate() {
+            let n = (k + 1) as f64;
+            let exact = (n * PI / l).powi(2) * (ei / m).sqrt() * (1.0 + s * l * l / (n * n * PI * PI * ei)).sqrt();
+            assert!(
+                (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-12 * exact,
+                "{r}: mode {}: {} ± {:e} vs {exact}",
+                k + 1,
+                mode.omega,
+                mode.error
+            );
+        }
+        println!(
+            "{r} of the Euler load: solved in {t:.4} s, ω₁ = {:.6e}",
+            sp.modes[0].omega
+        );
+    }
+    let (json, _) = pinned_column(1.001);
+    match solve(&model(&json), 4).0 {
+        Err(SolveError::Incomplete { hint, .. }) => assert!(hint.contains("ω² < 0"), "{hint}"),
+        other => panic!("past the Euler load: {other:?}"),
+    }
+}
+
+/// Six springs, a ground spring, two masses and a rotational spring on two points, three
+/// beams (loops through the shared points).
+#[test]
+fn coincident_attachment_points() {
+    let m = model(
+        r#"{"beams": [
+        {"name": "p", "start": "free", "end": "free", "segments": [{"length": 3.0, "EI": 2.0e4, "mass_per_length": 5.0}]},
+        {"name": "q", "start": "pinned", "end": "free", "segments": [
+            {"length": 2.0, "EI": 1.0e4, "mass_per_length": 4.0}, {"length": 1.0, "EI": 5.0e3, "mass_per_length": 2.0}]},
+        {"name": "r", "start": "clamped", "end": "free", "segments": [{"length": 2.5, "EI": 3.0e4, "mass_per_length": 6.0}]}],
+      "springs": [
+        {"stiffness": 2.0e4, "a": {"beam": "p", "x": 1.2}, "b": {"beam": "q", "x": 2.0}},
+        {"stiffness": 5.0e4, "a": {"beam": "p", "x": 1.2}, "b": {"beam": "r", "x": 1.0}},
+        {"stiffness": 8.0e3, "a": {"beam": "p", "x": 1.2}, "b": {"beam": "q", "x": 2.0}},
+        {"stiffness": 3.0e4, "a": {"beam": "p", "x": 1.2}},
+        {"stiffness": 1.0e4, "a": {"beam": "q", "x": 2.0}, "b": {"beam": "r", "x": 1.0}},
+        {"stiffness": 4.0e4, "a": {"beam": "p", "x": 2.7}, "b": {"beam": "r", "x": 1.0}}],
+      "masses": [{"beam": "p", "x": 1.2, "mass": 3.0, "rotary_inertia": 0.2}, {"beam": "q", "x": 2.0, "mass": 1.5}],
+      "rotational_springs": [{"beam": "p", "x": 1.2, "stiffness": 500.0}]}"#,
+    );
+    let (sp, t) = solved("coincident points", &m, 8);
+    roots_of_reference("coincident points", &m, &sp);
+    let w = agrees_with_fe("coincident points", &m, &sp, Mesh::PerPiece(16));
+    println!("coincident points: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+}
+
+/// Springs between beam ends (also from one end of a beam to its other end), a ground spring,
+/// masses and rotational springs at ends, with free, pinned and sliding ends.
+#[test]
+fn attachments_at_beam_ends() {
+    let m = model(
+        r#"{"beams": [
+        {"name": "p", "start": "free", "end": "free", "segments": [{"length": 3.0, "EI": 2.0e4, "mass_per_length": 5.0}]},
+        {"name": "q", "start": "free", "end": "pinned", "segments": [{"length": 2.0, "EI": 1.0e4, "mass_per_length": 4.0}]},
+        {"name": "r", "start": "sliding", "end": "free", "segments": [{"length": 2.5, "EI": 3.0e4, "mass_per_length": 6.0}]}],
+      "springs": [
+        {"stiffness": 2.0e4, "a": {"beam": "p", "x": 0.0}, "b": {"beam": "q", "x": 0.0}},
+        {"stiffness": 5.0e4, "a": {"beam": "p", "x": 3.0}, "b": {"beam": "r", "x": 2.5}},
+        {"stiffness": 8.0e3, "a": {"beam": "q", "x": 2.0}, "b": {"beam": "r", "x": 0.0}},
+        {"stiffness": 3.0e4, "a": {"beam": "p", "x": 3.0}},
+        {"stiffness": 1.0e4, "a": {"beam": "p", "x": 0.0}, "b": {"beam": "p", "x": 3.0}}],
+      "masses": [{"beam": "p", "x": 0.0, "mass": 3.0, "rotary_inertia": 0.2}, {"beam": "r", "x": 2.5, "mass": 1.5}],
+      "rotational_springs": [{"beam": "q", "x": 2.0, "stiffness": 500.0}, {"beam": "r", "x": 0.0, "stiffness": 800.0}]}"#,
+    );
+    let (sp, t) = solved("beam ends", &m, 8);
+    roots_of_reference("beam ends", &m, &sp);
+    let w = agrees_with_fe("beam ends", &m, &sp, Mesh::PerPiece(16));
+    println!("attachments at beam ends: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+}
+
+/// A free–free beam held only by springs to ground: on two springs (no rigid-body mode), and
+/// on one (one rigid-body mode: rotation about the spring).
+#[test]
+fn beam_held_only_by_springs() {
+    let two = model(
+        r#"{"beams": [{"name": "p", "start": "free", "end": "free", "segments": [
+            {"length": 3.0, "EI": 2.0e4, "mass_per_length": 5.0}, {"length": 1.0, "EI": 1.0e4, "mass_per_length": 3.0}]}],
+          "springs": [{"stiffness": 2.0e4, "a": {"beam": "p", "x": 0.5}}, {"stiffness": 3.0e4, "a": {"beam": "p", "x": 3.5}}]}"#,
+    );
+    let (sp, t) = solved("two ground springs", &two, 6);
+    assert!(sp.modes.iter().all(|m| !m.rigid_body));
+    roots_of_reference("two ground springs", &two, &sp);
+    let w = agrees_with_fe("two ground springs", &two, &sp, Mesh::PerPiece(16));
+    println!("beam on two ground springs: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+    let one = model(
+        r#"{"beams": [{"name": "p", "start": "free", "end": "free",
+            "segments": [{"length": 3.0, "EI": 2.0e4, "mass_per_length": 5.0}]}],
+          "springs": [{"stiffness": 2.0e4, "a": {"beam": "p", "x": 1.0}}]}"#,
+    );
+    let (sp, t) = solved("one ground spring", &one, 6);
+    assert_eq!(sp.modes.iter().filter(|m| m.rigid_body).count(), 1);
+    roots_of_reference("one ground spring", &one, &sp);
+    let w = agrees_with_fe("one ground spring", &one, &sp, Mesh::PerPiece(16));
+    println!("beam on one ground spring: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+}
+
+/// Segments from 1 mm to 100 m in one beam. With uniform properties the beam is a uniform
+/// free–free (or pinned–pinned) beam of the total length: closed form. With different
+/// properties per segment (the 1 mm segments softer or stiffer): the reference, which also
+/// counts the roots below the sixth mode by its sign changes. (The FE oracle gives no estimate
+/// here: with 1 mm elements its subspace iteration does not converge, and on `PerPiece` meshes
+/// its two meshes disagree on the zero modes.)
+#[test]
+fn segments_of_very_different_lengths() {
+    let lengths = [100.0, 1e-3, 5.0, 1e-3, 0.5, 1e-3, 20.0];
+    let total: f64 = lengths.iter().sum();
+    let (ei, mbar) = (2.0e9_f64, 500.0);
+    for (start, end) in [("free", "free"), ("pinned", "pinned")] {
+        let segs: Vec<String> = lengths
+            .iter()
+            .map(|l| format!(r#"{{"length": {l}, "EI": {ei}, "mass_per_length": {mbar}}}"#))
+            .collect();
+        let json = format!(
+            r#"{{"beams": [{{"name": "b", "start": "{start}", "end": "{end}", "segments": [{}]}}]}}"#,
+            segs.join(",")
+        );
+        let label = format!("{start}-{end}, segments 1e-3 to 1e2 m");
+        let (sp, t) = solved(&label, &model(&json), 8);
+        let flexible: Vec<_> = sp.modes.iter().filter(|m| !m.rigid_body).collect();
+        for (n, mode) in flexible.iter().enumerate() {
+            let lambda = if start == "free" {
+                free_free_lambda(n + 1)
+            } else {
+                (n + 1) as f64 * PI
+            };
+            let exact = (lambda / total).powi(2) * (ei / mbar).sqrt();
+            assert!(
+                (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-10 * exact,
+                "{label}: mode {}: {} ± {:e} vs {exact}",
+                mode.index,
+                mode.omega,
+                mode.error
+            );
+        }
+        println!("{label}: solved in {t:.3} s, equal to the uniform beam of {total} m");
+    }
+    let props = [
+        (2.0e9, 500.0),
+        (5.0e8, 100.0),
+        (1.0e9, 300.0),
+        (8.0e9, 900.0),
+        (1.5e9, 400.0),
+        (4.0e9, 700.0),
+        (1.5e9, 400.0),
+    ];
+    let segs: Vec<String> = lengths
+        .iter()
+        .zip(props)
+        .map(|(l, (e, m))| format!(r#"{{"length": {l}, "EI": {e}, "mass_per_length": {m}}}"#))
+        .collect();
+    let json = format!(
+        r#"{{"beams": [{{"name": "b", "start": "clamped", "end": "free", "segments": [{}]}}]}}"#,
+        segs.join(",")
+    );
+    let m = model(&json);
+    let (sp, t) = solved("non-uniform, 1e-3 to 1e2 m", &m, 6);
+    roots_of_reference("non-uniform, 1e-3 to 1e2 m", &m, &sp);
+    let top = sp.modes[5].omega;
+    assert_eq!(
+        reference_sign_changes(&m, top * (1.0 + 1e-6), 3000),
+        6,
+        "non-uniform: reference count"
+    );
+    println!("non-uniform segments 1e-3 to 1e2 m: solved in {t:.3} s, every mode a root of the reference, none missed");
+}
+
+fn equal_segments(n: usize, start: &str, end: &str) -> String {
+    let seg = format!(
+        r#"{{"length": {}, "EI": 3.0e4, "mass_per_length": 5.0}}"#,
+        2.0 / n as f64
+    );
+    format!(
+        r#"{{"beams": [{{"name": "b", "start": "{start}", "end": "{end}", "segments": [{}]}}]}}"#,
+        vec![seg; n].join(",")
+    )
+}
+
+#[track_caller]
+fn assert_free_free(label: &str, json: &str, flexible: usize) -> f64 {
+    let (sp, t) = solved(label, &model(json), flexible + 2);
+    assert!(sp.modes[0].rigid_body && sp.modes[1].rigid_body, "{label}");
+    for (n, mode) in sp.modes[2..].iter().enumerate() {
+        // The 2 m beam is split into equal pieces 2/n long (rounded); ω from λL.
+        let exact = (free_free_lambda(n + 1) / 2.0).powi(2) * (3.0e4_f64 / 5.0).sqrt();
+        assert!(
+            (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-9 * exact,
+            "{label}: mode {}: {} ± {:e} vs {exact}",
+            mode.index,
+            mode.omega,
+            mode.error
+        );
+    }
+    t
+}
+
+/// A uniform free–free beam split into 1,000 equal segments: the closed form (four flexible
+/// modes, the last two above the hybrid's switch to the stacked matrix).
+#[test]
+fn thousand_equal_segments_free_free() {
+    let t = assert_free_free("1000 segments", &equal_segments(1000, "free", "free"), 4);
+    println!("free-free beam of 1000 equal segments, lowest 6: {t:.2} s");
+}
+
+/// 1,000 equal segments, pinned–pinned, lowest two (`λL = π, 2π`: below the hybrid's switch to
+/// the stacked matrix the condensed `Ū_all` is used).
+#[test]
+fn thousand_equal_segments_pinned_pinned() {
+    let (sp, t) = solved(
+        "1000 segments pinned",
+        &model(&equal_segments(1000, "pinned", "pinned")),
+        2,
+    );
+    for (n, mode) in sp.modes.iter().enumerate() {
+        let exact = ((n + 1) as f64 * PI / 2.0).powi(2) * (3.0e4_f64 / 5.0).sqrt();
+        assert!(
+            (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-9 * exact,
+            "{mode:?} vs {exact}"
+        );
+    }
+    println!("pinned-pinned beam of 1000 equal segments, lowest 2: {t:.2} s");
+}
+
+/// Bug: a free–free beam carrying 300 lumped masses of 0 kg (physically the bare beam; each is
+/// a point component of the tree, so the stacked matrix has 2,404 unknowns) returns `Ok` with
+/// a wrong third flexible frequency: λL = 10.9653 instead of 10.9956 (0.55 % in ω), the
+/// completeness check passing and an error estimate of 1e-13. Above the hybrid's switch the
+/// stacked matrix is used, and its equilibrated determinant `|Δ_scaled| = e^{log_abs}`
+/// underflows (`log_abs` ≈ −0.8 per unknown, −2070 here): `PartSolver::f` returns ±0.0 at
+/// non-roots, and the scan takes a grid point where `f == 0.0` for a root (its first point past
+/// the switch). The counting box around it holds exactly one true root, so nothing notices.
+/// (Before commit 9b125a1 a beam of 1,000 equal segments showed the same; grouping short
+/// segments into sub-pieces hid it there, but not for point components.)
+#[test]
+#[ignore = "bug: silent wrong frequency — Δ_scaled underflows to ±0 for large stacked matrices and the scan takes f == 0 for a root"]
+fn massless_points_leave_the_spectrum_unchanged() {
+    let masses: Vec<String> = (0..300)
+        .map(|i| {
+            format!(
+                r#"{{"beam": "b", "x": {}, "mass": 0.0}}"#,
+                2.0 * (i as f64 + 0.5) / 300.0
+            )
+        })
+        .collect();
+    let json = format!(
+        r#"{{"beams": [{{"name": "b", "start": "free", "end": "free",
+            "segments": [{{"length": 2.0, "EI": 3.0e4, "mass_per_length": 5.0}}]}}], "masses": [{}]}}"#,
+        masses.join(",")
+    );
+    assert_free_free("300 massless points", &json, 3);
+}
+
+/// Bug: a pinned–pinned beam under strong tension, `S L²/EI = 4·10⁶` (a taut, string-like
+/// beam: `ω_n ≈ (nπ/L)√(S/m̄)`, here 0.0918·n rad/s for L = 1000 m), is refused after ~12 s:
+/// "the argument principle counts 0 root(s) in ω ∈ [0, 1.8e-5] but the search found 1". The
+/// same beam at `S L²/EI = 4·10⁴` solves (in ~1.4 s). The frequency scale of the first scan,
+/// `22.4·√(EI/(m̄L⁴))`, ignores the axial force; the search starts 300 times below the first
+/// mode here and accepts a spurious root near 0.
+#[test]
+#[ignore = "bug: a taut beam (S·L²/EI = 4e6) is refused after ~12 s (spurious root near ω = 0)"]
+fn taut_beam() {
+    let (l, ei, m, s) = (1000.0_f64, 166.67_f64, 0.78_f64, 666.68_f64);
+    let json = format!(
+        r#"{{"beams": [{{"name": "b", "start": "pinned", "end": "pinned",
+            "segments": [{{"length": {l}, "EI": {ei}, "mass_per_length": {m}, "axial_force": {s}}}]}}]}}"#
+    );
+    let (sp, _) = solved("taut beam", &model(&json), 4);
+    for (k, mode) in sp.modes.iter().enumerate() {
+        let n = (k + 1) as f64;
+        let exact = (n * PI / l).powi(2) * (ei / m).sqrt() * (1.0 + s * l * l / (n * n * PI * PI * ei)).sqrt();
+        assert!(
+            (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-9 * exact,
+            "{mode:?} vs {exact}"
+        );
+    }
+}
+
+/// Bug (performance, near-hang): the booster with one booster's first segment 8,000 km long
+/// (absurd but valid; far past its buckling load under the thrust) is refused correctly
+/// (`Incomplete`, 92 roots counted below 1.4e-3 rad/s, "a root may lie at ω² < 0"), but only
+/// after 70 to 80 s of refinement scans and contour tracking (8 km: 4 to 11 s). The fuzz
+/// harness (20 s per case) met it; its scaled examples now leave the boosters out.
+#[test]
+#[ignore = "bug (performance): refusing a booster with an 8,000 km segment takes 70-80 s"]
+fn far_past_buckling_is_refused_promptly() {
+    let text = include_str!("../../../examples/models/triple_beam_booster.json");
+    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+    v["beams"][2]["segments"][0]["length"] = serde_json::json!(8.0e6);
+    let m = model(&v.to_string());
+    let (r, t) = solve(&m, 3);
+    assert!(matches!(r, Err(SolveError::Incomplete { .. })), "{r:?}");
+    assert!(t < 20.0, "refused after {t:.1} s");
+}
+
+/// The seed's two-beam model (examples/models/two_beam_three_springs.json): its lowest 50
+/// modes, up to ~8.7e4 rad/s, with the completeness check, against the FE oracle (0.01 m
+/// elements and their halves) and the reference.
+#[test]
+fn lowest_fifty_modes_two_beam_model() {
+    let m = model(include_str!("../../../examples/models/two_beam_three_springs.json"));
+    let (sp, t) = solved("two-beam model, 50 modes", &m, 50);
+    roots_of_reference("two-beam model, 50 modes", &m, &sp);
+    let w = agrees_with_fe("two-beam model, 50 modes", &m, &sp, Mesh::MaxElementLength(0.01));
+    println!("two-beam model, lowest 50: solved in {t:.2} s, worst relative difference to FE {w:.1e}");
+}

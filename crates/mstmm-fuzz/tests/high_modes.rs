@@ -1,0 +1,517 @@
+//! How far up the spectrum the booster's (examples/models/triple_beam_booster.json) natural
+//! frequencies keep their precision in double precision. The reference is the same boundary
+//! value problem in double-double (`mstmm_fuzz::reference`: every element's transfer equation,
+//! short sub-pieces `κh ≤ ½` by a Taylor series, banded LU with partial pivoting), bracketed
+//! from the FE oracle's frequencies — so neither the brackets nor the reference come from the
+//! code under test. For each of the lowest 50 modes it measures the root of the solver's
+//! characteristic functions closest to the reference (the condensed `Ū_all` of the seed, the
+//! stacked sub-divided matrix, and the default hybrid that switches between them), the
+//! solver's own error estimate (`PartSolver::root_error`), and the FE oracle's error and
+//! estimate. It checks: the reference within the FE's error estimate at every mode, and
+//! unchanged (two ulps) when its sub-pieces are made √2 shorter; the hybrid within 1e-8 of the
+//! reference up to mode 39 and 3e-8 up to mode 50, both for the root a search finds from a wide
+//! bracket and for the band of sign noise about it, and the condensed within 1e-8 up to mode 19
+//! (margins below the measured losses); the solver's error estimate honest
+//! (actual error ≤ 3 × estimate + 1e-12·ω) wherever the search uses that function; and the
+//! lowest 20 modes of `Solver::solve` against the reference. It prints the table that
+//! docs/theory.md, "Precision at high frequency (measured)", records. A second test shows where
+//! the stacked determinant's remaining noise comes from (the order of its equilibration), and
+//! an ignored one keeps the failure of the search at mode 40.
+
+use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
+use mstmm_fuzz::fe::fe_model;
+use mstmm_fuzz::reference::Reference;
+use mstmm_solver::{DetWorkspace, PartSolver, Solver, Target};
+use mstmm_topology::{AnalysisOptions, ComponentKind, Model, ValidModel};
+use std::time::Instant;
+
+/// Modes in the table (rigid-body modes 1 and 2 included).
+const MODES: usize = 50;
+
+fn booster() -> ValidModel {
+    Model::from_json(include_str!("../../../examples/models/triple_beam_booster.json")).unwrap()
+}
+
+/// Illinois regula falsi on the values of `f` in `[a, b]`, to adjacent floats or 60
+/// evaluations; `None` without a sign change. On a noisy function it converges to one of the
+/// sign changes in the bracket.
+fn illinois(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<f64> {
+    let (mut a, mut b) = (a, b);
+    let (mut fa, mut fb) = (f(a), f(b));
+    if fa == 0.0 || fb == 0.0 || fa.signum() == fb.signum() {
+        return None;
+    }
+    let mut side = 0;
+    for i in 0..60 {
+        let mut c = if i % 6 == 5 {
+            0.5 * (a + b)
+        } else {
+            a - fa * (b - a) / (fb - fa)
+        };
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        if c <= a || c >= b {
+            break;
+        }
+        let fc = f(c);
+        if fc == 0.0 {
+            return Some(c);
+        }
+        if fc.signum() == fb.signum() {
+            b = c;
+            fb = fc;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Some(0.5 * (a + b))
+}
+
+/// The sign change of `f` nearest `w`: brackets `w(1 ± δ)` widened tenfold from `1e-9` up to
+/// `limit` (relative).
+fn root_near(mut f: impl FnMut(f64) -> f64, w: f64, limit: f64) -> Option<f64> {
+    let mut d = 1e-9;
+    while d <= limit {
+        if let Some(r) = illinois(&mut f, w * (1.0 - d), w * (1.0 + d)) {
+            return Some(r);
+        }
+        d *= 10.0;
+    }
+    None
+}
+
+/// Largest `Σ β₁l` over the part's transfer paths at `ω`: the condensed products hold
+/// entries of order `cosh Σβl`.
+fn path_growth(p: &PartSolver, omega: f64) -> f64 {
+    let c = &p.compiled;
+    c.equations
+        .paths
+        .iter()
+        .map(|path| {
+            path.iter()
+                .map(|f| match &c.part.components[f.component].kind {
+                    ComponentKind::Piece { segments, .. } => segments
+                        .iter()
+                        .map(|s| {
+                            let sa = s.axial_force() / s.ei();
+                            let k4 = s.mass_per_length() * omega * omega / s.ei();
+                            (0.5 * (sa + (sa * sa + 4.0 * k4).sqrt())).sqrt() * s.length()
+                        })
+                        .sum::<f64>(),
+                    _ => 0.0,
+                })
+                .sum::<f64>()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The sign noise of `f` about the root `w`: the largest `d` of the grid `10^{−14}, 10^{−13.5},
+/// …, limit` at which the sign of `f(w(1 ± d))` differs from its sign at `w(1 ± limit)` on the
+/// same side (`0` if none): every sign change of `f` within `w(1 ± d)` is as good a root as any.
+fn noise_radius(mut f: impl FnMut(f64) -> f64, w: f64, limit: f64) -> f64 {
+    let mut worst = 0.0_f64;
+    for side in [-1.0, 1.0] {
+        let far = f(w * (1.0 + side * limit)).signum();
+        let mut d = 1e-14;
+        while d < limit {
+            if f(w * (1.0 + side * d)).signum() != far {
+                worst = worst.max(d);
+            }
+            d *= 10f64.sqrt();
+        }
+    }
+    worst
+}
+
+/// The reference roots of modes 3 to `n`, each bracketed from `guesses` (independent
+/// estimates: the FE oracle's), polished to adjacent floats; and the determinant evaluations.
+fn reference_roots(model: &ValidModel, guesses: &[f64], n: usize) -> (Vec<f64>, usize) {
+    let mut out = vec![0.0; n];
+    let mut evaluations = 0;
+    for k in 2..n {
+        let w = guesses[k];
+        let mut r = Reference::new(model, 1.02 * w);
+        out[k] = root_near(
+            |x| {
+                let d = r.det(x);
+                d.sign * d.mantissa.to_f64()
+            },
+            w,
+            1e-5,
+        )
+        .and_then(|x| r.root_in(x * (1.0 - 1e-12), x * (1.0 + 1e-12)))
+        .unwrap_or_else(|| panic!("mode {}: no sign change of the reference near {w}", k + 1));
+        evaluations += r.evaluations;
+    }
+    (out, evaluations)
+}
+
+struct Row {
+    mode: usize,
+    reference: f64,
+    growth: f64,
+    stacked_used: bool,
+    condensed: Option<f64>,
+    stacked: Option<f64>,
+    noise_condensed: f64,
+    noise_stacked: f64,
+    estimate_condensed: f64,
+    estimate_stacked: f64,
+    fe: f64,
+    fe_error: f64,
+}
+
+#[test]
+fn booster_high_modes_against_double_double() {
+    let model = booster();
+    // FE oracle: 0.25 m elements and their halves, Richardson.
+    let t = Instant::now();
+    let fe = frequencies_with_error(
+        &fe_model(&model),
+        &FeOptions {
+            mesh: Mesh::MaxElementLength(0.25),
+            modes: Modes::Lowest(MODES + 2),
+        },
+    )
+    .unwrap();
+    let t_fe = t.elapsed().as_secs_f64();
+    assert_eq!(fe.zero_modes, 2);
+    // Reference roots, bracketed from the FE frequencies.
+    let t = Instant::now();
+    let fe_omegas: Vec<f64> = fe.modes.iter().map(|m| m.omega).collect();
+    let (reference, evaluations) = reference_roots(&model, &fe_omegas, MODES);
+    let t_ref = t.elapsed().as_secs_f64();
+    // The reference does not depend on its sub-piece design: twice the design frequency
+    // (sub-pieces √2 shorter) moves modes 40 and 50 by at most two ulps.
+    for k in [39, 49] {
+        let w = reference[k];
+        let mut finer = Reference::new(&model, 2.0 * w);
+        let again = finer
+            .root_in(w * (1.0 - 1e-13), w * (1.0 + 1e-13))
+            .expect("a sign change");
+        assert!(
+            (again - w).abs() <= 4.0 * f64::EPSILON * w,
+            "mode {}: {again} vs {w}",
+            k + 1
+        );
+    }
+    for k in 2..MODES {
+        assert!(reference[k] > reference[k - 1], "reference roots ascend");
+        let diff = (fe.modes[k].omega - reference[k]).abs();
+        assert!(
+            diff <= 3.0 * fe.modes[k].error,
+            "mode {}: FE {} ± {} vs reference {}",
+            k + 1,
+            fe.modes[k].omega,
+            fe.modes[k].error,
+            reference[k]
+        );
+    }
+    // The solver's characteristic functions.
+    let t = Instant::now();
+    let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
+    let p = &mut solver.parts[0];
+    p.design_for(1.05 * reference[MODES - 1]);
+    let mut rows = Vec::new();
+    for k in 2..MODES {
+        let w = reference[k];
+        // What a search finds from a wide bracket (a third of the gap to the neighbours each
+        // side), and how wide the band of sign noise about the root is.
+        let gap = (w - reference[k - 1]).min(if k + 1 < MODES {
+            reference[k + 1] - w
+        } else {
+            w - reference[k - 1]
+        });
+        let g = (0.3 * gap / w).min(1e-3);
+        let condensed = illinois(|x| p.det_condensed(x).value(), w * (1.0 - g), w * (1.0 + g));
+        let stacked = illinois(|x| p.det_stacked(x).value(), w * (1.0 - g), w * (1.0 + g));
+        let noise_condensed = noise_radius(|x| p.det_condensed(x).phase, w, g);
+        let noise_stacked = noise_radius(|x| p.det_stacked(x).phase, w, g);
+        // root_error evaluates the hybrid Δ: below the switch it is the condensed one.
+        let stacked_used = p.uses_stacked(w);
+        let estimate = |p: &mut PartSolver, x: Option<f64>| x.map(|x| p.root_error(x, 1)).unwrap_or(f64::NAN);
+        let (estimate_condensed, estimate_stacked) = if stacked_used {
+            (f64::NAN, estimate(p, stacked))
+        } else {
+            (estimate(p, condensed), f64::NAN)
+        };
+        rows.push(Row {
+            mode: k + 1,
+            reference: w,
+            growth: path_growth(p, w),
+            stacked_used,
+            condensed,
+            stacked,
+            noise_condensed,
+            noise_stacked,
+            estimate_condensed,
+            estimate_stacked,
+            fe: fe.modes[k].omega,
+            fe_error: fe.modes[k].error,
+        });
+    }
+    let t_tmm = t.elapsed().as_secs_f64();
+    // The search itself, lowest 20.
+    let t = Instant::now();
+    let sp = solver.solve(Target::Lowest(20)).unwrap();
+    let t_solve = t.elapsed().as_secs_f64();
+    println!(
+        "FE {t_fe:.2} s, reference {t_ref:.2} s ({evaluations} double-double determinants), \
+         f64 characteristic functions {t_tmm:.2} s, solve(Lowest(20)) {t_solve:.2} s"
+    );
+    let rel = |x: Option<f64>, w: f64| {
+        x.map(|x| format!("{:8.1e}", (x - w).abs() / w))
+            .unwrap_or("    lost".into())
+    };
+    let est = |e: f64, w: f64| {
+        if e.is_nan() {
+            "       -".to_string()
+        } else {
+            format!("{:8.1e}", e / w)
+        }
+    };
+    println!(
+        "| mode | ω reference (rad/s) | Σβl | hybrid uses | condensed: root | noise | est. | stacked: root | noise | est. | FE | FE est. |"
+    );
+    println!("|---:|---:|---:|:---|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for r in &rows {
+        let hybrid = if r.stacked_used { r.stacked } else { r.condensed };
+        let _ = hybrid;
+        println!(
+            "| {} | {:.10} | {:.1} | {} | {} | {:8.1e} | {} | {} | {:8.1e} | {} | {:8.1e} | {:8.1e} |",
+            r.mode,
+            r.reference,
+            r.growth,
+            if r.stacked_used { "stacked" } else { "condensed" },
+            rel(r.condensed, r.reference),
+            r.noise_condensed,
+            est(r.estimate_condensed, r.reference),
+            rel(r.stacked, r.reference),
+            r.noise_stacked,
+            est(r.estimate_stacked, r.reference),
+            (r.fe - r.reference).abs() / r.reference,
+            r.fe_error / r.reference,
+        );
+    }
+    let err = |x: Option<f64>, w: f64| x.map(|x| (x - w).abs() / w).unwrap_or(f64::INFINITY);
+    let first_above = |f: &dyn Fn(&Row) -> f64| rows.iter().find(|r| f(r) > 1e-8).map(|r| r.mode);
+    let hybrid_err = |r: &Row| err(if r.stacked_used { r.stacked } else { r.condensed }, r.reference);
+    println!(
+        "first mode above 1e-8: hybrid {:?}, condensed {:?}, stacked {:?}",
+        first_above(&hybrid_err),
+        first_above(&|r: &Row| err(r.condensed, r.reference)),
+        first_above(&|r: &Row| err(r.stacked, r.reference)),
+    );
+    for r in &rows {
+        // The hybrid: what a search finds, and the band of sign noise, within 1e-8 up to mode
+        // 39 and 3e-8 up to 50 (measured: ≤ 3e-9 up to 39, ≤ 8e-9 up to 50, at this design).
+        let bound = if r.mode <= 39 { 1e-8 } else { 3e-8 };
+        let noise = if r.stacked_used {
+            r.noise_stacked
+        } else {
+            r.noise_condensed
+        };
+        assert!(
+            hybrid_err(r) <= bound,
+            "mode {}: hybrid error {:e}",
+            r.mode,
+            hybrid_err(r)
+        );
+        assert!(noise <= bound, "mode {}: hybrid noise {noise:e}", r.mode);
+        // The condensed Ū_all alone: 1e-8 up to mode 19 (measured: up to 22).
+        if r.mode <= 19 {
+            let e = err(r.condensed, r.reference).max(r.noise_condensed);
+            assert!(e <= 1e-8, "mode {}: condensed error {e:e}", r.mode);
+        }
+        // The estimate of the function the search uses must cover its actual error.
+        let (x, e) = if r.stacked_used {
+            (r.stacked, r.estimate_stacked)
+        } else {
+            (r.condensed, r.estimate_condensed)
+        };
+        if let Some(x) = x {
+            let actual = (x - r.reference).abs();
+            assert!(
+                actual <= 3.0 * e + 1e-12 * r.reference,
+                "mode {}: actual error {actual:e} but estimate {e:e}",
+                r.mode
+            );
+        }
+    }
+    for m in sp.modes.iter().filter(|m| !m.rigid_body) {
+        let w = reference[m.index - 1];
+        assert!(
+            (m.omega - w).abs() <= 3.0 * m.error + 1e-12 * w,
+            "solve: mode {}: {} ± {} vs reference {w}",
+            m.index,
+            m.omega,
+            m.error
+        );
+        assert!(
+            (m.omega - w).abs() <= 1e-9 * w,
+            "solve: mode {} error above 1e-9",
+            m.index
+        );
+    }
+}
+
+/// LU with partial pivoting in `f64` on nonzeros only; the sign of the determinant.
+fn lu_sign(mut a: nalgebra::DMatrix<f64>) -> f64 {
+    let n = a.nrows();
+    let mut sign = 1.0;
+    let mut cols = Vec::new();
+    for k in 0..n {
+        let mut p = k;
+        for i in k + 1..n {
+            if a[(i, k)].abs() > a[(p, k)].abs() {
+                p = i;
+            }
+        }
+        if a[(p, k)] == 0.0 {
+            return 0.0;
+        }
+        if p != k {
+            a.swap_rows(p, k);
+            sign = -sign;
+        }
+        let pivot = a[(k, k)];
+        if pivot < 0.0 {
+            sign = -sign;
+        }
+        cols.clear();
+        cols.extend((k + 1..n).filter(|&j| a[(k, j)] != 0.0));
+        for i in k + 1..n {
+            let l = a[(i, k)] / pivot;
+            if l != 0.0 {
+                for &j in &cols {
+                    let v = a[(k, j)];
+                    a[(i, j)] -= l * v;
+                }
+            }
+        }
+    }
+    sign
+}
+
+/// Rows, then columns, divided by their 2-norms.
+fn rows_then_columns(u: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
+    let mut a = u.clone();
+    for i in 0..a.nrows() {
+        let n = a.row(i).norm();
+        if n > 0.0 {
+            a.row_mut(i).unscale_mut(n);
+        }
+    }
+    for j in 0..a.ncols() {
+        let n = a.column(j).norm();
+        if n > 0.0 {
+            a.column_mut(j).unscale_mut(n);
+        }
+    }
+    a
+}
+
+/// Where the stacked determinant's noise comes from. At the booster's modes 40 and 50 the
+/// stacked matrix as assembled in `f64` has its root where the reference has it (the same
+/// matrix factorised in double-double was checked to agree to 1e-10 while writing this test),
+/// and its LU shows no element growth; what costs the digits is the order of equilibration.
+/// The solver's `DetWorkspace` divides the columns by their 2-norms, then the rows: the sign of
+/// `Δ` is noise within ~1e-9 to 1e-8 of the root. Rows first, then columns, with the same
+/// partial-pivoting LU: no sign error down to 1e-13.
+#[test]
+fn stacked_noise_comes_from_the_equilibration_order() {
+    let model = booster();
+    let fe = frequencies_with_error(
+        &fe_model(&model),
+        &FeOptions {
+            mesh: Mesh::MaxElementLength(0.25),
+            modes: Modes::Lowest(MODES + 2),
+        },
+    )
+    .unwrap();
+    let guesses: Vec<f64> = fe.modes.iter().map(|m| m.omega).collect();
+    let (reference, _) = reference_roots(&model, &guesses, MODES);
+    let mut solver = Solver::new(model, &AnalysisOptions::default()).unwrap();
+    let p = &mut solver.parts[0];
+    p.design_for(1.05 * reference[MODES - 1]);
+    for mode in [40, 50] {
+        let w = reference[mode - 1];
+        let far = 3e-6;
+        let mut worst = [0.0_f64; 2];
+        for side in [-1.0, 1.0] {
+            let signs = |p: &mut PartSolver, x: f64| {
+                let u = p.stacked_matrix(x);
+                let mut ws = DetWorkspace::new(u.nrows());
+                let solver_order = lu_sign(ws.equilibrate(&u).clone());
+                [solver_order, lu_sign(rows_then_columns(&u))]
+            };
+            let reference_signs = signs(p, w * (1.0 + side * far));
+            let mut d = 1e-13;
+            while d < far {
+                let s = signs(p, w * (1.0 + side * d));
+                for k in 0..2 {
+                    if s[k] != reference_signs[k] {
+                        worst[k] = worst[k].max(d);
+                    }
+                }
+                d *= 10.0;
+            }
+        }
+        println!(
+            "mode {mode}: sign noise about the root: columns then rows (the solver) {:.0e}, rows then columns {:.0e}",
+            worst[0], worst[1]
+        );
+        assert!(
+            worst[1] <= 1e-12,
+            "mode {mode}: rows then columns: noise {:e}",
+            worst[1]
+        );
+    }
+}
+
+/// Bug: the booster's frequencies up to 1620 rad/s (its lowest 40 modes) are refused with
+/// `ContourUnresolved { at: 2.61e6 }` (ω² of mode 40, 1615.585 rad/s). Near mode 40 the hybrid
+/// `Δ` has a band of sign noise about 1e-8 wide (the equilibration order, above); Brent
+/// converges to different points of that band in the first scan and in the refinement scans
+/// (1615.5851000, 1615.5851250, 1615.5851291 against the reference 1615.5851192), the search
+/// keeps them as three roots (it merges roots only within 1e-9·ω, while
+/// `PartSolver::root_error` estimates 2.3e-5 rad/s = 1.4e-8·ω for this one), and the counting
+/// box's edge between two of them runs through the noise band, where the phase cannot be
+/// tracked. `Target::Lowest(40)` and `Lowest(50)` fail the same way after about a minute.
+#[test]
+#[ignore = "bug: booster modes ≥ 40 refused (ContourUnresolved): noise-band duplicates of mode 40 kept as distinct roots"]
+fn booster_lowest_forty_modes() {
+    let model = booster();
+    let fe = frequencies_with_error(
+        &fe_model(&model),
+        &FeOptions {
+            mesh: Mesh::MaxElementLength(0.25),
+            modes: Modes::Lowest(42),
+        },
+    )
+    .unwrap();
+    let guesses: Vec<f64> = fe.modes.iter().map(|m| m.omega).collect();
+    let (reference, _) = reference_roots(&model, &guesses, 40);
+    let mut solver = Solver::new(model, &AnalysisOptions::default()).unwrap();
+    let sp = solver.solve(Target::UpTo(1620.0)).unwrap();
+    assert_eq!(sp.modes.len(), 40);
+    for m in sp.modes.iter().filter(|m| !m.rigid_body) {
+        let w = reference[m.index - 1];
+        assert!(
+            (m.omega - w).abs() <= 3.0 * m.error + 1e-12 * w,
+            "mode {}: {} vs {w}",
+            m.index,
+            m.omega
+        );
+    }
+}
