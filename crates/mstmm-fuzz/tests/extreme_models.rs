@@ -389,8 +389,9 @@ fn thousand_equal_segments_pinned_pinned() {
 /// the switch). The counting box around it holds exactly one true root, so nothing notices.
 /// (Before commit 9b125a1 a beam of 1,000 equal segments showed the same; grouping short
 /// segments into sub-pieces hid it there, but not for point components.)
+/// Regression: fixed by scanning on the sign (phase) and the logarithm of `Δ_scaled` and by
+/// rescaling it by its bracket's larger end before Brent's method.
 #[test]
-#[ignore = "bug: silent wrong frequency — Δ_scaled underflows to ±0 for large stacked matrices and the scan takes f == 0 for a root"]
 fn massless_points_leave_the_spectrum_unchanged() {
     let masses: Vec<String> = (0..300)
         .map(|i| {

@@ -266,12 +266,12 @@ impl PartSolver {
         self.det(omega).value()
     }
 
-    /// The coarse `Δ` of the scan grid, with an error where it is not a finite number
-    /// (overflow of the transfer matrices far beyond the useful range).
-    fn f_checked(&mut self, omega: f64) -> Result<f64, SolveError> {
-        let v = self.det_coarse(omega).value();
-        if v.is_finite() {
-            Ok(v)
+    /// The coarse `Δ` of the scan grid, with an error where it is not a number (overflow of
+    /// the transfer matrices far beyond the useful range).
+    fn det_coarse_checked(&mut self, omega: f64) -> Result<ScaledDet<f64>, SolveError> {
+        let d = self.det_coarse(omega);
+        if d.phase.is_finite() && !d.log_abs.is_nan() && d.log_abs != f64::INFINITY {
+            Ok(d)
         } else {
             Err(SolveError::NotFinite {
                 part: self.index,
@@ -406,12 +406,14 @@ impl PartSolver {
     /// (`lo > 0`), refined by Brent to a relative `1e-13`.
     fn scan(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
         self.design_for(hi);
+        // Signs, not values: `|Δ_scaled|` of a large stacked matrix can be far below the
+        // smallest f64 (its logarithm is kept), so only an exactly singular LU is a root.
         let mut xa = lo;
-        let mut fa = self.f_checked(xa)?;
+        let mut da = self.det_coarse_checked(xa)?;
         for i in 1..=n {
             let xb = lo + (hi - lo) * i as f64 / n as f64;
-            let fb = self.f_checked(xb)?;
-            if fa == 0.0 {
+            let db = self.det_coarse_checked(xb)?;
+            if da.log_abs == f64::NEG_INFINITY {
                 push_root(
                     roots,
                     Root {
@@ -421,17 +423,20 @@ impl PartSolver {
                         error: 0.0,
                     },
                 );
-            } else if fa.signum() != fb.signum() && fb != 0.0 {
+            } else if da.phase != db.phase && db.log_abs != f64::NEG_INFINITY {
                 // Refine with the precise Δ; a sign change the precise Δ does not confirm was
                 // rounding noise of the coarse one near a root (the count catches the rest).
-                let (pa, pb) = (self.f(xa), self.f(xb));
-                if pa.signum() == pb.signum() && pa != 0.0 && pb != 0.0 {
+                let (pa, pb) = (self.det(xa), self.det(xb));
+                if pa.phase == pb.phase {
                     xa = xb;
-                    fa = fb;
+                    da = db;
                     continue;
                 }
+                // Brent on Δ rescaled by its larger end value, so that it does not underflow.
+                let reference = pa.log_abs.max(pb.log_abs);
+                let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
                 let tol = 1e-13 * xb;
-                let (r, _) = brent_root(|w| self.f(w), xa, xb, pa, pb, tol)?;
+                let (r, _) = brent_root(|w| value(self.det(w)), xa, xb, value(pa), value(pb), tol)?;
                 push_root(
                     roots,
                     Root {
@@ -443,7 +448,7 @@ impl PartSolver {
                 );
             }
             xa = xb;
-            fa = fb;
+            da = db;
         }
         Ok(())
     }
@@ -637,13 +642,17 @@ impl PartSolver {
     /// square root of the spread over the curvature). Its floor is `4ε·ω`.
     pub fn root_error(&mut self, omega: f64, multiplicity: usize) -> f64 {
         let h = 1e-5 * omega;
-        let (fp, f0, fm) = (self.f(omega + h), self.f(omega), self.f(omega - h));
+        let (dp, d0, dm) = (self.det(omega + h), self.det(omega), self.det(omega - h));
+        // Values rescaled by the larger of the ±h ends, so that nothing underflows.
+        let reference = dp.log_abs.max(dm.log_abs);
+        let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
+        let (fp, f0, fm) = (value(dp), value(d0), value(dm));
         let slope = (fp - fm) / (2.0 * h);
         let curvature = (fp + fm - 2.0 * f0) / (2.0 * h * h);
         let pts: Vec<(f64, f64)> = (-3..=3)
             .map(|k| {
                 let w = omega * (1.0 + k as f64 * 1e-9);
-                (w - omega, self.f(w))
+                (w - omega, value(self.det(w)))
             })
             .collect();
         let floor = 4.0 * f64::EPSILON * omega;
