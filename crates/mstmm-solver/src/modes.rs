@@ -136,9 +136,8 @@ fn shape_from(
 ) -> ModeShape {
     let part = solver.compiled.part.clone();
     let n_conn = solver.stacked_connections();
-    // Element matrices at ω (the evaluator keeps them after an evaluation).
+    // The reduced column map (static: no evaluation needed).
     let ev = solver.evaluator();
-    ev.evaluate(omega * omega, Stage::Reduced);
     // Boundary states: the boundary unknowns follow the connection unknowns.
     let mut bstate: Vec<Vector4<f64>> = Vec::new();
     for (b, bd) in part.boundaries.iter().enumerate() {

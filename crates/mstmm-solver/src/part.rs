@@ -300,7 +300,7 @@ impl PartSolver {
         self.real.evaluate(omega * omega, Stage::Reduced).clone()
     }
 
-    /// The real evaluator (for mode-shape recovery after an evaluation).
+    /// The condensed real evaluator (its reduced column map gives the boundary unknowns' order).
     pub fn evaluator(&mut self) -> &mut Evaluator<f64> {
         &mut self.real
     }
