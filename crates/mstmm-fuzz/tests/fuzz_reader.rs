@@ -4,9 +4,8 @@
 //! `catch_unwind` on a watched worker thread: `Model::from_json` must return `Ok` or a typed
 //! `TopologyError` with a non-empty message, never panic, never take longer than 10 s. Every
 //! model it accepts is then analysed and compiled (again `Ok` or a typed error), and written
-//! back to JSON and read again, which must give the same model up to one ulp per number
-//! (serde_json's default float parsing is not correctly rounded: see `numbers_round_trip`,
-//! ignored as a bug).
+//! back to JSON and read again, which must give exactly the same model (every number
+//! bit for bit: see `numbers_round_trip`).
 
 use mstmm_compiler::compile;
 use mstmm_fuzz::mutate;
@@ -22,13 +21,13 @@ fn variant<T: std::fmt::Debug>(e: &T) -> String {
         .to_string()
 }
 
-/// Equal, numbers within 2.5 ulps.
+/// Equal, numbers bit for bit.
 fn close(a: &serde_json::Value, b: &serde_json::Value) -> bool {
     use serde_json::Value::*;
     match (a, b) {
         (Number(x), Number(y)) => {
             let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
-            x == y || (x - y).abs() <= 2.5 * f64::EPSILON * x.abs().max(y.abs())
+            x.to_bits() == y.to_bits()
         }
         (Array(x), Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(p, q)| close(p, q)),
         (Object(x), Object(y)) => x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| close(v, w))),
@@ -131,14 +130,12 @@ fn mutated_model_files_never_panic() {
     assert!(stats.outcomes.iter().any(|(k, _)| k.ends_with("compiled")), "{stats}");
 }
 
-/// Bug (minor): numbers are not read correctly rounded. serde_json's default float parser is
-/// "best effort": a shortest round-trip decimal of 17 significant digits, as any JSON writer
-/// (serde_json itself, the CLI's `--json`) prints it, is read one ulp off for about a quarter
-/// of all doubles; 0.012396351704256655 reads as 0.012396351704256656. A model written back
-/// and read again is then not the same model (the effect on frequencies is ~1e-16 relative).
-/// Fix: the `float_roundtrip` feature of serde_json in the workspace dependency.
+/// Numbers are read correctly rounded. serde_json's default float parser is "best effort": a
+/// shortest round-trip decimal of 17 significant digits, as any JSON writer (serde_json itself,
+/// the CLI's `--json`) prints it, was read one ulp off for about a quarter of all doubles
+/// (0.012396351704256655 read as 0.012396351704256656), so a model written back and read again
+/// was not the same model. The workspace enables serde_json's `float_roundtrip` feature.
 #[test]
-#[ignore = "bug (minor): serde_json's default float parsing is not correctly rounded; model numbers do not round-trip"]
 fn numbers_round_trip() {
     let text = r#"{"beams": [{"name": "b", "start": "free", "end": "free",
         "segments": [{"length": 0.012396351704256655, "EI": 1.0, "mass_per_length": 1.0}]}]}"#;
@@ -147,4 +144,21 @@ fn numbers_round_trip() {
         m.spec.beams[0].segments[0].length,
         "0.012396351704256655".parse::<f64>().unwrap()
     );
+    // Seeded random doubles over the whole positive range, written shortest-round-trip (Rust's
+    // `{:?}`, the same digits serde_json writes) and read back through the model reader.
+    let mut rng = fastrand::Rng::with_seed(7);
+    for _ in 0..20_000 {
+        let x = loop {
+            let x = f64::from_bits(rng.u64(0x0010_0000_0000_0000..0x7ff0_0000_0000_0000));
+            if x.is_finite() && x > 0.0 {
+                break x;
+            }
+        };
+        let text = format!(
+            r#"{{"beams": [{{"name": "b", "start": "free", "end": "free",
+            "segments": [{{"length": {x:?}, "EI": 1.0, "mass_per_length": 1.0}}]}}]}}"#
+        );
+        let m = Model::from_json(&text).unwrap();
+        assert_eq!(m.spec.beams[0].segments[0].length.to_bits(), x.to_bits(), "{x:?}");
+    }
 }
