@@ -99,15 +99,15 @@ fn spring_to_beam_stiffness_ratios_ground_springs() {
     }
 }
 
-/// Bug: a beam on two soft ground springs (`K·L³/EI` = 1e-3, 1e-6) is refused with
-/// `Incomplete` and the hint "a root may lie at ω² < 0: static instability under the axial
-/// forces?" — the model has no axial force; its two lowest modes (bounce `√(2K/(m̄L))` and
-/// rocking `√(24K/(m̄L³))`, here 0.2795 and 0.2421 rad/s at 1e-3) lie below the first scan and
-/// are not found by the refinement. Stiff ground springs (1e9, 1e12: the beam is nearly
-/// pinned at both points) are refused with `ContourUnresolved` ("contour through a root?").
-/// The FE oracle solves all four (PerPiece(16): errors below 1e-5 relative).
+/// A beam on two soft ground springs (`K·L³/EI` = 1e-3, 1e-6) and on two stiff ones (1e9,
+/// 1e12: the beam is nearly pinned at both points). Formerly refused: the two lowest modes of
+/// the soft case (bounce `√(2K/(m̄L))` and rocking `√(24K/(m̄L³))`, 0.2795 and 0.2421 rad/s at
+/// 1e-3) lay below the first scan and the refinement's uniform grid (the box reaching ω = 0 is
+/// now refined on a geometric grid); the stiff case's condensed Δ was rounding noise (two
+/// springs of κ = 1e9 in one transfer product: the growth estimate now counts `ln(1 + κ)` per
+/// point element and switches to the stacked matrix). Soft: the rigid-body closed forms to
+/// `10·K L³/EI` (their first-order correction); stiff: the FE oracle (PerPiece(16)).
 #[test]
-#[ignore = "bug: soft (K·L³/EI ≤ 1e-3) and stiff (≥ 1e9) ground springs are refused (Incomplete with a misleading ω² < 0 hint; ContourUnresolved)"]
 fn soft_and_stiff_ground_springs_are_solved() {
     for ratio in [1e-3, 1e-6, 1e9, 1e12] {
         let m = model(&beam_on_ground_springs(ratio));
@@ -409,14 +409,14 @@ fn massless_points_leave_the_spectrum_unchanged() {
     assert_free_free("300 massless points", &json, 3);
 }
 
-/// Bug: a pinned–pinned beam under strong tension, `S L²/EI = 4·10⁶` (a taut, string-like
-/// beam: `ω_n ≈ (nπ/L)√(S/m̄)`, here 0.0918·n rad/s for L = 1000 m), is refused after ~12 s:
-/// "the argument principle counts 0 root(s) in ω ∈ [0, 1.8e-5] but the search found 1". The
-/// same beam at `S L²/EI = 4·10⁴` solves (in ~1.4 s). The frequency scale of the first scan,
-/// `22.4·√(EI/(m̄L⁴))`, ignores the axial force; the search starts 300 times below the first
-/// mode here and accepts a spurious root near 0.
+/// A pinned–pinned beam under strong tension, `S L²/EI = 4·10⁶` (a taut, string-like beam:
+/// `ω_n ≈ (nπ/L)√(S/m̄)`, here 0.0918·n rad/s for L = 1000 m), against the closed form
+/// `ω_n = (nπ/L)²√(EI/m̄)√(1 + S L²/(n²π²EI))`. Formerly refused ("counts 0 root(s) in
+/// ω ∈ [0, 1.8e-5] but the search found 1"): the frequency scale of the first scan ignored the
+/// axial force, so the search started 300 times below the first mode and accepted a spurious
+/// root there. The scale now includes the string term `(π/L)√(S/m̄)`. (Solved in ~3 s: the
+/// boundary layers `e^{L√(S/EI)} = e^{2000}` need a 640-unknown stacked matrix.)
 #[test]
-#[ignore = "bug: a taut beam (S·L²/EI = 4e6) is refused after ~12 s (spurious root near ω = 0)"]
 fn taut_beam() {
     let (l, ei, m, s) = (1000.0_f64, 166.67_f64, 0.78_f64, 666.68_f64);
     let json = format!(

@@ -6,7 +6,7 @@ use crate::brent::{brent_min, brent_root};
 use crate::det::{DetWorkspace, ScaledDet};
 use crate::error::SolveError;
 use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
-use mstmm_elements::Complex;
+use mstmm_elements::{Complex, PointElement};
 use mstmm_topology::ComponentKind;
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
@@ -21,6 +21,29 @@ pub const COARSE_GROWTH: f64 = 30.0;
 
 /// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
 pub const NULLITY_TOLERANCE: f64 = 1e-9;
+
+/// The growth of one path's condensed transfer product at `|ω|`: `ln` of how far its entries
+/// can exceed the result they cancel to, `wave·√ω + static + Σ ln(1 + mass·ω²)`.
+///
+/// The beams give `Σβl` (`βl = l·(m̄ω²/EI)^{1/4}`, the `cosh βl` of their exponentials) and
+/// `Σ l·√(|S|/EI)` (the axial force); each point element and spring gives `ln(1 + κ)` with its
+/// dimensionless stiffness against the beam's bending stiffness `EI/L³` (a stiff ground spring
+/// or a heavy mass puts `κ·Y` into `Q`, which the next beam turns back into `κ·Y`; a soft
+/// spring between beams puts `Q/K` into `Y`).
+#[derive(Debug, Clone, Default)]
+struct PathGrowth {
+    wave: f64,
+    static_: f64,
+    /// `m·L³/EI + J·L/EI` of the lumped masses on the path.
+    masses: Vec<f64>,
+}
+
+impl PathGrowth {
+    fn at(&self, omega_abs: f64) -> f64 {
+        let w2 = omega_abs * omega_abs;
+        self.wave * omega_abs.sqrt() + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
+    }
+}
 
 /// A root of one part: `ω` with its multiplicity.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,15 +96,14 @@ pub struct PartSolver {
     det_stacked_complex: DetWorkspace<Complex<f64>>,
     /// `(−1)^n_conn`: `det(stacked) = stacked_sign · det(Ū_all)`.
     stacked_sign: f64,
-    /// Growth of the transfer products: the largest `Σ l·(m̄/EI)^{1/4}` over the paths from the
-    /// tips to the root (`Σβl = growth·√ω`), and `Σ l·√(|S|/EI)` on that path.
-    growth: (f64, f64),
+    /// Growth of the condensed transfer products, per path from a tip to the root.
+    growth: Vec<PathGrowth>,
     /// Real `Δ` evaluations so far.
     pub real_evaluations: usize,
     /// Complex `Δ` evaluations so far.
     pub complex_evaluations: usize,
-    /// A frequency scale of the part (rad/s): the first free-free frequency of its softest
-    /// beam, used only to size the first scan.
+    /// A frequency scale of the part (rad/s): the first free–free frequency of its softest
+    /// beam (with the string term of a beam in tension), used only to size the first scan.
     pub omega_scale: f64,
 }
 
@@ -113,37 +135,78 @@ impl PartSolver {
         let stacked_complex = compiled.stacked_evaluator::<Complex<f64>>(0.0);
         let n_stacked = stacked_real.size();
         let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
-        let mut growth = (0.0_f64, 0.0_f64);
-        for path in &compiled.equations.paths {
-            let mut g = (0.0, 0.0);
-            for f in path {
-                if let ComponentKind::Piece { segments, .. } = &compiled.part.components[f.component].kind {
-                    for s in segments {
-                        g.0 += s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt();
-                        g.1 += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
-                    }
-                }
-            }
-            if g.0 + g.1 > growth.0 + growth.1 {
-                growth = g;
-            }
-        }
-        // Frequency scale: 22.37·sqrt(EI/(m L⁴)) of each piece's beam, smallest over beams.
-        let mut scale = f64::INFINITY;
+        // Beam lengths and the softest EI and heaviest m̄ of each beam in the part.
         let mut lengths: std::collections::BTreeMap<usize, (f64, f64, f64)> = Default::default();
+        // The smallest axial force of each beam (tension positive).
+        let mut tension: std::collections::BTreeMap<usize, f64> = Default::default();
         for c in &compiled.part.components {
             if let ComponentKind::Piece { beam, x1, segments, .. } = &c.kind {
                 let e = lengths.entry(*beam).or_insert((0.0, f64::INFINITY, 0.0));
+                let t = tension.entry(*beam).or_insert(f64::INFINITY);
                 e.0 = e.0.max(*x1);
                 for s in segments {
                     e.1 = e.1.min(s.ei());
                     e.2 = e.2.max(s.mass_per_length());
+                    *t = t.min(s.axial_force());
                 }
             }
         }
-        for (_, (l, ei, m)) in lengths {
+        // The stiffest beam bending scale EI/L³ of the part (for springs between beams).
+        let beam_stiffness = lengths
+            .values()
+            .filter(|(l, ..)| *l > 0.0)
+            .map(|(l, ei, _)| ei / l.powi(3))
+            .fold(0.0_f64, f64::max);
+        let growth = compiled
+            .equations
+            .paths
+            .iter()
+            .map(|path| {
+                let mut g = PathGrowth::default();
+                for f in path {
+                    match &compiled.part.components[f.component].kind {
+                        ComponentKind::Piece { segments, .. } => {
+                            for s in segments {
+                                g.wave += s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt();
+                                g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                            }
+                        }
+                        ComponentKind::Point { beam, element, .. } => {
+                            // A point element adds f·Y to Q and c·Θ to M; against the bending
+                            // stiffness of its beam, κ = |f|·L³/EI + |c|·L/EI.
+                            let (l, ei, _) = lengths.get(beam).copied().unwrap_or((1.0, 1.0, 0.0));
+                            let term = match *element {
+                                PointElement::GroundSpring { stiffness } => (stiffness * l.powi(3) / ei, 0.0),
+                                PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
+                                PointElement::LumpedMass { mass, rotary_inertia } => {
+                                    (0.0, mass * l.powi(3) / ei + rotary_inertia * l / ei)
+                                }
+                            };
+                            if term.1 > 0.0 {
+                                g.masses.push(term.1);
+                            } else {
+                                g.static_ += term.0.ln_1p();
+                            }
+                        }
+                        ComponentKind::Spring { element, .. } => {
+                            // A spring on the path adds Q/K to Y: κ = (EI/L³)/K.
+                            g.static_ += (beam_stiffness / element.stiffness()).ln_1p();
+                        }
+                        ComponentKind::Body { .. } => {}
+                    }
+                }
+                g
+            })
+            .collect();
+        // Frequency scale: the first free–free bending frequency 22.37·√(EI/(m̄L⁴)) of each
+        // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
+        // smallest over beams.
+        let mut scale = f64::INFINITY;
+        for (beam, (l, ei, m)) in lengths {
             if l > 0.0 && m > 0.0 {
-                scale = scale.min(22.37 * (ei / (m * l.powi(4))).sqrt());
+                let s = tension.get(&beam).copied().unwrap_or(0.0).max(0.0);
+                let bending = 22.37_f64.powi(2) * ei / (m * l.powi(4));
+                scale = scale.min((bending + PI * PI * s / (m * l * l)).sqrt());
             }
         }
         if !scale.is_finite() {
@@ -204,7 +267,7 @@ impl PartSolver {
 
     /// The largest growth `Σβl` of a condensed transfer product at `|ω|`.
     fn growth_at(&self, omega_abs: f64) -> f64 {
-        self.growth.0 * omega_abs.sqrt() + self.growth.1
+        self.growth.iter().map(|g| g.at(omega_abs)).fold(0.0, f64::max)
     }
 
     /// The scaled characteristic determinant at real `ω`: from the condensed `Ū_all` where it
@@ -405,13 +468,21 @@ impl PartSolver {
     /// Roots with a sign change of `Δ` on a uniform grid of `n` intervals over `[lo, hi]`
     /// (`lo > 0`), refined by Brent to a relative `1e-13`.
     fn scan(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
+        self.scan_grid(&uniform(lo, hi, n), roots)
+    }
+
+    /// Roots with a sign change of `Δ` between consecutive points of `grid` (ascending,
+    /// positive), refined by Brent to a relative `1e-13`.
+    fn scan_grid(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<(), SolveError> {
+        let (Some(&lo), Some(&hi)) = (grid.first(), grid.last()) else {
+            return Ok(());
+        };
         self.design_for(hi);
         // Signs, not values: `|Δ_scaled|` of a large stacked matrix can be far below the
         // smallest f64 (its logarithm is kept), so only an exactly singular LU is a root.
         let mut xa = lo;
         let mut da = self.det_coarse_checked(xa)?;
-        for i in 1..=n {
-            let xb = lo + (hi - lo) * i as f64 / n as f64;
+        for &xb in &grid[1..] {
             let db = self.det_coarse_checked(xb)?;
             if da.log_abs == f64::NEG_INFINITY {
                 push_root(
@@ -453,16 +524,15 @@ impl PartSolver {
         Ok(())
     }
 
-    /// Zooms into the local minima of `|Δ|` on a grid of `n` intervals over `[lo, hi]`: a pair
+    /// Zooms into the local minima of `|Δ|` on the grid `xs` (ascending): a pair
     /// of close roots shows as a dip of `|Δ|` between two grid points with no sign change, so
     /// each dip is rescanned on a 64-interval grid of its own (twice, nested); a dip that
     /// still shows no sign change is minimised (Brent) and accepted as a root of even
     /// multiplicity where `Ū` is singular there — its null-space dimension, at least 2, is
     /// the multiplicity.
-    fn zoom_minima(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
-        let xs: Vec<f64> = (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect();
+    fn zoom_minima(&mut self, xs: &[f64], roots: &mut Vec<Root>) -> Result<(), SolveError> {
         let vals: Vec<f64> = xs.iter().map(|&x| self.det_coarse(x).log_abs).collect();
-        for i in 1..n {
+        for i in 1..xs.len().saturating_sub(1) {
             if !(vals[i] <= vals[i - 1] && vals[i] <= vals[i + 1]) {
                 continue;
             }
@@ -607,7 +677,11 @@ impl PartSolver {
                 let (i, c, _) = bad.first().copied().unwrap_or((0, counted, found));
                 let lo_w = xs[i].max(0.0).sqrt();
                 let hi_w = xs[i + 1].max(0.0).sqrt();
-                let hint = if xs[i] < 0.0 && c > 0 {
+                let compressed = self.compiled.part.components.iter().any(|c| match &c.kind {
+                    ComponentKind::Piece { segments, .. } => segments.iter().any(|s| s.axial_force() < 0.0),
+                    _ => false,
+                });
+                let hint = if xs[i] < 0.0 && c > 0 && compressed {
                     " (a root may lie at ω² < 0: static instability under the axial forces?)".to_string()
                 } else {
                     " (complex roots, or roots closer than the precision of Δ)".to_string()
@@ -626,11 +700,21 @@ impl PartSolver {
                 if c <= expected as i64 {
                     continue;
                 }
-                let a = xs[i].max(0.0).sqrt().max(1e-9 * hi);
+                let a = xs[i].max(0.0).sqrt();
                 let b = xs[i + 1].max(0.0).sqrt();
                 let n = 16 << refinement.min(6);
-                self.scan(a, b, n, &mut roots)?;
-                self.zoom_minima(a, b, n, &mut roots)?;
+                let grid = if a > 0.0 {
+                    uniform(a, b, n)
+                } else {
+                    // The box reaching ω = 0: roots far below the part's frequency scale (a
+                    // structure on soft springs) need a geometric grid, down to 10⁻⁹ of `b`.
+                    let mut g = geometric(1e-9 * b, b / n as f64, 4 * n / 16 + 36);
+                    g.pop();
+                    g.extend(uniform(b / n as f64, b, n - 1).iter().copied());
+                    g
+                };
+                self.scan_grid(&grid, &mut roots)?;
+                self.zoom_minima(&grid, &mut roots)?;
             }
             refinement += 1;
         }
@@ -698,6 +782,17 @@ impl PartSolver {
             }
         }
     }
+}
+
+/// `n + 1` equally spaced points from `lo` to `hi`.
+fn uniform(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect()
+}
+
+/// `n + 1` geometrically spaced points from `lo` to `hi` (both positive).
+fn geometric(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let r = (hi / lo).ln();
+    (0..=n).map(|i| lo * (r * i as f64 / n as f64).exp()).collect()
 }
 
 fn total(roots: &[Root]) -> usize {
