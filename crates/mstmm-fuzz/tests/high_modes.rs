@@ -8,15 +8,15 @@
 //! stacked sub-divided matrix, and the default hybrid that switches between them), the
 //! solver's own error estimate (`PartSolver::root_error`), and the FE oracle's error and
 //! estimate. It checks: the reference within the FE's error estimate at every mode, and
-//! unchanged (two ulps) when its sub-pieces are made √2 shorter; the hybrid within 1e-8 of the
-//! reference up to mode 39 and 3e-8 up to mode 50, both for the root a search finds from a wide
+//! unchanged (two ulps) when its sub-pieces are made √2 shorter; the hybrid within 1e-12 of the
+//! reference up to mode 50, both for the root a search finds from a wide
 //! bracket and for the band of sign noise about it, and the condensed within 1e-8 up to mode 19
 //! (margins below the measured losses); the solver's error estimate honest
 //! (actual error ≤ 3 × estimate + 1e-12·ω) wherever the search uses that function; and the
 //! lowest 20 modes of `Solver::solve` against the reference. It prints the table that
 //! docs/theory.md, "Precision at high frequency (measured)", records. A second test shows where
-//! the stacked determinant's remaining noise comes from (the order of its equilibration), and
-//! an ignored one keeps the failure of the search at mode 40.
+//! the stacked determinant's former noise came from (the order of its equilibration), and a
+//! third solves the lowest 40 and 50 modes with the completeness check.
 
 use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
 use mstmm_fuzz::fe::fe_model;
@@ -313,9 +313,9 @@ fn booster_high_modes_against_double_double() {
         first_above(&|r: &Row| err(r.stacked, r.reference)),
     );
     for r in &rows {
-        // The hybrid: what a search finds, and the band of sign noise, within 1e-8 up to mode
-        // 39 and 3e-8 up to 50 (measured: ≤ 3e-9 up to 39, ≤ 8e-9 up to 50, at this design).
-        let bound = if r.mode <= 39 { 1e-8 } else { 3e-8 };
+        // The hybrid: what a search finds, and the band of sign noise, within 1e-12 up to mode
+        // 50 (measured: ≤ 2e-14 up to mode 6 (condensed), ≤ 7e-16 from 7 to 50 (stacked)).
+        let bound = 1e-12;
         let noise = if r.stacked_used {
             r.noise_stacked
         } else {
@@ -403,6 +403,24 @@ fn lu_sign(mut a: nalgebra::DMatrix<f64>) -> f64 {
     sign
 }
 
+/// Columns, then rows, divided by their 2-norms (the solver's former order).
+fn columns_then_rows(u: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
+    let mut a = u.clone();
+    for j in 0..a.ncols() {
+        let n = a.column(j).norm();
+        if n > 0.0 {
+            a.column_mut(j).unscale_mut(n);
+        }
+    }
+    for i in 0..a.nrows() {
+        let n = a.row(i).norm();
+        if n > 0.0 {
+            a.row_mut(i).unscale_mut(n);
+        }
+    }
+    a
+}
+
 /// Rows, then columns, divided by their 2-norms.
 fn rows_then_columns(u: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
     let mut a = u.clone();
@@ -421,13 +439,14 @@ fn rows_then_columns(u: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
     a
 }
 
-/// Where the stacked determinant's noise comes from. At the booster's modes 40 and 50 the
+/// Where the stacked determinant's noise came from. At the booster's modes 40 and 50 the
 /// stacked matrix as assembled in `f64` has its root where the reference has it (the same
 /// matrix factorised in double-double was checked to agree to 1e-10 while writing this test),
-/// and its LU shows no element growth; what costs the digits is the order of equilibration.
-/// The solver's `DetWorkspace` divides the columns by their 2-norms, then the rows: the sign of
-/// `Δ` is noise within ~1e-9 to 1e-8 of the root. Rows first, then columns, with the same
-/// partial-pivoting LU: no sign error down to 1e-13.
+/// and its LU shows no element growth; what cost the digits was the order of equilibration.
+/// Columns divided by their 2-norms first, then the rows (the solver's former order): the sign
+/// of `Δ` is noise within ~1e-9 to 1e-8 of the root. Rows first, then columns, with the same
+/// partial-pivoting LU: no sign error down to 1e-13. The solver's `DetWorkspace` now uses the
+/// second order; this test checks both the solver and the independent implementation here.
 #[test]
 fn stacked_noise_comes_from_the_equilibration_order() {
     let model = booster();
@@ -447,19 +466,23 @@ fn stacked_noise_comes_from_the_equilibration_order() {
     for mode in [40, 50] {
         let w = reference[mode - 1];
         let far = 3e-6;
-        let mut worst = [0.0_f64; 2];
+        let mut worst = [0.0_f64; 3];
         for side in [-1.0, 1.0] {
             let signs = |p: &mut PartSolver, x: f64| {
                 let u = p.stacked_matrix(x);
                 let mut ws = DetWorkspace::new(u.nrows());
                 let solver_order = lu_sign(ws.equilibrate(&u).clone());
-                [solver_order, lu_sign(rows_then_columns(&u))]
+                [
+                    solver_order,
+                    lu_sign(rows_then_columns(&u)),
+                    lu_sign(columns_then_rows(&u)),
+                ]
             };
             let reference_signs = signs(p, w * (1.0 + side * far));
             let mut d = 1e-13;
             while d < far {
                 let s = signs(p, w * (1.0 + side * d));
-                for k in 0..2 {
+                for k in 0..3 {
                     if s[k] != reference_signs[k] {
                         worst[k] = worst[k].max(d);
                     }
@@ -468,28 +491,21 @@ fn stacked_noise_comes_from_the_equilibration_order() {
             }
         }
         println!(
-            "mode {mode}: sign noise about the root: columns then rows (the solver) {:.0e}, rows then columns {:.0e}",
-            worst[0], worst[1]
+            "mode {mode}: sign noise about the root: the solver {:.0e}, rows then columns {:.0e}, columns then rows {:.0e}",
+            worst[0], worst[1], worst[2]
         );
-        assert!(
-            worst[1] <= 1e-12,
-            "mode {mode}: rows then columns: noise {:e}",
-            worst[1]
-        );
+        for (k, order) in [(0, "the solver"), (1, "rows then columns")] {
+            assert!(worst[k] <= 1e-12, "mode {mode}: {order}: noise {:e}", worst[k]);
+        }
     }
 }
 
-/// Bug: the booster's frequencies up to 1620 rad/s (its lowest 40 modes) are refused with
-/// `ContourUnresolved { at: 2.61e6 }` (ω² of mode 40, 1615.585 rad/s). Near mode 40 the hybrid
-/// `Δ` has a band of sign noise about 1e-8 wide (the equilibration order, above); Brent
-/// converges to different points of that band in the first scan and in the refinement scans
-/// (1615.5851000, 1615.5851250, 1615.5851291 against the reference 1615.5851192), the search
-/// keeps them as three roots (it merges roots only within 1e-9·ω, while
-/// `PartSolver::root_error` estimates 2.3e-5 rad/s = 1.4e-8·ω for this one), and the counting
-/// box's edge between two of them runs through the noise band, where the phase cannot be
-/// tracked. `Target::Lowest(40)` and `Lowest(50)` fail the same way after about a minute.
+/// The booster's frequencies up to 1620 rad/s (its lowest 40 modes) against the double-double
+/// reference, each within three times its own error estimate. Formerly refused with
+/// `ContourUnresolved { at: 2.61e6 }` (ω² of mode 40): the sign-noise band of the former
+/// equilibration order (above) gave Brent different points of it in different scans, kept as
+/// distinct roots, and the counting box's edge between two of them ran through the band.
 #[test]
-#[ignore = "bug: booster modes ≥ 40 refused (ContourUnresolved): noise-band duplicates of mode 40 kept as distinct roots"]
 fn booster_lowest_forty_modes() {
     let model = booster();
     let fe = frequencies_with_error(

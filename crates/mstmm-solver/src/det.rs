@@ -4,10 +4,15 @@
 use mstmm_elements::Scalar;
 use nalgebra::DMatrix;
 
-/// `Δ` as `phase · exp(log_abs)`, after dividing every column and then every row of `Ū` by
+/// `Δ` as `phase · exp(log_abs)`, after dividing every row and then every column of `Ū` by
 /// its 2-norm. The scaling factors are positive and continuous in `ω`, so the roots and the
-/// sign of `Δ` are unchanged, and by Hadamard's inequality `|Δ_scaled| ≤ 1`: no overflow at
-/// any frequency.
+/// sign of `Δ` are unchanged, and by Hadamard's inequality (the columns have unit norm)
+/// `|Δ_scaled| ≤ 1`: no overflow at any frequency.
+///
+/// The order matters for the partial-pivoting LU that follows: with columns first and rows
+/// last, the sign of the booster's stacked `Δ` is noise within ~1e-8 relative of its 40th and
+/// 50th roots; rows first, then columns, it is clean to 1e-13 (measured by
+/// `crates/mstmm-fuzz/tests/high_modes.rs`, `stacked_noise_comes_from_the_equilibration_order`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScaledDet<T> {
     /// `±1` for real `ω²`, a unit complex number for complex `ω²`; `0` if exactly singular.
@@ -45,26 +50,28 @@ impl<T: Scalar> DetWorkspace<T> {
     pub fn equilibrate(&mut self, u: &DMatrix<T>) -> &DMatrix<T> {
         let n = u.nrows();
         self.work.copy_from(u);
-        // Column-major storage: columns are contiguous. Scale the columns, accumulate the row
-        // norms in the same pass, then scale the rows: one square root per column and per row.
+        // Rows first, then columns (see [`ScaledDet`] for why this order). Column-major
+        // storage: accumulate the row norms in one pass, then scale each row and each column in
+        // a second pass over the contiguous columns.
         let data = self.work.as_mut_slice();
         self.row_norms.iter_mut().for_each(|r| *r = 0.0);
-        for col in data.chunks_exact_mut(n) {
-            let sq: f64 = col.iter().map(|v| v.modulus_squared()).sum();
-            if sq > 0.0 {
-                let inv = 1.0 / sq.sqrt();
-                for (v, r) in col.iter_mut().zip(self.row_norms.iter_mut()) {
-                    *v = v.scale(inv);
-                    *r += v.modulus_squared();
-                }
+        for col in data.chunks_exact(n) {
+            for (v, r) in col.iter().zip(self.row_norms.iter_mut()) {
+                *r += v.modulus_squared();
             }
         }
         for r in self.row_norms.iter_mut() {
             *r = if *r > 0.0 { 1.0 / r.sqrt() } else { 1.0 };
         }
         for col in data.chunks_exact_mut(n) {
+            let mut sq = 0.0;
             for (v, r) in col.iter_mut().zip(&self.row_norms) {
                 *v = v.scale(*r);
+                sq += v.modulus_squared();
+            }
+            if sq > 0.0 {
+                let inv = 1.0 / sq.sqrt();
+                col.iter_mut().for_each(|v| *v = v.scale(inv));
             }
         }
         &self.work

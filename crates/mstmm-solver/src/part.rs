@@ -673,6 +673,34 @@ impl PartSolver {
                 }
                 return Ok((out, check));
             }
+            // A first box that counts more than it holds may hold roots at ω² < 0 (static
+            // instability under compression): count its strictly negative part once, and refuse
+            // at once if it holds any — no refinement of the positive axis can find them.
+            if refinement == 1 && xs[0] < 0.0 && bad.first().is_some_and(|&(i, c, e)| i == 0 && c > e as i64) {
+                let negative = self.count_boxes(&[xs[0], 1e-6 * xs[0]], height)?;
+                let n_negative = negative[0].round() as i64;
+                if n_negative > 0 {
+                    return Err(SolveError::Incomplete {
+                        part: self.index,
+                        omega_lo: 0.0,
+                        omega_hi: xs[1].max(0.0).sqrt(),
+                        counted: counts[0].round() as i64,
+                        found: rigid + inc.first().map(|r| r.multiplicity).unwrap_or(0),
+                        hint: if n_negative <= counts[0].round() as i64 {
+                            format!(
+                                " ({n_negative} of them at ω² < 0, in [{:.6e}, 0) rad²/s²: static instability under the axial forces)",
+                                xs[0]
+                            )
+                        } else {
+                            format!(
+                                " (inconsistent counts: the part at ω² ∈ [{:.6e}, 0) rad²/s² alone gives {n_negative}; Δ has no \
+                                 precision left here — a model far past its buckling load, or far outside a physical range?)",
+                                xs[0]
+                            )
+                        },
+                    });
+                }
+            }
             if refinement > 6 {
                 let (i, c, _) = bad.first().copied().unwrap_or((0, counted, found));
                 let lo_w = xs[i].max(0.0).sqrt();
