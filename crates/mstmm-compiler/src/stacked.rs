@@ -92,6 +92,8 @@ pub struct StackedEvaluator<T: Scalar> {
     n_conn: usize,
     omega_design: f64,
     out: DMatrix<T>,
+    /// The contributions of [`evaluate_triplets`](Self::evaluate_triplets) (reused).
+    triplets: Vec<(usize, usize, T)>,
 }
 
 /// `β₁·l` of a segment of `length` at `omega`.
@@ -360,6 +362,7 @@ impl<T: Scalar> StackedEvaluator<T> {
             n_conn,
             omega_design,
             out: DMatrix::zeros(size, size),
+            triplets: Vec::new(),
         }
     }
 
@@ -390,8 +393,8 @@ impl<T: Scalar> StackedEvaluator<T> {
         &self.nodes[c]
     }
 
-    /// Assembles the stacked matrix at `ω²`; the returned matrix lives in the evaluator.
-    pub fn evaluate(&mut self, omega_sq: T) -> &DMatrix<T> {
+    /// Computes the element matrices at `ω²` (points and sub-pieces).
+    fn update(&mut self, omega_sq: T) {
         update_elements(&self.points, &mut self.mats, omega_sq);
         for (slot, parts) in &self.subs {
             let mut m = Matrix4::identity();
@@ -400,55 +403,93 @@ impl<T: Scalar> StackedEvaluator<T> {
             }
             self.mats[*slot] = m;
         }
+    }
+
+    /// Assembles the stacked matrix at `ω²`; the returned matrix lives in the evaluator.
+    pub fn evaluate(&mut self, omega_sq: T) -> &DMatrix<T> {
+        self.update(omega_sq);
         let out = &mut self.out;
         out.fill(T::zero());
-        for b in &self.blocks {
-            for (slot, src, din) in &b.inputs {
-                let m = &self.mats[*slot];
-                match src {
-                    Source::Columns(col) => {
-                        for i in 0..b.dim {
-                            for e in 0..*din {
-                                out[(b.row + i, col + e)] += m[(i, e)];
-                            }
-                        }
-                    }
-                    Source::Boundary(cols) => {
-                        for (e, ce) in cols.iter().enumerate() {
-                            if let Some((col, f)) = ce {
-                                for i in 0..b.dim {
-                                    out[(b.row + i, *col)] += m[(i, e)] * T::from_real(*f);
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-            match &b.own {
+        assemble(&self.blocks, &self.mats, &self.inputs, &self.picks, |r, c, v| {
+            out[(r, c)] += v
+        });
+        &self.out
+    }
+
+    /// The stacked matrix at `ω²` as a list of `(row, column, value)` contributions, for a
+    /// sparse factorisation: the matrix of [`evaluate`](Self::evaluate) (of size
+    /// [`size`](Self::size)) is the sum of the values at each position, accumulated from zero in
+    /// the order of the list (so summing them reproduces it exactly). A position may appear
+    /// several times (duplicates are to be summed), and values may be exactly zero; positions
+    /// not listed are zero. The list has a few entries per row (one per input column of the
+    /// row's element, plus the `−I` and selector entries, about `5·size` in all) and lives in
+    /// the evaluator: after the first call, no allocation.
+    pub fn evaluate_triplets(&mut self, omega_sq: T) -> &[(usize, usize, T)] {
+        self.update(omega_sq);
+        let list = &mut self.triplets;
+        list.clear();
+        assemble(&self.blocks, &self.mats, &self.inputs, &self.picks, |r, c, v| {
+            list.push((r, c, v))
+        });
+        &self.triplets
+    }
+}
+
+/// Emits every contribution `(row, column, value)` of the stacked matrix, in a fixed order:
+/// the matrix is their sum, accumulated from zero in that order.
+fn assemble<T: Scalar>(
+    blocks: &[BlockRow],
+    mats: &[Matrix4<T>],
+    inputs: &[Vec<Source>],
+    picks: &[Pick],
+    mut emit: impl FnMut(usize, usize, T),
+) {
+    for b in blocks {
+        for (slot, src, din) in &b.inputs {
+            let m = &mats[*slot];
+            match src {
                 Source::Columns(col) => {
                     for i in 0..b.dim {
-                        out[(b.row + i, col + i)] -= T::one();
+                        for e in 0..*din {
+                            emit(b.row + i, col + e, m[(i, e)]);
+                        }
                     }
                 }
                 Source::Boundary(cols) => {
-                    for (i, ce) in cols.iter().enumerate() {
+                    for (e, ce) in cols.iter().enumerate() {
                         if let Some((col, f)) = ce {
-                            out[(b.row + i, *col)] -= T::from_real(*f);
+                            for i in 0..b.dim {
+                                emit(b.row + i, *col, m[(i, e)] * T::from_real(*f));
+                            }
                         }
                     }
                 }
             }
         }
-        for p in &self.picks {
-            match &self.inputs[p.component][p.input] {
-                Source::Columns(col) => out[(p.row, col + p.entry)] += T::from_real(p.sign),
-                Source::Boundary(cols) => {
-                    if let Some((col, f)) = cols[p.entry] {
-                        out[(p.row, col)] += T::from_real(p.sign * f);
+        // `x − a` and `x + (−a)` are the same floating-point operation.
+        match &b.own {
+            Source::Columns(col) => {
+                for i in 0..b.dim {
+                    emit(b.row + i, col + i, -T::one());
+                }
+            }
+            Source::Boundary(cols) => {
+                for (i, ce) in cols.iter().enumerate() {
+                    if let Some((col, f)) = ce {
+                        emit(b.row + i, *col, -T::from_real(*f));
                     }
                 }
             }
         }
-        &self.out
+    }
+    for p in picks {
+        match &inputs[p.component][p.input] {
+            Source::Columns(col) => emit(p.row, col + p.entry, T::from_real(p.sign)),
+            Source::Boundary(cols) => {
+                if let Some((col, f)) = cols[p.entry] {
+                    emit(p.row, col, T::from_real(p.sign * f));
+                }
+            }
+        }
     }
 }
