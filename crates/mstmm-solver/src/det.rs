@@ -45,6 +45,10 @@ impl<T: Scalar> DetWorkspace<T> {
     pub fn equilibrate(&mut self, u: &DMatrix<T>) -> &DMatrix<T> {
         let n = u.nrows();
         self.work.copy_from(u);
+        if n == 0 {
+            // `chunks_exact_mut(0)` would panic; the empty matrix needs no scaling.
+            return &self.work;
+        }
         // Column-major storage: columns are contiguous. Scale the columns, accumulate the row
         // norms in the same pass, then scale the rows: one square root per column and per row.
         let data = self.work.as_mut_slice();
@@ -70,7 +74,8 @@ impl<T: Scalar> DetWorkspace<T> {
         &self.work
     }
 
-    /// The scaled determinant of the square matrix `u`.
+    /// The scaled determinant of the square matrix `u` (`phase = 1`, `log_abs = 0` for the
+    /// empty matrix).
     ///
     /// LU with partial pivoting that works only on nonzeros: at every step the columns where
     /// the pivot row is nonzero are listed once, and only rows with a nonzero in the pivot
