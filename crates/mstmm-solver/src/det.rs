@@ -128,3 +128,260 @@ impl<T: Scalar> DetWorkspace<T> {
         ScaledDet { phase, log_abs }
     }
 }
+
+/// "No row" in the bucket lists of [`SparseDetWorkspace`].
+const NONE: usize = usize::MAX;
+
+/// Workspace for [`SparseDetWorkspace::scaled_det`]: the scaled determinant of a sparse matrix
+/// given as `(row, column, value)` contributions, the same quantity as
+/// [`DetWorkspace::scaled_det`] of the summed dense matrix at a cost about linear in the number
+/// of nonzeros when the factors stay sparse (as they do for the stacked matrix).
+///
+/// All buffers are kept between calls: in steady state a call allocates nothing (but when a
+/// row's fill-in outgrows every buffer seen before).
+#[derive(Debug, Clone)]
+pub struct SparseDetWorkspace<T: Scalar> {
+    /// Per row: `(column, value)` sorted by column, no exact zeros.
+    rows: Vec<Vec<(usize, T)>>,
+    /// The output of a row update, swapped with the row.
+    scratch: Vec<(usize, T)>,
+    /// Triplet indices sorted (stably) by column.
+    order: Vec<usize>,
+    /// Counting-sort offsets per column (`n + 1`).
+    col_start: Vec<usize>,
+    /// Column scale factors (`1/‖column‖`, or 1 for a zero column).
+    col_scale: Vec<f64>,
+    /// Per column: first row of its bucket (rows whose leading nonzero is there), or [`NONE`].
+    head: Vec<usize>,
+    /// Per row: the next row in its bucket, or [`NONE`].
+    next: Vec<usize>,
+    /// Per row: its current position (the dense algorithm's row index after the swaps).
+    pos_of: Vec<usize>,
+    /// Per position: the row there.
+    row_at: Vec<usize>,
+    /// The rows of the current bucket.
+    cand: Vec<usize>,
+}
+
+impl<T: Scalar> SparseDetWorkspace<T> {
+    /// A workspace sized for `n × n` matrices (any other size also works; the buffers grow).
+    pub fn new(n: usize) -> Self {
+        let mut ws = Self {
+            rows: Vec::new(),
+            scratch: Vec::new(),
+            order: Vec::new(),
+            col_start: Vec::new(),
+            col_scale: Vec::new(),
+            head: Vec::new(),
+            next: Vec::new(),
+            pos_of: Vec::new(),
+            row_at: Vec::new(),
+            cand: Vec::new(),
+        };
+        ws.reserve(n);
+        ws
+    }
+
+    /// Grows the per-row and per-column buffers to at least `n`.
+    fn reserve(&mut self, n: usize) {
+        if self.rows.len() < n {
+            self.rows.resize_with(n, Vec::new);
+            self.col_start.resize(n + 1, 0);
+            self.col_scale.resize(n, 0.0);
+            self.head.resize(n, NONE);
+            self.next.resize(n, NONE);
+            self.pos_of.resize(n, 0);
+            self.row_at.resize(n, 0);
+        }
+    }
+
+    /// The scaled determinant of the `n × n` matrix `A` whose entry `(i, j)` is the sum of the
+    /// values of the triplets `(i, j, v)` (duplicates are summed in list order; positions not
+    /// listed are zero; exact zeros are allowed): the same quantity as
+    /// [`DetWorkspace::scaled_det`] of the dense `A`.
+    ///
+    /// Equilibrated as there (every column divided by its 2-norm, then every row by the 2-norm
+    /// of the column-scaled row; zero columns and rows left alone), then factorised by LU with
+    /// partial pivoting on sparse rows: the rows are kept sorted by column without exact zeros
+    /// and bucketed by their leading column, so the pivot candidates of step `k` are exactly
+    /// the rows of bucket `k`; the pivot is the one of largest modulus (ties: the one the dense
+    /// algorithm takes, its rows being tracked through the swaps), the others are updated by a
+    /// sparse merge with the pivot row and moved to the bucket of their new leading column.
+    /// The arithmetic is that of the dense code on the nonzeros, so the results agree to
+    /// rounding (in practice bit for bit). The cost is linear in the nonzeros of the factors.
+    /// An empty bucket or a row that becomes zero means `A` is exactly singular: `phase = 0`,
+    /// `log_abs = −∞`. For `n = 0`, `phase = 1`, `log_abs = 0` (the empty determinant).
+    ///
+    /// # Panics
+    /// If a triplet's row or column is `≥ n`.
+    pub fn scaled_det(&mut self, n: usize, triplets: &[(usize, usize, T)]) -> ScaledDet<T> {
+        let singular = ScaledDet {
+            phase: T::zero(),
+            log_abs: f64::NEG_INFINITY,
+        };
+        for &(r, c, _) in triplets {
+            assert!(r < n && c < n, "triplet ({r}, {c}) outside the {n}×{n} matrix");
+        }
+        if n == 0 {
+            return ScaledDet {
+                phase: T::one(),
+                log_abs: 0.0,
+            };
+        }
+        self.reserve(n);
+        // Rows sorted by column, duplicates summed in list order: a stable counting sort by
+        // column, then distributed to the rows.
+        let starts = &mut self.col_start[..=n];
+        starts.fill(0);
+        for &(_, c, _) in triplets {
+            starts[c + 1] += 1;
+        }
+        for c in 0..n {
+            starts[c + 1] += starts[c];
+        }
+        self.order.resize(triplets.len(), 0);
+        for (t, &(_, c, _)) in triplets.iter().enumerate() {
+            self.order[starts[c]] = t;
+            starts[c] += 1;
+        }
+        let rows = &mut self.rows[..n];
+        rows.iter_mut().for_each(Vec::clear);
+        for &t in &self.order {
+            let (r, c, v) = triplets[t];
+            let row = &mut rows[r];
+            match row.last_mut() {
+                Some((lc, lv)) if *lc == c => *lv += v,
+                _ => row.push((c, v)),
+            }
+        }
+        // Equilibration, in the dense code's order of summation (columns down the rows, rows
+        // along the columns), so the scaled entries are the same.
+        let col_scale = &mut self.col_scale[..n];
+        col_scale.fill(0.0);
+        for row in rows.iter() {
+            for &(c, v) in row {
+                col_scale[c] += v.modulus_squared();
+            }
+        }
+        for s in col_scale.iter_mut() {
+            *s = if *s > 0.0 { 1.0 / s.sqrt() } else { 1.0 };
+        }
+        for row in rows.iter_mut() {
+            let mut sq = 0.0;
+            for (c, v) in row.iter_mut() {
+                *v = v.scale(col_scale[*c]);
+                sq += v.modulus_squared();
+            }
+            let s = if sq > 0.0 { 1.0 / sq.sqrt() } else { 1.0 };
+            for (_, v) in row.iter_mut() {
+                *v = v.scale(s);
+            }
+            row.retain(|e| e.1 != T::zero());
+        }
+        // Buckets by leading column; positions as in the dense algorithm.
+        let (head, next) = (&mut self.head[..n], &mut self.next[..n]);
+        head.fill(NONE);
+        for (r, row) in rows.iter().enumerate() {
+            let Some(&(c, _)) = row.first() else {
+                return singular;
+            };
+            next[r] = head[c];
+            head[c] = r;
+        }
+        let (pos_of, row_at) = (&mut self.pos_of[..n], &mut self.row_at[..n]);
+        for r in 0..n {
+            pos_of[r] = r;
+            row_at[r] = r;
+        }
+        let mut phase = T::one();
+        let mut log_abs = 0.0;
+        let cand = &mut self.cand;
+        let scratch = &mut self.scratch;
+        for k in 0..n {
+            cand.clear();
+            let mut r = head[k];
+            while r != NONE {
+                cand.push(r);
+                r = next[r];
+            }
+            let Some(&first) = cand.first() else {
+                return singular;
+            };
+            // The largest modulus; among equals the lowest position, as the dense code.
+            let (mut p, mut best) = (first, rows[first][0].1.modulus());
+            for &r in &cand[1..] {
+                let m = rows[r][0].1.modulus();
+                if m > best || (m == best && pos_of[r] < pos_of[p]) {
+                    p = r;
+                    best = m;
+                }
+            }
+            let pp = pos_of[p];
+            if pp != k {
+                let q = row_at[k];
+                row_at[pp] = q;
+                pos_of[q] = pp;
+                row_at[k] = p;
+                pos_of[p] = k;
+                phase = -phase;
+            }
+            let prow = std::mem::take(&mut rows[p]);
+            let pivot = prow[0].1;
+            log_abs += best.ln();
+            phase *= pivot.unscale(best);
+            let tail = &prow[1..];
+            for &i in cand.iter() {
+                if i == p {
+                    continue;
+                }
+                let row = &mut rows[i];
+                let f = row[0].1 / pivot;
+                if f != T::zero() {
+                    // row[1..] − f·tail, exact zeros dropped.
+                    scratch.clear();
+                    let (a, b) = (&row[1..], tail);
+                    let (mut x, mut y) = (0, 0);
+                    while x < a.len() && y < b.len() {
+                        let (ca, va) = a[x];
+                        let (cb, vb) = b[y];
+                        if ca < cb {
+                            scratch.push((ca, va));
+                            x += 1;
+                        } else {
+                            let v = if ca == cb {
+                                x += 1;
+                                va - f * vb
+                            } else {
+                                T::zero() - f * vb
+                            };
+                            y += 1;
+                            if v != T::zero() {
+                                scratch.push((cb, v));
+                            }
+                        }
+                    }
+                    scratch.extend_from_slice(&a[x..]);
+                    for &(cb, vb) in &b[y..] {
+                        let v = T::zero() - f * vb;
+                        if v != T::zero() {
+                            scratch.push((cb, v));
+                        }
+                    }
+                    std::mem::swap(row, scratch);
+                } else {
+                    // The multiplier underflows: the dense code leaves the row as it is, and
+                    // never reads column k again.
+                    row.remove(0);
+                }
+                let Some(&(c, _)) = row.first() else {
+                    rows[p] = prow;
+                    return singular;
+                };
+                next[i] = head[c];
+                head[c] = i;
+            }
+            rows[p] = prow;
+        }
+        ScaledDet { phase, log_abs }
+    }
+}

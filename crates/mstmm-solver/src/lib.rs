@@ -34,7 +34,7 @@ mod modes;
 mod part;
 
 pub use brent::{brent_min, brent_root};
-pub use det::{DetWorkspace, ScaledDet};
+pub use det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
 pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
 pub use part::{CompletenessCheck, PartSolver, Root, NULLITY_TOLERANCE};

@@ -1,0 +1,389 @@
+//! [`SparseDetWorkspace`] against the dense [`DetWorkspace`] on the summed matrix: seeded
+//! random sparse and dense matrices (real and complex, n = 1 … 200, duplicates and explicit
+//! zeros in the triplets, zero rows and columns, exactly rank-deficient ones, zero diagonals
+//! that need pivoting, entries of equal modulus that make pivot ties), and the stacked matrices
+//! of the example models at several `ω` and design frequencies.
+
+use mstmm_compiler::compile;
+use mstmm_elements::{Complex, Scalar};
+use mstmm_solver::{DetWorkspace, ScaledDet, SparseDetWorkspace};
+use mstmm_topology::{analyse, AnalysisOptions, Model};
+use nalgebra::DMatrix;
+
+/// The dense matrix of `triplets`, summed in list order from zero.
+fn dense<T: Scalar>(n: usize, triplets: &[(usize, usize, T)]) -> DMatrix<T> {
+    let mut a = DMatrix::zeros(n, n);
+    for &(r, c, v) in triplets {
+        a[(r, c)] += v;
+    }
+    a
+}
+
+/// Phases and log-magnitudes agree; returns whether bit for bit.
+#[track_caller]
+fn agree<T: Scalar>(n: usize, d: ScaledDet<T>, s: ScaledDet<T>, exact_phase: bool, what: &str) -> bool {
+    if d.log_abs.is_nan() || s.log_abs.is_nan() {
+        // Both codes divide by the pivot the same way (a complex pivot below ~1e-154 makes
+        // `a / pivot` NaN in both).
+        assert!(
+            d.log_abs.is_nan() && s.log_abs.is_nan(),
+            "{what}: NaN in one only: dense {d:?}, sparse {s:?}"
+        );
+        return false;
+    }
+    if d.phase == T::zero() || s.phase == T::zero() {
+        assert!(
+            d.phase == s.phase && s.log_abs == f64::NEG_INFINITY && d.log_abs == f64::NEG_INFINITY,
+            "{what}: singular in one only: dense {d:?}, sparse {s:?}"
+        );
+        return true;
+    }
+    if exact_phase {
+        assert!(d.phase == s.phase, "{what}: sign differs: dense {d:?}, sparse {s:?}");
+    } else {
+        assert!(
+            (d.phase - s.phase).modulus() <= 1e-9,
+            "{what}: phase differs: dense {d:?}, sparse {s:?}"
+        );
+    }
+    let tol = 1e-10 * (1.0 + d.log_abs.abs()) * n as f64;
+    assert!(
+        (d.log_abs - s.log_abs).abs() <= tol,
+        "{what}: log|Δ| differs: dense {d:?}, sparse {s:?}"
+    );
+    d == s
+}
+
+/// Compares the two on `triplets`, with fresh and with reused workspaces.
+#[track_caller]
+fn compare<T: Scalar>(
+    n: usize,
+    triplets: &[(usize, usize, T)],
+    sparse: &mut SparseDetWorkspace<T>,
+    exact_phase: bool,
+    what: &str,
+) -> (bool, ScaledDet<T>) {
+    let a = dense(n, triplets);
+    let d = DetWorkspace::new(n).scaled_det(&a);
+    let s = sparse.scaled_det(n, triplets);
+    let fresh = SparseDetWorkspace::new(n).scaled_det(n, triplets);
+    assert!(
+        fresh == s || (fresh.log_abs.is_nan() && s.log_abs.is_nan()),
+        "{what}: reuse changes the result"
+    );
+    (agree(n, d, s, exact_phase, what), d)
+}
+
+/// A random value of `T`: uniform in `[−1, 1]` (both parts for complex), or `±1` (`±1`, `±i`)
+/// when `unit` (ties in the pivot search).
+trait Random: Scalar {
+    /// Decades of the entries of [`Kind::Wide`] either side of 1: a naive complex division
+    /// underflows for pivots below ~1e-154, so complex entries stay in a narrower range.
+    const WIDE: f64;
+    fn random(rng: &mut fastrand::Rng, unit: bool) -> Self;
+}
+
+impl Random for f64 {
+    const WIDE: f64 = 150.0;
+    fn random(rng: &mut fastrand::Rng, unit: bool) -> f64 {
+        if unit {
+            if rng.bool() {
+                1.0
+            } else {
+                -1.0
+            }
+        } else {
+            2.0 * rng.f64() - 1.0
+        }
+    }
+}
+
+impl Random for Complex<f64> {
+    const WIDE: f64 = 60.0;
+    fn random(rng: &mut fastrand::Rng, unit: bool) -> Self {
+        if unit {
+            [
+                Complex::new(1.0, 0.0),
+                Complex::new(-1.0, 0.0),
+                Complex::new(0.0, 1.0),
+                Complex::new(0.0, -1.0),
+            ][rng.usize(0..4)]
+        } else {
+            Complex::new(2.0 * rng.f64() - 1.0, 2.0 * rng.f64() - 1.0)
+        }
+    }
+}
+
+/// The kinds of random matrix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    /// Every entry nonzero.
+    Dense,
+    /// About three nonzeros per row, plus the diagonal.
+    Sparse,
+    /// About three per row and a zero diagonal: every step pivots off the diagonal.
+    ZeroDiagonal,
+    /// A random permutation times a sparse band: pivoting everywhere.
+    Permuted,
+    /// Entries of modulus 1 only, about four per row (many ties).
+    Ties,
+    /// Entries spread over `10^±WIDE` (the equilibration matters).
+    Wide,
+}
+
+/// Entries `(row, column, value)` of a random `n × n` matrix of `kind` (each position once).
+fn entries<T: Random>(rng: &mut fastrand::Rng, n: usize, kind: Kind) -> Vec<(usize, usize, T)> {
+    let mut out = Vec::new();
+    match kind {
+        Kind::Dense => {
+            for i in 0..n {
+                for j in 0..n {
+                    out.push((i, j, T::random(rng, false)));
+                }
+            }
+        }
+        Kind::Sparse | Kind::ZeroDiagonal | Kind::Ties | Kind::Wide => {
+            let mut seen = std::collections::HashSet::new();
+            for i in 0..n {
+                let k = if kind == Kind::Ties { 4 } else { 3 };
+                let cols: Vec<usize> = (0..k)
+                    .map(|_| rng.usize(0..n))
+                    .chain((kind != Kind::ZeroDiagonal).then_some(i))
+                    .collect();
+                for j in cols {
+                    if (kind == Kind::ZeroDiagonal && i == j && n > 1) || !seen.insert((i, j)) {
+                        continue;
+                    }
+                    let mut v = T::random(rng, kind == Kind::Ties);
+                    if kind == Kind::Wide {
+                        v = v.scale(10f64.powf(T::WIDE * (2.0 * rng.f64() - 1.0)));
+                    }
+                    out.push((i, j, v));
+                }
+            }
+        }
+        Kind::Permuted => {
+            let mut perm: Vec<usize> = (0..n).collect();
+            rng.shuffle(&mut perm);
+            for i in 0..n {
+                for d in 0..3.min(n) {
+                    let j = (i + d) % n;
+                    out.push((perm[i], j, T::random(rng, false)));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Triplets of the entries, shuffled, with some entries split into two or three contributions
+/// and some explicit zeros added.
+fn triplets<T: Random>(rng: &mut fastrand::Rng, n: usize, e: &[(usize, usize, T)]) -> Vec<(usize, usize, T)> {
+    let mut out = Vec::new();
+    for &(r, c, v) in e {
+        match rng.u8(0..8) {
+            0 => {
+                let a = T::random(rng, false);
+                out.push((r, c, a));
+                out.push((r, c, v - a));
+            }
+            1 => {
+                out.push((r, c, T::zero()));
+                out.push((r, c, v));
+            }
+            _ => out.push((r, c, v)),
+        }
+    }
+    for _ in 0..rng.usize(0..=n) {
+        out.push((rng.usize(0..n), rng.usize(0..n), T::zero()));
+    }
+    rng.shuffle(&mut out);
+    out
+}
+
+/// Makes the entries exactly singular in one of several ways.
+fn make_singular<T: Random>(rng: &mut fastrand::Rng, n: usize, e: &mut Vec<(usize, usize, T)>) {
+    match rng.u8(0..4) {
+        // A zero row.
+        0 => {
+            let i = rng.usize(0..n);
+            e.retain(|t| t.0 != i);
+        }
+        // A zero column.
+        1 => {
+            let j = rng.usize(0..n);
+            e.retain(|t| t.1 != j);
+        }
+        // Row i a multiple (a power of 2, exact) of row j.
+        2 if n >= 2 => {
+            let j = rng.usize(0..n);
+            let i = (j + 1 + rng.usize(0..n - 1)) % n;
+            let f = [0.5, -2.0, 4.0][rng.usize(0..3)];
+            e.retain(|t| t.0 != i);
+            let copy: Vec<_> = e
+                .iter()
+                .filter(|t| t.0 == j)
+                .map(|&(_, c, v)| (i, c, v.scale(f)))
+                .collect();
+            e.extend(copy);
+        }
+        // Structural rank deficiency: m + 1 rows with nonzeros in m columns only.
+        _ => {
+            let m = rng.usize(0..n);
+            let rows: Vec<usize> = (0..n).filter(|_| rng.bool()).take(m + 1).collect();
+            if rows.len() == m + 1 {
+                let cols: Vec<usize> = (0..m).map(|k| (k * 7 + 3) % n).collect();
+                e.retain(|t| !rows.contains(&t.0));
+                for &r in &rows {
+                    for &c in &cols {
+                        e.push((r, c, T::random(rng, false)));
+                    }
+                }
+            } else {
+                let i = rng.usize(0..n);
+                e.retain(|t| t.0 != i);
+            }
+        }
+    }
+}
+
+const SIZES: [usize; 14] = [1, 2, 3, 4, 5, 7, 10, 16, 25, 40, 64, 100, 150, 200];
+
+fn random_cases<T: Random>(seed: u64, exact_phase: bool) {
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let mut ws = SparseDetWorkspace::<T>::new(8);
+    let (mut total, mut bitwise, mut singular, mut pivoted) = (0, 0, 0, 0);
+    for &n in &SIZES {
+        for kind in [
+            Kind::Dense,
+            Kind::Sparse,
+            Kind::ZeroDiagonal,
+            Kind::Permuted,
+            Kind::Ties,
+            Kind::Wide,
+        ] {
+            let reps = if kind == Kind::Dense && n > 64 { 1 } else { 4 };
+            for rep in 0..reps {
+                for sing in [false, true] {
+                    let mut e = entries::<T>(&mut rng, n, kind);
+                    if sing {
+                        make_singular(&mut rng, n, &mut e);
+                    }
+                    let t = triplets(&mut rng, n, &e);
+                    let what = format!("n = {n}, {kind:?} #{rep}, singular {sing}");
+                    let (bits, d) = compare(n, &t, &mut ws, exact_phase, &what);
+                    total += 1;
+                    bitwise += usize::from(bits);
+                    if d.phase == T::zero() {
+                        singular += 1;
+                    }
+                    if kind == Kind::ZeroDiagonal || kind == Kind::Permuted {
+                        pivoted += 1;
+                    }
+                    if sing && kind != Kind::Wide && kind != Kind::Ties {
+                        // Exactly singular by construction: the dense code sees it too, with
+                        // rounding at most (a multiple row cancels exactly).
+                        assert!(
+                            d.phase == T::zero() || d.log_abs < -20.0,
+                            "{what}: singular by construction, dense {d:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{total} matrices ({singular} singular, {pivoted} pivoting-heavy): {bitwise} agree bit for bit");
+    assert!(singular > total / 5, "the singular cases are singular");
+    assert!(total - singular > total / 4, "enough regular cases");
+}
+
+#[test]
+fn random_real_matrices_agree_with_the_dense_code() {
+    random_cases::<f64>(0x51a7_0001, true);
+}
+
+#[test]
+fn random_complex_matrices_agree_with_the_dense_code() {
+    random_cases::<Complex<f64>>(0x51a7_0002, false);
+}
+
+#[test]
+fn small_cases() {
+    // The empty matrix: the empty determinant, as the dense code.
+    let d = DetWorkspace::<f64>::new(0).scaled_det(&DMatrix::zeros(0, 0));
+    let s = SparseDetWorkspace::<f64>::new(0).scaled_det(0, &[]);
+    assert_eq!(d, s);
+    assert_eq!((s.phase, s.log_abs), (1.0, 0.0));
+    let mut ws = SparseDetWorkspace::<f64>::new(0);
+    // 1×1: zero (no triplet, an explicit zero, a cancelling pair) and nonzero.
+    for t in [vec![], vec![(0, 0, 0.0)], vec![(0, 0, 1.5), (0, 0, -1.5)]] {
+        let s = ws.scaled_det(1, &t);
+        assert_eq!((s.phase, s.log_abs), (0.0, f64::NEG_INFINITY));
+    }
+    let s = ws.scaled_det(1, &[(0, 0, -3.0)]);
+    assert_eq!((s.phase, s.log_abs), (-1.0, 0.0));
+    // A swap: [[0, 1], [1, 0]] has determinant −1; [[0, 2], [3, 0]] likewise −1 after scaling.
+    for t in [vec![(0, 1, 1.0), (1, 0, 1.0)], vec![(1, 0, 3.0), (0, 1, 2.0)]] {
+        let s = ws.scaled_det(2, &t);
+        assert_eq!((s.phase, s.log_abs), (-1.0, 0.0), "{t:?}");
+    }
+    // A 3-cycle is even, a 4-cycle odd.
+    let cyc = |n: usize| (0..n).map(|i| (i, (i + 1) % n, 1.0)).collect::<Vec<_>>();
+    assert_eq!(ws.scaled_det(3, &cyc(3)).phase, 1.0);
+    assert_eq!(ws.scaled_det(4, &cyc(4)).phase, -1.0);
+    // Smaller after larger (reused buffers hold stale rows beyond n).
+    let s = ws.scaled_det(1, &[(0, 0, 2.0)]);
+    assert_eq!((s.phase, s.log_abs), (1.0, 0.0));
+}
+
+#[test]
+#[should_panic(expected = "outside")]
+fn an_index_out_of_range_panics() {
+    SparseDetWorkspace::<f64>::new(2).scaled_det(2, &[(0, 2, 1.0)]);
+}
+
+fn example(name: &str) -> mstmm_topology::ValidModel {
+    let path = format!("{}/../../examples/models/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    Model::from_json(&std::fs::read_to_string(&path).expect("model file")).expect("valid model")
+}
+
+#[test]
+fn stacked_matrices_of_the_examples_agree_with_the_dense_code() {
+    let mut rng = fastrand::Rng::with_seed(0x51a7_0003);
+    let (mut total, mut bitwise) = (0, 0);
+    for name in ["triple_beam_booster", "two_beam_three_springs", "core_three_boosters"] {
+        let analysis = analyse(example(name), &AnalysisOptions::default()).expect("analyses");
+        let compiled = compile(&analysis).expect("compiles");
+        for (pi, p) in compiled.parts.iter().enumerate() {
+            for design in [0.0, 400.0, 3000.0, 20000.0] {
+                let mut real = p.stacked_evaluator::<f64>(design);
+                let mut complex = p.stacked_evaluator::<Complex<f64>>(design);
+                let n = real.size();
+                let mut ws = SparseDetWorkspace::<f64>::new(n);
+                let mut wc = SparseDetWorkspace::<Complex<f64>>::new(n);
+                for w in [
+                    0.0,
+                    1.0,
+                    8.3,
+                    55.0,
+                    240.0,
+                    1000.0,
+                    design.max(1.0),
+                    4.0 * design.max(10.0),
+                ] {
+                    let what = format!("{name} part {pi}, design {design}, ω = {w}, n = {n}");
+                    let d = DetWorkspace::new(n).scaled_det(real.evaluate(w * w));
+                    let s = ws.scaled_det(n, real.evaluate_triplets(w * w));
+                    total += 1;
+                    bitwise += usize::from(agree(n, d, s, true, &what));
+                    let z = Complex::new(w * w * (0.5 + rng.f64()), w * w * (rng.f64() - 0.5) + 1.0);
+                    let d = DetWorkspace::new(n).scaled_det(complex.evaluate(z));
+                    let s = wc.scaled_det(n, complex.evaluate_triplets(z));
+                    total += 1;
+                    bitwise += usize::from(agree(n, d, s, false, &format!("{what}, ω² = {z}")));
+                }
+            }
+        }
+    }
+    eprintln!("{total} stacked determinants: {bitwise} agree bit for bit");
+}
