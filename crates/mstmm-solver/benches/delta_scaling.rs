@@ -8,13 +8,20 @@
 //! proportion to their lengths); the thrust is applied to the refined segments by the same
 //! Eq. (6), so the axial-force staircase is finer, otherwise the model is the booster.
 //!
+//! A last section times, in the same run, the stacked determinant by the dense path
+//! (`DetWorkspace::scaled_det` of `StackedEvaluator::evaluate`) and by the sparse one
+//! (`SparseDetWorkspace::scaled_det` of `StackedEvaluator::evaluate_triplets`), assembly
+//! included, for the booster with sub-pieces sized for stacked sizes of about 100, 300 and 600
+//! and for refined (many-segment) boosters.
+//!
 //! Reports only; asserts nothing about speed. Run (release profile):
 //! `cargo bench -p mstmm-solver --bench delta_scaling`. Set `MSTMM_BENCH_MAX_STACKED` (default
-//! 1000) to the largest `N` whose stacked matrix is timed.
+//! 1000) to the largest `N` whose stacked matrix is timed, and `MSTMM_BENCH_SPARSE_ONLY=1` to
+//! run the dense-against-sparse section only.
 
-use mstmm_compiler::Stage;
+use mstmm_compiler::{CompiledPart, Stage};
 use mstmm_elements::Complex;
-use mstmm_solver::{DetWorkspace, PartSolver, Solver};
+use mstmm_solver::{DetWorkspace, PartSolver, Solver, SparseDetWorkspace};
 use mstmm_topology::model::SegmentSpec;
 use mstmm_topology::{AnalysisOptions, ComponentKind, Model, ValidModel};
 use std::time::{Duration, Instant};
@@ -204,7 +211,144 @@ fn measure(label: &str, model: ValidModel, time_stacked: bool, design: Option<f6
     }
 }
 
+/// The smallest design frequency (to 1 %) whose stacked matrix has at least `size` rows, or
+/// the largest reachable size's design.
+fn design_for_size(p: &CompiledPart, size: usize) -> f64 {
+    let n_at = |w: f64| p.stacked_evaluator::<f64>(w).size();
+    let (mut lo, mut hi) = (1.0, 1.0);
+    while n_at(hi) < size {
+        if hi > 1e9 {
+            return hi;
+        }
+        lo = hi;
+        hi *= 2.0;
+    }
+    while hi > 1.01 * lo {
+        let mid = (lo * hi).sqrt();
+        if n_at(mid) < size {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+struct SparseRow {
+    label: String,
+    n: usize,
+    nnz: usize,
+    t_dense: f64,
+    t_sparse: f64,
+    t_eval_dense: f64,
+    t_eval_triplets: f64,
+    bitwise: usize,
+}
+
+/// Dense against sparse stacked determinant of the single part of `model` with sub-pieces
+/// sized for `design` rad/s.
+fn measure_sparse(label: &str, model: ValidModel, design: f64) -> SparseRow {
+    let analysis = mstmm_topology::analyse(model, &AnalysisOptions::default()).expect("analyses");
+    let compiled = mstmm_compiler::compile(&analysis).expect("compiles");
+    let p = &compiled.parts[0];
+    let mut dense_eval = p.stacked_evaluator::<f64>(design);
+    let mut sparse_eval = p.stacked_evaluator::<f64>(design);
+    let n = dense_eval.size();
+    let nnz = dense_eval.evaluate(1.0).iter().filter(|v| **v != 0.0).count();
+    let mut dense_ws = DetWorkspace::<f64>::new(n);
+    let mut sparse_ws = SparseDetWorkspace::<f64>::new(n);
+    let reps = 9;
+    let batch = Duration::from_millis(60);
+    let (t_dense, _) = per_call(reps, batch, |i| {
+        let w = OMEGAS[i % OMEGAS.len()];
+        dense_ws.scaled_det(dense_eval.evaluate(w * w)).log_abs
+    });
+    let (t_sparse, _) = per_call(reps, batch, |i| {
+        let w = OMEGAS[i % OMEGAS.len()];
+        sparse_ws.scaled_det(n, sparse_eval.evaluate_triplets(w * w)).log_abs
+    });
+    let (t_eval_dense, _) = per_call(reps, batch, |i| {
+        let w = OMEGAS[i % OMEGAS.len()];
+        dense_eval.evaluate(w * w)[(0, 0)]
+    });
+    let (t_eval_triplets, _) = per_call(reps, batch, |i| {
+        let w = OMEGAS[i % OMEGAS.len()];
+        sparse_eval.evaluate_triplets(w * w).len() as f64
+    });
+    let bitwise = OMEGAS
+        .iter()
+        .filter(|&&w| {
+            let d = dense_ws.scaled_det(dense_eval.evaluate(w * w));
+            let s = sparse_ws.scaled_det(n, sparse_eval.evaluate_triplets(w * w));
+            d == s
+        })
+        .count();
+    SparseRow {
+        label: label.to_string(),
+        n,
+        nnz,
+        t_dense,
+        t_sparse,
+        t_eval_dense,
+        t_eval_triplets,
+        bitwise,
+    }
+}
+
+fn sparse_section(base: &ValidModel) {
+    let analysis = mstmm_topology::analyse(base.clone(), &AnalysisOptions::default()).expect("analyses");
+    let compiled = mstmm_compiler::compile(&analysis).expect("compiles");
+    let mut rows = Vec::new();
+    for size in [100, 300, 600] {
+        let w = design_for_size(&compiled.parts[0], size);
+        rows.push(measure_sparse(
+            &format!("booster, designed for {w:.0} rad/s"),
+            base.clone(),
+            w,
+        ));
+    }
+    for (n_seg, design) in [(100, 0.0), (300, 0.0), (1000, 0.0), (1000, 400.0), (1000, 3000.0)] {
+        rows.push(measure_sparse(
+            &format!("N = {n_seg}, designed for {design:.0} rad/s"),
+            refined(base, n_seg),
+            design,
+        ));
+    }
+    println!();
+    println!("Stacked Δ(ω), dense against sparse LU (median time per call, assembly included; ω cycled over {OMEGAS:?} rad/s)");
+    println!("| model | n | nonzeros | dense | sparse | dense / sparse | assembly: dense | triplets | bit-identical |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for r in &rows {
+        println!(
+            "| {} | {} | {} | {:.1} µs | {:.1} µs | {:.1} | {:.1} µs | {:.1} µs | {}/{} |",
+            r.label,
+            r.n,
+            r.nnz,
+            r.t_dense * 1e6,
+            r.t_sparse * 1e6,
+            r.t_dense / r.t_sparse,
+            r.t_eval_dense * 1e6,
+            r.t_eval_triplets * 1e6,
+            r.bitwise,
+            OMEGAS.len()
+        );
+    }
+    let booster: Vec<&SparseRow> = rows[..3].iter().collect();
+    let x: Vec<f64> = booster.iter().map(|r| r.n as f64).collect();
+    let yd: Vec<f64> = booster.iter().map(|r| r.t_dense).collect();
+    let ys: Vec<f64> = booster.iter().map(|r| r.t_sparse).collect();
+    println!(
+        "  log-log slope against n (booster rows): dense {:.2}, sparse {:.2}",
+        log_log_slope(&x, &yd),
+        log_log_slope(&x, &ys)
+    );
+}
+
 fn main() {
+    if std::env::var("MSTMM_BENCH_SPARSE_ONLY").is_ok_and(|v| v == "1") {
+        sparse_section(&booster());
+        return;
+    }
     let max_stacked: usize = std::env::var("MSTMM_BENCH_MAX_STACKED")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -311,4 +455,5 @@ fn main() {
             log_log_slope(&se, &sy)
         );
     }
+    sparse_section(&base);
 }
