@@ -3,7 +3,7 @@
 //! searched interval, refining wherever the count and the roots found disagree.
 
 use crate::brent::{brent_min, brent_root};
-use crate::det::{DetWorkspace, ScaledDet};
+use crate::det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
 use crate::error::SolveError;
 use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
 use mstmm_elements::{Complex, PointElement};
@@ -92,8 +92,10 @@ pub struct PartSolver {
     det_complex: DetWorkspace<Complex<f64>>,
     stacked_real: StackedEvaluator<f64>,
     stacked_complex: StackedEvaluator<Complex<f64>>,
+    /// Dense workspace of the stacked matrix (singular values only).
     det_stacked_real: DetWorkspace<f64>,
-    det_stacked_complex: DetWorkspace<Complex<f64>>,
+    sparse_real: SparseDetWorkspace<f64>,
+    sparse_complex: SparseDetWorkspace<Complex<f64>>,
     /// `(−1)^n_conn`: `det(stacked) = stacked_sign · det(Ū_all)`.
     stacked_sign: f64,
     /// Growth of the condensed transfer products, per path from a tip to the root.
@@ -222,7 +224,8 @@ impl PartSolver {
             stacked_real,
             stacked_complex,
             det_stacked_real: DetWorkspace::new(n_stacked),
-            det_stacked_complex: DetWorkspace::new(n_stacked),
+            sparse_real: SparseDetWorkspace::new(n_stacked),
+            sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
             growth,
             real_evaluations: 0,
@@ -241,7 +244,6 @@ impl PartSolver {
             self.stacked_complex = self.compiled.stacked_evaluator::<Complex<f64>>(design);
             let n = self.stacked_real.size();
             self.det_stacked_real = DetWorkspace::new(n);
-            self.det_stacked_complex = DetWorkspace::new(n);
             debug_assert_eq!(
                 if self.stacked_real.connections() % 2 == 0 {
                     1.0
@@ -287,10 +289,7 @@ impl PartSolver {
     fn det_below(&mut self, omega: f64, limit: f64) -> ScaledDet<f64> {
         self.real_evaluations += 1;
         if self.growth_at(omega.abs()) > limit {
-            let u = self.stacked_real.evaluate(omega * omega);
-            let mut d = self.det_stacked_real.scaled_det(u);
-            d.phase *= self.stacked_sign;
-            d
+            self.stacked_det(omega)
         } else {
             let u = self.real.evaluate(omega * omega, Stage::Reduced);
             self.det_real.scaled_det(u)
@@ -307,8 +306,14 @@ impl PartSolver {
     /// The scaled determinant of the stacked matrix only, with the sign of `Ū_all`.
     pub fn det_stacked(&mut self, omega: f64) -> ScaledDet<f64> {
         self.real_evaluations += 1;
-        let u = self.stacked_real.evaluate(omega * omega);
-        let mut d = self.det_stacked_real.scaled_det(u);
+        self.stacked_det(omega)
+    }
+
+    /// The stacked determinant (sparse LU), with the sign of `Ū_all`.
+    fn stacked_det(&mut self, omega: f64) -> ScaledDet<f64> {
+        let n = self.stacked_real.size();
+        let t = self.stacked_real.evaluate_triplets(omega * omega);
+        let mut d = self.sparse_real.scaled_det(n, t);
         d.phase *= self.stacked_sign;
         d
     }
@@ -348,8 +353,9 @@ impl PartSolver {
         self.complex_evaluations += 1;
         // Only the phase is used (the count): the condensed matrix serves up to COARSE_GROWTH.
         if self.growth_at(z.norm().sqrt()) > COARSE_GROWTH {
-            let u = self.stacked_complex.evaluate(z);
-            let mut d = self.det_stacked_complex.scaled_det(u);
+            let n = self.stacked_complex.size();
+            let t = self.stacked_complex.evaluate_triplets(z);
+            let mut d = self.sparse_complex.scaled_det(n, t);
             d.phase *= Complex::new(self.stacked_sign, 0.0);
             d
         } else {
