@@ -500,34 +500,43 @@ fn stacked_noise_comes_from_the_equilibration_order() {
     }
 }
 
-/// The booster's frequencies up to 1620 rad/s (its lowest 40 modes) against the double-double
-/// reference, each within three times its own error estimate. Formerly refused with
-/// `ContourUnresolved { at: 2.61e6 }` (ω² of mode 40): the sign-noise band of the former
-/// equilibration order (above) gave Brent different points of it in different scans, kept as
-/// distinct roots, and the counting box's edge between two of them ran through the band.
+/// The booster's lowest 50 modes (`Target::Lowest(50)`, up to 2606 rad/s, Σβl ≈ 58) and its
+/// frequencies up to 1620 rad/s (`Target::UpTo`: the lowest 40) against the double-double
+/// reference, each within three times its own error estimate and within 1e-11 relative, with
+/// the completeness check. Formerly refused with `ContourUnresolved { at: 2.61e6 }` (ω² of
+/// mode 40): the sign-noise band of the former equilibration order (above) gave Brent
+/// different points of it in different scans, kept as distinct roots, and the counting box's
+/// edge between two of them ran through the band.
 #[test]
-fn booster_lowest_forty_modes() {
+fn booster_lowest_fifty_modes() {
     let model = booster();
     let fe = frequencies_with_error(
         &fe_model(&model),
         &FeOptions {
             mesh: Mesh::MaxElementLength(0.25),
-            modes: Modes::Lowest(42),
+            modes: Modes::Lowest(52),
         },
     )
     .unwrap();
     let guesses: Vec<f64> = fe.modes.iter().map(|m| m.omega).collect();
-    let (reference, _) = reference_roots(&model, &guesses, 40);
-    let mut solver = Solver::new(model, &AnalysisOptions::default()).unwrap();
-    let sp = solver.solve(Target::UpTo(1620.0)).unwrap();
-    assert_eq!(sp.modes.len(), 40);
-    for m in sp.modes.iter().filter(|m| !m.rigid_body) {
-        let w = reference[m.index - 1];
-        assert!(
-            (m.omega - w).abs() <= 3.0 * m.error + 1e-12 * w,
-            "mode {}: {} vs {w}",
-            m.index,
-            m.omega
-        );
+    let (reference, _) = reference_roots(&model, &guesses, 50);
+    for (target, n) in [(Target::Lowest(50), 50), (Target::UpTo(1620.0), 40)] {
+        let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
+        let t = Instant::now();
+        let sp = solver.solve(target).unwrap();
+        println!("{target:?}: solved in {:.2} s", t.elapsed().as_secs_f64());
+        assert_eq!(sp.modes.len(), n);
+        assert_eq!(sp.checks[0].counted as usize, sp.checks[0].found);
+        assert!(sp.modes[0].rigid_body && sp.modes[1].rigid_body);
+        for m in sp.modes.iter().filter(|m| !m.rigid_body) {
+            let w = reference[m.index - 1];
+            assert!(
+                (m.omega - w).abs() <= 3.0 * m.error + 1e-12 * w && (m.omega - w).abs() <= 1e-11 * w,
+                "{target:?}: mode {}: {} ± {:e} vs {w}",
+                m.index,
+                m.omega,
+                m.error
+            );
+        }
     }
 }

@@ -19,6 +19,9 @@ pub const STACKED_GROWTH: f64 = 10.0;
 /// phase (the count) matters: a relative error of about `ε·e^30/2 ≈ 10⁻³`.
 pub const COARSE_GROWTH: f64 = 30.0;
 
+/// Most alternating row/column scaling passes before a singular-value decomposition.
+const MAX_SCALING_PASSES: usize = 50;
+
 /// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
 pub const NULLITY_TOLERANCE: f64 = 1e-9;
 
@@ -385,6 +388,31 @@ impl PartSolver {
             let u = self.real.evaluate(omega * omega, Stage::Reduced).clone();
             self.det_real.equilibrate(&u).clone()
         };
+        // One pass of row and column scaling (the determinant's) can leave singular values far
+        // below the largest that are only units (a stacked matrix mixes displacements and
+        // forces of beams of EI ~ 1e9): alternate row and column scaling until both are near
+        // unit norm, so that the relative threshold means a null space.
+        let mut eq = eq;
+        for _ in 0..MAX_SCALING_PASSES {
+            let mut worst = 0.0_f64;
+            for mut row in eq.row_iter_mut() {
+                let n = row.norm();
+                if n > 0.0 {
+                    row.unscale_mut(n);
+                    worst = worst.max((n.ln()).abs());
+                }
+            }
+            for mut col in eq.column_iter_mut() {
+                let n = col.norm();
+                if n > 0.0 {
+                    col.unscale_mut(n);
+                    worst = worst.max((n.ln()).abs());
+                }
+            }
+            if worst < 0.01 {
+                break;
+            }
+        }
         let mut s: Vec<f64> = eq.singular_values().iter().copied().collect();
         s.sort_by(|a, b| b.total_cmp(a));
         s
@@ -473,23 +501,29 @@ impl PartSolver {
 
     /// Roots with a sign change of `Δ` on a uniform grid of `n` intervals over `[lo, hi]`
     /// (`lo > 0`), refined by Brent to a relative `1e-13`.
+    /// Then zooms into the dips of `|Δ|` on that grid ([`dips`](Self::dips)).
     fn scan(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
-        self.scan_grid(&uniform(lo, hi, n), roots)
+        let samples = self.scan_grid(&uniform(lo, hi, n), roots)?;
+        self.dips(&samples, roots)
     }
 
     /// Roots with a sign change of `Δ` between consecutive points of `grid` (ascending,
-    /// positive), refined by Brent to a relative `1e-13`.
-    fn scan_grid(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<(), SolveError> {
+    /// positive), refined by Brent to a relative `1e-13`. Returns the samples of the coarse `Δ`
+    /// at the grid points.
+    fn scan_grid(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<Vec<(f64, ScaledDet<f64>)>, SolveError> {
         let (Some(&lo), Some(&hi)) = (grid.first(), grid.last()) else {
-            return Ok(());
+            return Ok(Vec::new());
         };
         self.design_for(hi);
         // Signs, not values: `|Δ_scaled|` of a large stacked matrix can be far below the
         // smallest f64 (its logarithm is kept), so only an exactly singular LU is a root.
+        let mut samples = Vec::with_capacity(grid.len());
         let mut xa = lo;
         let mut da = self.det_coarse_checked(xa)?;
+        samples.push((xa, da));
         for &xb in &grid[1..] {
             let db = self.det_coarse_checked(xb)?;
+            samples.push((xb, db));
             if da.log_abs == f64::NEG_INFINITY {
                 push_root(
                     roots,
@@ -527,37 +561,46 @@ impl PartSolver {
             xa = xb;
             da = db;
         }
-        Ok(())
+        Ok(samples)
     }
 
-    /// Zooms into the local minima of `|Δ|` on the grid `xs` (ascending): a pair
-    /// of close roots shows as a dip of `|Δ|` between two grid points with no sign change, so
-    /// each dip is rescanned on a 64-interval grid of its own (twice, nested); a dip that
-    /// still shows no sign change is minimised (Brent) and accepted as a root of even
-    /// multiplicity where `Ū` is singular there — its null-space dimension, at least 2, is
-    /// the multiplicity.
-    fn zoom_minima(&mut self, xs: &[f64], roots: &mut Vec<Root>) -> Result<(), SolveError> {
-        let vals: Vec<f64> = xs.iter().map(|&x| self.det_coarse(x).log_abs).collect();
-        for i in 1..xs.len().saturating_sub(1) {
-            if !(vals[i] <= vals[i - 1] && vals[i] <= vals[i + 1]) {
+    /// Zooms into the dips of `|Δ|` among `samples` (ascending grid points with their coarse
+    /// `Δ`): a pair of close roots, or a root of even multiplicity, shows as a local minimum of
+    /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 64-interval
+    /// grid of its own (nested, up to six times, down to 1e-10·ω); a dip that still shows no
+    /// sign change is minimised
+    /// (Brent) and accepted as a root of even multiplicity where `Ū` is singular there — its
+    /// null-space dimension, at least 2, is the multiplicity. (A minimum next to a sign change
+    /// is the root found there; anything else the count catches, and the refinement's finer
+    /// grids resolve.)
+    fn dips(&mut self, samples: &[(f64, ScaledDet<f64>)], roots: &mut Vec<Root>) -> Result<(), SolveError> {
+        for i in 1..samples.len().saturating_sub(1) {
+            let ((x0, d0), (_, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
+            if !(d1.log_abs <= d0.log_abs && d1.log_abs <= d2.log_abs)
+                || d0.phase != d1.phase
+                || d1.phase != d2.phase
+                || d1.log_abs == f64::NEG_INFINITY
+            {
                 continue;
             }
-            let (mut a, mut b) = (xs[i - 1], xs[i + 1]);
+            let (mut a, mut b) = (x0, x2);
             let before = roots.len();
-            for _ in 0..2 {
-                self.scan(a, b, 64, roots)?;
+            // Nested grids until the pair separates or the dip is 1e-10·ω wide.
+            for _ in 0..6 {
+                if b - a <= 1e-10 * b {
+                    break;
+                }
+                let fine = self.scan_grid(&uniform(a, b, 64), roots)?;
                 if roots.len() > before {
                     break;
                 }
                 // Narrow to the dip of the finer grid.
-                let fine: Vec<f64> = (0..=64).map(|k| a + (b - a) * k as f64 / 64.0).collect();
-                let v: Vec<f64> = fine.iter().map(|&x| self.det_coarse(x).log_abs).collect();
-                let k = (0..=64)
-                    .min_by(|&p, &q| v[p].total_cmp(&v[q]))
+                let k = (0..fine.len())
+                    .min_by(|&p, &q| fine[p].1.log_abs.total_cmp(&fine[q].1.log_abs))
                     .unwrap_or(32)
-                    .clamp(1, 63);
-                a = fine[k - 1];
-                b = fine[k + 1];
+                    .clamp(1, fine.len().saturating_sub(2).max(1));
+                a = fine[k - 1].0;
+                b = fine[(k + 1).min(fine.len() - 1)].0;
             }
             if roots.len() > before {
                 continue;
@@ -699,7 +742,7 @@ impl PartSolver {
                             )
                         } else {
                             format!(
-                                " (inconsistent counts: the part at ω² ∈ [{:.6e}, 0) rad²/s² alone gives {n_negative}; Δ has no \
+                                " (inconsistent counts: the part of the box at ω² < 0, in [{:.6e}, 0) rad²/s², alone gives {n_negative}; Δ has no \
                                  precision left here — a model far past its buckling load, or far outside a physical range?)",
                                 xs[0]
                             )
@@ -736,7 +779,7 @@ impl PartSolver {
                 }
                 let a = xs[i].max(0.0).sqrt();
                 let b = xs[i + 1].max(0.0).sqrt();
-                let n = 16 << refinement.min(6);
+                let n = 128 << refinement.min(6);
                 let grid = if a > 0.0 {
                     uniform(a, b, n)
                 } else {
@@ -747,8 +790,8 @@ impl PartSolver {
                     g.extend(uniform(b / n as f64, b, n - 1).iter().copied());
                     g
                 };
-                self.scan_grid(&grid, &mut roots)?;
-                self.zoom_minima(&grid, &mut roots)?;
+                let samples = self.scan_grid(&grid, &mut roots)?;
+                self.dips(&samples, &mut roots)?;
             }
             refinement += 1;
         }
