@@ -467,3 +467,52 @@ fn lowest_fifty_modes_two_beam_model() {
     let w = agrees_with_fe("two-beam model, 50 modes", &m, &sp, Mesh::MaxElementLength(0.01));
     println!("two-beam model, lowest 50: solved in {t:.2} s, worst relative difference to FE {w:.1e}");
 }
+
+/// A free–free beam with a lumped mass at mid-span, mass ratios `M/(m̄L)` from 1e-3 to 1e6 (and
+/// a rotary inertia `J = M·(L/10)²`). Up to 1e3 against the FE oracle; at 1e6 (where the FE
+/// oracle's subspace iteration no longer converges) against the limit: the mass hardly moves or
+/// turns, so after the two rigid-body modes come pairs (symmetric and antisymmetric) at the
+/// frequencies of two cantilevers of length `L/2`, `ω = (2λ_k/L)²√(EI/m̄)`, `λ₁ = 1.8751…`,
+/// `λ₂ = 4.6941…`, within 1e-4 (the correction is of order `m̄L/M`), and at the double-double
+/// reference's roots. A heavy mass puts `M·ω²·Y` into `Q`; the growth estimate counts it, so
+/// the condensed `Δ` is not used where that swamps it.
+#[test]
+fn heavy_and_light_point_masses() {
+    let (l, ei, m) = (3.0_f64, 2.0e5_f64, 12.0_f64);
+    for ratio in [1e-3, 1.0, 1e3, 1e6] {
+        let mass = ratio * m * l;
+        let j = mass * (l / 10.0).powi(2);
+        let json = format!(
+            r#"{{"beams": [{{"name": "b", "start": "free", "end": "free",
+                "segments": [{{"length": {l}, "EI": {ei}, "mass_per_length": {m}}}]}}],
+                "masses": [{{"beam": "b", "x": {}, "mass": {mass}, "rotary_inertia": {j}}}]}}"#,
+            l / 2.0
+        );
+        let label = format!("point mass, M/(m L) = {ratio:e}");
+        let mdl = model(&json);
+        let (sp, t) = solved(&label, &mdl, 6);
+        roots_of_reference(&label, &mdl, &sp);
+        if ratio < 1e6 {
+            let w = agrees_with_fe(&label, &mdl, &sp, Mesh::PerPiece(16));
+            println!("{label}: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+        } else {
+            assert!(
+                sp.modes[0].rigid_body && sp.modes[1].rigid_body,
+                "{label}: {:?}",
+                sp.modes
+            );
+            for (k, lambda) in [1.875104068711961_f64, 4.694091132974175].iter().enumerate() {
+                let cantilever = (2.0 * lambda / l).powi(2) * (ei / m).sqrt();
+                for mode in &sp.modes[2 + 2 * k..4 + 2 * k] {
+                    assert!(
+                        (mode.omega / cantilever - 1.0).abs() < 1e-4,
+                        "{label}: mode {} at {} vs the cantilever limit {cantilever}",
+                        mode.index,
+                        mode.omega
+                    );
+                }
+            }
+            println!("{label}: solved in {t:.3} s, pairs at the cantilever limit within 1e-4");
+        }
+    }
+}

@@ -520,6 +520,21 @@ fn booster_lowest_fifty_modes() {
     .unwrap();
     let guesses: Vec<f64> = fe.modes.iter().map(|m| m.omega).collect();
     let (reference, _) = reference_roots(&model, &guesses, 50);
+    // m̄(x) of every beam, for the mass integrals of the mode shapes.
+    let mass_per_length: Vec<Vec<(f64, f64, f64)>> = model
+        .beams
+        .iter()
+        .map(|b| {
+            let mut x0 = 0.0;
+            b.segments
+                .iter()
+                .map(|s| {
+                    x0 += s.length();
+                    (x0 - s.length(), x0, s.mass_per_length())
+                })
+                .collect()
+        })
+        .collect();
     for (target, n) in [(Target::Lowest(50), 50), (Target::UpTo(1620.0), 40)] {
         let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
         let t = Instant::now();
@@ -537,6 +552,53 @@ fn booster_lowest_fifty_modes() {
                 m.omega,
                 m.error
             );
+        }
+        if n < 50 {
+            continue;
+        }
+        // The shapes of modes 41 to 50 (two close pairs among them, 2.3e-5 and 8.6e-6 apart):
+        // null vectors with small residuals, free ends (M = Q = 0), unit generalised mass and
+        // mutually mass-orthogonal (trapezoid rule on 3000 samples per beam).
+        let shapes: Vec<_> = sp.modes[40..50]
+            .iter()
+            .map(|m| solver.mode_shape(m, 3000).unwrap())
+            .collect();
+        let inner = |a: &mstmm_solver::ModeShape, b: &mstmm_solver::ModeShape| {
+            let mut sum = 0.0;
+            for ((p, q), segs) in a.beams.iter().zip(&b.beams).zip(&mass_per_length) {
+                for i in 1..p.x.len() {
+                    let xm = 0.5 * (p.x[i] + p.x[i - 1]);
+                    let mbar = segs.iter().find(|s| xm >= s.0 && xm <= s.1).map(|s| s.2).unwrap();
+                    sum += 0.5 * mbar * (p.y[i] * q.y[i] + p.y[i - 1] * q.y[i - 1]) * (p.x[i] - p.x[i - 1]);
+                }
+            }
+            sum
+        };
+        for (i, a) in shapes.iter().enumerate() {
+            let index = 41 + i;
+            assert!(a.residual < 1e-10, "mode {index}: residual {:e}", a.residual);
+            let scale = |f: fn(&mstmm_solver::BeamShape) -> &Vec<f64>| {
+                a.beams.iter().flat_map(f).fold(0.0_f64, |m, v| m.max(v.abs()))
+            };
+            let (sm, sq) = (scale(|b| &b.m), scale(|b| &b.q));
+            for b in &a.beams {
+                for k in [0, b.x.len() - 1] {
+                    assert!(
+                        b.m[k].abs() < 1e-7 * sm && b.q[k].abs() < 1e-7 * sq,
+                        "mode {index}: free end of {}",
+                        b.beam
+                    );
+                }
+            }
+            for (j, b) in shapes.iter().enumerate() {
+                let g = inner(a, b);
+                let expected = if i == j { 1.0 } else { 0.0 };
+                assert!(
+                    (g - expected).abs() < 2e-3,
+                    "modes {index}, {}: mass product {g}",
+                    41 + j
+                );
+            }
         }
     }
 }

@@ -79,18 +79,29 @@ fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVect
     solver.design_for(omega);
     let mut a = solver.stacked_matrix(omega);
     let n = a.ncols();
+    // Alternate row and column scaling until both are within 1 % of unit norm: one pass
+    // leaves singular values far below the largest that are only units (see
+    // `PartSolver::singular_values`), which would crowd the null space's.
     let mut col_scale = vec![1.0; n];
-    for j in 0..n {
-        let s = a.column(j).norm();
-        if s > 0.0 {
-            a.column_mut(j).unscale_mut(s);
-            col_scale[j] = s;
+    for _ in 0..50 {
+        let mut worst = 0.0_f64;
+        for j in 0..n {
+            let s = a.column(j).norm();
+            if s > 0.0 {
+                a.column_mut(j).unscale_mut(s);
+                col_scale[j] *= s;
+                worst = worst.max(s.ln().abs());
+            }
         }
-    }
-    for i in 0..n {
-        let s = a.row(i).norm();
-        if s > 0.0 {
-            a.row_mut(i).unscale_mut(s);
+        for i in 0..n {
+            let s = a.row(i).norm();
+            if s > 0.0 {
+                a.row_mut(i).unscale_mut(s);
+                worst = worst.max(s.ln().abs());
+            }
+        }
+        if worst < 0.01 {
+            break;
         }
     }
     let svd = a.clone().svd(false, true);
