@@ -516,3 +516,18 @@ fn heavy_and_light_point_masses() {
         }
     }
 }
+
+/// Found by the cargo-fuzz target `solve_generated` (seed bytes `2c 2a ab`): four beams with
+/// springs of 6e-10 and 2.3e16 N/m and EI from 3 to 4e10, whose first mode is 4.5e-7 rad/s. The
+/// strictly negative part of the first counting box was 1.9e-5 wide and 0.094 tall, and its
+/// vertical sides were sampled at the top's density: 400,000 complex Δ evaluations, 16 s
+/// (release). The vertical sides now start from at most 64 samples: 0.06 s. Checked against the
+/// double-double reference (a sign change at every simple root) and with the completeness count.
+#[test]
+fn fuzz_found_thin_counting_box() {
+    let json = r#"{"name": "generated", "beams": [{"name": "b0", "start": "pinned", "end": "free", "segments": [{"length": 0.02734921467760249, "EI": 4167786247.6414332, "mass_per_length": 0.11604731072306909}, {"length": 4.051428256744714, "EI": 535694644.577426, "mass_per_length": 2.275397791534886}]}, {"name": "b1", "start": "sliding", "end": "sliding", "segments": [{"length": 11.520547056384565, "EI": 5.774686752486104, "mass_per_length": 0.018495707772386426}, {"length": 11.154352483178943, "EI": 3.1404195346565147, "mass_per_length": 0.114109887899622}]}, {"name": "b2", "start": "free", "end": "sliding", "segments": [{"length": 0.6129878769501839, "EI": 14119465145.864943, "mass_per_length": 155.9819667499917, "axial_force": 617925573.8591899}, {"length": 0.26488633353330016, "EI": 1108198007.8301506, "mass_per_length": 1669.1544247207062, "axial_force": 2592364037.7588325}, {"length": 0.0017560360739272494, "EI": 12260281524.09406, "mass_per_length": 1217.4613823349746, "axial_force": 2438149323.8821816}, {"length": 0.7120238123070272, "EI": 39149826862.06098, "mass_per_length": 195.36507875699496, "axial_force": -1528317866.6134048}, {"length": 0.49312475394446076, "EI": 1097527024.999736, "mass_per_length": 1172.9837681453266, "axial_force": 561961890.7763605}, {"length": 0.41001562633381805, "EI": 6582132425.065396, "mass_per_length": 2031.0268473241067, "axial_force": 1532250134.1940506}]}, {"name": "b3", "start": "free", "end": "clamped", "segments": [{"length": 0.7233322359918155, "EI": 2281628.7296096454, "mass_per_length": 135.5164824016198}, {"length": 0.1707349226027556, "EI": 1290536.7278541417, "mass_per_length": 2041.8717220154938}, {"length": 0.7083684553926076, "EI": 11118255.84596841, "mass_per_length": 662.8596031509077}, {"length": 0.15928395628457226, "EI": 239918.78305609687, "mass_per_length": 1924.6691687406155}, {"length": 0.3057357419570376, "EI": 11833596.090483025, "mass_per_length": 51.8397562258253}], "thrust": 30063.729768133886}], "springs": [{"stiffness": 6.35855225289579e-10, "a": {"beam": "b1", "x": 1.1913951226822348}, "b": {"beam": "b2", "x": 2.0977956597365854}}, {"name": "k1", "stiffness": 2.3469554531313468e+16, "a": {"beam": "b0", "x": 1.7069502313883225}, "b": {"beam": "b1", "x": 21.10963133993001}}, {"name": "g0", "stiffness": 0.00328749186720159, "a": {"beam": "b1", "x": 22.67489953956351}}], "masses": [{"beam": "b0", "x": 2.9289753298256507, "mass": 0.23027301247507537, "rotary_inertia": 0.0045474387069035374}, {"beam": "b0", "x": 2.0899072218052166, "mass": 15.598297462854207, "rotary_inertia": 0.13510745552024545}, {"name": "m2", "beam": "b2", "x": 2.4947944391427175, "mass": 698.3111575317067, "rotary_inertia": 0.0}]}"#;
+    let m = model(json);
+    let (sp, t) = solved("fuzz-found model", &m, 4);
+    roots_of_reference("fuzz-found model", &m, &sp);
+    println!("fuzz-found model: solved in {t:.3} s");
+}

@@ -447,13 +447,23 @@ fn main() {
             .filter(|r| r.t_stacked.is_some())
             .map(|r| r.elements as f64)
             .collect();
-        println!("Stacked (dense LU of the whole matrix), N = 10 … {max_stacked}:");
-        println!(
-            "  log-log slope against matrix size n: {:.3} (all), {:.3} (last two); against elements E: {:.3}",
-            log_log_slope(&sx, &sy),
-            log_log_slope(&sx[sx.len() - 2..], &sy[sy.len() - 2..]),
-            log_log_slope(&se, &sy)
-        );
+        println!("Stacked (PartSolver::det_stacked: sparse LU), N = 10 … {max_stacked}:");
+        if sx.iter().all(|&n| n == sx[0]) {
+            // Sub-pieces follow the growth β₁l, not the segment count: every refined model has
+            // the same stacked size at this design, so there is no slope in n to fit.
+            println!(
+                "  every size n = {} (sub-pieces follow β₁l, not the segments); log-log slope against elements E: {:.3}",
+                sx[0],
+                log_log_slope(&se, &sy)
+            );
+        } else {
+            println!(
+                "  log-log slope against matrix size n: {:.3} (all), {:.3} (last two); against elements E: {:.3}",
+                log_log_slope(&sx, &sy),
+                log_log_slope(&sx[sx.len() - 2..], &sy[sy.len() - 2..]),
+                log_log_slope(&se, &sy)
+            );
+        }
     }
     sparse_section(&base);
 }

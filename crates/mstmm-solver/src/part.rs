@@ -487,9 +487,13 @@ impl PartSolver {
         let c = |re: f64, im: f64| Complex::new(re, im);
         let width = xs.last().copied().unwrap_or(0.0) - xs.first().copied().unwrap_or(0.0);
         let step = (0.5 * h).min(width / (16.0 * xs.len() as f64));
+        // The vertical sides need no more than 64 first samples (the tracking refines where the
+        // phase moves): a box much narrower than it is tall would otherwise sample them at the
+        // top's density (10⁵ points each).
+        let step_up = step.max(h / 64.0);
         let mut up = Vec::with_capacity(xs.len());
         for &x in xs {
-            up.push(self.track(c(x, 0.0), c(x, h), step)?);
+            up.push(self.track(c(x, 0.0), c(x, h), step_up)?);
         }
         let mut counts = Vec::with_capacity(xs.len().saturating_sub(1));
         for i in 0..xs.len() - 1 {
