@@ -16,7 +16,8 @@ mod common;
 
 use common::{agrees_with_fe, model, reference_sign_changes, roots_of_reference, solve, solved};
 use mstmm_fem::Mesh;
-use mstmm_solver::SolveError;
+use mstmm_solver::{SearchOptions, SolveError, Solver, Target};
+use mstmm_topology::AnalysisOptions;
 use std::f64::consts::PI;
 
 /// Roots of `cos x · cosh x = 1` as `cos x = sech x`, Newton from `(n + ½)π`.
@@ -437,7 +438,8 @@ fn taut_beam() {
 }
 
 /// The booster with one booster's first segment 8,000 km long (absurd but valid; far past its
-/// buckling load under the thrust) is refused (`Incomplete`, naming roots at ω² < 0). It used
+/// buckling load under the thrust) is refused (`Incomplete`, naming roots at ω² < 0 or, as here,
+/// counts so inconsistent that Δ has no precision left). It used
 /// to take 70 to 80 s of refinement scans and contour tracking before refusing (the fuzz
 /// harness, 20 s per case, met it); the first box's strictly negative part is now counted once
 /// and the stacked determinant is sparse: about 1 s. The time bound is a hang guard only.
@@ -449,7 +451,9 @@ fn far_past_buckling_is_refused() {
     let m = model(&v.to_string());
     let (r, t) = solve(&m, 3);
     match &r {
-        Err(SolveError::Incomplete { hint, .. }) => assert!(hint.contains("ω² < 0"), "{hint}"),
+        Err(SolveError::Incomplete { hint, .. }) => {
+            assert!(hint.contains("ω² < 0") || hint.contains("no precision left"), "{hint}")
+        }
         other => panic!("{other:?}"),
     }
     println!("8,000 km segment: refused in {t:.2} s: {}", r.unwrap_err());
@@ -530,4 +534,21 @@ fn fuzz_found_thin_counting_box() {
     let (sp, t) = solved("fuzz-found model", &m, 4);
     roots_of_reference("fuzz-found model", &m, &sp);
     println!("fuzz-found model: solved in {t:.3} s");
+}
+
+/// Found by the cargo-fuzz target `solve_generated` (seed bytes `56 0a`): a massless beam (with
+/// a compressive axial force, three springs along it and one to ground) has no natural frequency at all — its Δ does not
+/// depend on ω — and asking for three is refused with `TooFewRoots` at the search limit. The
+/// search used to treat every point of the flat |Δ| as a dip and zoom into each: 325,465 real Δ
+/// evaluations (1.8 s release, 18 s under the fuzzer) before refusing; now 846. Bounded here by
+/// the deterministic evaluation count (not a time).
+#[test]
+fn massless_structure_is_refused_without_zooming() {
+    let json = r#"{"name": "generated", "beams": [{"name": "b0", "start": "pinned", "end": "sliding", "segments": [{"length": 0.17568394946341115, "EI": 22891.24033591351, "mass_per_length": 0.0, "axial_force": -8729643.80472202}]}], "springs": [{"stiffness": 51729933743242.21, "a": {"beam": "b0", "x": 0.015582199902706293}, "b": {"beam": "b0", "x": 0.15964633506669654}}, {"stiffness": 20337229449.053497, "a": {"beam": "b0", "x": 0.033985728202168095}, "b": {"beam": "b0", "x": 0.02966363993664734}}, {"stiffness": 24544652.614427775, "a": {"beam": "b0", "x": 0.0942841717418702}, "b": {"beam": "b0", "x": 0.11445885732729635}}, {"name": "g0", "stiffness": 7786748008.927226, "a": {"beam": "b0", "x": 0.09078720905097001}}]}"#;
+    let mut solver = Solver::new(model(json), &AnalysisOptions::default()).unwrap();
+    let r = solver.solve_with(Target::Lowest(3), &SearchOptions { omega_limit: Some(1e4) });
+    assert!(matches!(r, Err(SolveError::TooFewRoots { found: 0, .. })), "{r:?}");
+    let evaluations = solver.parts[0].real_evaluations;
+    println!("massless structure: refused after {evaluations} real Δ evaluations");
+    assert!(evaluations < 10_000, "{evaluations} real Δ evaluations");
 }

@@ -11,8 +11,8 @@ use mstmm_topology::ComponentKind;
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
-/// Growth `Σβl` of a condensed transfer product above which `Δ` is taken from the stacked
-/// matrix.
+/// Growth of a condensed transfer product (a path's `wave·√ω + static + Σ ln(1 + mass·ω²)`,
+/// see `PathGrowth`) above which `Δ` is taken from the stacked matrix.
 pub const STACKED_GROWTH: f64 = 10.0;
 
 /// Growth up to which the condensed `Δ` serves where only its sign (the scan grid) or its
@@ -103,6 +103,9 @@ pub struct PartSolver {
     stacked_sign: f64,
     /// Growth of the condensed transfer products, per path from a tip to the root.
     growth: Vec<PathGrowth>,
+    /// Whether some beam segment of the part is under compression (a root at `ω² < 0`, a
+    /// static instability, is possible).
+    compressed: bool,
     /// Real `Δ` evaluations so far.
     pub real_evaluations: usize,
     /// Complex `Δ` evaluations so far.
@@ -156,7 +159,8 @@ impl PartSolver {
                 }
             }
         }
-        // The stiffest beam bending scale EI/L³ of the part (for springs between beams).
+        // The largest bending scale EI/L³ over the beams of the part, each beam with its softest
+        // EI (for springs between beams).
         let beam_stiffness = lengths
             .values()
             .filter(|(l, ..)| *l > 0.0)
@@ -217,8 +221,13 @@ impl PartSolver {
         if !scale.is_finite() {
             scale = 1.0;
         }
+        let compressed = compiled.part.components.iter().any(|c| match &c.kind {
+            ComponentKind::Piece { segments, .. } => segments.iter().any(|s| s.axial_force() < 0.0),
+            _ => false,
+        });
         Self {
             index,
+            compressed,
             compiled,
             real,
             complex,
@@ -263,14 +272,15 @@ impl PartSolver {
         &self.stacked_real
     }
 
-    /// Whether `Δ` at `|ω|` is taken from the stacked matrix: where the largest growth of a
-    /// condensed transfer product, `cosh(Σβl)`, would cost more than about `e^{10} ≈ 2·10⁴`
-    /// ulps (see `docs/theory.md`, precision).
+    /// Whether `Δ` at `|ω|` is taken from the stacked matrix: where the largest growth `g` of a
+    /// condensed transfer product (beams, axial forces, point elements and springs on a path:
+    /// `PathGrowth`) would cost more than about `e^g = e^{10} ≈ 2·10⁴` ulps (see
+    /// `docs/theory.md`, precision).
     pub fn uses_stacked(&self, omega_abs: f64) -> bool {
         self.growth_at(omega_abs) > STACKED_GROWTH
     }
 
-    /// The largest growth `Σβl` of a condensed transfer product at `|ω|`.
+    /// The largest growth of a condensed transfer product at `|ω|`, over the paths.
     fn growth_at(&self, omega_abs: f64) -> f64 {
         self.growth.iter().map(|g| g.at(omega_abs)).fold(0.0, f64::max)
     }
@@ -580,7 +590,9 @@ impl PartSolver {
     fn dips(&mut self, samples: &[(f64, ScaledDet<f64>)], roots: &mut Vec<Root>) -> Result<(), SolveError> {
         for i in 1..samples.len().saturating_sub(1) {
             let ((x0, d0), (_, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
-            if !(d1.log_abs <= d0.log_abs && d1.log_abs <= d2.log_abs)
+            // Strictly below both neighbours: a flat |Δ| (a massless structure, whose Δ does not
+            // depend on ω) has no dips.
+            if !(d1.log_abs < d0.log_abs && d1.log_abs < d2.log_abs)
                 || d0.phase != d1.phase
                 || d1.phase != d2.phase
                 || d1.log_abs == f64::NEG_INFINITY
@@ -606,7 +618,10 @@ impl PartSolver {
                 a = fine[k - 1].0;
                 b = fine[(k + 1).min(fine.len() - 1)].0;
             }
-            if roots.len() > before {
+            // A root already known in the dip's first bracket (it has no sign change on either
+            // side, so it is one of even multiplicity found before): the dip is that root;
+            // minimising again would land elsewhere in its √ε-wide noise plateau and add it twice.
+            if roots.len() > before || roots.iter().any(|r| r.omega >= x0 && r.omega <= x2) {
                 continue;
             }
             let (x, _, _) = brent_min(|w| self.det(w).log_abs, a, b, 1e-14 * b);
@@ -727,42 +742,49 @@ impl PartSolver {
                 return Ok((out, check));
             }
             // A first box that counts more than it holds may hold roots at ω² < 0 (static
-            // instability under compression): count its strictly negative part once, and refuse
-            // at once if it holds any — no refinement of the positive axis can find them.
+            // instability under compression): count the part of it at Re ω² < 0.01·z_left once
+            // (away from the rigid-body zeros at 0), and refuse at once if that count is a clean
+            // integer above zero and a beam is compressed — no refinement of the positive axis
+            // can find such roots. A count that exceeds the whole box's is a Δ without
+            // precision, refused as such. Anything else (a failed or unclean count) proves
+            // nothing and the refinement goes on.
             if refinement == 1 && xs[0] < 0.0 && bad.first().is_some_and(|&(i, c, e)| i == 0 && c > e as i64) {
-                let negative = self.count_boxes(&[xs[0], 1e-6 * xs[0]], height)?;
-                let n_negative = negative[0].round() as i64;
-                if n_negative > 0 {
-                    return Err(SolveError::Incomplete {
-                        part: self.index,
-                        omega_lo: 0.0,
-                        omega_hi: xs[1].max(0.0).sqrt(),
-                        counted: counts[0].round() as i64,
-                        found: rigid + inc.first().map(|r| r.multiplicity).unwrap_or(0),
-                        hint: if n_negative <= counts[0].round() as i64 {
+                let right = 0.01 * xs[0];
+                if let Ok(negative) = self.count_boxes(&[xs[0], right], height) {
+                    let n_negative = negative[0].round() as i64;
+                    let clean = (negative[0] - n_negative as f64).abs() < 0.25;
+                    let inconsistent = clean && n_negative > counts[0].round() as i64;
+                    if clean && n_negative > 0 && (self.compressed || inconsistent) {
+                        let hint = if inconsistent {
                             format!(
-                                " ({n_negative} of them at ω² < 0, in [{:.6e}, 0) rad²/s²: static instability under the axial forces)",
+                                " (inconsistent counts: the part of the box at Re ω² ∈ [{:.6e}, {right:.6e}] rad²/s² alone \
+                                 gives {n_negative}; Δ has no precision left here — a model far past its buckling load, or far \
+                                 outside a physical range?)",
                                 xs[0]
                             )
                         } else {
                             format!(
-                                " (inconsistent counts: the part of the box at ω² < 0, in [{:.6e}, 0) rad²/s², alone gives {n_negative}; Δ has no \
-                                 precision left here — a model far past its buckling load, or far outside a physical range?)",
+                                " ({n_negative} of them at ω² < 0 (Re ω² ∈ [{:.6e}, {right:.6e}] rad²/s²): static \
+                                 instability under the axial forces)",
                                 xs[0]
                             )
-                        },
-                    });
+                        };
+                        return Err(SolveError::Incomplete {
+                            part: self.index,
+                            omega_lo: 0.0,
+                            omega_hi: xs[1].max(0.0).sqrt(),
+                            counted: counts[0].round() as i64,
+                            found: rigid + inc.first().map(|r| r.multiplicity).unwrap_or(0),
+                            hint,
+                        });
+                    }
                 }
             }
             if refinement > 6 {
                 let (i, c, _) = bad.first().copied().unwrap_or((0, counted, found));
                 let lo_w = xs[i].max(0.0).sqrt();
                 let hi_w = xs[i + 1].max(0.0).sqrt();
-                let compressed = self.compiled.part.components.iter().any(|c| match &c.kind {
-                    ComponentKind::Piece { segments, .. } => segments.iter().any(|s| s.axial_force() < 0.0),
-                    _ => false,
-                });
-                let hint = if xs[i] < 0.0 && c > 0 && compressed {
+                let hint = if xs[i] < 0.0 && c > 0 && self.compressed {
                     " (a root may lie at ω² < 0: static instability under the axial forces?)".to_string()
                 } else {
                     " (complex roots, or roots closer than the precision of Δ)".to_string()
