@@ -393,3 +393,42 @@ impl<T: Scalar> SparseDetWorkspace<T> {
         ScaledDet { phase, log_abs }
     }
 }
+
+/// Most alternating column/row scaling passes of [`balance`].
+const MAX_BALANCING_PASSES: usize = 50;
+
+/// Divides the columns and then the rows of `a` by their 2-norms, alternately, until every
+/// factor of a pass is within 1 % of one (at most 50 passes), and returns the accumulated
+/// column factors `d` (`a_out = R·a_in·D⁻¹`, so a null vector `y` of `a_out` gives `x = D⁻¹·y`
+/// of `a_in`). Zero rows and columns are left alone.
+///
+/// Used before a singular-value decomposition (null-space dimensions, null vectors): the single
+/// pass of [`DetWorkspace::equilibrate`] leaves the stacked matrix of the booster with 6 to 16
+/// singular values between `10⁻¹¹` and `10⁻⁹` of the largest that are units only (it mixes
+/// displacements with forces of beams of `EI ~ 10⁹`), which a relative threshold would count as
+/// a null space; balanced, the smallest away from a root is `~10⁻³`.
+pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
+    let mut col_scale = vec![1.0; a.ncols()];
+    for _ in 0..MAX_BALANCING_PASSES {
+        let mut worst = 0.0_f64;
+        for (mut col, d) in a.column_iter_mut().zip(col_scale.iter_mut()) {
+            let n = col.norm();
+            if n > 0.0 {
+                col.unscale_mut(n);
+                *d *= n;
+                worst = worst.max(n.ln().abs());
+            }
+        }
+        for mut row in a.row_iter_mut() {
+            let n = row.norm();
+            if n > 0.0 {
+                row.unscale_mut(n);
+                worst = worst.max(n.ln().abs());
+            }
+        }
+        if worst < 0.01 {
+            break;
+        }
+    }
+    col_scale
+}

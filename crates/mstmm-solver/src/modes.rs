@@ -1,6 +1,7 @@
 //! Mode shapes: the null vectors of `Ū_all` at a root, every boundary state recovered, the
 //! states propagated through the tree, and `Y, Θ, M, Q` sampled along every beam.
 
+use crate::det::balance;
 use crate::part::PartSolver;
 use mstmm_compiler::Stage;
 use mstmm_elements::{BeamSegment, PointElement};
@@ -79,31 +80,7 @@ fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVect
     solver.design_for(omega);
     let mut a = solver.stacked_matrix(omega);
     let n = a.ncols();
-    // Alternate row and column scaling until both are within 1 % of unit norm: one pass
-    // leaves singular values far below the largest that are only units (see
-    // `PartSolver::singular_values`), which would crowd the null space's.
-    let mut col_scale = vec![1.0; n];
-    for _ in 0..50 {
-        let mut worst = 0.0_f64;
-        for j in 0..n {
-            let s = a.column(j).norm();
-            if s > 0.0 {
-                a.column_mut(j).unscale_mut(s);
-                col_scale[j] *= s;
-                worst = worst.max(s.ln().abs());
-            }
-        }
-        for i in 0..n {
-            let s = a.row(i).norm();
-            if s > 0.0 {
-                a.row_mut(i).unscale_mut(s);
-                worst = worst.max(s.ln().abs());
-            }
-        }
-        if worst < 0.01 {
-            break;
-        }
-    }
+    let col_scale = balance(&mut a);
     let svd = a.clone().svd(false, true);
     let v_t = svd.v_t.expect("requested V");
     let mut order: Vec<usize> = (0..n).collect();

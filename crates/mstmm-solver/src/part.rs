@@ -3,7 +3,7 @@
 //! searched interval, refining wherever the count and the roots found disagree.
 
 use crate::brent::{brent_min, brent_root};
-use crate::det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
+use crate::det::{balance, DetWorkspace, ScaledDet, SparseDetWorkspace};
 use crate::error::SolveError;
 use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
 use mstmm_elements::{Complex, PointElement};
@@ -18,9 +18,6 @@ pub const STACKED_GROWTH: f64 = 10.0;
 /// Growth up to which the condensed `Δ` serves where only its sign (the scan grid) or its
 /// phase (the count) matters: a relative error of about `ε·e^30/2 ≈ 10⁻³`.
 pub const COARSE_GROWTH: f64 = 30.0;
-
-/// Most alternating row/column scaling passes before a singular-value decomposition.
-const MAX_SCALING_PASSES: usize = 50;
 
 /// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
 pub const NULLITY_TOLERANCE: f64 = 1e-9;
@@ -95,8 +92,6 @@ pub struct PartSolver {
     det_complex: DetWorkspace<Complex<f64>>,
     stacked_real: StackedEvaluator<f64>,
     stacked_complex: StackedEvaluator<Complex<f64>>,
-    /// Dense workspace of the stacked matrix (singular values only).
-    det_stacked_real: DetWorkspace<f64>,
     sparse_real: SparseDetWorkspace<f64>,
     sparse_complex: SparseDetWorkspace<Complex<f64>>,
     /// `(−1)^n_conn`: `det(stacked) = stacked_sign · det(Ū_all)`.
@@ -235,7 +230,6 @@ impl PartSolver {
             det_complex: DetWorkspace::new(n),
             stacked_real,
             stacked_complex,
-            det_stacked_real: DetWorkspace::new(n_stacked),
             sparse_real: SparseDetWorkspace::new(n_stacked),
             sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
@@ -254,8 +248,6 @@ impl PartSolver {
             let design = 1.5 * omega;
             self.stacked_real = self.compiled.stacked_evaluator::<f64>(design);
             self.stacked_complex = self.compiled.stacked_evaluator::<Complex<f64>>(design);
-            let n = self.stacked_real.size();
-            self.det_stacked_real = DetWorkspace::new(n);
             debug_assert_eq!(
                 if self.stacked_real.connections() % 2 == 0 {
                     1.0
@@ -391,38 +383,14 @@ impl PartSolver {
     /// [`uses_stacked`](Self::uses_stacked)); the null-space dimensions agree.
     pub fn singular_values(&mut self, omega: f64) -> Vec<f64> {
         self.real_evaluations += 1;
-        let eq = if self.uses_stacked(omega.abs()) {
-            let u = self.stacked_real.evaluate(omega * omega).clone();
-            self.det_stacked_real.equilibrate(&u).clone()
+        let mut eq = if self.uses_stacked(omega.abs()) {
+            self.stacked_real.evaluate(omega * omega).clone()
         } else {
-            let u = self.real.evaluate(omega * omega, Stage::Reduced).clone();
-            self.det_real.equilibrate(&u).clone()
+            self.real.evaluate(omega * omega, Stage::Reduced).clone()
         };
-        // One pass of row and column scaling (the determinant's) can leave singular values far
-        // below the largest that are only units (a stacked matrix mixes displacements and
-        // forces of beams of EI ~ 1e9): alternate row and column scaling until both are near
-        // unit norm, so that the relative threshold means a null space.
-        let mut eq = eq;
-        for _ in 0..MAX_SCALING_PASSES {
-            let mut worst = 0.0_f64;
-            for mut row in eq.row_iter_mut() {
-                let n = row.norm();
-                if n > 0.0 {
-                    row.unscale_mut(n);
-                    worst = worst.max((n.ln()).abs());
-                }
-            }
-            for mut col in eq.column_iter_mut() {
-                let n = col.norm();
-                if n > 0.0 {
-                    col.unscale_mut(n);
-                    worst = worst.max((n.ln()).abs());
-                }
-            }
-            if worst < 0.01 {
-                break;
-            }
-        }
+        // Balanced to convergence, not once as for the determinant: one pass leaves singular
+        // values far below the largest that are only units (see `balance`).
+        balance(&mut eq);
         let mut s: Vec<f64> = eq.singular_values().iter().copied().collect();
         s.sort_by(|a, b| b.total_cmp(a));
         s
