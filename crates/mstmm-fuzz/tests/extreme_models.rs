@@ -552,3 +552,26 @@ fn massless_structure_is_refused_without_zooming() {
     println!("massless structure: refused after {evaluations} real Δ evaluations");
     assert!(evaluations < 10_000, "{evaluations} real Δ evaluations");
 }
+
+/// Found by the cargo-fuzz target `solve_generated` (seed bytes `66 01`): three beams, one of them
+/// pinned–sliding, 13 m long with EI ≈ 1 N·m², pushed by a thrust of 0.049 N — above its Euler
+/// load `π²EI/(4L²) ≈ 0.015 N` — so a root lies just below ω² = 0. It is refused as a static instability from the first count (the strictly negative
+/// part of the first box holds one zero); while that check looked only at Re ω² < 0.01·z_left
+/// the root was outside it and six refinement rounds ran first (35,014 real Δ evaluations).
+/// Bounded by the deterministic evaluation count (not a time).
+#[test]
+fn thrust_past_buckling_is_refused_from_the_first_count() {
+    let json = r#"{"name": "generated", "beams": [{"name": "b0", "start": "free", "end": "clamped", "segments": [{"length": 0.33556013302897947, "EI": 1175.1234964225296, "mass_per_length": 13.718809150376737}, {"length": 20.460923503363116, "EI": 2038.2324459959377, "mass_per_length": 27.14265913226401}, {"length": 5.199465293972903, "EI": 194.49894270348656, "mass_per_length": 112.99703305223096}, {"length": 14.21852178643469, "EI": 2213.4231474579947, "mass_per_length": 56.10626376291298}, {"length": 20.05383198122866, "EI": 495.9454228697136, "mass_per_length": 12.758106305021597}]}, {"name": "b1", "start": "pinned", "end": "sliding", "segments": [{"length": 0.02788204443188054, "EI": 0.5940072364308374, "mass_per_length": 2032.574162146879}, {"length": 2.231405543869564, "EI": 1.8507228090831893, "mass_per_length": 4515.301605039945}, {"length": 0.010688768875305288, "EI": 1.6758971203755495, "mass_per_length": 42311.64144405684}, {"length": 5.460663082729648, "EI": 0.8705458002491531, "mass_per_length": 960.746525217138}, {"length": 2.867668772420669, "EI": 1.9486990363895529, "mass_per_length": 17785.579492183926}, {"length": 2.366134612933923, "EI": 12.628904603851792, "mass_per_length": 1817.4826819513555}], "thrust": 0.04870188646554962}, {"name": "b2", "start": "free", "end": "clamped", "segments": [{"length": 0.08410477819514908, "EI": 86278587.88688688, "mass_per_length": 18977.657014162643}, {"length": 0.09101074443507376, "EI": 16688286.346367978, "mass_per_length": 1451.2013938410123}, {"length": 0.09340521405995571, "EI": 1471353886.5416958, "mass_per_length": 823.6756135761266}, {"length": 0.04888921529692575, "EI": 49735533.86122391, "mass_per_length": 25066.373343637908}]}, {"name": "b3", "start": "sliding", "end": "clamped", "segments": [{"length": 0.10642432729173991, "EI": 68701367.61417879, "mass_per_length": 4.70858422638381}]}], "springs": [{"name": "k0", "stiffness": 29916339283.791958, "a": {"beam": "b2", "x": 0.295947004641692}, "b": {"beam": "b0", "x": 40.21447071679969}}, {"stiffness": 353343185.61400336, "a": {"beam": "b0", "x": 40.21447071679969}, "b": {"beam": "b3", "x": 0.01688324998141157}}, {"name": "k2", "stiffness": 5918893.517110338, "a": {"beam": "b0", "x": 40.21447071679969}, "b": {"beam": "b3", "x": -0.0}}, {"stiffness": 36999.768688337535, "a": {"beam": "b1", "x": 0.0}, "b": {"beam": "b2", "x": 0.3174099519871043}}, {"name": "k4", "stiffness": 1837646.6533209127, "a": {"beam": "b3", "x": 0.01688324998141157}, "b": {"beam": "b0", "x": 45.619878221431044}}, {"name": "k5", "stiffness": 45519108.97610157, "a": {"beam": "b2", "x": 0.03241870324099616}, "b": {"beam": "b0", "x": 31.15167702398612}}, {"name": "g0", "stiffness": 1.5044003938989263e+18, "a": {"beam": "b2", "x": 0.29986635710661164}}, {"name": "g1", "stiffness": 6234421849.714182, "a": {"beam": "b2", "x": 0.17511552263022284}}], "rotational_springs": [{"beam": "b2", "x": 0.05078842737528272, "stiffness": 100964709837.39746}]}"#;
+    let mut solver = Solver::new(model(json), &AnalysisOptions::default()).unwrap();
+    let r = solver.solve(Target::Lowest(3));
+    match &r {
+        Err(SolveError::Incomplete { hint, .. }) => assert!(hint.contains("static instability"), "{hint}"),
+        other => panic!("{other:?}"),
+    }
+    let evaluations = solver.parts[0].real_evaluations;
+    println!(
+        "thrust past buckling: refused after {evaluations} real Δ evaluations: {}",
+        r.unwrap_err()
+    );
+    assert!(evaluations < 5_000, "{evaluations} real Δ evaluations");
+}

@@ -710,14 +710,16 @@ impl PartSolver {
                 return Ok((out, check));
             }
             // A first box that counts more than it holds may hold roots at ω² < 0 (static
-            // instability under compression): count the part of it at Re ω² < 0.01·z_left once
-            // (away from the rigid-body zeros at 0), and refuse at once if that count is a clean
-            // integer above zero and a beam is compressed — no refinement of the positive axis
+            // instability under compression): count the part of it at Re ω² < 10⁻⁶·z_left once
+            // (a static instability just past its load has ω² just below 0; rigid-body zeros at
+            // 0 make the right side's Δ small, which the integrality test guards), and refuse at
+            // once if that count is a clean integer above zero and a beam is compressed — no
+            // refinement of the positive axis
             // can find such roots. A count that exceeds the whole box's is a Δ without
             // precision, refused as such. Anything else (a failed or unclean count) proves
             // nothing and the refinement goes on.
             if refinement == 1 && xs[0] < 0.0 && bad.first().is_some_and(|&(i, c, e)| i == 0 && c > e as i64) {
-                let right = 0.01 * xs[0];
+                let right = 1e-6 * xs[0];
                 if let Ok(negative) = self.count_boxes(&[xs[0], right], height) {
                     let n_negative = negative[0].round() as i64;
                     let clean = (negative[0] - n_negative as f64).abs() < 0.25;
