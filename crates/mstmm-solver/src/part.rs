@@ -704,7 +704,13 @@ impl PartSolver {
                     });
                 }
                 for mut r in inc {
-                    r.error = self.root_error(r.omega, r.multiplicity);
+                    // The distance to the nearest other root bounds the slope's step.
+                    let gap = roots
+                        .iter()
+                        .filter(|q| q.omega != r.omega)
+                        .map(|q| (q.omega - r.omega).abs())
+                        .fold(r.omega, f64::min);
+                    r.error = self.root_error_with_gap(r.omega, r.multiplicity, gap);
                     out.push(r);
                 }
                 return Ok((out, check));
@@ -794,11 +800,18 @@ impl PartSolver {
     }
 
     /// Estimated error of a root at `omega` from the rounding noise of `Δ`: the spread of
-    /// `Δ_scaled` over seven points `1e-9·ω` apart about the root, around the straight line of
-    /// slope `Δ'` (taken from `ω ± 1e-5·ω`), divided by that slope (for a multiple root, the
-    /// square root of the spread over the curvature). Its floor is `4ε·ω`.
+    /// `Δ_scaled` over seven points `1e-9·ω` apart about the root, around the parabola of slope
+    /// `Δ'` and curvature `½Δ''` (taken from `ω ± 1e-5·ω`), divided by that slope (for a multiple
+    /// root, the square root of the spread over the curvature). Its floor is `4ε·ω`.
     pub fn root_error(&mut self, omega: f64, multiplicity: usize) -> f64 {
-        let h = 1e-5 * omega;
+        self.root_error_with_gap(omega, multiplicity, f64::INFINITY)
+    }
+
+    /// [`root_error`](Self::root_error) for a root whose nearest other root is `gap` away: the
+    /// slope is taken from `ω ± min(1e-5·ω, gap/4)`, so that it does not straddle the neighbour
+    /// of a close pair (which made the estimate 10⁴ times too large there).
+    pub fn root_error_with_gap(&mut self, omega: f64, multiplicity: usize, gap: f64) -> f64 {
+        let h = (1e-5 * omega).min(0.25 * gap);
         let (dp, d0, dm) = (self.det(omega + h), self.det(omega), self.det(omega - h));
         // Values rescaled by the larger of the ±h ends, so that nothing underflows.
         let reference = dp.log_abs.max(dm.log_abs);
@@ -814,10 +827,13 @@ impl PartSolver {
             .collect();
         let floor = 4.0 * f64::EPSILON * omega;
         if multiplicity == 1 && slope != 0.0 {
-            let intercept = pts.iter().map(|(d, f)| f - slope * d).sum::<f64>() / pts.len() as f64;
+            // Around the parabola `f(ω) + Δ'·d + ½Δ''·d²` (the curvature matters next to the
+            // other root of a close pair, where it would otherwise pass for noise).
+            let smooth = |d: f64| slope * d + curvature * d * d;
+            let intercept = pts.iter().map(|(d, f)| f - smooth(*d)).sum::<f64>() / pts.len() as f64;
             let spread = pts
                 .iter()
-                .map(|(d, f)| (f - intercept - slope * d).abs())
+                .map(|(d, f)| (f - intercept - smooth(*d)).abs())
                 .fold(0.0, f64::max);
             ((spread + intercept.abs()) / slope.abs()).max(floor)
         } else {
