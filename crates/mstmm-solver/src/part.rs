@@ -657,6 +657,9 @@ impl PartSolver {
         };
         // Completeness loop.
         let mut refinement = 1usize;
+        // Whether the strictly negative part of the first box was counted cleanly and holds no
+        // zero (then a disagreement there is not a static instability).
+        let mut no_negative_roots = false;
         loop {
             roots.sort_by(|a, b| a.omega.total_cmp(&b.omega));
             let (z_right, included) = self.right_edge(target, rigid, &roots, hi);
@@ -730,6 +733,7 @@ impl PartSolver {
                     let n_negative = negative[0].round() as i64;
                     let clean = (negative[0] - n_negative as f64).abs() < 0.25;
                     let inconsistent = clean && n_negative > counts[0].round() as i64;
+                    no_negative_roots = clean && n_negative == 0;
                     if clean && n_negative > 0 && (self.compressed || inconsistent) {
                         let hint = if inconsistent {
                             format!(
@@ -760,7 +764,11 @@ impl PartSolver {
                 let (i, c, _) = bad.first().copied().unwrap_or((0, counted, found));
                 let lo_w = xs[i].max(0.0).sqrt();
                 let hi_w = xs[i + 1].max(0.0).sqrt();
-                let hint = if xs[i] < 0.0 && c > 0 && self.compressed {
+                let hint = if i == 0 && no_negative_roots {
+                    " (none at ω² < 0: complex roots — flutter under a follower load, e.g. a compressive force at a \
+                     free end? — or roots closer than the precision of Δ)"
+                        .to_string()
+                } else if xs[i] < 0.0 && c > 0 && self.compressed {
                     " (a root may lie at ω² < 0: static instability under the axial forces?)".to_string()
                 } else {
                     " (complex roots, or roots closer than the precision of Δ)".to_string()
