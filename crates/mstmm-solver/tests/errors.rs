@@ -140,6 +140,14 @@ fn beck_column_below_and_above_flutter() {
     let e = above.solve(Target::Lowest(3)).unwrap_err();
     assert!(matches!(e, SolveError::Incomplete { .. }), "{e:?}");
     assert!(e.to_string().contains("argument principle counts"), "{e}");
+    println!("{e}");
+    // The pair is complex, not at ω² < 0: the hint names the first, not a static instability.
+    if let SolveError::Incomplete { hint, .. } = &e {
+        assert!(
+            hint.contains("complex roots") && !hint.contains("static instability"),
+            "{hint}"
+        );
+    }
 }
 
 /// A pinned–pinned column past its Euler load π²EI/L²: ω₁² < 0 (static instability).
