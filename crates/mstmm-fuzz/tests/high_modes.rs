@@ -403,39 +403,34 @@ fn lu_sign(mut a: nalgebra::DMatrix<f64>) -> f64 {
     sign
 }
 
+/// Every row divided by its 2-norm (`rows`), or every column (`!rows`).
+fn unit_norms(a: &mut nalgebra::DMatrix<f64>, rows: bool) {
+    let n = if rows { a.nrows() } else { a.ncols() };
+    for k in 0..n {
+        let s = if rows { a.row(k).norm() } else { a.column(k).norm() };
+        if s > 0.0 {
+            if rows {
+                a.row_mut(k).unscale_mut(s);
+            } else {
+                a.column_mut(k).unscale_mut(s);
+            }
+        }
+    }
+}
+
 /// Columns, then rows, divided by their 2-norms (the solver's former order).
 fn columns_then_rows(u: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
     let mut a = u.clone();
-    for j in 0..a.ncols() {
-        let n = a.column(j).norm();
-        if n > 0.0 {
-            a.column_mut(j).unscale_mut(n);
-        }
-    }
-    for i in 0..a.nrows() {
-        let n = a.row(i).norm();
-        if n > 0.0 {
-            a.row_mut(i).unscale_mut(n);
-        }
-    }
+    unit_norms(&mut a, false);
+    unit_norms(&mut a, true);
     a
 }
 
 /// Rows, then columns, divided by their 2-norms.
 fn rows_then_columns(u: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
     let mut a = u.clone();
-    for i in 0..a.nrows() {
-        let n = a.row(i).norm();
-        if n > 0.0 {
-            a.row_mut(i).unscale_mut(n);
-        }
-    }
-    for j in 0..a.ncols() {
-        let n = a.column(j).norm();
-        if n > 0.0 {
-            a.column_mut(j).unscale_mut(n);
-        }
-    }
+    unit_norms(&mut a, true);
+    unit_norms(&mut a, false);
     a
 }
 

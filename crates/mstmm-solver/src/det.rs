@@ -86,9 +86,9 @@ impl<T: Scalar> DetWorkspace<T> {
     ///
     /// LU with partial pivoting that works only on nonzeros: at every step the columns where
     /// the pivot row is nonzero are listed once, and only rows with a nonzero in the pivot
-    /// column are updated, on those columns only. The stacked matrix is block-sparse and
-    /// upper block-triangular but for its last rows, so this costs about `O(n²)` instead of
-    /// `O(n³)`; on a dense matrix it is the ordinary algorithm.
+    /// column are updated, on those columns only; on a dense matrix it is the ordinary
+    /// algorithm. The solver uses it for the small condensed `Ū_all`; the large, sparse stacked
+    /// matrix goes to [`SparseDetWorkspace`], whose cost is about linear in its size.
     pub fn scaled_det(&mut self, u: &DMatrix<T>) -> ScaledDet<T> {
         self.equilibrate(u);
         let a = &mut self.work;

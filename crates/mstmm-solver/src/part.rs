@@ -45,6 +45,19 @@ impl PathGrowth {
     }
 }
 
+/// What the growth estimate and the frequency scale need of one beam of a part.
+#[derive(Debug, Clone, Copy)]
+struct BeamScales {
+    /// Length, m.
+    length: f64,
+    /// Softest `EI` of its segments.
+    ei: f64,
+    /// Heaviest `m̄` of its segments.
+    mass: f64,
+    /// Smallest axial force of its segments (tension positive).
+    axial: f64,
+}
+
 /// A root of one part: `ω` with its multiplicity.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Root {
@@ -138,28 +151,31 @@ impl PartSolver {
         let stacked_complex = compiled.stacked_evaluator::<Complex<f64>>(0.0);
         let n_stacked = stacked_real.size();
         let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
-        // Beam lengths and the softest EI and heaviest m̄ of each beam in the part.
-        let mut lengths: std::collections::BTreeMap<usize, (f64, f64, f64)> = Default::default();
-        // The smallest axial force of each beam (tension positive).
-        let mut tension: std::collections::BTreeMap<usize, f64> = Default::default();
+        // Per beam of the part: its length, softest EI, heaviest m̄ and smallest axial force
+        // (tension positive).
+        let mut beams: std::collections::BTreeMap<usize, BeamScales> = Default::default();
         for c in &compiled.part.components {
             if let ComponentKind::Piece { beam, x1, segments, .. } = &c.kind {
-                let e = lengths.entry(*beam).or_insert((0.0, f64::INFINITY, 0.0));
-                let t = tension.entry(*beam).or_insert(f64::INFINITY);
-                e.0 = e.0.max(*x1);
+                let b = beams.entry(*beam).or_insert(BeamScales {
+                    length: 0.0,
+                    ei: f64::INFINITY,
+                    mass: 0.0,
+                    axial: f64::INFINITY,
+                });
+                b.length = b.length.max(*x1);
                 for s in segments {
-                    e.1 = e.1.min(s.ei());
-                    e.2 = e.2.max(s.mass_per_length());
-                    *t = t.min(s.axial_force());
+                    b.ei = b.ei.min(s.ei());
+                    b.mass = b.mass.max(s.mass_per_length());
+                    b.axial = b.axial.min(s.axial_force());
                 }
             }
         }
         // The largest bending scale EI/L³ over the beams of the part, each beam with its softest
         // EI (for springs between beams).
-        let beam_stiffness = lengths
+        let beam_stiffness = beams
             .values()
-            .filter(|(l, ..)| *l > 0.0)
-            .map(|(l, ei, _)| ei / l.powi(3))
+            .filter(|b| b.length > 0.0)
+            .map(|b| b.ei / b.length.powi(3))
             .fold(0.0_f64, f64::max);
         let growth = compiled
             .equations
@@ -178,7 +194,7 @@ impl PartSolver {
                         ComponentKind::Point { beam, element, .. } => {
                             // A point element adds f·Y to Q and c·Θ to M; against the bending
                             // stiffness of its beam, κ = |f|·L³/EI + |c|·L/EI.
-                            let (l, ei, _) = lengths.get(beam).copied().unwrap_or((1.0, 1.0, 0.0));
+                            let (l, ei) = beams.get(beam).map_or((1.0, 1.0), |b| (b.length, b.ei));
                             let term = match *element {
                                 PointElement::GroundSpring { stiffness } => (stiffness * l.powi(3) / ei, 0.0),
                                 PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
@@ -206,20 +222,17 @@ impl PartSolver {
         // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
         // smallest over beams.
         let mut scale = f64::INFINITY;
-        for (beam, (l, ei, m)) in lengths {
+        for b in beams.values() {
+            let (l, m) = (b.length, b.mass);
             if l > 0.0 && m > 0.0 {
-                let s = tension.get(&beam).copied().unwrap_or(0.0).max(0.0);
-                let bending = 22.37_f64.powi(2) * ei / (m * l.powi(4));
-                scale = scale.min((bending + PI * PI * s / (m * l * l)).sqrt());
+                let bending = 22.37_f64.powi(2) * b.ei / (m * l.powi(4));
+                scale = scale.min((bending + PI * PI * b.axial.max(0.0) / (m * l * l)).sqrt());
             }
         }
         if !scale.is_finite() {
             scale = 1.0;
         }
-        let compressed = compiled.part.components.iter().any(|c| match &c.kind {
-            ComponentKind::Piece { segments, .. } => segments.iter().any(|s| s.axial_force() < 0.0),
-            _ => false,
-        });
+        let compressed = beams.values().any(|b| b.axial < 0.0);
         Self {
             index,
             compressed,
@@ -550,9 +563,9 @@ impl PartSolver {
     /// `Δ`): a pair of close roots, or a root of even multiplicity, shows as a local minimum of
     /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 64-interval
     /// grid of its own (nested, up to six times, down to 1e-10·ω); a dip that still shows no
-    /// sign change is minimised
-    /// (Brent) and accepted as a root of even multiplicity where `Ū` is singular there — its
-    /// null-space dimension, at least 2, is the multiplicity. (A minimum next to a sign change
+    /// sign change is minimised (Brent) and accepted as a root of even multiplicity where `Ū`
+    /// is singular there — its null-space dimension, at least 2, is the multiplicity. (A
+    /// minimum next to a sign change
     /// is the root found there; anything else the count catches, and the refinement's finer
     /// grids resolve.)
     fn dips(&mut self, samples: &[(f64, ScaledDet<f64>)], roots: &mut Vec<Root>) -> Result<(), SolveError> {
@@ -579,12 +592,13 @@ impl PartSolver {
                     break;
                 }
                 // Narrow to the dip of the finer grid.
+                // (`fine` holds the 65 grid points.)
                 let k = (0..fine.len())
                     .min_by(|&p, &q| fine[p].1.log_abs.total_cmp(&fine[q].1.log_abs))
                     .unwrap_or(32)
-                    .clamp(1, fine.len().saturating_sub(2).max(1));
+                    .clamp(1, 63);
                 a = fine[k - 1].0;
-                b = fine[(k + 1).min(fine.len() - 1)].0;
+                b = fine[k + 1].0;
             }
             // A root already known in the dip's first bracket (it has no sign change on either
             // side, so it is one of even multiplicity found before): the dip is that root;
@@ -718,34 +732,27 @@ impl PartSolver {
                 }
                 return Ok((out, check));
             }
-            // A first box that counts more than it holds may hold roots at ω² < 0 (static
-            // instability under compression): count the part of it at Re ω² < 10⁻⁶·z_left once
-            // (a static instability just past its load has ω² just below 0; rigid-body zeros at
-            // 0 make the right side's Δ small, which the integrality test guards), and refuse at
-            // once if that count is a clean integer above zero and a beam is compressed — no
-            // refinement of the positive axis
-            // can find such roots. A count that exceeds the whole box's is a Δ without
-            // precision, refused as such. Anything else (a failed or unclean count) proves
-            // nothing and the refinement goes on.
+            // A first box that counts more than it holds may hold roots at ω² < 0: counted once
+            // (see `negative_part`). A clean count above zero refuses at once where a beam is
+            // compressed (a static instability, which no refinement of the positive axis can
+            // find), and always where it exceeds the whole box's (a Δ without precision).
             if refinement == 1 && xs[0] < 0.0 && bad.first().is_some_and(|&(i, c, e)| i == 0 && c > e as i64) {
                 let right = 1e-6 * xs[0];
-                if let Ok(negative) = self.count_boxes(&[xs[0], right], height) {
-                    let n_negative = negative[0].round() as i64;
-                    let clean = (negative[0] - n_negative as f64).abs() < 0.25;
-                    let inconsistent = clean && n_negative > counts[0].round() as i64;
-                    no_negative_roots = clean && n_negative == 0;
-                    if clean && n_negative > 0 && (self.compressed || inconsistent) {
-                        let hint = if inconsistent {
+                if let Some(n) = self.negative_part(xs[0], right, height) {
+                    no_negative_roots = n == 0;
+                    let whole = counts[0].round() as i64;
+                    if n > 0 && (self.compressed || n > whole) {
+                        let hint = if n > whole {
                             format!(
                                 " (inconsistent counts: the part of the box at Re ω² ∈ [{:.6e}, {right:.6e}] rad²/s² alone \
-                                 gives {n_negative}; Δ has no precision left here — a model far past its buckling load, or far \
+                                 gives {n}; Δ has no precision left here — a model far past its buckling load, or far \
                                  outside a physical range?)",
                                 xs[0]
                             )
                         } else {
                             format!(
-                                " ({n_negative} of them at ω² < 0 (Re ω² ∈ [{:.6e}, {right:.6e}] rad²/s²): static \
-                                 instability under the axial forces)",
+                                " ({n} of them at ω² < 0 (Re ω² ∈ [{:.6e}, {right:.6e}] rad²/s²): static instability \
+                                 under the axial forces)",
                                 xs[0]
                             )
                         };
@@ -753,7 +760,7 @@ impl PartSolver {
                             part: self.index,
                             omega_lo: 0.0,
                             omega_hi: xs[1].max(0.0).sqrt(),
-                            counted: counts[0].round() as i64,
+                            counted: whole,
                             found: rigid + inc.first().map(|r| r.multiplicity).unwrap_or(0),
                             hint,
                         });
@@ -796,14 +803,25 @@ impl PartSolver {
                     // The box reaching ω = 0: roots far below the part's frequency scale (a
                     // structure on soft springs) need a geometric grid, down to 10⁻⁹ of `b`.
                     let mut g = geometric(1e-9 * b, b / n as f64, 4 * n / 16 + 36);
-                    g.pop();
-                    g.extend(uniform(b / n as f64, b, n - 1).iter().copied());
+                    g.extend(uniform(b / n as f64, b, n - 1).into_iter().skip(1));
                     g
                 };
                 let samples = self.scan_grid(&grid, &mut roots)?;
                 self.dips(&samples, &mut roots)?;
             }
             refinement += 1;
+        }
+    }
+
+    /// The zeros of `Δ` in the box `Re ω² ∈ [z_left, right]` (`z_left < right < 0`),
+    /// `|Im ω²| ≤ height`: strictly negative `ω²` (a static instability just past its load has
+    /// `ω²` just below 0, so `right` is close to 0; rigid-body zeros at 0 make `Δ` small along
+    /// its right side, which the integrality test guards). `None` where the count failed or is
+    /// not a clean integer: it proves nothing then.
+    fn negative_part(&mut self, z_left: f64, right: f64, height: f64) -> Option<i64> {
+        match self.count_boxes(&[z_left, right], height) {
+            Ok(c) if (c[0] - c[0].round()).abs() < 0.25 => Some(c[0].round() as i64),
+            _ => None,
         }
     }
 
