@@ -28,6 +28,7 @@
 //! ```
 
 mod brent;
+mod contour;
 mod det;
 mod error;
 mod modes;

@@ -1,0 +1,244 @@
+//! Eigenvalues of the characteristic matrix function `T(λ)`, `λ = ω²`, inside a closed contour:
+//! the block-Hankel contour-integral method (Beyn, Linear Algebra Appl. 436 (2012), its
+//! Sect. 5 with higher moments; Asakura et al., JSIAM Letters 1 (2009)).
+//!
+//! `T` is an entire matrix function (every element matrix is entire in `ω²`). For a random real
+//! `n × ℓ` matrix `V` the moments
+//!
+//! `A_p = (1/2πi) ∮ ζ(z)^p · T(z)⁻¹·V dz`, `ζ = (z − c)/ρ`,
+//!
+//! are sums over the eigenvalues `λ_j` inside the contour of `ζ(λ_j)^p · v_j·(w_jᵀ V)` (for
+//! semisimple eigenvalues: right and left null vectors), so the block Hankel matrices
+//! `B₀ = [A_{i+j}]`, `B₁ = [A_{i+j+1}]` (`i, j < K`) factor as `B₀ = 𝒱·𝒲`, `B₁ = 𝒱·Λ·𝒲`, and
+//! with the truncated SVD `B₀ = U_k Σ_k W_kᵀ` the `k × k` matrix `U_kᵀ B₁ W_k Σ_k⁻¹` is similar
+//! to `Λ`: its eigenvalues are the `ζ(λ_j)`, each as often as its multiplicity, and `k` (the
+//! numerical rank of `B₀`) is their number. It needs `k ≤ K·min(n, ℓ)`: `K` is chosen from the
+//! count the argument principle already gave.
+//!
+//! The contour is an ellipse `z = c + a·cos θ + i·b·sin θ`; the trapezoid rule in `θ` converges
+//! geometrically. `T(z̄) = conj T(z)` (real model data) halves the solves: the moments are
+//! real, `A_p = (2/N)·Σ_upper Im(ζ^p·z'(θ)·T(z)⁻¹V)`.
+
+use nalgebra::{Complex, DMatrix};
+use std::f64::consts::PI;
+
+/// An ellipse in the `λ = ω²` plane, symmetric about the real axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Ellipse {
+    /// Centre on the real axis.
+    pub centre: f64,
+    /// Real semi-axis.
+    pub a: f64,
+    /// Imaginary semi-axis.
+    pub b: f64,
+}
+
+impl Ellipse {
+    /// Whether `z` lies strictly inside, with a relative margin `margin` (`0` = the ellipse).
+    pub fn contains(&self, z: Complex<f64>, margin: f64) -> bool {
+        let u = (z.re - self.centre) / self.a;
+        let v = z.im / self.b;
+        u * u + v * v < (1.0 - margin).powi(2)
+    }
+
+    /// Normalisation radius of `ζ = (z − c)/ρ`.
+    fn rho(&self) -> f64 {
+        self.a.max(self.b)
+    }
+}
+
+/// The eigenvalues found inside a contour.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ContourEigen {
+    /// `λ` inside the ellipse, each as often as its multiplicity.
+    pub values: Vec<Complex<f64>>,
+    /// Singular values of `B₀` (descending), relative to the largest.
+    pub singular_values: Vec<f64>,
+}
+
+/// Relative singular-value threshold for the rank of `B₀`.
+const RANK_TOLERANCE: f64 = 1e-10;
+
+/// A deterministic pseudo-random real matrix with entries in `[−1, 1]` (splitmix64).
+fn probe(n: usize, l: usize, seed: u64) -> DMatrix<f64> {
+    let mut s = seed;
+    DMatrix::from_fn(n, l, |_, _| {
+        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        2.0 * (z >> 11) as f64 / (1u64 << 53) as f64 - 1.0
+    })
+}
+
+/// The eigenvalues of `T` inside `ellipse`, `T` being `n × n`; `expected` is the number the
+/// argument principle counted in the region the ellipse is meant to cover (it sizes the probe
+/// block); `solve(z, V)` returns `T(z)⁻¹·V` (`None` where `T(z)` is singular: a node on an
+/// eigenvalue); `nodes` is the number of quadrature nodes on the whole ellipse (even).
+///
+/// Returns `None` when a solve failed or the moments are not finite.
+pub(crate) fn eigenvalues_inside(
+    mut solve: impl FnMut(Complex<f64>, &DMatrix<f64>) -> Option<DMatrix<Complex<f64>>>,
+    n: usize,
+    ellipse: &Ellipse,
+    expected: usize,
+    nodes: usize,
+) -> Option<ContourEigen> {
+    if n == 0 {
+        return Some(ContourEigen {
+            values: Vec::new(),
+            singular_values: Vec::new(),
+        });
+    }
+    // Probe columns ℓ and moment blocks K with K·ℓ ≥ expected + 4 (a margin for roots the
+    // count may straddle and for the rank decision), ℓ ≤ n.
+    let want = expected + 4;
+    let l = want.min(n).max(1);
+    let k_blocks = want.div_ceil(l).max(1);
+    let v = probe(n, l, 0x6d73_746d_6d00 + n as u64);
+    let half = (nodes / 2).max(4);
+    let rho = ellipse.rho();
+    let moments = 2 * k_blocks;
+    let mut a: Vec<DMatrix<f64>> = (0..moments).map(|_| DMatrix::zeros(n, l)).collect();
+    for j in 0..half {
+        let theta = PI * (j as f64 + 0.5) / half as f64;
+        let (s, c) = theta.sin_cos();
+        let z = Complex::new(ellipse.centre + ellipse.a * c, ellipse.b * s);
+        let dz = Complex::new(-ellipse.a * s, ellipse.b * c) / rho;
+        let zeta = (z - Complex::new(ellipse.centre, 0.0)) / rho;
+        let x = solve(z, &v)?;
+        let mut w = dz;
+        for ap in a.iter_mut() {
+            for (dst, src) in ap.iter_mut().zip(x.iter()) {
+                *dst += (w * src).im;
+            }
+            w *= zeta;
+        }
+    }
+    let scale = 1.0 / half as f64;
+    for ap in a.iter_mut() {
+        *ap *= scale;
+        if ap.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+    }
+    let (rows, cols) = (k_blocks * n, k_blocks * l);
+    let mut b0 = DMatrix::<f64>::zeros(rows, cols);
+    let mut b1 = DMatrix::<f64>::zeros(rows, cols);
+    for i in 0..k_blocks {
+        for j in 0..k_blocks {
+            b0.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j]);
+            b1.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j + 1]);
+        }
+    }
+    let svd = b0.svd(true, true);
+    let (u, w_t) = (svd.u?, svd.v_t?);
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&p, &q| svd.singular_values[q].total_cmp(&svd.singular_values[p]));
+    let smax = order.first().map(|&i| svd.singular_values[i]).unwrap_or(0.0);
+    let singular_values: Vec<f64> = order
+        .iter()
+        .map(|&i| svd.singular_values[i] / smax.max(f64::MIN_POSITIVE))
+        .collect();
+    if smax == 0.0 {
+        return Some(ContourEigen {
+            values: Vec::new(),
+            singular_values,
+        });
+    }
+    let kept: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|&i| svd.singular_values[i] > RANK_TOLERANCE * smax)
+        .collect();
+    let k = kept.len();
+    let uk = DMatrix::from_fn(rows, k, |r, c| u[(r, kept[c])]);
+    let wk = DMatrix::from_fn(cols, k, |r, c| w_t[(kept[c], r)] / svd.singular_values[kept[c]]);
+    let d = uk.transpose() * b1 * wk;
+    let mu = d.complex_eigenvalues();
+    let values = mu
+        .iter()
+        .map(|m| Complex::new(ellipse.centre, 0.0) + m * rho)
+        .filter(|z| ellipse.contains(*z, 0.0))
+        .collect();
+    Some(ContourEigen { values, singular_values })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `T(z) = diag(z − λ_i)` for a few λ, rotated by a fixed orthogonal-ish matrix.
+    fn diag_solver(lambdas: Vec<f64>) -> impl FnMut(Complex<f64>, &DMatrix<f64>) -> Option<DMatrix<Complex<f64>>> {
+        let n = lambdas.len();
+        let q = probe(n, n, 7) + DMatrix::identity(n, n) * 3.0;
+        move |z, v| {
+            let t = DMatrix::from_fn(n, n, |i, j| {
+                q[(i, j)] * Complex::new(1.0, 0.0) * (Complex::new(lambdas[j], 0.0) - z) * -1.0
+            });
+            let vc = v.map(|x| Complex::new(x, 0.0));
+            t.lu().solve(&vc)
+        }
+    }
+
+    #[test]
+    fn triple_root_and_neighbours() {
+        let ls = vec![1.0, 2.0, 2.0, 2.0, 2.5, 5.0, -3.0];
+        let e = Ellipse {
+            centre: 2.0,
+            a: 0.8,
+            b: 0.3,
+        };
+        let out = eigenvalues_inside(diag_solver(ls), 7, &e, 4, 64).unwrap();
+        let mut re: Vec<f64> = out.values.iter().map(|z| z.re).collect();
+        re.sort_by(f64::total_cmp);
+        assert_eq!(re.len(), 4, "{:?}", out.values);
+        for (x, y) in re.iter().zip([2.0, 2.0, 2.0, 2.5]) {
+            assert!((x - y).abs() < 1e-8, "{re:?}");
+        }
+    }
+
+    #[test]
+    fn more_roots_than_columns() {
+        // A 2×2 T(z) = [[sin z, 0],[0, sin 2z]] has zeros at kπ and kπ/2: inside (0.5, 7) there
+        // are π, 2π (first) and π/2, π, 3π/2, 2π (second): 6 > n = 2.
+        let solve = |z: Complex<f64>, v: &DMatrix<f64>| {
+            let t = DMatrix::from_row_slice(2, 2, &[z.sin(), Complex::new(0.0, 0.0), Complex::new(0.0, 0.0), (z * 2.0).sin()]);
+            t.lu().solve(&v.map(|x| Complex::new(x, 0.0)))
+        };
+        let e = Ellipse {
+            centre: 3.75,
+            a: 3.25,
+            b: 0.5,
+        };
+        let out = eigenvalues_inside(solve, 2, &e, 6, 256).unwrap();
+        let mut re: Vec<f64> = out.values.iter().map(|z| z.re).collect();
+        re.sort_by(f64::total_cmp);
+        let expect = [0.5 * PI, PI, PI, 1.5 * PI, 2.0 * PI, 2.0 * PI];
+        assert_eq!(re.len(), 6, "{:?}", out.values);
+        for (x, y) in re.iter().zip(expect) {
+            assert!((x - y).abs() < 1e-6, "{re:?}");
+        }
+    }
+
+    #[test]
+    fn complex_pair() {
+        // T(z) = [[z − 1, 4],[−1, z − 1]]: det = (z−1)² + 4, zeros 1 ± 2i.
+        let solve = |z: Complex<f64>, v: &DMatrix<f64>| {
+            let one = Complex::new(1.0, 0.0);
+            let t = DMatrix::from_row_slice(2, 2, &[z - one, one * 4.0, -one, z - one]);
+            t.lu().solve(&v.map(|x| Complex::new(x, 0.0)))
+        };
+        let e = Ellipse {
+            centre: 1.0,
+            a: 3.0,
+            b: 3.0,
+        };
+        let out = eigenvalues_inside(solve, 2, &e, 2, 64).unwrap();
+        assert_eq!(out.values.len(), 2);
+        for z in &out.values {
+            assert!((z.re - 1.0).abs() < 1e-10 && (z.im.abs() - 2.0).abs() < 1e-10, "{z}");
+        }
+    }
+}
