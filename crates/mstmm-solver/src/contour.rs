@@ -156,13 +156,37 @@ pub(crate) fn eigenvalues_inside(
     let uk = DMatrix::from_fn(rows, k, |r, c| u[(r, kept[c])]);
     let wk = DMatrix::from_fn(cols, k, |r, c| w_t[(kept[c], r)] / svd.singular_values[kept[c]]);
     let d = uk.transpose() * b1 * wk;
-    let mu = d.complex_eigenvalues();
+    let mu = eigenvalues_of(&d)?;
     let values = mu
         .iter()
         .map(|m| Complex::new(ellipse.centre, 0.0) + m * rho)
         .filter(|z| ellipse.contains(*z, 0.0))
         .collect();
     Some(ContourEigen { values, singular_values })
+}
+
+/// The eigenvalues of a small real matrix by the real Schur form, with a bounded number of QR
+/// iterations (nalgebra's `complex_eigenvalues` iterates without bound and can stall on a
+/// matrix with an exactly repeated eigenvalue); on a stall the matrix is first transformed by
+/// a fixed well-conditioned similarity, which breaks the structure the shifts stall on.
+fn eigenvalues_of(d: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let n = d.nrows();
+    if n == 0 {
+        return Some(Vec::new());
+    }
+    let max_iterations = 200 * n.max(10);
+    if let Some(s) = nalgebra::Schur::try_new(d.clone(), f64::EPSILON, max_iterations) {
+        return Some(s.complex_eigenvalues().iter().copied().collect());
+    }
+    for seed in 1..4u64 {
+        let p = DMatrix::identity(n, n) + probe(n, n, seed) * 0.25;
+        let p_inv = p.clone().try_inverse()?;
+        let t = &p * d * p_inv;
+        if let Some(s) = nalgebra::Schur::try_new(t, f64::EPSILON, max_iterations) {
+            return Some(s.complex_eigenvalues().iter().copied().collect());
+        }
+    }
+    None
 }
 
 #[cfg(test)]

@@ -41,6 +41,7 @@ pub use modes::{BeamShape, ModeShape};
 pub use part::{CompletenessCheck, PartSolver, Root, NULLITY_TOLERANCE};
 
 use mstmm_compiler::compile;
+use mstmm_elements::Complex;
 use mstmm_topology::{analyse, Analysis, AnalysisOptions, ValidModel};
 
 /// Which natural frequencies to find.
@@ -60,13 +61,52 @@ pub struct SearchOptions {
     pub omega_limit: Option<f64>,
 }
 
+/// Whether a root is a stable oscillation or grows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Stability {
+    /// Real `λ = ω² ≥ 0`: an oscillation at `ω`.
+    Stable,
+    /// Real `λ < 0`: a static instability (buckling); the motion grows like `e^{√−λ·t}`.
+    Divergence,
+    /// Complex `λ`: a dynamic instability (flutter under follower loads); one of each
+    /// conjugate pair grows like `e^{|Im √λ|·t}` while oscillating at `Re √λ`.
+    Flutter,
+}
+
+impl Stability {
+    /// The lower-case name used in the outputs (`"stable"`, `"divergence"`, `"flutter"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stability::Stable => "stable",
+            Stability::Divergence => "divergence",
+            Stability::Flutter => "flutter",
+        }
+    }
+
+    fn of(lambda: Complex<f64>) -> Self {
+        if lambda.im != 0.0 {
+            Stability::Flutter
+        } else if lambda.re < 0.0 {
+            Stability::Divergence
+        } else {
+            Stability::Stable
+        }
+    }
+}
+
 /// One natural mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mode {
     /// 1-based index in the merged spectrum.
     pub index: usize,
-    /// Angular frequency, rad/s.
+    /// Angular frequency, rad/s (`Re √λ` for an unstable root: `0` for a divergence).
     pub omega: f64,
+    /// `Re λ`, `λ = ω²` (rad²/s²): negative for a divergence.
+    pub omega_sq_re: f64,
+    /// `Im λ`: nonzero for a flutter root.
+    pub omega_sq_im: f64,
+    /// Stable, divergence or flutter (from `λ`).
+    pub stability: Stability,
     /// Whether it is a rigid-body mode (`ω = 0`).
     pub rigid_body: bool,
     /// 1-based part it belongs to.
@@ -197,6 +237,9 @@ impl Solver {
                     all.push(Mode {
                         index: 0,
                         omega: r.omega,
+                        omega_sq_re: r.lambda.re,
+                        omega_sq_im: r.lambda.im,
+                        stability: Stability::of(r.lambda),
                         rigid_body: r.rigid_body,
                         part: p.index,
                         multiplicity: r.multiplicity,
@@ -207,7 +250,12 @@ impl Solver {
             }
             checks.push(check);
         }
-        all.sort_by(|a, b| a.omega.total_cmp(&b.omega).then(a.part.cmp(&b.part)));
+        all.sort_by(|a, b| {
+            a.omega_sq_re
+                .total_cmp(&b.omega_sq_re)
+                .then(a.omega_sq_im.total_cmp(&b.omega_sq_im))
+                .then(a.part.cmp(&b.part))
+        });
         if let Target::Lowest(n) = target {
             all.truncate(n);
         }
@@ -237,6 +285,18 @@ impl Solver {
             return Err(SolveError::InvalidOption {
                 option: "points",
                 reason: format!("must be at least 2, got {points}"),
+            });
+        }
+        if mode.stability != Stability::Stable {
+            return Err(SolveError::InvalidOption {
+                option: "mode",
+                reason: format!(
+                    "mode {} is unstable ({}, ω² = {:e} {:+e}i): its shape is not computed",
+                    mode.index,
+                    mode.stability.name(),
+                    mode.omega_sq_re,
+                    mode.omega_sq_im
+                ),
             });
         }
         let model = self.analysis.model.clone();

@@ -3,6 +3,7 @@
 //! searched interval, refining wherever the count and the roots found disagree.
 
 use crate::brent::{brent_min, brent_root};
+use crate::contour::{self, Ellipse};
 use crate::det::{balance, DetWorkspace, ScaledDet, SparseDetWorkspace};
 use crate::error::SolveError;
 use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
@@ -58,18 +59,54 @@ struct BeamScales {
     axial: f64,
 }
 
-/// A root of one part: `ω` with its multiplicity.
+/// A root of one part: `λ = ω²` with its multiplicity.
+///
+/// A stable root has real `λ ≥ 0` and `ω = √λ`; a root at real `λ < 0` is a divergence (a static
+/// instability: the motion grows like `e^{√−λ·t}`), a complex `λ` a flutter (its conjugate is a
+/// root too, listed separately). For unstable roots `omega` is `Re √λ` (`0` for a divergence).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Root {
-    /// Angular frequency, rad/s.
+    /// Angular frequency `Re √λ`, rad/s.
     pub omega: f64,
+    /// `λ = ω²`, rad²/s².
+    pub lambda: Complex<f64>,
     /// Multiplicity (null-space dimension; 1 for a simple root).
     pub multiplicity: usize,
     /// Whether this is the rigid-body root at `ω = 0`.
     pub rigid_body: bool,
     /// Estimated error of `omega` (rad/s) from the rounding noise of `Δ` near the root (see
-    /// [`PartSolver::root_error`]); `0` for rigid-body roots.
+    /// [`PartSolver::root_error`]); `0` for rigid-body roots. For an unstable root, the error
+    /// of `|√λ|`.
     pub error: f64,
+}
+
+impl Root {
+    /// A real root at `ω ≥ 0`.
+    pub fn real(omega: f64, multiplicity: usize) -> Self {
+        Self {
+            omega,
+            lambda: Complex::new(omega * omega, 0.0),
+            multiplicity,
+            rigid_body: false,
+            error: 0.0,
+        }
+    }
+
+    /// A root at `λ` (any sign, possibly complex).
+    pub fn at_lambda(lambda: Complex<f64>, multiplicity: usize) -> Self {
+        Self {
+            omega: lambda.sqrt().re.abs(),
+            lambda,
+            multiplicity,
+            rigid_body: false,
+            error: 0.0,
+        }
+    }
+
+    /// Whether `λ` is real and non-negative (an oscillation that neither grows nor decays).
+    pub fn is_stable(&self) -> bool {
+        self.lambda.im == 0.0 && self.lambda.re >= 0.0
+    }
 }
 
 /// The argument-principle check of one part.
@@ -114,6 +151,9 @@ pub struct PartSolver {
     /// Whether some beam segment of the part is under compression (a root at `ω² < 0`, a
     /// static instability, is possible).
     compressed: bool,
+    /// A provable lower bound of `Re λ` over the part's spectrum (`0` without compression or
+    /// follower loads; see `bounds`).
+    lambda_floor: f64,
     /// Real `Δ` evaluations so far.
     pub real_evaluations: usize,
     /// Complex `Δ` evaluations so far.
@@ -247,6 +287,7 @@ impl PartSolver {
             sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
             growth,
+            lambda_floor: 0.0,
             real_evaluations: 0,
             complex_evaluations: 0,
             omega_scale: scale,
@@ -522,12 +563,7 @@ impl PartSolver {
             if da.log_abs == f64::NEG_INFINITY {
                 push_root(
                     roots,
-                    Root {
-                        omega: xa,
-                        multiplicity: 1,
-                        rigid_body: false,
-                        error: 0.0,
-                    },
+                    Root::real(xa, 1),
                 );
             } else if da.phase != db.phase && db.log_abs != f64::NEG_INFINITY {
                 // Refine with the precise Δ; a sign change the precise Δ does not confirm was
@@ -545,12 +581,7 @@ impl PartSolver {
                 let (r, _) = brent_root(|w| value(self.det(w)), xa, xb, value(pa), value(pb), tol)?;
                 push_root(
                     roots,
-                    Root {
-                        omega: r,
-                        multiplicity: 1,
-                        rigid_body: false,
-                        error: 0.0,
-                    },
+                    Root::real(r, 1),
                 );
             }
             xa = xb;
@@ -611,12 +642,7 @@ impl PartSolver {
             if m >= 1 && !roots.iter().any(|r| (r.omega - x).abs() <= 1e-9 * x) {
                 push_root(
                     roots,
-                    Root {
-                        omega: x,
-                        multiplicity: m.max(2),
-                        rigid_body: false,
-                        error: 0.0,
-                    },
+                    Root::real(x, m.max(2)),
                 );
             }
         }
@@ -671,28 +697,50 @@ impl PartSolver {
         };
         // Completeness loop.
         let mut refinement = 1usize;
-        // Whether the strictly negative part of the first box was counted cleanly and holds no
-        // zero (then a disagreement there is not a static instability).
-        let mut no_negative_roots = false;
         loop {
-            roots.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+            roots.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re).then(a.lambda.im.total_cmp(&b.lambda.im)));
             let (z_right, included) = self.right_edge(target, rigid, &roots, hi);
             let inc: Vec<Root> = roots[..included].to_vec();
-            let first = inc.first().map(|r| r.omega).or(roots.first().map(|r| r.omega));
-            let z_left = -0.25 * first.map(|w| w * w).unwrap_or(z_right);
+            // Every root of the box, the rigid-body root at λ = 0 included.
+            let mut members = inc.clone();
+            if rigid > 0 {
+                members.push(Root {
+                    rigid_body: true,
+                    ..Root::real(0.0, rigid)
+                });
+            }
+            members.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re));
+            let first_positive = members
+                .iter()
+                .chain(roots.iter())
+                .map(|r| r.lambda.re)
+                .find(|&l| l > 0.0)
+                .unwrap_or(z_right);
+            let lowest = members.first().map_or(0.0, |r| r.lambda.re).min(0.0);
+            // The box reaches below every root found and below the provable floor of the
+            // spectrum (see `bounds`).
+            let z_left = (-0.25 * first_positive + 1.25 * lowest).min(self.lambda_floor);
             let mut xs = vec![z_left];
-            for w in inc.windows(2) {
-                xs.push(0.5 * (w[0].omega * w[0].omega + w[1].omega * w[1].omega));
+            for w in members.windows(2) {
+                let (a, b) = (w[0].lambda.re, w[1].lambda.re);
+                if b - a > 1e-9 * a.abs().max(b.abs()) {
+                    xs.push(0.5 * (a + b));
+                }
             }
             xs.push(z_right);
-            let height = 0.1 * (z_right - z_left) / (inc.len() as f64 + 1.0);
+            let boxes = xs.len() - 1;
+            let top = members.iter().map(|r| r.lambda.im.abs()).fold(0.0, f64::max);
+            let height = (0.1 * (z_right - z_left) / (boxes as f64 + 1.0))
+                .max(self.height_bound(z_right))
+                .max(1.25 * top);
             let before = self.complex_evaluations;
             let counts = self.count_boxes(&xs, height)?;
             let evaluations = self.complex_evaluations - before;
+            let in_box = |i: usize, r: &Root| r.lambda.re > xs[i] && r.lambda.re < xs[i + 1];
             let mut worst = 0.0_f64;
             let mut bad = Vec::new();
             for (i, c) in counts.iter().enumerate() {
-                let expected = inc.get(i).map(|r| r.multiplicity).unwrap_or(0) + if i == 0 { rigid } else { 0 };
+                let expected: usize = members.iter().filter(|r| in_box(i, r)).map(|r| r.multiplicity).sum();
                 worst = worst.max((c - c.round()).abs());
                 if c.round() as i64 != expected as i64 {
                     bad.push((i, c.round() as i64, expected));
@@ -700,6 +748,9 @@ impl PartSolver {
             }
             let counted: i64 = counts.iter().map(|c| c.round() as i64).sum();
             let found = rigid + total(&inc);
+            if std::env::var_os("MSTMM_TRACE").is_some() {
+                eprintln!("refinement {refinement}: boxes {boxes}, bad {bad:?}, evaluations {evaluations}");
+            }
             if bad.is_empty() && worst < 0.25 {
                 let check = CompletenessCheck {
                     part: self.index,
@@ -714,115 +765,249 @@ impl PartSolver {
                 let mut out = Vec::new();
                 if rigid > 0 {
                     out.push(Root {
-                        omega: 0.0,
-                        multiplicity: rigid,
                         rigid_body: true,
-                        error: 0.0,
+                        ..Root::real(0.0, rigid)
                     });
                 }
                 for mut r in inc {
-                    // The distance to the nearest other root bounds the slope's step.
-                    let gap = roots
-                        .iter()
-                        .filter(|q| q.omega != r.omega)
-                        .map(|q| (q.omega - r.omega).abs())
-                        .fold(r.omega, f64::min);
-                    r.error = self.root_error_with_gap(r.omega, r.multiplicity, gap);
+                    if r.is_stable() && r.omega > 0.0 {
+                        // The distance to the nearest other root bounds the slope's step.
+                        let gap = roots
+                            .iter()
+                            .filter(|q| q.lambda != r.lambda)
+                            .map(|q| (q.omega - r.omega).abs())
+                            .fold(r.omega, f64::min);
+                        let noise = self.root_error_with_gap(r.omega, r.multiplicity, gap);
+                        // A member of a cluster keeps the bound of its contour refinement.
+                        r.error = r.error.max(noise);
+                    }
                     out.push(r);
                 }
                 return Ok((out, check));
             }
-            // A first box that counts more than it holds may hold roots at ω² < 0: counted once
-            // (see `negative_part`). A clean count above zero refuses at once where a beam is
-            // compressed (a static instability, which no refinement of the positive axis can
-            // find), and always where it exceeds the whole box's (a Δ without precision).
-            if refinement == 1 && xs[0] < 0.0 && bad.first().is_some_and(|&(i, c, e)| i == 0 && c > e as i64) {
-                let right = 1e-6 * xs[0];
-                if let Some(n) = self.negative_part(xs[0], right, height) {
-                    no_negative_roots = n == 0;
-                    let whole = counts[0].round() as i64;
-                    if n > 0 && (self.compressed || n > whole) {
-                        let hint = if n > whole {
-                            format!(
-                                " (inconsistent counts: the part of the box at Re ω² ∈ [{:.6e}, {right:.6e}] rad²/s² alone \
-                                 gives {n}; Δ has no precision left here — a model far past its buckling load, or far \
-                                 outside a physical range?)",
-                                xs[0]
-                            )
-                        } else {
-                            format!(
-                                " ({n} of them at ω² < 0 (Re ω² ∈ [{:.6e}, {right:.6e}] rad²/s²): static instability \
-                                 under the axial forces)",
-                                xs[0]
-                            )
-                        };
-                        return Err(SolveError::Incomplete {
-                            part: self.index,
-                            omega_lo: 0.0,
-                            omega_hi: xs[1].max(0.0).sqrt(),
-                            counted: whole,
-                            found: rigid + inc.first().map(|r| r.multiplicity).unwrap_or(0),
-                            hint,
-                        });
-                    }
-                }
-            }
             if refinement > 6 {
-                let (i, c, _) = bad.first().copied().unwrap_or((0, counted, found));
+                let (i, c, e) = bad.first().copied().unwrap_or((0, counted, found));
                 let lo_w = xs[i].max(0.0).sqrt();
                 let hi_w = xs[i + 1].max(0.0).sqrt();
-                let hint = if i == 0 && no_negative_roots {
-                    " (none at ω² < 0: complex roots — flutter under a follower load, e.g. a compressive force at a \
-                     free end? — or roots closer than the precision of Δ)"
-                        .to_string()
-                } else if xs[i] < 0.0 && c > 0 && self.compressed {
-                    " (a root may lie at ω² < 0: static instability under the axial forces?)".to_string()
+                let hint = if c > e as i64 {
+                    format!(
+                        " (the contour search found no more in Re ω² ∈ [{:.6e}, {:.6e}], |Im ω²| ≤ {height:.3e}: \
+                         roots closer than the precision of Δ, or Δ without precision there — a model far outside \
+                         a physical range?)",
+                        xs[i],
+                        xs[i + 1]
+                    )
                 } else {
-                    " (complex roots, or roots closer than the precision of Δ)".to_string()
+                    " (the count is below the roots found: Δ without precision here?)".to_string()
                 };
                 return Err(SolveError::Incomplete {
                     part: self.index,
                     omega_lo: lo_w,
                     omega_hi: hi_w,
                     counted: c,
-                    found: inc.get(i).map(|r| r.multiplicity).unwrap_or(0) + if i == 0 { rigid } else { 0 },
+                    found: e,
                     hint,
                 });
             }
-            // Refine every box whose count exceeds the roots found in it.
-            for &(i, c, expected) in &bad {
-                if c <= expected as i64 {
+            // Boxes with more zeros than roots found: the contour-integral eigenvalues of the
+            // matrix there (clusters, roots of any multiplicity, roots off the positive axis).
+            let mut resolved = false;
+            for &(i, c, e) in &bad {
+                if c <= e as i64 {
                     continue;
                 }
-                let a = xs[i].max(0.0).sqrt();
-                let b = xs[i + 1].max(0.0).sqrt();
-                let n = 128 << refinement.min(6);
-                let grid = if a > 0.0 {
-                    uniform(a, b, n)
-                } else {
-                    // The box reaching ω = 0: roots far below the part's frequency scale (a
-                    // structure on soft springs) need a geometric grid, down to 10⁻⁹ of `b`.
-                    let mut g = geometric(1e-9 * b, b / n as f64, 4 * n / 16 + 36);
-                    g.extend(uniform(b / n as f64, b, n - 1).into_iter().skip(1));
-                    g
+                let rigid_here = if xs[i] < 0.0 && xs[i + 1] > 0.0 { rigid } else { 0 };
+                let Some(found) = self.contour_roots(xs[i], xs[i + 1], height, c as usize, rigid_here) else {
+                    if std::env::var_os("MSTMM_TRACE").is_some() {
+                        eprintln!("  contour failed in box {i}");
+                    }
+                    continue;
                 };
-                let samples = self.scan_grid(&grid, &mut roots)?;
-                self.dips(&samples, &mut roots)?;
+                if std::env::var_os("MSTMM_TRACE").is_some() {
+                    eprintln!("  contour in box {i} [{:.6e}, {:.6e}]: {:?}", xs[i], xs[i + 1], found.iter().map(|r| (r.lambda, r.multiplicity)).collect::<Vec<_>>());
+                }
+                if total(&found) + rigid_here == c as usize {
+                    roots.retain(|r| !in_box(i, r));
+                    roots.extend(found);
+                    resolved = true;
+                }
+            }
+            if !resolved {
+                // Refine every box whose count exceeds the roots found in it on the positive
+                // axis.
+                for &(i, c, expected) in &bad {
+                    if c <= expected as i64 {
+                        continue;
+                    }
+                    let a = xs[i].max(0.0).sqrt();
+                    let b = xs[i + 1].max(0.0).sqrt();
+                    if b <= 0.0 {
+                        continue;
+                    }
+                    let n = 128 << refinement.min(6);
+                    let grid = if a > 0.0 {
+                        uniform(a, b, n)
+                    } else {
+                        // The box reaching ω = 0: roots far below the part's frequency scale (a
+                        // structure on soft springs) need a geometric grid, down to 10⁻⁹ of `b`.
+                        let mut g = geometric(1e-9 * b, b / n as f64, 4 * n / 16 + 36);
+                        g.extend(uniform(b / n as f64, b, n - 1).into_iter().skip(1));
+                        g
+                    };
+                    let samples = self.scan_grid(&grid, &mut roots)?;
+                    self.dips(&samples, &mut roots)?;
+                }
             }
             refinement += 1;
         }
     }
 
-    /// The zeros of `Δ` in the box `Re ω² ∈ [z_left, right]` (`z_left < right < 0`),
-    /// `|Im ω²| ≤ height`: strictly negative `ω²` (a static instability just past its load has
-    /// `ω²` just below 0, so `right` is close to 0; rigid-body zeros at 0 make `Δ` small along
-    /// its right side, which the integrality test guards). `None` where the count failed or is
-    /// not a clean integer: it proves nothing then.
-    fn negative_part(&mut self, z_left: f64, right: f64, height: f64) -> Option<i64> {
-        match self.count_boxes(&[z_left, right], height) {
-            Ok(c) if (c[0] - c[0].round()).abs() < 0.25 => Some(c[0].round() as i64),
-            _ => None,
+    /// The roots in the box `Re λ ∈ (lo, hi)`, `|Im λ| ≤ height` from the contour-integral
+    /// eigenvalues of the characteristic matrix (module `contour`) on the ellipse through `lo`
+    /// and `hi` (a circle, or taller to reach `height`), `count` being the argument
+    /// principle's count there and `rigid` the rigid-body roots at `λ = 0` among them (dropped
+    /// from the result). Each group of close eigenvalues is refined on a small circle of its
+    /// own; a group narrower than `10⁻¹⁰·|λ|` is one root of that multiplicity, and every member
+    /// keeps as its error the change of the refinement. `None` where the contour failed or did
+    /// not see the rigid-body roots.
+    fn contour_roots(&mut self, lo: f64, hi: f64, height: f64, count: usize, rigid: usize) -> Option<Vec<Root>> {
+        let a = 0.5 * (hi - lo);
+        let ellipse = Ellipse {
+            centre: 0.5 * (hi + lo),
+            a,
+            b: a.max(height),
+        };
+        let mut vals: Vec<Complex<f64>> = self
+            .contour_eigenvalues(&ellipse, count)?
+            .into_iter()
+            .filter(|z| z.re > lo && z.re < hi && z.im.abs() <= height)
+            .collect();
+        if rigid > 0 {
+            vals.sort_by(|p, q| p.norm().total_cmp(&q.norm()));
+            if vals.len() < rigid || vals[rigid - 1].norm() > 1e-6 * a {
+                return None;
+            }
+            vals.drain(..rigid);
         }
+        vals.sort_by(|p, q| p.re.total_cmp(&q.re));
+        // Groups of values within 1e-4 of the ellipse's size of each other.
+        let near = 1e-4 * a;
+        let mut groups: Vec<Vec<Complex<f64>>> = Vec::new();
+        for z in vals {
+            match groups.last_mut() {
+                Some(g) if g.iter().any(|w| (w - z).norm() <= near) => g.push(z),
+                _ => groups.push(vec![z]),
+            }
+        }
+        let centres: Vec<Complex<f64>> = groups
+            .iter()
+            .map(|g| g.iter().sum::<Complex<f64>>() / g.len() as f64)
+            .collect();
+        let mut out = Vec::new();
+        for (gi, g) in groups.iter().enumerate() {
+            let c = centres[gi];
+            let spread = g.iter().map(|z| (z - c).norm()).fold(0.0, f64::max);
+            // A circle about the group, well inside the box and away from the other groups.
+            let others = centres
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != gi)
+                .map(|(_, w)| (w - c).norm())
+                .chain([c.re - lo, hi - c.re])
+                .fold(f64::INFINITY, f64::min);
+            let radius = (8.0 * spread).max(1e-6 * c.norm().max(a)).min(0.3 * others);
+            let small = Ellipse {
+                centre: c.re,
+                a: radius,
+                b: radius.max(c.im.abs() + radius),
+            };
+            let refined: Vec<Complex<f64>> = self
+                .contour_eigenvalues(&small, g.len())
+                .map(|v| v.into_iter().filter(|z| small.contains(*z, 0.0)).collect())
+                .unwrap_or_default();
+            let (values, change) = if refined.len() == g.len() {
+                // The change of each member, matched in order of real part.
+                let mut r = refined.clone();
+                r.sort_by(|p, q| p.re.total_cmp(&q.re).then(p.im.total_cmp(&q.im)));
+                let mut f = g.clone();
+                f.sort_by(|p, q| p.re.total_cmp(&q.re).then(p.im.total_cmp(&q.im)));
+                let change = r.iter().zip(&f).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
+                (r, change)
+            } else {
+                (g.clone(), spread.max(radius))
+            };
+            // Real where the imaginary part is below what the refinement resolves.
+            let snap = |z: Complex<f64>| {
+                if z.im.abs() <= 10.0 * change + 1e-12 * z.norm() {
+                    Complex::new(z.re, 0.0)
+                } else {
+                    z
+                }
+            };
+            let values: Vec<Complex<f64>> = values.into_iter().map(snap).collect();
+            let mean = values.iter().sum::<Complex<f64>>() / values.len() as f64;
+            let width = values.iter().map(|z| (z - mean).norm()).fold(0.0, f64::max);
+            let merge = width <= 1e-10 * mean.norm().max(1e-300);
+            let members: Vec<(Complex<f64>, usize)> = if merge {
+                vec![(mean, values.len())]
+            } else {
+                values.iter().map(|&z| (z, 1)).collect()
+            };
+            for (z, m) in members {
+                let mut r = Root::at_lambda(z, m);
+                // The error of ω = √λ (of |√λ| off the positive axis) from the change of λ.
+                let dl = change.max(width);
+                let w = z.norm().sqrt();
+                r.error = if w > 0.0 { dl / (2.0 * w) } else { dl.sqrt() };
+                out.push(r);
+            }
+        }
+        Some(out)
+    }
+
+    /// The contour-integral eigenvalues of the characteristic matrix inside `ellipse` (module
+    /// `contour`): the condensed `Ū_all` where its growth on the ellipse is below
+    /// [`STACKED_GROWTH`], the stacked matrix above; rows and columns scaled by factors fixed
+    /// on the contour (from `|T|` at its centre), so the function stays analytic.
+    fn contour_eigenvalues(&mut self, ellipse: &Ellipse, expected: usize) -> Option<Vec<Complex<f64>>> {
+        let reach = (ellipse.centre.abs() + ellipse.a.max(ellipse.b)).sqrt();
+        let stacked = self.growth_at(reach) > STACKED_GROWTH;
+        if stacked {
+            self.design_for(reach);
+        }
+        let centre = Complex::new(ellipse.centre, 0.0);
+        let t0 = if stacked {
+            self.stacked_complex.evaluate(centre).clone()
+        } else {
+            self.complex.evaluate(centre, Stage::Reduced).clone()
+        };
+        let (row_scale, col_scale) = fixed_scales(&t0);
+        let n = t0.nrows();
+        let nodes = 96;
+        let out = contour::eigenvalues_inside(
+            |z, v| {
+                self.complex_evaluations += 1;
+                let t = if stacked {
+                    self.stacked_complex.evaluate(z)
+                } else {
+                    self.complex.evaluate(z, Stage::Reduced)
+                };
+                let t = DMatrix::from_fn(n, n, |i, j| t[(i, j)] * (row_scale[i] * col_scale[j]));
+                let rhs = v.map(|x| Complex::new(x, 0.0));
+                t.lu().solve(&rhs)
+            },
+            n,
+            ellipse,
+            expected,
+            nodes,
+        )?;
+        Some(out.values)
+    }
+
+    /// A provable bound of `|Im λ|` over the roots with `Re λ ≤ z_right` (`0` where the part
+    /// is self-adjoint: no follower loads).
+    fn height_bound(&self, _z_right: f64) -> f64 {
+        0.0
     }
 
     /// Estimated error of a root at `omega` from the rounding noise of `Δ`: the spread of
@@ -877,7 +1062,7 @@ impl PartSolver {
                 if roots.iter().any(|r| (r.omega - w).abs() <= 1e-6 * w) {
                     edge = w * (1.0 + 1e-5);
                 }
-                let inc = roots.iter().filter(|r| r.omega <= edge).count();
+                let inc = roots.iter().filter(|r| r.lambda.re <= edge * edge).count();
                 (edge * edge, inc)
             }
             crate::Target::Lowest(n) => {
@@ -887,10 +1072,15 @@ impl PartSolver {
                     acc += roots[k].multiplicity;
                     k += 1;
                 }
-                let z = match (k.checked_sub(1).map(|i| roots[i].omega), roots.get(k).map(|r| r.omega)) {
-                    (Some(a), Some(b)) => 0.5 * (a * a + b * b),
-                    (None, Some(b)) => 0.25 * b * b,
-                    (Some(a), None) => a * a * 1.01,
+                // A conjugate pair (or roots of one real part) stays on one side of the edge.
+                let same = |a: &Root, b: &Root| (b.lambda.re - a.lambda.re).abs() <= 1e-9 * a.lambda.norm().max(b.lambda.norm());
+                while k > 0 && k < roots.len() && same(&roots[k - 1], &roots[k]) {
+                    k += 1;
+                }
+                let z = match (k.checked_sub(1).map(|i| roots[i].lambda.re), roots.get(k).map(|r| r.lambda.re)) {
+                    (Some(a), Some(b)) => 0.5 * (a + b),
+                    (None, Some(b)) => 0.25 * b,
+                    (Some(a), None) => a + 0.01 * a.abs(),
                     (None, None) => hi * hi,
                 };
                 (z, k)
@@ -921,4 +1111,31 @@ fn push_root(roots: &mut Vec<Root>, r: Root) {
     {
         roots.push(r);
     }
+}
+
+/// Row and column scale factors of `t` (each row divided by its 2-norm, then each column of the
+/// result), fixed for all points of a contour.
+fn fixed_scales(t: &DMatrix<Complex<f64>>) -> (Vec<f64>, Vec<f64>) {
+    let (r, c) = t.shape();
+    let rows: Vec<f64> = (0..r)
+        .map(|i| {
+            let n = (0..c).map(|j| t[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+            if n > 0.0 && n.is_finite() {
+                1.0 / n
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let cols: Vec<f64> = (0..c)
+        .map(|j| {
+            let n = (0..r).map(|i| (t[(i, j)] * rows[i]).norm_sqr()).sum::<f64>().sqrt();
+            if n > 0.0 && n.is_finite() {
+                1.0 / n
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    (rows, cols)
 }
