@@ -107,7 +107,12 @@ pub(crate) fn eigenvalues_inside(
         let z = Complex::new(ellipse.centre + ellipse.a * c, ellipse.b * s);
         let dz = Complex::new(-ellipse.a * s, ellipse.b * c) / rho;
         let zeta = (z - Complex::new(ellipse.centre, 0.0)) / rho;
-        let x = solve(z, &v)?;
+        let Some(x) = solve(z, &v) else {
+            if std::env::var_os("MSTMM_TRACE").is_some() {
+                eprintln!("      solve failed at {z}");
+            }
+            return None;
+        };
         let mut w = dz;
         for ap in a.iter_mut() {
             for (dst, src) in ap.iter_mut().zip(x.iter()) {
@@ -156,37 +161,40 @@ pub(crate) fn eigenvalues_inside(
     let uk = DMatrix::from_fn(rows, k, |r, c| u[(r, kept[c])]);
     let wk = DMatrix::from_fn(cols, k, |r, c| w_t[(kept[c], r)] / svd.singular_values[kept[c]]);
     let d = uk.transpose() * b1 * wk;
-    let mu = eigenvalues_of(&d)?;
+    let Some(mu) = eigenvalues_of(&d) else {
+        if std::env::var_os("MSTMM_TRACE").is_some() {
+            eprintln!("      eigenvalues failed, k = {k}: {d}");
+        }
+        return None;
+    };
     let values = mu
         .iter()
         .map(|m| Complex::new(ellipse.centre, 0.0) + m * rho)
         .filter(|z| ellipse.contains(*z, 0.0))
         .collect();
-    Some(ContourEigen { values, singular_values })
+    Some(ContourEigen {
+        values,
+        singular_values,
+    })
 }
 
 /// The eigenvalues of a small real matrix by the real Schur form, with a bounded number of QR
-/// iterations (nalgebra's `complex_eigenvalues` iterates without bound and can stall on a
-/// matrix with an exactly repeated eigenvalue); on a stall the matrix is first transformed by
-/// a fixed well-conditioned similarity, which breaks the structure the shifts stall on.
+/// iterations: nalgebra's `complex_eigenvalues` iterates without bound, and its deflation test
+/// at `ε` never passes on some near-multiple clusters (found on the core with four boosters);
+/// at `10⁻¹⁵`, `10⁻¹⁴`, `10⁻¹³` relative it does, then a fixed well-conditioned similarity is
+/// tried.
 fn eigenvalues_of(d: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
     let n = d.nrows();
-    if n == 0 {
-        return Some(Vec::new());
-    }
     let max_iterations = 200 * n.max(10);
-    if let Some(s) = nalgebra::Schur::try_new(d.clone(), f64::EPSILON, max_iterations) {
-        return Some(s.complex_eigenvalues().iter().copied().collect());
-    }
-    for seed in 1..4u64 {
-        let p = DMatrix::identity(n, n) + probe(n, n, seed) * 0.25;
-        let p_inv = p.clone().try_inverse()?;
-        let t = &p * d * p_inv;
-        if let Some(s) = nalgebra::Schur::try_new(t, f64::EPSILON, max_iterations) {
+    for eps in [1e-15, 1e-14, 1e-13] {
+        if let Some(s) = nalgebra::Schur::try_new(d.clone(), eps, max_iterations) {
             return Some(s.complex_eigenvalues().iter().copied().collect());
         }
     }
-    None
+    let p = DMatrix::identity(n, n) + probe(n, n, 1) * 0.25;
+    let p_inv = p.clone().try_inverse()?;
+    nalgebra::Schur::try_new(&p * d * p_inv, 1e-14, max_iterations)
+        .map(|s| s.complex_eigenvalues().iter().copied().collect())
 }
 
 #[cfg(test)]
@@ -228,7 +236,11 @@ mod tests {
         // A 2×2 T(z) = [[sin z, 0],[0, sin 2z]] has zeros at kπ and kπ/2: inside (0.5, 7) there
         // are π, 2π (first) and π/2, π, 3π/2, 2π (second): 6 > n = 2.
         let solve = |z: Complex<f64>, v: &DMatrix<f64>| {
-            let t = DMatrix::from_row_slice(2, 2, &[z.sin(), Complex::new(0.0, 0.0), Complex::new(0.0, 0.0), (z * 2.0).sin()]);
+            let t = DMatrix::from_row_slice(
+                2,
+                2,
+                &[z.sin(), Complex::new(0.0, 0.0), Complex::new(0.0, 0.0), (z * 2.0).sin()],
+            );
             t.lu().solve(&v.map(|x| Complex::new(x, 0.0)))
         };
         let e = Ellipse {
@@ -244,6 +256,25 @@ mod tests {
         for (x, y) in re.iter().zip(expect) {
             assert!((x - y).abs() < 1e-6, "{re:?}");
         }
+    }
+
+    #[test]
+    fn near_triple_cluster_where_the_default_schur_stalls() {
+        // A matrix of the core with four boosters's contour (a triple eigenvalue and one more):
+        // nalgebra's Schur at ε does not deflate it.
+        #[rustfmt::skip]
+        let m = DMatrix::<f64>::from_row_slice(4, 4, &[
+            -0.8366404426025061, -6.129124985321255e-14, -6.286637876939949e-14, 1.1009706213371828e-7,
+            -6.161564314322021e-14, -0.8366404426025598, -9.798585554054995e-14, 1.7401691820850829e-7,
+            -6.16685522092375e-14, -9.747237739166081e-14, -0.836640442602566, 1.8061882656184025e-7,
+            1.1036300158387982e-7, 1.7401203993611375e-7, 1.8153573083418906e-7, -1.1633595566138735,
+        ]);
+        assert!(nalgebra::Schur::try_new(m.clone(), f64::EPSILON, 2000).is_none());
+        let mut e: Vec<f64> = eigenvalues_of(&m).unwrap().iter().map(|z| z.re).collect();
+        e.sort_by(f64::total_cmp);
+        // The trace and the isolated eigenvalue (Gershgorin: within 5e-7 of −1.16336).
+        assert!((e.iter().sum::<f64>() - m.trace()).abs() < 1e-13);
+        assert!((e[0] + 1.1633595566138735).abs() < 1e-6 && e[1..].iter().all(|x| (x + 0.8366404426025).abs() < 1e-6));
     }
 
     #[test]

@@ -168,6 +168,10 @@ pub struct SparseDetWorkspace<T: Scalar> {
     row_at: Vec<usize>,
     /// The rows of the current bucket.
     cand: Vec<usize>,
+    /// Per row: its right-hand sides (for [`solve`](Self::solve); empty otherwise).
+    rhs: Vec<Vec<T>>,
+    /// Per elimination step: the pivot row (for [`solve`](Self::solve)).
+    pivots: Vec<usize>,
 }
 
 impl<T: Scalar> SparseDetWorkspace<T> {
@@ -184,6 +188,8 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             pos_of: Vec::new(),
             row_at: Vec::new(),
             cand: Vec::new(),
+            rhs: Vec::new(),
+            pivots: Vec::new(),
         };
         ws.reserve(n);
         ws
@@ -199,6 +205,7 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             self.next.resize(n, NONE);
             self.pos_of.resize(n, 0);
             self.row_at.resize(n, 0);
+            self.rhs.resize_with(n, Vec::new);
         }
     }
 
@@ -222,18 +229,59 @@ impl<T: Scalar> SparseDetWorkspace<T> {
     /// # Panics
     /// If a triplet's row or column is `≥ n`.
     pub fn scaled_det(&mut self, n: usize, triplets: &[(usize, usize, T)]) -> ScaledDet<T> {
-        let singular = ScaledDet {
-            phase: T::zero(),
-            log_abs: f64::NEG_INFINITY,
-        };
+        self.load(n, triplets, None);
+        self.eliminate(n, false)
+    }
+
+    /// The solution `X` of `A·X = B` for the matrix `A` of [`scaled_det`](Self::scaled_det)'s
+    /// triplets and a dense `B` (`n × ℓ`), by the same equilibrated sparse LU (the right-hand
+    /// sides ride along each row update) and a back substitution on the pivot rows; `None` if
+    /// `A` is exactly singular or `B` has not `n` rows.
+    ///
+    /// # Panics
+    /// If a triplet's row or column is `≥ n`.
+    pub fn solve(&mut self, n: usize, triplets: &[(usize, usize, T)], b: &DMatrix<T>) -> Option<DMatrix<T>> {
+        if b.nrows() != n {
+            return None;
+        }
+        self.load(n, triplets, Some(b));
+        let d = self.eliminate(n, true);
+        if d.log_abs == f64::NEG_INFINITY {
+            return None;
+        }
+        let l = b.ncols();
+        // Back substitution: step k's pivot row holds (k, u_kk), (j > k, u_kj) and its rhs.
+        let mut x = DMatrix::<T>::zeros(n, l);
+        for k in (0..n).rev() {
+            let p = self.pivots[k];
+            let row = &self.rows[p];
+            let pivot = row[0].1;
+            for c in 0..l {
+                let mut acc = self.rhs[p][c];
+                for &(j, u) in &row[1..] {
+                    acc -= u * x[(j, c)];
+                }
+                x[(k, c)] = acc / pivot;
+            }
+        }
+        // Undo the column scaling: A·D·y = b gives x = D·y.
+        for k in 0..n {
+            let s = self.col_scale[k];
+            for c in 0..l {
+                x[(k, c)] = x[(k, c)].scale(s);
+            }
+        }
+        Some(x)
+    }
+
+    /// Loads the rows of the triplets (sorted by column, duplicates summed), equilibrated (rows,
+    /// then columns; the right-hand sides `b`, if any, scaled with their rows).
+    fn load(&mut self, n: usize, triplets: &[(usize, usize, T)], b: Option<&DMatrix<T>>) {
         for &(r, c, _) in triplets {
             assert!(r < n && c < n, "triplet ({r}, {c}) outside the {n}×{n} matrix");
         }
         if n == 0 {
-            return ScaledDet {
-                phase: T::one(),
-                log_abs: 0.0,
-            };
+            return;
         }
         self.reserve(n);
         // Rows sorted by column, duplicates summed in list order: a stable counting sort by
@@ -263,11 +311,16 @@ impl<T: Scalar> SparseDetWorkspace<T> {
         }
         // Equilibration, rows first, then columns, in the dense code's order of summation (each
         // row along its columns, each column down the rows), so the scaled entries are the same.
-        for row in rows.iter_mut() {
+        for (r, row) in rows.iter_mut().enumerate() {
             let sq: f64 = row.iter().map(|(_, v)| v.modulus_squared()).sum();
             let s = if sq > 0.0 { 1.0 / sq.sqrt() } else { 1.0 };
             for (_, v) in row.iter_mut() {
                 *v = v.scale(s);
+            }
+            let rhs = &mut self.rhs[r];
+            rhs.clear();
+            if let Some(b) = b {
+                rhs.extend(b.row(r).iter().map(|v| v.scale(s)));
             }
         }
         let col_scale = &mut self.col_scale[..n];
@@ -286,6 +339,23 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             }
             row.retain(|e| e.1 != T::zero());
         }
+    }
+
+    /// LU with partial pivoting on the loaded rows (see [`scaled_det`](Self::scaled_det)); with
+    /// `with_rhs` the right-hand sides are updated with their rows and the pivot rows kept.
+    fn eliminate(&mut self, n: usize, with_rhs: bool) -> ScaledDet<T> {
+        let singular = ScaledDet {
+            phase: T::zero(),
+            log_abs: f64::NEG_INFINITY,
+        };
+        if n == 0 {
+            return ScaledDet {
+                phase: T::one(),
+                log_abs: 0.0,
+            };
+        }
+        let rows = &mut self.rows[..n];
+        self.pivots.clear();
         // Buckets by leading column; positions as in the dense algorithm.
         let (head, next) = (&mut self.head[..n], &mut self.next[..n]);
         head.fill(NONE);
@@ -335,6 +405,9 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             }
             let prow = std::mem::take(&mut rows[p]);
             let pivot = prow[0].1;
+            if with_rhs {
+                self.pivots.push(p);
+            }
             log_abs += best.ln();
             phase *= pivot.unscale(best);
             let tail = &prow[1..];
@@ -344,6 +417,18 @@ impl<T: Scalar> SparseDetWorkspace<T> {
                 }
                 let row = &mut rows[i];
                 let f = row[0].1 / pivot;
+                if with_rhs && f != T::zero() {
+                    let (ri, rp) = if i < p {
+                        let (lo, hi) = self.rhs.split_at_mut(p);
+                        (&mut lo[i], &hi[0])
+                    } else {
+                        let (lo, hi) = self.rhs.split_at_mut(i);
+                        (&mut hi[0], &lo[p])
+                    };
+                    for (x, y) in ri.iter_mut().zip(rp.iter()) {
+                        *x -= f * *y;
+                    }
+                }
                 if f != T::zero() {
                     // row[1..] − f·tail, exact zeros dropped.
                     scratch.clear();

@@ -561,10 +561,7 @@ impl PartSolver {
             let db = self.det_coarse_checked(xb)?;
             samples.push((xb, db));
             if da.log_abs == f64::NEG_INFINITY {
-                push_root(
-                    roots,
-                    Root::real(xa, 1),
-                );
+                push_root(roots, Root::real(xa, 1));
             } else if da.phase != db.phase && db.log_abs != f64::NEG_INFINITY {
                 // Refine with the precise Δ; a sign change the precise Δ does not confirm was
                 // rounding noise of the coarse one near a root (the count catches the rest).
@@ -579,10 +576,7 @@ impl PartSolver {
                 let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
                 let tol = 1e-13 * xb;
                 let (r, _) = brent_root(|w| value(self.det(w)), xa, xb, value(pa), value(pb), tol)?;
-                push_root(
-                    roots,
-                    Root::real(r, 1),
-                );
+                push_root(roots, Root::real(r, 1));
             }
             xa = xb;
             da = db;
@@ -640,10 +634,7 @@ impl PartSolver {
             let (x, _, _) = brent_min(|w| self.det(w).log_abs, a, b, 1e-14 * b);
             let m = self.nullity(x);
             if m >= 1 && !roots.iter().any(|r| (r.omega - x).abs() <= 1e-9 * x) {
-                push_root(
-                    roots,
-                    Root::real(x, m.max(2)),
-                );
+                push_root(roots, Root::real(x, m.max(2)));
             }
         }
         Ok(())
@@ -698,7 +689,12 @@ impl PartSolver {
         // Completeness loop.
         let mut refinement = 1usize;
         loop {
-            roots.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re).then(a.lambda.im.total_cmp(&b.lambda.im)));
+            roots.sort_by(|a, b| {
+                a.lambda
+                    .re
+                    .total_cmp(&b.lambda.re)
+                    .then(a.lambda.im.total_cmp(&b.lambda.im))
+            });
             let (z_right, included) = self.right_edge(target, rigid, &roots, hi);
             let inc: Vec<Root> = roots[..included].to_vec();
             // Every root of the box, the rigid-body root at λ = 0 included.
@@ -824,7 +820,12 @@ impl PartSolver {
                     continue;
                 };
                 if std::env::var_os("MSTMM_TRACE").is_some() {
-                    eprintln!("  contour in box {i} [{:.6e}, {:.6e}]: {:?}", xs[i], xs[i + 1], found.iter().map(|r| (r.lambda, r.multiplicity)).collect::<Vec<_>>());
+                    eprintln!(
+                        "  contour in box {i} [{:.6e}, {:.6e}]: {:?}",
+                        xs[i],
+                        xs[i + 1],
+                        found.iter().map(|r| (r.lambda, r.multiplicity)).collect::<Vec<_>>()
+                    );
                 }
                 if total(&found) + rigid_here == c as usize {
                     roots.retain(|r| !in_box(i, r));
@@ -976,31 +977,65 @@ impl PartSolver {
             self.design_for(reach);
         }
         let centre = Complex::new(ellipse.centre, 0.0);
-        let t0 = if stacked {
-            self.stacked_complex.evaluate(centre).clone()
+        let n = if stacked {
+            self.stacked_complex.size()
         } else {
-            self.complex.evaluate(centre, Stage::Reduced).clone()
+            self.complex.columns(Stage::Reduced)
         };
-        let (row_scale, col_scale) = fixed_scales(&t0);
-        let n = t0.nrows();
+        // Rows and columns scaled by factors fixed on the contour (from |T| at the centre), so
+        // that the function stays analytic and the moments' rows (displacements and forces of
+        // beams of very different stiffness) are of one size. The condensed matrix is small
+        // and dense (nalgebra's LU); the stacked one goes to the sparse LU.
+        let (row_scale, col_scale) = if stacked {
+            let t = self.stacked_complex.evaluate_triplets(centre);
+            triplet_scales(n, t)
+        } else {
+            fixed_scales(self.complex.evaluate(centre, Stage::Reduced))
+        };
+        let mut scaled: Vec<(usize, usize, Complex<f64>)> = Vec::new();
         let nodes = 96;
+        let trace = std::env::var_os("MSTMM_TRACE").is_some();
         let out = contour::eigenvalues_inside(
             |z, v| {
                 self.complex_evaluations += 1;
-                let t = if stacked {
-                    self.stacked_complex.evaluate(z)
-                } else {
-                    self.complex.evaluate(z, Stage::Reduced)
-                };
-                let t = DMatrix::from_fn(n, n, |i, j| t[(i, j)] * (row_scale[i] * col_scale[j]));
                 let rhs = v.map(|x| Complex::new(x, 0.0));
-                t.lu().solve(&rhs)
+                if stacked {
+                    scaled.clear();
+                    scaled.extend(
+                        self.stacked_complex
+                            .evaluate_triplets(z)
+                            .iter()
+                            .map(|&(i, j, v)| (i, j, v * (row_scale[i] * col_scale[j]))),
+                    );
+                    let y = self.sparse_complex.solve(n, &scaled, &rhs)?;
+                    Some(DMatrix::from_fn(n, y.ncols(), |i, j| y[(i, j)] * col_scale[i]))
+                } else {
+                    let t = self.complex.evaluate(z, Stage::Reduced);
+                    let t = DMatrix::from_fn(n, n, |i, j| t[(i, j)] * (row_scale[i] * col_scale[j]));
+                    let y = t.lu().solve(&rhs)?;
+                    Some(DMatrix::from_fn(n, y.ncols(), |i, j| y[(i, j)] * col_scale[i]))
+                }
             },
             n,
             ellipse,
             expected,
             nodes,
-        )?;
+        );
+        if trace {
+            match &out {
+                Some(o) => eprintln!(
+                    "    ellipse {ellipse:?} stacked {stacked} n {n}: {:?}; σ {:?}",
+                    o.values,
+                    o.singular_values
+                        .iter()
+                        .take(expected + 6)
+                        .map(|s| format!("{s:.1e}"))
+                        .collect::<Vec<_>>()
+                ),
+                None => eprintln!("    ellipse {ellipse:?} stacked {stacked} n {n}: failed"),
+            }
+        }
+        let out = out?;
         Some(out.values)
     }
 
@@ -1073,11 +1108,16 @@ impl PartSolver {
                     k += 1;
                 }
                 // A conjugate pair (or roots of one real part) stays on one side of the edge.
-                let same = |a: &Root, b: &Root| (b.lambda.re - a.lambda.re).abs() <= 1e-9 * a.lambda.norm().max(b.lambda.norm());
+                let same = |a: &Root, b: &Root| {
+                    (b.lambda.re - a.lambda.re).abs() <= 1e-9 * a.lambda.norm().max(b.lambda.norm())
+                };
                 while k > 0 && k < roots.len() && same(&roots[k - 1], &roots[k]) {
                     k += 1;
                 }
-                let z = match (k.checked_sub(1).map(|i| roots[i].lambda.re), roots.get(k).map(|r| r.lambda.re)) {
+                let z = match (
+                    k.checked_sub(1).map(|i| roots[i].lambda.re),
+                    roots.get(k).map(|r| r.lambda.re),
+                ) {
                     (Some(a), Some(b)) => 0.5 * (a + b),
                     (None, Some(b)) => 0.25 * b,
                     (Some(a), None) => a + 0.01 * a.abs(),
@@ -1138,4 +1178,13 @@ fn fixed_scales(t: &DMatrix<Complex<f64>>) -> (Vec<f64>, Vec<f64>) {
         })
         .collect();
     (rows, cols)
+}
+
+/// [`fixed_scales`] of the matrix given as `(row, column, value)` contributions.
+fn triplet_scales(n: usize, t: &[(usize, usize, Complex<f64>)]) -> (Vec<f64>, Vec<f64>) {
+    let mut a = DMatrix::<Complex<f64>>::zeros(n, n);
+    for &(i, j, v) in t {
+        a[(i, j)] += v;
+    }
+    fixed_scales(&a)
 }

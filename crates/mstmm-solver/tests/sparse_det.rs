@@ -387,3 +387,72 @@ fn stacked_matrices_of_the_examples_agree_with_the_dense_code() {
     }
     eprintln!("{total} stacked determinants: {bitwise} agree bit for bit");
 }
+
+/// `‖A·X − B‖ / (‖A‖·‖X‖ + ‖B‖)` of a solve, in the dense matrix.
+fn solve_residual<T: Scalar>(a: &DMatrix<T>, x: &DMatrix<T>, b: &DMatrix<T>) -> f64 {
+    (a * x - b).norm() / (a.norm() * x.norm() + b.norm())
+}
+
+#[test]
+fn sparse_solves_have_backward_error_near_rounding() {
+    // Random regular matrices of every kind, and the stacked matrices of the examples at real
+    // and complex ω²: the solve's relative residual is at rounding level, and an exactly
+    // singular matrix gives None.
+    let mut rng = fastrand::Rng::with_seed(0x51a7_0004);
+    let mut wc = SparseDetWorkspace::<Complex<f64>>::new(8);
+    let mut worst = 0.0_f64;
+    for &n in &SIZES {
+        for kind in [
+            Kind::Dense,
+            Kind::Sparse,
+            Kind::ZeroDiagonal,
+            Kind::Permuted,
+            Kind::Wide,
+        ] {
+            let e = entries::<Complex<f64>>(&mut rng, n, kind);
+            let t = triplets(&mut rng, n, &e);
+            let a = dense(n, &t);
+            let b = DMatrix::from_fn(n, 3, |_, _| Complex::new(rng.f64() - 0.5, rng.f64() - 0.5));
+            let d = DetWorkspace::new(n).scaled_det(&a);
+            match wc.solve(n, &t, &b) {
+                Some(x) => {
+                    let r = solve_residual(&a, &x, &b);
+                    if d.log_abs > -30.0 {
+                        worst = worst.max(r);
+                        assert!(r < 1e-12, "n = {n}, {kind:?}: residual {r:e}");
+                    }
+                }
+                None => assert!(
+                    d.phase == Complex::new(0.0, 0.0),
+                    "n = {n}, {kind:?}: None for a regular matrix"
+                ),
+            }
+        }
+    }
+    let mut e = entries::<f64>(&mut rng, 12, Kind::Sparse);
+    e.retain(|&(r, _, _)| r != 5);
+    let t = triplets(&mut rng, 12, &e);
+    assert!(SparseDetWorkspace::<f64>::new(12)
+        .solve(12, &t, &DMatrix::from_element(12, 1, 1.0))
+        .is_none());
+    for name in ["triple_beam_booster", "core_three_boosters"] {
+        let analysis = analyse(example(name), &AnalysisOptions::default()).expect("analyses");
+        let compiled = compile(&analysis).expect("compiles");
+        let p = &compiled.parts[0];
+        for design in [400.0, 3000.0] {
+            let mut complex = p.stacked_evaluator::<Complex<f64>>(design);
+            let n = complex.size();
+            for w in [8.3, 55.0, 240.0, design] {
+                let z = Complex::new(w * w * (0.5 + rng.f64()), w * w * (rng.f64() - 0.5) + 1.0);
+                let t = complex.evaluate_triplets(z).to_vec();
+                let a = complex.evaluate(z).clone();
+                let b = DMatrix::from_fn(n, 4, |_, _| Complex::new(rng.f64() - 0.5, 0.0));
+                let x = wc.solve(n, &t, &b).expect("regular");
+                let r = solve_residual(&a, &x, &b);
+                worst = worst.max(r);
+                assert!(r < 1e-12, "{name}, ω² = {z}: residual {r:e}");
+            }
+        }
+    }
+    eprintln!("worst relative residual of a sparse solve: {worst:.1e}");
+}
