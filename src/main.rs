@@ -222,6 +222,7 @@ fn solve(a: &SolveArgs) -> Result<String, Failure> {
     let mut solver = solver(&a.model)?;
     let spectrum = solver.solve(target).map_err(|e| solve_failure(&a.model.model, e))?;
     let name = solver.analysis.model.spec.name.clone();
+    eprint!("{}", output::stability_warnings(&spectrum));
     Ok(if a.json {
         let mut s = serde_json::to_string_pretty(&SpectrumRecord::new(&name, &spectrum)).expect("serialises");
         s.push('\n');

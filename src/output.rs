@@ -1,7 +1,7 @@
 //! Text, CSV and JSON renderings of a spectrum and of mode shapes (what `mstmm solve` and
 //! `mstmm modes` print or write).
 
-use mstmm_solver::{CompletenessCheck, ModeShape, Spectrum};
+use mstmm_solver::{CompletenessCheck, ModeShape, Spectrum, Stability};
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -38,6 +38,12 @@ pub struct ModeRecord {
     pub multiplicity: usize,
     /// Estimated error of `omega` (rad/s) from the rounding noise of Δ at the root.
     pub omega_error: f64,
+    /// `"stable"`, `"divergence"` (real `ω² < 0`) or `"flutter"` (complex `ω²`).
+    pub stability: &'static str,
+    /// `Re ω²` (rad²/s²).
+    pub omega_sq_re: f64,
+    /// `Im ω²` (rad²/s²).
+    pub omega_sq_im: f64,
 }
 
 /// One part's completeness check as printed by `mstmm solve --json`.
@@ -106,6 +112,9 @@ impl SpectrumRecord {
                     part: m.part,
                     multiplicity: m.multiplicity,
                     omega_error: m.error,
+                    stability: m.stability.name(),
+                    omega_sq_re: m.omega_sq_re,
+                    omega_sq_im: m.omega_sq_im,
                 })
                 .collect(),
             checks: spectrum.checks.iter().map(CheckRecord::from).collect(),
@@ -138,11 +147,19 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
     if !model.is_empty() {
         let _ = writeln!(s, "model: {model}");
     }
+    let unstable = spectrum.modes.iter().any(|m| m.stability != Stability::Stable);
     let _ = write!(
         s,
         "{:>5}  {:>18}  {:>16}  {:<10}  {:>10}",
         "mode", "omega [rad/s]", "f [Hz]", "rigid body", "± [rad/s]"
     );
+    if unstable {
+        let _ = write!(
+            s,
+            "  {:<10}  {:>14}  {:>14}",
+            "stability", "Re ω² [1/s²]", "Im ω² [1/s²]"
+        );
+    }
     if parts > 1 {
         let _ = write!(s, "  part");
     }
@@ -157,6 +174,15 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
             if m.rigid_body { "yes" } else { "no" },
             m.error
         );
+        if unstable {
+            let _ = write!(
+                s,
+                "  {:<10}  {:>14.6e}  {:>14.6e}",
+                m.stability.name(),
+                m.omega_sq_re,
+                m.omega_sq_im
+            );
+        }
         if parts > 1 {
             let _ = write!(s, "  {:>4}", m.part);
         }
@@ -168,21 +194,42 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
     s
 }
 
-/// `mstmm solve --csv`: a header `index,omega,hz,rigid_body,part,multiplicity,omega_error` and
-/// one line per mode (ω and its estimated error in rad/s).
+/// `mstmm solve --csv`: a header
+/// `index,omega,hz,rigid_body,part,multiplicity,omega_error,stability,omega_sq_re,omega_sq_im`
+/// and one line per mode (ω and its estimated error in rad/s, `ω²` in rad²/s²).
 pub fn spectrum_csv(spectrum: &Spectrum) -> String {
-    let mut s = String::from("index,omega,hz,rigid_body,part,multiplicity,omega_error\n");
+    let mut s =
+        String::from("index,omega,hz,rigid_body,part,multiplicity,omega_error,stability,omega_sq_re,omega_sq_im\n");
     for m in &spectrum.modes {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             m.index,
             m.omega,
             m.hz(),
             m.rigid_body,
             m.part,
             m.multiplicity,
-            m.error
+            m.error,
+            m.stability.name(),
+            m.omega_sq_re,
+            m.omega_sq_im
+        );
+    }
+    s
+}
+
+/// One warning line per unstable mode (for standard error), empty when every mode is stable.
+pub fn stability_warnings(spectrum: &Spectrum) -> String {
+    let mut s = String::new();
+    for m in spectrum.modes.iter().filter(|m| m.stability != Stability::Stable) {
+        let _ = writeln!(
+            s,
+            "warning: mode {} is unstable ({}): ω² = {} {:+e}i rad²/s²",
+            m.index,
+            m.stability.name(),
+            fmt_sig(m.omega_sq_re, 10),
+            m.omega_sq_im
         );
     }
     s

@@ -148,29 +148,48 @@ fn bad_arguments_exit_2() {
 /// A pinned–pinned column under 1.5 times its Euler load: `ω₁² < 0`, which the
 /// argument-principle count sees and no real root accounts for.
 #[test]
-fn solve_failure_exits_1_with_nothing_written() {
+fn a_column_past_its_euler_load_reports_a_divergence_with_exit_0() {
+    // (π/L)⁴·EI/m̄·(1 − 1.5) = −48.70 for L = EI = m̄ = 1 at 1.5 × the Euler load.
     let s = -1.5 * std::f64::consts::PI.powi(2);
     let text = format!(
         r#"{{"name": "column past its Euler load", "beams": [{{"name": "column", "start": "pinned", "end": "pinned",
             "segments": [{{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0, "axial_force": {s}}}]}}]}}"#
     );
-    let path = write_model("euler", &text);
+    let path = write_model("euler_divergence", &text);
     let p = path.to_str().unwrap();
-    fails(
-        &["solve", p, "--modes", "3"],
-        1,
-        &[p, "argument principle counts", "ω² < 0"],
+    let r = common::mstmm(&["solve", p, "--modes", "3", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("warning: mode 1 is unstable (divergence)"),
+        "{}",
+        r.stderr
     );
-    fails(
-        &["solve", p, "--modes", "3", "--json"],
-        1,
-        &["argument principle counts"],
-    );
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).expect("JSON");
+    let first = &v["modes"][0];
+    assert_eq!(first["stability"], "divergence");
+    let exact = -0.5 * std::f64::consts::PI.powi(4);
+    let got = first["omega_sq_re"].as_f64().unwrap();
+    assert!((got - exact).abs() < 1e-9 * exact.abs(), "{got} vs {exact}");
+    assert_eq!(v["modes"][1]["stability"], "stable");
+    let csv = common::mstmm(&["solve", p, "--modes", "3", "--csv"]).stdout;
+    assert!(csv.lines().nth(1).unwrap().contains(",divergence,"), "{csv}");
+}
+
+#[test]
+fn solve_failure_exits_1_with_nothing_written() {
+    // The booster with one segment 8,000 km long: far outside a physical range, refused.
+    let mut v: serde_json::Value =
+        serde_json::from_str(include_str!("../examples/models/triple_beam_booster.json")).unwrap();
+    v["beams"][2]["segments"][0]["length"] = serde_json::json!(8.0e6);
+    let path = write_model("absurd", &v.to_string());
+    let p = path.to_str().unwrap();
+    fails(&["solve", p, "--modes", "3"], 1, &[p, "part 1"]);
+    fails(&["solve", p, "--modes", "3", "--json"], 1, &["part 1"]);
     let out = path.parent().unwrap().join("modes_out");
     fails(
         &["modes", p, "--modes", "3", "--out", out.to_str().unwrap()],
         1,
-        &["argument principle counts"],
+        &["part 1"],
     );
     assert!(!out.exists(), "nothing written on failure");
     let fig = path.parent().unwrap().join("det.svg");
@@ -186,7 +205,7 @@ fn solve_failure_exits_1_with_nothing_written() {
             fig.to_str().unwrap(),
         ],
         1,
-        &["argument principle counts"],
+        &["part 1"],
     );
     assert!(!fig.exists(), "nothing written on failure");
     // The topology and the equations of that model are fine.

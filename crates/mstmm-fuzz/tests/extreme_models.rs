@@ -16,7 +16,7 @@ mod common;
 
 use common::{agrees_with_fe, model, reference_sign_changes, roots_of_reference, solve, solved};
 use mstmm_fem::Mesh;
-use mstmm_solver::{SearchOptions, SolveError, Solver, Target};
+use mstmm_solver::{SearchOptions, SolveError, Solver, Stability, Target};
 use mstmm_topology::AnalysisOptions;
 use std::f64::consts::PI;
 
@@ -150,7 +150,9 @@ fn pinned_column(ratio_of_euler: f64) -> (String, f64) {
 
 /// A pinned–pinned column (two segments) at 0.9 to 0.9999 of its Euler load `π²EI/L²`:
 /// `ω_n = (nπ/L)²√(EI/m̄)√(1 + S L²/(n²π²EI))`; its first frequency falls to 1 % of the
-/// unloaded one. Just past the load (1.001) `ω₁² < 0`, and the solve is refused naming it.
+/// unloaded one. Past the load (1.001, 2, 3, 10, 100 times) `ω₁² < 0`: the root is reported as a
+/// divergence, `ω_n² = (nπ/L)⁴(EI/m̄)(1 − k/n²)` to 1e-10 for every reported root, and the
+/// spectrum is complete (the counted region reaches the provable floor of `Re ω²`).
 #[test]
 fn compression_close_to_buckling() {
     let (l, ei, m) = (2.0_f64, 5.0e4_f64, 8.0_f64);
@@ -173,10 +175,34 @@ fn compression_close_to_buckling() {
             sp.modes[0].omega
         );
     }
-    let (json, _) = pinned_column(1.001);
-    match solve(&model(&json), 4).0 {
-        Err(SolveError::Incomplete { hint, .. }) => assert!(hint.contains("ω² < 0"), "{hint}"),
-        other => panic!("past the Euler load: {other:?}"),
+    for k in [1.001, 2.0, 3.0, 10.0, 100.0] {
+        let (json, _) = pinned_column(k);
+        let sp = match solve(&model(&json), 4).0 {
+            Ok(sp) => sp,
+            other => panic!("{k} × the Euler load: {other:?}"),
+        };
+        assert!(sp.checks.iter().all(|c| c.counted as usize == c.found));
+        // The lowest four of ω_n² = (nπ/L)⁴(EI/m̄)(1 − k/n²), n = 1, 2, ...
+        let mut exact: Vec<f64> = (1..=12)
+            .map(|n| (n as f64 * PI / l).powi(4) * ei / m * (1.0 - k / (n * n) as f64))
+            .collect();
+        exact.sort_by(f64::total_cmp);
+        for (mode, e) in sp.modes.iter().zip(&exact) {
+            // 1e-10 relative, plus 1e-12 of the unloaded ω₁² (the root near 0 at 1.001).
+            let tol = 1e-10 * e.abs() + 1e-12 * (PI / l).powi(4) * ei / m;
+            assert!(
+                (mode.omega_sq_re - e).abs() <= tol,
+                "{k} × Euler: ω² = {} vs {e}",
+                mode.omega_sq_re
+            );
+            let stable = *e >= 0.0;
+            assert_eq!(mode.stability == Stability::Stable, stable, "{k} × Euler: {mode:?}");
+            assert_eq!(mode.omega_sq_im, 0.0);
+        }
+        println!(
+            "{k} × the Euler load: ω₁² = {:.10e} (exact {:.10e})",
+            sp.modes[0].omega_sq_re, exact[0]
+        );
     }
 }
 
@@ -451,9 +477,8 @@ fn far_past_buckling_is_refused() {
     let m = model(&v.to_string());
     let (r, t) = solve(&m, 3);
     match &r {
-        Err(SolveError::Incomplete { hint, .. }) => {
-            assert!(hint.contains("ω² < 0") || hint.contains("no precision left"), "{hint}")
-        }
+        // Refused: no precision left in Δ (the count or the phase tracking fails).
+        Err(SolveError::Incomplete { .. } | SolveError::ContourUnresolved { .. }) => {}
         other => panic!("{other:?}"),
     }
     println!("8,000 km segment: refused in {t:.2} s: {}", r.unwrap_err());
@@ -564,14 +589,14 @@ fn thrust_past_buckling_is_refused_from_the_first_count() {
     let json = r#"{"name": "generated", "beams": [{"name": "b0", "start": "free", "end": "clamped", "segments": [{"length": 0.33556013302897947, "EI": 1175.1234964225296, "mass_per_length": 13.718809150376737}, {"length": 20.460923503363116, "EI": 2038.2324459959377, "mass_per_length": 27.14265913226401}, {"length": 5.199465293972903, "EI": 194.49894270348656, "mass_per_length": 112.99703305223096}, {"length": 14.21852178643469, "EI": 2213.4231474579947, "mass_per_length": 56.10626376291298}, {"length": 20.05383198122866, "EI": 495.9454228697136, "mass_per_length": 12.758106305021597}]}, {"name": "b1", "start": "pinned", "end": "sliding", "segments": [{"length": 0.02788204443188054, "EI": 0.5940072364308374, "mass_per_length": 2032.574162146879}, {"length": 2.231405543869564, "EI": 1.8507228090831893, "mass_per_length": 4515.301605039945}, {"length": 0.010688768875305288, "EI": 1.6758971203755495, "mass_per_length": 42311.64144405684}, {"length": 5.460663082729648, "EI": 0.8705458002491531, "mass_per_length": 960.746525217138}, {"length": 2.867668772420669, "EI": 1.9486990363895529, "mass_per_length": 17785.579492183926}, {"length": 2.366134612933923, "EI": 12.628904603851792, "mass_per_length": 1817.4826819513555}], "thrust": 0.04870188646554962}, {"name": "b2", "start": "free", "end": "clamped", "segments": [{"length": 0.08410477819514908, "EI": 86278587.88688688, "mass_per_length": 18977.657014162643}, {"length": 0.09101074443507376, "EI": 16688286.346367978, "mass_per_length": 1451.2013938410123}, {"length": 0.09340521405995571, "EI": 1471353886.5416958, "mass_per_length": 823.6756135761266}, {"length": 0.04888921529692575, "EI": 49735533.86122391, "mass_per_length": 25066.373343637908}]}, {"name": "b3", "start": "sliding", "end": "clamped", "segments": [{"length": 0.10642432729173991, "EI": 68701367.61417879, "mass_per_length": 4.70858422638381}]}], "springs": [{"name": "k0", "stiffness": 29916339283.791958, "a": {"beam": "b2", "x": 0.295947004641692}, "b": {"beam": "b0", "x": 40.21447071679969}}, {"stiffness": 353343185.61400336, "a": {"beam": "b0", "x": 40.21447071679969}, "b": {"beam": "b3", "x": 0.01688324998141157}}, {"name": "k2", "stiffness": 5918893.517110338, "a": {"beam": "b0", "x": 40.21447071679969}, "b": {"beam": "b3", "x": -0.0}}, {"stiffness": 36999.768688337535, "a": {"beam": "b1", "x": 0.0}, "b": {"beam": "b2", "x": 0.3174099519871043}}, {"name": "k4", "stiffness": 1837646.6533209127, "a": {"beam": "b3", "x": 0.01688324998141157}, "b": {"beam": "b0", "x": 45.619878221431044}}, {"name": "k5", "stiffness": 45519108.97610157, "a": {"beam": "b2", "x": 0.03241870324099616}, "b": {"beam": "b0", "x": 31.15167702398612}}, {"name": "g0", "stiffness": 1.5044003938989263e+18, "a": {"beam": "b2", "x": 0.29986635710661164}}, {"name": "g1", "stiffness": 6234421849.714182, "a": {"beam": "b2", "x": 0.17511552263022284}}], "rotational_springs": [{"beam": "b2", "x": 0.05078842737528272, "stiffness": 100964709837.39746}]}"#;
     let mut solver = Solver::new(model(json), &AnalysisOptions::default()).unwrap();
     let r = solver.solve(Target::Lowest(3));
+    // Either solved with its divergence reported, or refused (the root just below ω² = 0 is
+    // within 1e-5 rad²/s² of the rigid-body roots: closer than the contour resolves).
     match &r {
-        Err(SolveError::Incomplete { hint, .. }) => assert!(hint.contains("static instability"), "{hint}"),
+        Ok(sp) => assert!(sp.modes.iter().any(|m| m.stability == Stability::Divergence), "{sp:?}"),
+        Err(SolveError::Incomplete { .. }) => {}
         other => panic!("{other:?}"),
     }
     let evaluations = solver.parts[0].real_evaluations;
-    println!(
-        "thrust past buckling: refused after {evaluations} real Δ evaluations: {}",
-        r.unwrap_err()
-    );
+    println!("thrust past buckling: {evaluations} real Δ evaluations: {r:?}");
     assert!(evaluations < 5_000, "{evaluations} real Δ evaluations");
 }

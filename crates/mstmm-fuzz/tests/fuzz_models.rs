@@ -50,15 +50,16 @@ fn promises(sp: &Spectrum, n: usize) -> Result<(), String> {
         }
     }
     for w in sp.modes.windows(2) {
-        if w[1].omega < w[0].omega {
-            return Err(format!("not ascending: {} then {}", w[0].omega, w[1].omega));
+        if w[1].omega_sq_re < w[0].omega_sq_re {
+            return Err(format!("not ascending in Re ω²: {} then {}", w[0].omega_sq_re, w[1].omega_sq_re));
         }
     }
     for m in &sp.modes {
         if !(m.omega.is_finite() && m.omega >= 0.0 && m.error.is_finite() && m.error >= 0.0) {
             return Err(format!("mode {}: ω = {}, error {}", m.index, m.omega, m.error));
         }
-        if m.rigid_body != (m.omega == 0.0) {
+        // ω = 0 is a rigid-body mode, or the Re √λ of a divergence (λ < 0).
+        if m.stability == mstmm_solver::Stability::Stable && m.rigid_body != (m.omega == 0.0) {
             return Err(format!("mode {}: rigid {} at ω = {}", m.index, m.rigid_body, m.omega));
         }
     }

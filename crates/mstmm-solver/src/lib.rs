@@ -27,6 +27,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod bounds;
 mod brent;
 mod contour;
 mod det;
@@ -39,6 +40,7 @@ pub use det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
 pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
 pub use part::{CompletenessCheck, PartSolver, Root, NULLITY_TOLERANCE};
+// `Stability` is defined below.
 
 use mstmm_compiler::compile;
 use mstmm_elements::Complex;

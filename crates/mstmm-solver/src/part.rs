@@ -2,6 +2,7 @@
 //! completeness with an argument-principle count of the zeros of `Δ(ω²)` in a box around the
 //! searched interval, refining wherever the count and the roots found disagree.
 
+use crate::bounds::SpectrumBounds;
 use crate::brent::{brent_min, brent_root};
 use crate::contour::{self, Ellipse};
 use crate::det::{balance, DetWorkspace, ScaledDet, SparseDetWorkspace};
@@ -148,12 +149,11 @@ pub struct PartSolver {
     stacked_sign: f64,
     /// Growth of the condensed transfer products, per path from a tip to the root.
     growth: Vec<PathGrowth>,
-    /// Whether some beam segment of the part is under compression (a root at `ω² < 0`, a
-    /// static instability, is possible).
-    compressed: bool,
     /// A provable lower bound of `Re λ` over the part's spectrum (`0` without compression or
     /// follower loads; see `bounds`).
     lambda_floor: f64,
+    /// The provable region of the spectrum.
+    bounds: SpectrumBounds,
     /// Real `Δ` evaluations so far.
     pub real_evaluations: usize,
     /// Complex `Δ` evaluations so far.
@@ -272,10 +272,9 @@ impl PartSolver {
         if !scale.is_finite() {
             scale = 1.0;
         }
-        let compressed = beams.values().any(|b| b.axial < 0.0);
+        let bounds = SpectrumBounds::new(&compiled.part.components, &compiled.part.boundaries);
         Self {
             index,
-            compressed,
             compiled,
             real,
             complex,
@@ -287,7 +286,8 @@ impl PartSolver {
             sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
             growth,
-            lambda_floor: 0.0,
+            lambda_floor: 1.05 * bounds.floor(),
+            bounds,
             real_evaluations: 0,
             complex_evaluations: 0,
             omega_scale: scale,
@@ -955,15 +955,74 @@ impl PartSolver {
                 values.iter().map(|&z| (z, 1)).collect()
             };
             for (z, m) in members {
-                let mut r = Root::at_lambda(z, m);
                 // The error of ω = √λ (of |√λ| off the positive axis) from the change of λ.
                 let dl = change.max(width);
                 let w = z.norm().sqrt();
-                r.error = if w > 0.0 { dl / (2.0 * w) } else { dl.sqrt() };
+                let error = if w > 0.0 { dl / (2.0 * w) } else { dl.sqrt() };
+                // A simple real root is polished by Brent on the sign change of Δ about it
+                // (then its error is the noise estimate of the certified result).
+                let polished = if m == 1 && z.im == 0.0 && z.re != 0.0 {
+                    self.polish_real(z.re, dl.max(1e-12 * z.re.abs()))
+                } else {
+                    None
+                };
+                let r = match polished {
+                    Some(l) => Root {
+                        error: if l > 0.0 {
+                            0.0
+                        } else {
+                            4.0 * f64::EPSILON * l.abs().sqrt()
+                        },
+                        ..Root::at_lambda(Complex::new(l, 0.0), 1)
+                    },
+                    None => Root {
+                        error,
+                        ..Root::at_lambda(z, m)
+                    },
+                };
                 out.push(r);
             }
         }
         Some(out)
+    }
+
+    /// A simple real root near `lambda` (within `8·delta`), refined by Brent on a sign change
+    /// of `Δ` (the real `Δ(ω)` for `λ > 0`, the complex evaluator at real `λ` below); `None`
+    /// without a sign change.
+    fn polish_real(&mut self, lambda: f64, delta: f64) -> Option<f64> {
+        let positive = lambda > 0.0;
+        let mut sample = |l: f64| -> ScaledDet<f64> {
+            if positive {
+                self.det(l.max(0.0).sqrt())
+            } else {
+                let d = self.det_complex(Complex::new(l, 0.0));
+                ScaledDet {
+                    phase: d.phase.re.signum(),
+                    log_abs: d.log_abs,
+                }
+            }
+        };
+        // Brackets from 1e-11·|λ| up to 8·delta: the smallest with a sign change (a wide one
+        // could hold a close neighbour, and no sign change).
+        let mut d = 1e-11 * lambda.abs();
+        while d <= 8.0 * delta {
+            d *= 8.0;
+            let (a, b) = if positive {
+                ((lambda - d).max(0.25 * lambda), lambda + d)
+            } else {
+                (lambda - d, (lambda + d).min(0.25 * lambda))
+            };
+            let (da, db) = (sample(a), sample(b));
+            if !(da.phase != db.phase && da.phase != 0.0 && db.phase != 0.0) {
+                continue;
+            }
+            let reference = da.log_abs.max(db.log_abs);
+            let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
+            let (fa, fb) = (value(da), value(db));
+            let tol = 1e-14 * lambda.abs();
+            return brent_root(|l| value(sample(l)), a, b, fa, fb, tol).ok().map(|r| r.0);
+        }
+        None
     }
 
     /// The contour-integral eigenvalues of the characteristic matrix inside `ellipse` (module
@@ -1041,8 +1100,8 @@ impl PartSolver {
 
     /// A provable bound of `|Im λ|` over the roots with `Re λ ≤ z_right` (`0` where the part
     /// is self-adjoint: no follower loads).
-    fn height_bound(&self, _z_right: f64) -> f64 {
-        0.0
+    fn height_bound(&self, z_right: f64) -> f64 {
+        1.05 * self.bounds.height(z_right)
     }
 
     /// Estimated error of a root at `omega` from the rounding noise of `Δ`: the spread of
