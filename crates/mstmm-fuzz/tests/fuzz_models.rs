@@ -51,7 +51,10 @@ fn promises(sp: &Spectrum, n: usize) -> Result<(), String> {
     }
     for w in sp.modes.windows(2) {
         if w[1].omega_sq_re < w[0].omega_sq_re {
-            return Err(format!("not ascending in Re ω²: {} then {}", w[0].omega_sq_re, w[1].omega_sq_re));
+            return Err(format!(
+                "not ascending in Re ω²: {} then {}",
+                w[0].omega_sq_re, w[1].omega_sq_re
+            ));
         }
     }
     for m in &sp.modes {

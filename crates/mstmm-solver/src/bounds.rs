@@ -12,10 +12,10 @@
 //! * `‖Y'‖² ≤ C₁h²‖Y''‖² + 24h⁻²‖Y‖²` on `[0, h]`, `C₁ = 1/π² + 24/π⁴` (interpolation);
 //! * `|Y(0)|² ≤ (2/h)‖Y‖² + h‖Y'‖²` (trace).
 //!
-//! With them each compression term costs a fraction `δ_c` of the slice's `EI‖Y''‖²` plus
-//! `24|S|/h²·‖Y‖²`, and each follower term `c` a fraction `δ_f` plus `37|c|/h²·‖Y‖²`. Summed:
-//! `Re λ ≥ −C` and `|Im λ| ≤ u_f(Re λ + C)/(1 − δ_c − u_f) + C_f` (`u_f = 2δ_f`), `C` and `C_f`
-//! the largest per-slice sums divided by `m̄`.
+//! With them the compression costs a fraction `δ_c` of a beam's `EI‖Y''‖²` plus
+//! `24|S|/h²·‖Y‖²`, and its follower terms `c` together a fraction `δ_F` plus `Σ 37|c|/h²·‖Y‖²`.
+//! Summed: `Re λ ≥ −C` and `|Im λ| ≤ δ_F(Re λ + C)/(1 − δ_c − δ_F) + C_f`, `C` and `C_f` the
+//! largest per-beam sums divided by `m̄`.
 
 use mstmm_topology::{BeamEnd, BoundaryKind, ComponentKind};
 use std::f64::consts::PI;
@@ -34,15 +34,21 @@ struct Slice {
     axial: f64,
 }
 
-/// The provable region of one part's spectrum.
+/// The provable region of one part's spectrum: per beam, its worst-case properties and its
+/// follower coefficients.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SpectrumBounds {
-    /// Per slice: `(EI, m̄, length, |S| if compressed else 0, follower coefficients at its ends)`.
-    slices: Vec<(f64, f64, f64, f64, f64, f64)>,
+    /// Per beam: `(length, EI_min, m̄_min, largest compression |S|, follower coefficients)`.
+    beams: Vec<(f64, f64, f64, f64, Vec<f64>)>,
 }
 
 impl SpectrumBounds {
     /// The bounds of the part made of `components` under the seed's convention.
+    ///
+    /// Each beam is bounded as a whole with its softest `EI`, lightest `m̄` and largest
+    /// compression (`∫EI|Y''|² ≥ EI_min∫|Y''|²`, `∫m̄|Y|² ≥ m̄_min∫|Y|²`): `Y` is in `H²` along the
+    /// whole beam, so the pieces of the inequalities may cross segment and attachment points
+    /// (short slices between attachments would otherwise make the constants huge).
     pub fn new(components: &[mstmm_topology::Component], boundaries: &[mstmm_topology::Boundary]) -> Self {
         // Beam ends where `Y` or `Θ` is held: the end term `S·Y'·conj Y` vanishes there.
         let held = |beam: usize, end: BeamEnd| {
@@ -76,42 +82,45 @@ impl SpectrumBounds {
             }
         }
         slices.sort_by(|a, b| a.beam.cmp(&b.beam).then(a.x0.total_cmp(&b.x0)));
-        // Follower coefficients at each slice's start and end: half of a jump to each side, the
-        // whole axial force at a beam's ends.
-        let n = slices.len();
-        let mut left = vec![0.0; n];
-        let mut right = vec![0.0; n];
-        for i in 0..n {
-            let first = i == 0 || slices[i - 1].beam != slices[i].beam;
-            let last = i + 1 == n || slices[i + 1].beam != slices[i].beam;
-            if first && !held(slices[i].beam, BeamEnd::Start) {
-                left[i] += slices[i].axial.abs();
+        let mut beams = Vec::new();
+        let mut i = 0;
+        while i < slices.len() {
+            let beam = slices[i].beam;
+            let mut j = i;
+            while j < slices.len() && slices[j].beam == beam {
+                j += 1;
             }
-            if last {
-                if !held(slices[i].beam, BeamEnd::End) {
-                    right[i] += slices[i].axial.abs();
-                }
-            } else {
-                let jump = 0.5 * (slices[i + 1].axial - slices[i].axial).abs();
-                right[i] += jump;
-                left[i + 1] += jump;
+            let run = &slices[i..j];
+            let length: f64 = run.iter().map(|s| s.length).sum();
+            let ei = run.iter().map(|s| s.ei).fold(f64::INFINITY, f64::min);
+            let mass = run.iter().map(|s| s.mass).fold(f64::INFINITY, f64::min);
+            let compression = run.iter().map(|s| (-s.axial).max(0.0)).fold(0.0, f64::max);
+            // Follower terms: the axial force at a free end, every jump between slices.
+            let mut followers = Vec::new();
+            if !held(beam, BeamEnd::Start) {
+                followers.push(run[0].axial.abs());
             }
+            if !held(beam, BeamEnd::End) {
+                followers.push(run[run.len() - 1].axial.abs());
+            }
+            for w in run.windows(2) {
+                followers.push((w[1].axial - w[0].axial).abs());
+            }
+            followers.retain(|&c| c > 0.0);
+            beams.push((length, ei, mass, compression, followers));
+            i = j;
         }
-        Self {
-            slices: slices
-                .iter()
-                .enumerate()
-                .map(|(i, s)| (s.ei, s.mass, s.length, (-s.axial).max(0.0), left[i], right[i]))
-                .collect(),
-        }
+        Self { beams }
     }
 
-    /// `(C, C_f)`: the largest per-slice `(compression + follower)` and `follower` constants
-    /// (rad²/s²) for the fractions `δ_c` (compression) and `δ_f` (each follower term).
-    fn constants(&self, delta_c: f64, delta_f: f64) -> (f64, f64) {
+    /// `(C, C_f)`: the largest per-beam `(compression + follower)` and `follower` constants
+    /// (rad²/s²), the compression costing the fraction `δ_c` of the beam's bending energy and
+    /// its follower terms `δ_F` together.
+    fn constants(&self, delta_c: f64, delta_followers: f64) -> (f64, f64) {
         let mut total = 0.0_f64;
         let mut follower = 0.0_f64;
-        for &(ei, mass, length, compression, cl, cr) in &self.slices {
+        for (length, ei, mass, compression, followers) in &self.beams {
+            let (length, ei, mass, compression) = (*length, *ei, *mass, *compression);
             if !(mass > 0.0 && length > 0.0 && ei > 0.0) {
                 continue;
             }
@@ -124,14 +133,13 @@ impl SpectrumBounds {
                 c += 24.0 * compression / (h * h * mass);
             }
             let mut f = 0.0;
-            for coefficient in [cl, cr] {
-                if coefficient > 0.0 {
-                    // |c|·h²·(3C₁ + 1)/2 ≤ δ_f·EI on a piece at most half the slice.
-                    let h = (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0)))
-                        .sqrt()
-                        .min(0.5 * length);
-                    f += 37.0 * coefficient / (h * h * mass);
-                }
+            let delta_f = delta_followers / followers.len().max(1) as f64;
+            for &coefficient in followers {
+                // |c|·h²·(3C₁ + 1)/2 ≤ δ_f·EI on a piece of the beam at the point.
+                let h = (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0)))
+                    .sqrt()
+                    .min(0.5 * length);
+                f += 37.0 * coefficient / (h * h * mass);
             }
             total = total.max(c + f);
             follower = follower.max(f);
@@ -141,26 +149,25 @@ impl SpectrumBounds {
 
     /// A lower bound of `Re λ` over every root (`≤ 0`).
     pub fn floor(&self) -> f64 {
-        -self.constants(0.25, 0.125).0
+        -self.constants(0.25, 0.25).0
     }
 
     /// Whether the part has follower terms (a non-self-adjoint problem: complex roots possible).
     pub fn has_followers(&self) -> bool {
-        self.slices.iter().any(|s| s.4 > 0.0 || s.5 > 0.0)
+        self.beams.iter().any(|b| !b.4.is_empty())
     }
 
     /// An upper bound of `|Im λ|` over the roots with `Re λ ≤ lambda_max` (`0` without follower
-    /// terms: the spectrum is real), the best over a few follower fractions `δ_f`.
+    /// terms: the spectrum is real), the best over a few follower fractions `δ_F`.
     pub fn height(&self, lambda_max: f64) -> f64 {
         if !self.has_followers() {
             return 0.0;
         }
         let delta_c = 0.25;
-        [0.125, 1.0 / 32.0, 1.0 / 128.0, 1.0 / 512.0, 1.0 / 2048.0, 1.0 / 8192.0]
+        [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0]
             .iter()
-            .map(|&delta_f| {
-                let (c, cf) = self.constants(delta_c, delta_f);
-                let u = 2.0 * delta_f;
+            .map(|&u| {
+                let (c, cf) = self.constants(delta_c, u);
                 u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf
             })
             .fold(f64::INFINITY, f64::min)

@@ -21,6 +21,9 @@ pub const STACKED_GROWTH: f64 = 10.0;
 /// phase (the count) matters: a relative error of about `ε·e^30/2 ≈ 10⁻³`.
 pub const COARSE_GROWTH: f64 = 30.0;
 
+/// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
+pub const CLUSTER_GAP: f64 = 1e-4;
+
 /// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
 pub const NULLITY_TOLERANCE: f64 = 1e-9;
 
@@ -716,10 +719,13 @@ impl PartSolver {
             // The box reaches below every root found and below the provable floor of the
             // spectrum (see `bounds`).
             let z_left = (-0.25 * first_positive + 1.25 * lowest).min(self.lambda_floor);
+            // Sub-boxes between the roots; roots closer than `CLUSTER_GAP` (relative) share one
+            // (a cluster is counted as a whole: a side between its members would pass closer
+            // to them than the phase of Δ can be tracked).
             let mut xs = vec![z_left];
             for w in members.windows(2) {
                 let (a, b) = (w[0].lambda.re, w[1].lambda.re);
-                if b - a > 1e-9 * a.abs().max(b.abs()) {
+                if b - a > CLUSTER_GAP * a.abs().max(b.abs()) {
                     xs.push(0.5 * (a + b));
                 }
             }
@@ -873,16 +879,24 @@ impl PartSolver {
     /// not see the rigid-body roots.
     fn contour_roots(&mut self, lo: f64, hi: f64, height: f64, count: usize, rigid: usize) -> Option<Vec<Root>> {
         let a = 0.5 * (hi - lo);
-        let ellipse = Ellipse {
-            centre: 0.5 * (hi + lo),
-            a,
-            b: a.max(height),
-        };
-        let mut vals: Vec<Complex<f64>> = self
-            .contour_eigenvalues(&ellipse, count)?
-            .into_iter()
-            .filter(|z| z.re > lo && z.re < hi && z.im.abs() <= height)
-            .collect();
+        // First the circle on [lo, hi] (the real roots; a flat ellipse converges slowly for
+        // them), then, if it holds fewer than the count, the ellipse reaching `height`.
+        let mut vals: Vec<Complex<f64>> = Vec::new();
+        for b in [a, a.max(height)] {
+            let ellipse = Ellipse {
+                centre: 0.5 * (hi + lo),
+                a,
+                b,
+            };
+            vals = self
+                .contour_eigenvalues(&ellipse, count)?
+                .into_iter()
+                .filter(|z| z.re > lo && z.re < hi && z.im.abs() <= height)
+                .collect();
+            if vals.len() >= count || b >= a.max(height) {
+                break;
+            }
+        }
         if rigid > 0 {
             vals.sort_by(|p, q| p.norm().total_cmp(&q.norm()));
             if vals.len() < rigid || vals[rigid - 1].norm() > 1e-6 * a {
@@ -935,7 +949,9 @@ impl PartSolver {
                 let change = r.iter().zip(&f).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
                 (r, change)
             } else {
-                (g.clone(), spread.max(radius))
+                // The refinement does not confirm the group: the first pass was not accurate
+                // enough to trust here.
+                return None;
             };
             // Real where the imaginary part is below what the refinement resolves.
             let snap = |z: Complex<f64>| {
