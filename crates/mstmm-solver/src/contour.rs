@@ -56,8 +56,29 @@ pub(crate) struct ContourEigen {
     pub singular_values: Vec<f64>,
 }
 
-/// Relative singular-value threshold for the rank of `B₀`.
-const RANK_TOLERANCE: f64 = 1e-10;
+/// Relative singular value below which `B₀` has no rank left (rounding).
+const RANK_TOLERANCE: f64 = 1e-13;
+
+/// The numerical rank of `B₀` from its singular values `s` (descending): the position of the
+/// largest drop `s_k/s_{k+1}` among those above [`RANK_TOLERANCE`] (all of them when no drop
+/// exceeds 10³). A fixed threshold fails both ways: an eigenvalue near the centre of a
+/// higher-moment contour has a small singular value (`|ζ|^{2(K−1)}`), and on a small circle
+/// the rounding of `T⁻¹` leaves values of `10⁻¹⁰` that are noise.
+fn numerical_rank(s: &[f64]) -> usize {
+    let Some(&top) = s.first() else {
+        return 0;
+    };
+    let above: Vec<f64> = s.iter().copied().take_while(|&v| v > RANK_TOLERANCE * top).collect();
+    let mut best = (above.len(), 1e3);
+    for k in 0..above.len() {
+        let next = above.get(k + 1).copied().unwrap_or(RANK_TOLERANCE * top);
+        let ratio = above[k] / next;
+        if ratio > best.1 {
+            best = (k + 1, ratio);
+        }
+    }
+    best.0
+}
 
 /// A deterministic pseudo-random real matrix with entries in `[−1, 1]` (splitmix64).
 fn probe(n: usize, l: usize, seed: u64) -> DMatrix<f64> {
@@ -152,11 +173,8 @@ pub(crate) fn eigenvalues_inside(
             singular_values,
         });
     }
-    let kept: Vec<usize> = order
-        .iter()
-        .copied()
-        .filter(|&i| svd.singular_values[i] > RANK_TOLERANCE * smax)
-        .collect();
+    let sorted: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+    let kept: Vec<usize> = order[..numerical_rank(&sorted)].to_vec();
     let k = kept.len();
     let uk = DMatrix::from_fn(rows, k, |r, c| u[(r, kept[c])]);
     let wk = DMatrix::from_fn(cols, k, |r, c| w_t[(kept[c], r)] / svd.singular_values[kept[c]]);
@@ -176,6 +194,85 @@ pub(crate) fn eigenvalues_inside(
         values,
         singular_values,
     })
+}
+
+/// The eigenvalues of `T` inside the circle `|z − centre| < radius` (any complex centre: a
+/// flutter root and its neighbours), by the same block-Hankel method without the conjugate
+/// symmetry: `nodes` solves, complex moments `A_p = (1/N)·Σ w_j^{p+1}·T(z_j)⁻¹V`,
+/// `z_j = centre + radius·w_j`.
+pub(crate) fn eigenvalues_in_circle(
+    mut solve: impl FnMut(Complex<f64>, &DMatrix<f64>) -> Option<DMatrix<Complex<f64>>>,
+    n: usize,
+    centre: Complex<f64>,
+    radius: f64,
+    expected: usize,
+    nodes: usize,
+) -> Option<Vec<Complex<f64>>> {
+    if n == 0 {
+        return Some(Vec::new());
+    }
+    let want = expected + 4;
+    let l = want.min(n).max(1);
+    let k_blocks = want.div_ceil(l).max(1);
+    let v = probe(n, l, 0x6d73_746d_6d00 + n as u64);
+    let nodes = nodes.max(8);
+    let zero = Complex::new(0.0, 0.0);
+    let mut a: Vec<DMatrix<Complex<f64>>> = (0..2 * k_blocks).map(|_| DMatrix::from_element(n, l, zero)).collect();
+    for j in 0..nodes {
+        let theta = 2.0 * PI * (j as f64 + 0.5) / nodes as f64;
+        let w = Complex::new(theta.cos(), theta.sin());
+        let x = solve(centre + w * radius, &v)?;
+        let mut f = w;
+        for ap in a.iter_mut() {
+            for (dst, src) in ap.iter_mut().zip(x.iter()) {
+                *dst += f * src;
+            }
+            f *= w;
+        }
+    }
+    let scale = 1.0 / nodes as f64;
+    for ap in a.iter_mut() {
+        *ap *= Complex::new(scale, 0.0);
+        if ap.iter().any(|x| !(x.re.is_finite() && x.im.is_finite())) {
+            return None;
+        }
+    }
+    let (rows, cols) = (k_blocks * n, k_blocks * l);
+    let mut b0 = DMatrix::from_element(rows, cols, zero);
+    let mut b1 = DMatrix::from_element(rows, cols, zero);
+    for i in 0..k_blocks {
+        for j in 0..k_blocks {
+            b0.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j]);
+            b1.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j + 1]);
+        }
+    }
+    let svd = b0.svd(true, true);
+    let (u, w_t) = (svd.u?, svd.v_t?);
+    let smax = svd.singular_values.iter().copied().fold(0.0, f64::max);
+    if smax == 0.0 {
+        return Some(Vec::new());
+    }
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&p, &q| svd.singular_values[q].total_cmp(&svd.singular_values[p]));
+    let sorted: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+    let kept: Vec<usize> = order[..numerical_rank(&sorted)].to_vec();
+    let k = kept.len();
+    let uk = DMatrix::from_fn(rows, k, |r, c| u[(r, kept[c])]);
+    let wk = DMatrix::from_fn(cols, k, |r, c| w_t[(kept[c], r)].conj() / svd.singular_values[kept[c]]);
+    let d = uk.adjoint() * b1 * wk;
+    let mut mu = None;
+    for eps in [1e-15, 1e-14, 1e-13] {
+        if let Some(schur) = nalgebra::Schur::try_new(d.clone(), eps, 200 * k.max(10)) {
+            mu = schur.eigenvalues();
+            break;
+        }
+    }
+    Some(
+        mu?.iter()
+            .filter(|m| m.norm() < 1.0)
+            .map(|m| centre + m * radius)
+            .collect(),
+    )
 }
 
 /// The eigenvalues of a small real matrix by the real Schur form, with a bounded number of QR
@@ -275,6 +372,18 @@ mod tests {
         // The trace and the isolated eigenvalue (Gershgorin: within 5e-7 of −1.16336).
         assert!((e.iter().sum::<f64>() - m.trace()).abs() < 1e-13);
         assert!((e[0] + 1.1633595566138735).abs() < 1e-6 && e[1..].iter().all(|x| (x + 0.8366404426025).abs() < 1e-6));
+    }
+
+    #[test]
+    fn complex_pair_in_a_circle_about_one_member() {
+        let solve = |z: Complex<f64>, v: &DMatrix<f64>| {
+            let one = Complex::new(1.0, 0.0);
+            let t = DMatrix::from_row_slice(2, 2, &[z - one, one * 4.0, -one, z - one]);
+            t.lu().solve(&v.map(|x| Complex::new(x, 0.0)))
+        };
+        let out = eigenvalues_in_circle(solve, 2, Complex::new(1.1, 1.9), 0.5, 1, 64).unwrap();
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!((out[0] - Complex::new(1.0, 2.0)).norm() < 1e-12, "{out:?}");
     }
 
     #[test]

@@ -931,15 +931,20 @@ impl PartSolver {
                 .chain([c.re - lo, hi - c.re])
                 .fold(f64::INFINITY, f64::min);
             let radius = (8.0 * spread).max(1e-6 * c.norm().max(a)).min(0.3 * others);
-            let small = Ellipse {
-                centre: c.re,
-                a: radius,
-                b: radius.max(c.im.abs() + radius),
+            let refined: Vec<Complex<f64>> = if c.im.abs() > 2.0 * radius {
+                // Off the real axis (flutter): a circle about the group alone.
+                self.contour_circle(c, radius.min(0.3 * c.im.abs()), g.len())
+                    .unwrap_or_default()
+            } else {
+                let small = Ellipse {
+                    centre: c.re,
+                    a: radius,
+                    b: radius.max(c.im.abs() + radius),
+                };
+                self.contour_eigenvalues(&small, g.len())
+                    .map(|v| v.into_iter().filter(|z| small.contains(*z, 0.0)).collect())
+                    .unwrap_or_default()
             };
-            let refined: Vec<Complex<f64>> = self
-                .contour_eigenvalues(&small, g.len())
-                .map(|v| v.into_iter().filter(|z| small.contains(*z, 0.0)).collect())
-                .unwrap_or_default();
             let (values, change) = if refined.len() == g.len() {
                 // The change of each member, matched in order of real part.
                 let mut r = refined.clone();
@@ -1046,72 +1051,88 @@ impl PartSolver {
     /// [`STACKED_GROWTH`], the stacked matrix above; rows and columns scaled by factors fixed
     /// on the contour (from `|T|` at its centre), so the function stays analytic.
     fn contour_eigenvalues(&mut self, ellipse: &Ellipse, expected: usize) -> Option<Vec<Complex<f64>>> {
-        let reach = (ellipse.centre.abs() + ellipse.a.max(ellipse.b)).sqrt();
+        let reach = ellipse.centre.abs() + ellipse.a.max(ellipse.b);
+        let centre = Complex::new(ellipse.centre, 0.0);
+        let nodes = 96;
+        self.with_contour_solver(reach, centre, |solve, n| {
+            let out = contour::eigenvalues_inside(solve, n, ellipse, expected, nodes);
+            if std::env::var_os("MSTMM_TRACE").is_some() {
+                match &out {
+                    Some(o) => eprintln!(
+                        "    ellipse {ellipse:?} n {n}: {:?}; σ {:?}",
+                        o.values,
+                        o.singular_values
+                            .iter()
+                            .take(expected + 6)
+                            .map(|s| format!("{s:.1e}"))
+                            .collect::<Vec<_>>()
+                    ),
+                    None => eprintln!("    ellipse {ellipse:?} n {n}: failed"),
+                }
+            }
+            out.map(|o| o.values)
+        })
+    }
+
+    /// The contour-integral eigenvalues inside the circle `|z − centre| < radius` (any complex
+    /// centre), with the matrix and scaling of [`contour_eigenvalues`](Self::contour_eigenvalues).
+    fn contour_circle(&mut self, centre: Complex<f64>, radius: f64, expected: usize) -> Option<Vec<Complex<f64>>> {
+        let reach = centre.norm() + radius;
+        self.with_contour_solver(reach, Complex::new(centre.re, 0.0), |solve, n| {
+            contour::eigenvalues_in_circle(solve, n, centre, radius, expected, 64)
+        })
+    }
+
+    /// Runs `f` with the solver `z, V ↦ T(z)⁻¹·V` of the characteristic matrix on a contour
+    /// reaching `|z| ≤ reach` (its size `n` as the second argument): the condensed `Ū_all`
+    /// where its growth there is below [`STACKED_GROWTH`], the stacked matrix above; rows and
+    /// columns scaled by factors fixed on the contour (from `|T|` at `scale_at`), so the
+    /// function stays analytic and the moments' rows (displacements and forces of beams of
+    /// very different stiffness) are of one size. The condensed matrix is small and dense
+    /// (nalgebra's LU); the stacked one goes to the sparse LU.
+    fn with_contour_solver<R>(
+        &mut self,
+        reach: f64,
+        scale_at: Complex<f64>,
+        f: impl FnOnce(&mut dyn FnMut(Complex<f64>, &DMatrix<f64>) -> Option<DMatrix<Complex<f64>>>, usize) -> Option<R>,
+    ) -> Option<R> {
+        let reach = reach.sqrt();
         let stacked = self.growth_at(reach) > STACKED_GROWTH;
         if stacked {
             self.design_for(reach);
         }
-        let centre = Complex::new(ellipse.centre, 0.0);
         let n = if stacked {
             self.stacked_complex.size()
         } else {
             self.complex.columns(Stage::Reduced)
         };
-        // Rows and columns scaled by factors fixed on the contour (from |T| at the centre), so
-        // that the function stays analytic and the moments' rows (displacements and forces of
-        // beams of very different stiffness) are of one size. The condensed matrix is small
-        // and dense (nalgebra's LU); the stacked one goes to the sparse LU.
         let (row_scale, col_scale) = if stacked {
-            let t = self.stacked_complex.evaluate_triplets(centre);
+            let t = self.stacked_complex.evaluate_triplets(scale_at);
             triplet_scales(n, t)
         } else {
-            fixed_scales(self.complex.evaluate(centre, Stage::Reduced))
+            fixed_scales(self.complex.evaluate(scale_at, Stage::Reduced))
         };
         let mut scaled: Vec<(usize, usize, Complex<f64>)> = Vec::new();
-        let nodes = 96;
-        let trace = std::env::var_os("MSTMM_TRACE").is_some();
-        let out = contour::eigenvalues_inside(
-            |z, v| {
-                self.complex_evaluations += 1;
-                let rhs = v.map(|x| Complex::new(x, 0.0));
-                if stacked {
-                    scaled.clear();
-                    scaled.extend(
-                        self.stacked_complex
-                            .evaluate_triplets(z)
-                            .iter()
-                            .map(|&(i, j, v)| (i, j, v * (row_scale[i] * col_scale[j]))),
-                    );
-                    let y = self.sparse_complex.solve(n, &scaled, &rhs)?;
-                    Some(DMatrix::from_fn(n, y.ncols(), |i, j| y[(i, j)] * col_scale[i]))
-                } else {
-                    let t = self.complex.evaluate(z, Stage::Reduced);
-                    let t = DMatrix::from_fn(n, n, |i, j| t[(i, j)] * (row_scale[i] * col_scale[j]));
-                    let y = t.lu().solve(&rhs)?;
-                    Some(DMatrix::from_fn(n, y.ncols(), |i, j| y[(i, j)] * col_scale[i]))
-                }
-            },
-            n,
-            ellipse,
-            expected,
-            nodes,
-        );
-        if trace {
-            match &out {
-                Some(o) => eprintln!(
-                    "    ellipse {ellipse:?} stacked {stacked} n {n}: {:?}; σ {:?}",
-                    o.values,
-                    o.singular_values
+        let mut solve = |z: Complex<f64>, v: &DMatrix<f64>| -> Option<DMatrix<Complex<f64>>> {
+            self.complex_evaluations += 1;
+            let rhs = v.map(|x| Complex::new(x, 0.0));
+            let y = if stacked {
+                scaled.clear();
+                scaled.extend(
+                    self.stacked_complex
+                        .evaluate_triplets(z)
                         .iter()
-                        .take(expected + 6)
-                        .map(|s| format!("{s:.1e}"))
-                        .collect::<Vec<_>>()
-                ),
-                None => eprintln!("    ellipse {ellipse:?} stacked {stacked} n {n}: failed"),
-            }
-        }
-        let out = out?;
-        Some(out.values)
+                        .map(|&(i, j, v)| (i, j, v * (row_scale[i] * col_scale[j]))),
+                );
+                self.sparse_complex.solve(n, &scaled, &rhs)?
+            } else {
+                let t = self.complex.evaluate(z, Stage::Reduced);
+                let t = DMatrix::from_fn(n, n, |i, j| t[(i, j)] * (row_scale[i] * col_scale[j]));
+                t.lu().solve(&rhs)?
+            };
+            Some(DMatrix::from_fn(n, y.ncols(), |i, j| y[(i, j)] * col_scale[i]))
+        };
+        f(&mut solve, n)
     }
 
     /// A provable bound of `|Im λ|` over the roots with `Re λ ≤ z_right` (`0` where the part

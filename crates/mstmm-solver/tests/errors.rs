@@ -6,7 +6,7 @@
 //! column past its Euler load (a root at ω² < 0).
 
 use mstmm_elements::Complex;
-use mstmm_solver::{brent_root, SearchOptions, SolveError, Solver, Target};
+use mstmm_solver::{brent_root, SearchOptions, SolveError, Solver, Stability, Target};
 use mstmm_topology::{AnalysisOptions, Model, TopologyError};
 
 fn beam(start: &str, end: &str, s: f64) -> Solver {
@@ -127,36 +127,48 @@ fn topology_and_compile_errors_pass_through() {
 /// Beck's column: clamped–free with a compressive axial force that the seed's convention
 /// (Q = EI·Y''' = 0 at the free end) turns into a follower load. Its flutter load is
 /// P = 20.05·EI/L² (Beck 1952): below it the frequencies are real, above it the first two
-/// coalesce into a complex pair and the argument principle counts two zeros that no real
-/// root accounts for.
+/// coalesce into a complex conjugate pair, reported as flutter; the spectrum is complete.
 #[test]
 fn beck_column_below_and_above_flutter() {
-    let mut below = beam("clamped", "free", -15.0);
+    let mut below = beam("clamped", "free", -20.0);
     let sp = below.solve(Target::Lowest(3)).unwrap();
     assert_eq!(sp.checks[0].counted, 3);
+    assert!(
+        sp.modes.iter().all(|m| m.stability == Stability::Stable),
+        "{:?}",
+        sp.modes
+    );
     // The first two frequencies approach each other as P grows (at P = 0: 3.516, 22.03).
-    assert!(sp.modes[1].omega / sp.modes[0].omega < 4.0, "{:?}", sp.modes);
-    let mut above = beam("clamped", "free", -25.0);
-    let e = above.solve(Target::Lowest(3)).unwrap_err();
-    assert!(matches!(e, SolveError::Incomplete { .. }), "{e:?}");
-    assert!(e.to_string().contains("argument principle counts"), "{e}");
-    println!("{e}");
-    // The pair is complex, not at ω² < 0: the hint names the first, not a static instability.
-    if let SolveError::Incomplete { hint, .. } = &e {
-        assert!(
-            hint.contains("complex roots") && !hint.contains("static instability"),
-            "{hint}"
-        );
-    }
+    assert!(sp.modes[1].omega / sp.modes[0].omega < 1.2, "{:?}", sp.modes);
+    let mut above = beam("clamped", "free", -20.1);
+    let sp = above.solve(Target::Lowest(3)).unwrap();
+    assert_eq!(sp.checks[0].counted as usize, sp.checks[0].found);
+    let (a, b) = (&sp.modes[0], &sp.modes[1]);
+    assert_eq!(
+        (a.stability, b.stability),
+        (Stability::Flutter, Stability::Flutter),
+        "{:?}",
+        sp.modes
+    );
+    assert!(a.omega_sq_im != 0.0 && (a.omega_sq_im + b.omega_sq_im).abs() <= 1e-9 * a.omega_sq_im.abs());
+    assert!((a.omega_sq_re - b.omega_sq_re).abs() <= 1e-9 * a.omega_sq_re.abs());
+    assert_eq!(sp.modes[2].stability, Stability::Stable);
 }
 
-/// A pinned–pinned column past its Euler load π²EI/L²: ω₁² < 0 (static instability).
+/// A pinned–pinned column at 1.5 × its Euler load π²EI/L²: ω₁² = (π/L)⁴·EI/m̄·(1 − 1.5) < 0, a
+/// divergence, reported with the closed-form value.
 #[test]
 fn pinned_column_past_its_euler_load() {
     let mut s = beam("pinned", "pinned", -1.5 * std::f64::consts::PI.powi(2));
-    let e = s.solve(Target::Lowest(3)).unwrap_err();
-    match &e {
-        SolveError::Incomplete { hint, .. } => assert!(hint.contains("ω² < 0"), "{hint}"),
-        other => panic!("unexpected {other:?}"),
-    }
+    let sp = s.solve(Target::Lowest(3)).unwrap();
+    let exact = -0.5 * std::f64::consts::PI.powi(4);
+    assert_eq!(sp.modes[0].stability, Stability::Divergence);
+    assert!(
+        (sp.modes[0].omega_sq_re - exact).abs() < 1e-10 * exact.abs(),
+        "{:?}",
+        sp.modes[0]
+    );
+    // The shape of an unstable mode is refused with a clear error, not computed wrongly.
+    let e = s.mode_shape(&sp.modes[0], 11).unwrap_err();
+    assert!(e.to_string().contains("unstable (divergence"), "{e}");
 }
