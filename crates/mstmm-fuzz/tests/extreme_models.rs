@@ -547,18 +547,24 @@ fn heavy_and_light_point_masses() {
 }
 
 /// Found by the cargo-fuzz target `solve_generated` (seed bytes `2c 2a ab`): four beams with
-/// springs of 6e-10 and 2.3e16 N/m and EI from 3 to 4e10, whose first mode is 4.5e-7 rad/s. The
-/// strictly negative part of the first counting box was 1.9e-5 wide and 0.094 tall, and its
-/// vertical sides were sampled at the top's density: 400,000 complex Δ evaluations, 16 s
-/// (release). The vertical sides now start from at most 64 samples: 0.06 s. Checked against the
-/// double-double reference (a sign change at every simple root) and with the completeness count.
+/// springs of 6e-10 and 2.3e16 N/m and EI from 3 to 4e10, whose first mode is 4.5e-7 rad/s, and
+/// axial forces of ±2.5e9 N jumping between segments 2 mm to 0.7 m long (under the seed's
+/// convention, follower forces of that size). Its vertical counting sides once took 400,000
+/// complex Δ evaluations. The region that provably holds every root (Re ω² ≥ −1.4e11, |Im ω²|
+/// ≤ 2.1e11 rad²/s², from the axial loads) is 10¹⁰ times the searched range: it is refused at
+/// once as too large to count (`RegionTooLarge`), not certified on a box that does not cover it.
 #[test]
 fn fuzz_found_thin_counting_box() {
     let json = r#"{"name": "generated", "beams": [{"name": "b0", "start": "pinned", "end": "free", "segments": [{"length": 0.02734921467760249, "EI": 4167786247.6414332, "mass_per_length": 0.11604731072306909}, {"length": 4.051428256744714, "EI": 535694644.577426, "mass_per_length": 2.275397791534886}]}, {"name": "b1", "start": "sliding", "end": "sliding", "segments": [{"length": 11.520547056384565, "EI": 5.774686752486104, "mass_per_length": 0.018495707772386426}, {"length": 11.154352483178943, "EI": 3.1404195346565147, "mass_per_length": 0.114109887899622}]}, {"name": "b2", "start": "free", "end": "sliding", "segments": [{"length": 0.6129878769501839, "EI": 14119465145.864943, "mass_per_length": 155.9819667499917, "axial_force": 617925573.8591899}, {"length": 0.26488633353330016, "EI": 1108198007.8301506, "mass_per_length": 1669.1544247207062, "axial_force": 2592364037.7588325}, {"length": 0.0017560360739272494, "EI": 12260281524.09406, "mass_per_length": 1217.4613823349746, "axial_force": 2438149323.8821816}, {"length": 0.7120238123070272, "EI": 39149826862.06098, "mass_per_length": 195.36507875699496, "axial_force": -1528317866.6134048}, {"length": 0.49312475394446076, "EI": 1097527024.999736, "mass_per_length": 1172.9837681453266, "axial_force": 561961890.7763605}, {"length": 0.41001562633381805, "EI": 6582132425.065396, "mass_per_length": 2031.0268473241067, "axial_force": 1532250134.1940506}]}, {"name": "b3", "start": "free", "end": "clamped", "segments": [{"length": 0.7233322359918155, "EI": 2281628.7296096454, "mass_per_length": 135.5164824016198}, {"length": 0.1707349226027556, "EI": 1290536.7278541417, "mass_per_length": 2041.8717220154938}, {"length": 0.7083684553926076, "EI": 11118255.84596841, "mass_per_length": 662.8596031509077}, {"length": 0.15928395628457226, "EI": 239918.78305609687, "mass_per_length": 1924.6691687406155}, {"length": 0.3057357419570376, "EI": 11833596.090483025, "mass_per_length": 51.8397562258253}], "thrust": 30063.729768133886}], "springs": [{"stiffness": 6.35855225289579e-10, "a": {"beam": "b1", "x": 1.1913951226822348}, "b": {"beam": "b2", "x": 2.0977956597365854}}, {"name": "k1", "stiffness": 2.3469554531313468e+16, "a": {"beam": "b0", "x": 1.7069502313883225}, "b": {"beam": "b1", "x": 21.10963133993001}}, {"name": "g0", "stiffness": 0.00328749186720159, "a": {"beam": "b1", "x": 22.67489953956351}}], "masses": [{"beam": "b0", "x": 2.9289753298256507, "mass": 0.23027301247507537, "rotary_inertia": 0.0045474387069035374}, {"beam": "b0", "x": 2.0899072218052166, "mass": 15.598297462854207, "rotary_inertia": 0.13510745552024545}, {"name": "m2", "beam": "b2", "x": 2.4947944391427175, "mass": 698.3111575317067, "rotary_inertia": 0.0}]}"#;
-    let m = model(json);
-    let (sp, t) = solved("fuzz-found model", &m, 4);
-    roots_of_reference("fuzz-found model", &m, &sp);
-    println!("fuzz-found model: solved in {t:.3} s");
+    let mut solver = Solver::new(model(json), &AnalysisOptions::default()).unwrap();
+    let r = solver.solve(Target::Lowest(4));
+    assert!(matches!(r, Err(SolveError::RegionTooLarge { .. })), "{r:?}");
+    let evaluations = solver.parts[0].real_evaluations + solver.parts[0].complex_evaluations;
+    println!(
+        "fuzz-found model: refused after {evaluations} Δ evaluations: {}",
+        r.unwrap_err()
+    );
+    assert!(evaluations < 5_000, "{evaluations} Δ evaluations");
 }
 
 /// Found by the cargo-fuzz target `solve_generated` (seed bytes `56 0a`): a massless beam (with
@@ -580,10 +586,12 @@ fn massless_structure_is_refused_without_zooming() {
 
 /// Found by the cargo-fuzz target `solve_generated` (seed bytes `66 01`): three beams, one of them
 /// pinned–sliding, 13 m long with EI ≈ 1 N·m², pushed by a thrust of 0.049 N — above its Euler
-/// load `π²EI/(4L²) ≈ 0.015 N` — so a root lies just below ω² = 0. It is refused as a static instability from the first count (the strictly negative
-/// part of the first box holds one zero); while that check looked only at Re ω² < 0.01·z_left
-/// the root was outside it and six refinement rounds ran first (35,014 real Δ evaluations).
-/// Bounded by the deterministic evaluation count (not a time).
+/// load `π²EI/(4L²) ≈ 0.015 N` — so a root lies just below ω² = 0, next to stiff beams of
+/// EI ≈ 1e9. The count sees two zeros in Re ω² ∈ [−1.2e-3, 4e-5]; the contour eigenvalues there
+/// have no clear rank (the singular values of its moments fall off smoothly), so the divergence
+/// is not resolved and the solve is refused (`Incomplete`) — or, should the contour resolve it,
+/// reported. Either way within a bounded number of evaluations: a refinement round that finds
+/// nothing ends the search (it once ran six rounds, 35,014 real Δ evaluations).
 #[test]
 fn thrust_past_buckling_is_refused_from_the_first_count() {
     let json = r#"{"name": "generated", "beams": [{"name": "b0", "start": "free", "end": "clamped", "segments": [{"length": 0.33556013302897947, "EI": 1175.1234964225296, "mass_per_length": 13.718809150376737}, {"length": 20.460923503363116, "EI": 2038.2324459959377, "mass_per_length": 27.14265913226401}, {"length": 5.199465293972903, "EI": 194.49894270348656, "mass_per_length": 112.99703305223096}, {"length": 14.21852178643469, "EI": 2213.4231474579947, "mass_per_length": 56.10626376291298}, {"length": 20.05383198122866, "EI": 495.9454228697136, "mass_per_length": 12.758106305021597}]}, {"name": "b1", "start": "pinned", "end": "sliding", "segments": [{"length": 0.02788204443188054, "EI": 0.5940072364308374, "mass_per_length": 2032.574162146879}, {"length": 2.231405543869564, "EI": 1.8507228090831893, "mass_per_length": 4515.301605039945}, {"length": 0.010688768875305288, "EI": 1.6758971203755495, "mass_per_length": 42311.64144405684}, {"length": 5.460663082729648, "EI": 0.8705458002491531, "mass_per_length": 960.746525217138}, {"length": 2.867668772420669, "EI": 1.9486990363895529, "mass_per_length": 17785.579492183926}, {"length": 2.366134612933923, "EI": 12.628904603851792, "mass_per_length": 1817.4826819513555}], "thrust": 0.04870188646554962}, {"name": "b2", "start": "free", "end": "clamped", "segments": [{"length": 0.08410477819514908, "EI": 86278587.88688688, "mass_per_length": 18977.657014162643}, {"length": 0.09101074443507376, "EI": 16688286.346367978, "mass_per_length": 1451.2013938410123}, {"length": 0.09340521405995571, "EI": 1471353886.5416958, "mass_per_length": 823.6756135761266}, {"length": 0.04888921529692575, "EI": 49735533.86122391, "mass_per_length": 25066.373343637908}]}, {"name": "b3", "start": "sliding", "end": "clamped", "segments": [{"length": 0.10642432729173991, "EI": 68701367.61417879, "mass_per_length": 4.70858422638381}]}], "springs": [{"name": "k0", "stiffness": 29916339283.791958, "a": {"beam": "b2", "x": 0.295947004641692}, "b": {"beam": "b0", "x": 40.21447071679969}}, {"stiffness": 353343185.61400336, "a": {"beam": "b0", "x": 40.21447071679969}, "b": {"beam": "b3", "x": 0.01688324998141157}}, {"name": "k2", "stiffness": 5918893.517110338, "a": {"beam": "b0", "x": 40.21447071679969}, "b": {"beam": "b3", "x": -0.0}}, {"stiffness": 36999.768688337535, "a": {"beam": "b1", "x": 0.0}, "b": {"beam": "b2", "x": 0.3174099519871043}}, {"name": "k4", "stiffness": 1837646.6533209127, "a": {"beam": "b3", "x": 0.01688324998141157}, "b": {"beam": "b0", "x": 45.619878221431044}}, {"name": "k5", "stiffness": 45519108.97610157, "a": {"beam": "b2", "x": 0.03241870324099616}, "b": {"beam": "b0", "x": 31.15167702398612}}, {"name": "g0", "stiffness": 1.5044003938989263e+18, "a": {"beam": "b2", "x": 0.29986635710661164}}, {"name": "g1", "stiffness": 6234421849.714182, "a": {"beam": "b2", "x": 0.17511552263022284}}], "rotational_springs": [{"beam": "b2", "x": 0.05078842737528272, "stiffness": 100964709837.39746}]}"#;

@@ -39,8 +39,15 @@ struct Slice {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SpectrumBounds {
     /// Per beam: `(length, EI_min, m̄_min, largest compression |S|, follower coefficients)`.
-    beams: Vec<(f64, f64, f64, f64, Vec<f64>)>,
+    beams: Vec<Group>,
+    /// The same per slice (a piece of constant properties), each follower term on one slice
+    /// next to its point (a jump split in halves, one to each side).
+    slices: Vec<Group>,
 }
+
+/// A stretch of beam bounded as one: `(length, EI_min, m̄_min, largest compression |S|,
+/// follower coefficients)`.
+type Group = (f64, f64, f64, f64, Vec<f64>);
 
 impl SpectrumBounds {
     /// The bounds of the part made of `components` under the seed's convention.
@@ -83,6 +90,7 @@ impl SpectrumBounds {
         }
         slices.sort_by(|a, b| a.beam.cmp(&b.beam).then(a.x0.total_cmp(&b.x0)));
         let mut beams = Vec::new();
+        let mut per_slice: Vec<Group> = Vec::new();
         let mut i = 0;
         while i < slices.len() {
             let beam = slices[i].beam;
@@ -108,48 +116,42 @@ impl SpectrumBounds {
             }
             followers.retain(|&c| c > 0.0);
             beams.push((length, ei, mass, compression, followers));
+            for (k, s) in run.iter().enumerate() {
+                let mut f = Vec::new();
+                if k == 0 && !held(beam, BeamEnd::Start) {
+                    f.push(s.axial.abs());
+                }
+                if k + 1 == run.len() && !held(beam, BeamEnd::End) {
+                    f.push(s.axial.abs());
+                }
+                if k > 0 {
+                    f.push(0.5 * (s.axial - run[k - 1].axial).abs());
+                }
+                if k + 1 < run.len() {
+                    f.push(0.5 * (run[k + 1].axial - s.axial).abs());
+                }
+                f.retain(|&c| c > 0.0);
+                per_slice.push((s.length, s.ei, s.mass, (-s.axial).max(0.0), f));
+            }
             i = j;
         }
-        Self { beams }
+        Self {
+            beams,
+            slices: per_slice,
+        }
     }
 
-    /// `(C, C_f)`: the largest per-beam `(compression + follower)` and `follower` constants
-    /// (rad²/s²), the compression costing the fraction `δ_c` of the beam's bending energy and
-    /// its follower terms `δ_F` together.
-    fn constants(&self, delta_c: f64, delta_followers: f64) -> (f64, f64) {
-        let mut total = 0.0_f64;
-        let mut follower = 0.0_f64;
-        for (length, ei, mass, compression, followers) in &self.beams {
-            let (length, ei, mass, compression) = (*length, *ei, *mass, *compression);
-            if !(mass > 0.0 && length > 0.0 && ei > 0.0) {
-                continue;
-            }
-            let mut c = 0.0;
-            if compression > 0.0 {
-                // Pieces of length h with |S|·C₁·h² ≤ δ_c·EI.
-                let h_max = (delta_c * ei / (C1 * compression)).sqrt();
-                let pieces = (length / h_max).ceil().max(1.0);
-                let h = length / pieces;
-                c += 24.0 * compression / (h * h * mass);
-            }
-            let mut f = 0.0;
-            let delta_f = delta_followers / followers.len().max(1) as f64;
-            for &coefficient in followers {
-                // |c|·h²·(3C₁ + 1)/2 ≤ δ_f·EI on a piece of the beam at the point.
-                let h = (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0)))
-                    .sqrt()
-                    .min(0.5 * length);
-                f += 37.0 * coefficient / (h * h * mass);
-            }
-            total = total.max(c + f);
-            follower = follower.max(f);
-        }
-        (total, follower)
+    /// The partitions bounded (each gives a valid bound; the best is taken).
+    fn partitions(&self) -> [&[Group]; 2] {
+        [&self.beams, &self.slices]
     }
 
     /// A lower bound of `Re λ` over every root (`≤ 0`).
     pub fn floor(&self) -> f64 {
-        -self.constants(0.25, 0.25).0
+        self.partitions()
+            .iter()
+            .map(|g| -group_constants(g, 0.25, 0.25).0)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Whether the part has follower terms (a non-self-adjoint problem: complex roots possible).
@@ -164,12 +166,52 @@ impl SpectrumBounds {
             return 0.0;
         }
         let delta_c = 0.25;
-        [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0]
-            .iter()
-            .map(|&u| {
-                let (c, cf) = self.constants(delta_c, u);
-                u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf
-            })
-            .fold(f64::INFINITY, f64::min)
+        let mut best = f64::INFINITY;
+        for g in self.partitions() {
+            for u in [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0] {
+                let (c, cf) = group_constants(g, delta_c, u);
+                best = best.min(u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf);
+            }
+        }
+        best
     }
+}
+
+/// `(C, C_f)` of a partition into groups: the largest per-group `(compression + follower)` and
+/// `follower` constants (rad²/s²), the compression costing the fraction `δ_c` of a group's
+/// bending energy and its follower terms `δ_F` together (each piece of the inequalities lies
+/// within its group, at most half of it for a follower term).
+fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64, f64) {
+    let mut total = 0.0_f64;
+    let mut follower = 0.0_f64;
+    for (length, ei, mass, compression, followers) in groups {
+        let (length, ei, mass, compression) = (*length, *ei, *mass, *compression);
+        if !(mass > 0.0 && length > 0.0 && ei > 0.0) {
+            if compression > 0.0 || !followers.is_empty() {
+                // A massless loaded stretch: no bound from it.
+                return (f64::INFINITY, f64::INFINITY);
+            }
+            continue;
+        }
+        let mut c = 0.0;
+        if compression > 0.0 {
+            // Pieces of length h with |S|·C₁·h² ≤ δ_c·EI.
+            let h_max = (delta_c * ei / (C1 * compression)).sqrt();
+            let pieces = (length / h_max).ceil().max(1.0);
+            let h = length / pieces;
+            c += 24.0 * compression / (h * h * mass);
+        }
+        let mut f = 0.0;
+        let delta_f = delta_followers / followers.len().max(1) as f64;
+        for &coefficient in followers {
+            // |c|·h²·(3C₁ + 1)/2 ≤ δ_f·EI on a piece at the point.
+            let h = (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0)))
+                .sqrt()
+                .min(0.5 * length);
+            f += 37.0 * coefficient / (h * h * mass);
+        }
+        total = total.max(c + f);
+        follower = follower.max(f);
+    }
+    (total, follower)
 }

@@ -53,6 +53,24 @@ pub enum SolveError {
         /// A hint (complex roots, precision).
         hint: String,
     },
+    /// The provable region of the spectrum (where divergence and flutter roots can lie) is too
+    /// large, against the searched range, to be counted in bounded time: axial loads far
+    /// outside a physical range, or a massless stretch of beam under axial load (no bound).
+    #[error(
+        "part {part}: the region that provably holds every root (Re ω² ≥ {floor:.3e}, |Im ω²| ≤ {height:.3e} \
+         rad²/s²) is too large to count against the searched range (ω² ≤ {z_right:.3e}): axial loads far outside \
+         a physical range, or a massless beam segment under axial load"
+    )]
+    RegionTooLarge {
+        /// 1-based part.
+        part: usize,
+        /// The provable floor of `Re ω²`.
+        floor: f64,
+        /// The provable bound of `|Im ω²|`.
+        height: f64,
+        /// The right edge of the count.
+        z_right: f64,
+    },
     /// The phase of Δ along the counting contour could not be resolved.
     #[error("part {part}: the phase of Δ could not be tracked near ω² = {at:.6e} (contour through a root?)")]
     ContourUnresolved {

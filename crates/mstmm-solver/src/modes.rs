@@ -108,12 +108,79 @@ pub(crate) fn mode_shapes(
     points: usize,
 ) -> Vec<ModeShape> {
     let (vectors, residual) = null_vectors(solver, omega, multiplicity);
-    vectors
-        .into_iter()
-        .map(|v| shape_from(model, solver, omega, &v, points, residual))
+    if vectors.len() < 2 {
+        return vectors
+            .iter()
+            .map(|v| shape_from(model, solver, omega, v, points, residual).0)
+            .collect();
+    }
+    // A repeated root: a mass-orthonormal basis of its null space. At ω = 0 with two rigid-body
+    // modes, the first is the pure translation (no rotation anywhere: the combination with
+    // Θ = 0 where the shapes rotate most) and the second, mass-orthogonal to it, the rotation
+    // about the centre of mass.
+    let first: Vec<(ModeShape, Vec<f64>, f64)> = vectors
+        .iter()
+        .map(|v| shape_from(model, solver, omega, v, points, residual))
+        .collect();
+    let mut basis: Vec<(DVector<f64>, Vec<f64>)> = vectors
+        .iter()
+        .zip(&first)
+        .map(|(v, (_, mv, s))| (v * *s, mv.clone()))
+        .collect();
+    if omega == 0.0 && basis.len() == 2 {
+        let theta = |sh: &ModeShape| {
+            sh.beams
+                .iter()
+                .flat_map(|b| b.theta.iter().copied())
+                .collect::<Vec<f64>>()
+        };
+        let (t0, t1) = (theta(&first[0].0), theta(&first[1].0));
+        let k = (0..t0.len())
+            .max_by(|&i, &j| (t0[i].hypot(t1[i])).total_cmp(&t0[j].hypot(t1[j])))
+            .unwrap_or(0);
+        let (a, b) = (t1.get(k).copied().unwrap_or(0.0), -t0.get(k).copied().unwrap_or(0.0));
+        if a != 0.0 || b != 0.0 {
+            let combine = |x: &(DVector<f64>, Vec<f64>), y: &(DVector<f64>, Vec<f64>), p: f64, q: f64| {
+                (
+                    &x.0 * p + &y.0 * q,
+                    x.1.iter().zip(&y.1).map(|(u, w)| p * u + q * w).collect::<Vec<f64>>(),
+                )
+            };
+            let translation = combine(&basis[0], &basis[1], a, b);
+            let other = if a.abs() >= b.abs() {
+                basis[1].clone()
+            } else {
+                basis[0].clone()
+            };
+            basis = vec![translation, other];
+        }
+    }
+    // Modified Gram–Schmidt in the mass inner product.
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(u, w)| u * w).sum::<f64>();
+    let mut ortho: Vec<(DVector<f64>, Vec<f64>)> = Vec::new();
+    for (mut v, mut mv) in basis {
+        for (u, mu) in &ortho {
+            let c = dot(&mv, mu);
+            v -= u * c;
+            mv.iter_mut().zip(mu).for_each(|(x, y)| *x -= c * y);
+        }
+        let n = dot(&mv, &mv).sqrt();
+        if n > 0.0 {
+            v /= n;
+            mv.iter_mut().for_each(|x| *x /= n);
+        }
+        ortho.push((v, mv));
+    }
+    ortho
+        .iter()
+        .map(|(v, _)| shape_from(model, solver, omega, v, points, residual).0)
         .collect()
 }
 
+/// The shape of the null vector `v`, mass-normalised, with its mass vector: the entries
+/// `√(w·m̄)·Y` at the quadrature points and `√m·Y`, `√J·Θ` at the lumped masses of the
+/// normalised shape, so that the mass inner product of two shapes is the dot product of their
+/// mass vectors; and the factor `s` of the normalisation (the shape is that of `s·v`).
 fn shape_from(
     model: &ValidModel,
     solver: &mut PartSolver,
@@ -121,7 +188,7 @@ fn shape_from(
     v: &DVector<f64>,
     points: usize,
     residual: f64,
-) -> ModeShape {
+) -> (ModeShape, Vec<f64>, f64) {
     let part = solver.compiled.part.clone();
     let n_conn = solver.stacked_connections();
     // The reduced column map (static: no evaluation needed).
@@ -207,6 +274,7 @@ fn shape_from(
         .collect();
     pieces.sort_by(|a, b| (a.beam, a.x0).partial_cmp(&(b.beam, b.x0)).expect("finite"));
     let mut modal_mass = 0.0;
+    let mut mass_vector = Vec::new();
     for p in &pieces {
         let len = model.beams[p.beam].length;
         let n_pts = ((points as f64 * (p.x1 - p.x0) / len).ceil() as usize).max(2);
@@ -252,6 +320,7 @@ fn shape_from(
                 for (t, wt) in GAUSS5 {
                     let z = state_at(start + (c as f64 + t) * h);
                     modal_mass += wt * h * s.mass_per_length() * z[0] * z[0];
+                    mass_vector.push((wt * h * s.mass_per_length()).sqrt() * z[0]);
                 }
             }
         }
@@ -259,6 +328,8 @@ fn shape_from(
     for (item, z) in &point_states {
         if let PointElement::LumpedMass { mass, rotary_inertia } = model.points[*item].element {
             modal_mass += mass * z[0] * z[0] + rotary_inertia * z[1] * z[1];
+            mass_vector.push(mass.sqrt() * z[0]);
+            mass_vector.push(rotary_inertia.sqrt() * z[1]);
         }
     }
     // Normalise: unit generalised mass, largest |Y| positive.
@@ -295,12 +366,17 @@ fn shape_from(
             b.q = vec![0.0; 2];
         }
     }
-    ModeShape {
-        omega,
-        beams,
-        residual,
-        modal_mass,
-    }
+    mass_vector.iter_mut().for_each(|m| *m *= scale);
+    (
+        ModeShape {
+            omega,
+            beams,
+            residual,
+            modal_mass,
+        },
+        mass_vector,
+        scale,
+    )
 }
 
 /// Transfers the state `z` at `from` to `to` (either way) across the segments of a piece that

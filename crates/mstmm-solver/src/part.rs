@@ -21,6 +21,10 @@ pub const STACKED_GROWTH: f64 = 10.0;
 /// phase (the count) matters: a relative error of about `ε·e^30/2 ≈ 10⁻³`.
 pub const COARSE_GROWTH: f64 = 30.0;
 
+/// Largest extent of the provable region (floor below 0, height) counted, in units of the
+/// searched range `max(z_right, ω_scale²)` (see [`SolveError::RegionTooLarge`]).
+pub const MAX_REGION: f64 = 1e4;
+
 /// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
 pub const CLUSTER_GAP: f64 = 1e-4;
 
@@ -735,6 +739,23 @@ impl PartSolver {
             let height = (0.1 * (z_right - z_left) / (boxes as f64 + 1.0))
                 .max(self.height_bound(z_right))
                 .max(1.25 * top);
+            if std::env::var_os("MSTMM_TRACE").is_some() {
+                eprintln!(
+                    "count: z ∈ [{z_left:e}, {z_right:e}] ± {height:e}, {boxes} boxes, floor {:e}",
+                    self.lambda_floor
+                );
+            }
+            // The count's cost grows with the region against the features it must resolve.
+            let range = z_right.max(self.omega_scale * self.omega_scale);
+            let bound_height = self.height_bound(z_right);
+            if !(self.lambda_floor >= -MAX_REGION * range && bound_height <= MAX_REGION * range) {
+                return Err(SolveError::RegionTooLarge {
+                    part: self.index,
+                    floor: self.lambda_floor,
+                    height: bound_height,
+                    z_right,
+                });
+            }
             let before = self.complex_evaluations;
             let counts = self.count_boxes(&xs, height)?;
             let evaluations = self.complex_evaluations - before;
@@ -841,7 +862,10 @@ impl PartSolver {
             }
             if !resolved {
                 // Refine every box whose count exceeds the roots found in it on the positive
-                // axis.
+                // axis; a round that finds nothing new ends the search (the next count fails
+                // with the same disagreement: finer grids of the positive axis cannot find roots
+                // that the contour did not see).
+                let known = roots.len();
                 for &(i, c, expected) in &bad {
                     if c <= expected as i64 {
                         continue;
@@ -863,6 +887,9 @@ impl PartSolver {
                     };
                     let samples = self.scan_grid(&grid, &mut roots)?;
                     self.dips(&samples, &mut roots)?;
+                }
+                if roots.len() == known && refinement >= 2 {
+                    refinement = 6;
                 }
             }
             refinement += 1;
