@@ -464,8 +464,9 @@ fn taut_beam() {
 }
 
 /// The booster with one booster's first segment 8,000 km long (absurd but valid; far past its
-/// buckling load under the thrust) is refused (`Incomplete`, naming roots at ω² < 0 or, as here,
-/// counts so inconsistent that Δ has no precision left). It used
+/// buckling load under the thrust) is refused (`RegionTooLarge`: the region that provably holds
+/// its roots is 10⁹ times its searched range; or `Incomplete`, `ContourUnresolved` where Δ has
+/// no precision left). It used
 /// to take 70 to 80 s of refinement scans and contour tracking before refusing (the fuzz
 /// harness, 20 s per case, met it); the first box's strictly negative part is now counted once
 /// and the stacked determinant is sparse: about 1 s. The time bound is a hang guard only.
@@ -478,7 +479,9 @@ fn far_past_buckling_is_refused() {
     let (r, t) = solve(&m, 3);
     match &r {
         // Refused: no precision left in Δ (the count or the phase tracking fails).
-        Err(SolveError::Incomplete { .. } | SolveError::ContourUnresolved { .. }) => {}
+        Err(
+            SolveError::Incomplete { .. } | SolveError::ContourUnresolved { .. } | SolveError::RegionTooLarge { .. },
+        ) => {}
         other => panic!("{other:?}"),
     }
     println!("8,000 km segment: refused in {t:.2} s: {}", r.unwrap_err());

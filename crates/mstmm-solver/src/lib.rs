@@ -5,11 +5,16 @@
 //! ([`mstmm_compiler::Stage::Reduced`]); its equilibrated determinant `Δ(ω)` stays finite and
 //! keeps its sign at every frequency ([`ScaledDet`]); the roots are bracketed on a grid and
 //! refined by Brent's method; and every result is checked by an independent count of the
-//! zeros of `Δ(ω²)` (the argument principle on a box around the searched interval in the
-//! complex `ω²` plane). Where the count and the roots found disagree the search refines, and
-//! a disagreement that remains is an error ([`SolveError::Incomplete`]), never a silent
-//! partial result. Rigid-body modes are reported at `ω = 0` with the multiplicity of the null
-//! space of `Ū_all(0)`.
+//! zeros of `Δ(ω²)` (the argument principle) on a region of the complex `ω²` plane that
+//! provably holds every root up to the searched limit — below by a floor of `Re ω²`, around by
+//! a bound of `|Im ω²|`, both from the weak form (`docs/theory.md` §9.8). Where a part of the
+//! region counts more zeros than roots found, the roots there are the contour-integral
+//! eigenvalues of the characteristic matrix (block Hankel, Beyn 2012): repeated roots of any
+//! multiplicity, tight clusters, and unstable roots — a divergence at real `ω² < 0`, a flutter
+//! pair at complex `ω²` ([`Stability`]) — which are reported, not refused. A disagreement that
+//! remains is an error ([`SolveError::Incomplete`]), never a silent partial result.
+//! Rigid-body modes are reported at `ω = 0` with the multiplicity of the null space of
+//! `Ū_all(0)`.
 //!
 //! ```
 //! use mstmm_solver::{Solver, Target};

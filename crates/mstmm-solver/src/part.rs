@@ -22,7 +22,7 @@ pub const STACKED_GROWTH: f64 = 10.0;
 pub const COARSE_GROWTH: f64 = 30.0;
 
 /// Largest extent of the provable region (floor below 0, height) counted, in units of the
-/// searched range `max(z_right, ω_scale²)` (see [`SolveError::RegionTooLarge`]).
+/// searched range `max(|z_right|, |lowest root|, ω_scale²)` (see [`SolveError::RegionTooLarge`]).
 pub const MAX_REGION: f64 = 1e4;
 
 /// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
@@ -746,7 +746,7 @@ impl PartSolver {
                 );
             }
             // The count's cost grows with the region against the features it must resolve.
-            let range = z_right.max(self.omega_scale * self.omega_scale);
+            let range = z_right.abs().max(lowest.abs()).max(self.omega_scale * self.omega_scale);
             let bound_height = self.height_bound(z_right);
             if !(self.lambda_floor >= -MAX_REGION * range && bound_height <= MAX_REGION * range) {
                 return Err(SolveError::RegionTooLarge {
