@@ -4,7 +4,10 @@
 
 #![allow(dead_code)]
 
-use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
+pub mod boosters;
+pub mod shapes;
+
+use mstmm_fem::{frequencies_with_error, FeEstimate, FeOptions, Mesh, Modes};
 use mstmm_fuzz::fe::{fe_model, within};
 use mstmm_fuzz::reference::Reference;
 use mstmm_solver::{SolveError, Solver, Spectrum, Target};
@@ -36,20 +39,34 @@ pub fn solved(label: &str, model: &ValidModel, n: usize) -> (Spectrum, f64) {
     (sp, t)
 }
 
+/// The FE oracle's lowest `n` modes of `model` on `mesh` and its halves (Richardson, with
+/// its error estimates), and the wall time in seconds.
+#[track_caller]
+pub fn fe_reference(label: &str, model: &ValidModel, n: usize, mesh: Mesh) -> (FeEstimate, f64) {
+    let t = Instant::now();
+    let fe = frequencies_with_error(
+        &fe_model(model),
+        &FeOptions {
+            mesh,
+            modes: Modes::Lowest(n),
+        },
+    )
+    .unwrap_or_else(|e| panic!("{label}: the FE oracle gives no estimate: {e}"));
+    (fe, t.elapsed().as_secs_f64())
+}
+
 /// The spectrum against the FE oracle on `mesh` (and its halves): every mode within
 /// `3·(e_fe + e_tmm) + 1e-9·ω`, rigid-body modes against FE zero modes. Returns the worst
 /// relative difference of the flexible modes.
 #[track_caller]
 pub fn agrees_with_fe(label: &str, model: &ValidModel, sp: &Spectrum, mesh: Mesh) -> f64 {
-    let n = sp.modes.len();
-    let fe = frequencies_with_error(
-        &fe_model(model),
-        &FeOptions {
-            mesh,
-            modes: Modes::Lowest(n + 2),
-        },
-    )
-    .unwrap_or_else(|e| panic!("{label}: the FE oracle gives no estimate: {e}"));
+    let (fe, _) = fe_reference(label, model, sp.modes.len() + 2, mesh);
+    agrees_with(label, sp, &fe)
+}
+
+/// [`agrees_with_fe`] against a computed FE estimate.
+#[track_caller]
+pub fn agrees_with(label: &str, sp: &Spectrum, fe: &FeEstimate) -> f64 {
     assert!(fe.non_real.is_empty(), "{label}: FE has complex eigenvalues");
     let mut worst = 0.0_f64;
     for (k, (t, f)) in sp.modes.iter().zip(&fe.modes).enumerate() {
