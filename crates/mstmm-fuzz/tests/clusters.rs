@@ -10,9 +10,14 @@
 //!   1e-8·ω. The FE values are Richardson extrapolations on 0.25 m elements and their halves;
 //!   their error `e_fe` is the difference to the extrapolation on 0.5 m elements and their halves
 //!   plus both meshes' rounding levels ("matched accuracy": the oracle's own error estimate,
-//!   `|ω_R − ω_{h/2}|`, is the error of the fine mesh, 1e-7 to 4e-7 here, not of the
-//!   extrapolation; finer meshes lose to rounding). Measured on this model: e_fe/ω ≤ 4e-9, and
-//!   today's solver (at N = 3, and N = 4 with ε = 1e-3, which it solves) agrees with it to ≤ 1e-9.
+//!   `|ω_R − ω_{h/2}|`, is the error of the fine mesh, not of the extrapolation; finer meshes
+//!   lose to rounding). That estimate stays above 3e-9·ω at the lower modes (3 to 13 at N = 3:
+//!   up to 4e-7, the FE's rounding level, which grows like h⁻⁴), so there the 1e-8 bound, not
+//!   the estimate, decides; it is honest by measurement: the FE's booster-only frequencies at
+//!   N = 8 and 16 lie within 1.7e-10 of the single booster's (MSTMM, which the double-double
+//!   tests put within 1e-11), and today's solver agrees with the FE to 1.4e-9 at N = 3 and
+//!   4e-10 at N = 4, ε = 1e-3 (the cases it solves). Each case prints the modes where the
+//!   estimate is above 3e-9.
 //! - **Multiplicity N − 1 where the boosters move alone** (ε = 0). In those modes the core is
 //!   at rest and the boosters' motions sum to zero at every station, so each booster vibrates
 //!   as on two springs to ground: the expected frequencies are those of ONE booster on two
@@ -46,9 +51,15 @@
 //!   eigenvectors of distinct roots need not be mass-orthogonal; in a booster-only cluster the
 //!   cross-products still vanish to first order in ε (the perturbation is symmetric within the
 //!   cluster, and the core-coupled modes, in which every booster moves alike, are orthogonal to
-//!   motions that sum to zero). At ε = 1e-3 with thrust today's shapes (N = 4) measured
-//!   cross-products up to `THRUST_CROSS_1E3` below, which the test allows there (see
-//!   [`cross_tolerance`]); everywhere else 1e-10.
+//!   motions that sum to zero), but not beyond. At ε = 1e-3 with thrust they are physical and
+//!   of order 1e-8: measured with the FE oracle's own matrices (`mstmm_fem::assemble`, 4 and 8
+//!   elements per piece, right eigenvectors by inverse iteration at the FE eigenvalues, while
+//!   writing this test) 1.1e-8 in the cluster at 22.5 rad/s for N = 4 (both meshes), 1.4e-8
+//!   and 2.3e-8 at 22.4 and 103.5 rad/s for N = 8, against 1.2e-8 from today's solver at N = 4;
+//!   without thrust the same FE computation gives 1e-10 to 4e-10 (its own rounding floor; the
+//!   exact value is 0). So at ε = 1e-3 with thrust the cross-products are allowed up to
+//!   `THRUST_CROSS_1E3` = 1e-7; at ε ≤ 1e-6 they scale down by at least 1e-3 (first order would
+//!   give ≤ 2.3e-11) and 1e-10 applies, as everywhere else.
 //!
 //! Every case prints its run time (solve, FE, shapes). `cargo test -p mstmm-fuzz --test
 //! clusters -- --nocapture --test-threads=1` gives times not shared with other cases.
@@ -71,7 +82,8 @@ const MODES: usize = 24;
 const SINGLE: usize = 10;
 /// Samples per beam of the mode shapes.
 const POINTS: usize = 200;
-/// Mass cross-products allowed within a cluster at ε = 1e-3 with thrust (see the header).
+/// Mass cross-products allowed within a cluster at ε = 1e-3 with thrust: physical, of order
+/// 1e-8 (1.1e-8 to 2.3e-8 measured by FE; see the header).
 const THRUST_CROSS_1E3: f64 = 1e-7;
 
 /// The FE oracle at matched accuracy: per mode (ascending, zero modes first) its frequency and
@@ -112,10 +124,12 @@ fn fe_matched(label: &str, m: &ValidModel, n: usize) -> (FeRef, f64) {
 }
 
 /// Every mode against the FE oracle: the robustness rule and 1e-8 relative. Returns the worst
-/// relative difference and the worst relative FE estimate of the flexible modes.
+/// relative difference, the worst relative FE estimate of the flexible modes, and the modes
+/// whose FE estimate is above 3e-9·ω (where the 1e-8 bound decides, not the estimate).
 #[track_caller]
-fn agrees_with_matched_fe(label: &str, sp: &Spectrum, fe: &FeRef) -> (f64, f64) {
+fn agrees_with_matched_fe(label: &str, sp: &Spectrum, fe: &FeRef) -> (f64, f64, Vec<usize>) {
     let (mut worst, mut worst_fe) = (0.0_f64, 0.0_f64);
+    let mut loose = Vec::new();
     for (k, t) in sp.modes.iter().enumerate() {
         let (f, e) = (fe.omega[k], fe.error[k]);
         if k < fe.zero {
@@ -139,8 +153,11 @@ fn agrees_with_matched_fe(label: &str, sp: &Spectrum, fe: &FeRef) -> (f64, f64) 
         );
         worst = worst.max(d / f);
         worst_fe = worst_fe.max(e / f);
+        if e > 3e-9 * f {
+            loose.push(k + 1);
+        }
     }
-    (worst, worst_fe)
+    (worst, worst_fe, loose)
 }
 
 /// The single booster's flexible frequencies on ground springs, checked against the FE oracle.
@@ -228,6 +245,20 @@ fn solve_complete(label: &str, m: &ValidModel) -> (Solver, Spectrum, f64) {
     (solver, sp, t)
 }
 
+/// Prints a case's wall time when dropped, also when the case fails.
+struct Timer(String, Instant);
+
+impl Drop for Timer {
+    fn drop(&mut self) {
+        println!(
+            "{}: {:.2} s{}",
+            self.0,
+            self.1.elapsed().as_secs_f64(),
+            if std::thread::panicking() { " (failed)" } else { "" }
+        );
+    }
+}
+
 fn label(n: usize, thrust: bool, eps: f64) -> String {
     format!(
         "{n} boosters, {}, ε = {eps:e}",
@@ -304,10 +335,10 @@ fn frequencies_case(n: usize, thrust: bool, eps: f64) {
             );
         }
     }
-    let (worst, worst_fe) = agrees_with_matched_fe(&label, &sp, &fe);
+    let (worst, worst_fe, loose) = agrees_with_matched_fe(&label, &sp, &fe);
     println!(
         "{label}: solve {t_solve:.2} s, FE {t_fe:.2} s, total {:.2} s; clusters {:?}; worst relative \
-         difference to FE {worst:.1e} (FE estimate up to {worst_fe:.1e})",
+         difference to FE {worst:.1e} (FE estimate up to {worst_fe:.1e}, above 3e-9 at modes {loose:?})",
         t0.elapsed().as_secs_f64(),
         found.iter().map(|(w, _, i)| (*w, i.len())).collect::<Vec<_>>()
     );
@@ -484,10 +515,12 @@ macro_rules! cases {
         $(
             #[test]
             fn $freq() {
+                let _t = Timer(format!("{}: wall time", stringify!($freq)), Instant::now());
                 frequencies_case($n, $thrust, $eps);
             }
             #[test]
             fn $shape() {
+                let _t = Timer(format!("{}: wall time", stringify!($shape)), Instant::now());
                 shapes_case($n, $thrust, $eps);
             }
         )*
