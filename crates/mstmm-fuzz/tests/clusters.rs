@@ -51,15 +51,18 @@
 //!   eigenvectors of distinct roots need not be mass-orthogonal; in a booster-only cluster the
 //!   cross-products still vanish to first order in ε (the perturbation is symmetric within the
 //!   cluster, and the core-coupled modes, in which every booster moves alike, are orthogonal to
-//!   motions that sum to zero), but not beyond. At ε = 1e-3 with thrust they are physical and
-//!   of order 1e-8: measured with the FE oracle's own matrices (`mstmm_fem::assemble`, 4 and 8
-//!   elements per piece, right eigenvectors by inverse iteration at the FE eigenvalues, while
-//!   writing this test) 1.1e-8 in the cluster at 22.5 rad/s for N = 4 (both meshes), 1.4e-8
-//!   and 2.3e-8 at 22.4 and 103.5 rad/s for N = 8, against 1.2e-8 from today's solver at N = 4;
-//!   without thrust the same FE computation gives 1e-10 to 4e-10 (its own rounding floor; the
-//!   exact value is 0). So at ε = 1e-3 with thrust the cross-products are allowed up to
-//!   `THRUST_CROSS_1E3` = 1e-7; at ε ≤ 1e-6 they scale down by at least 1e-3 (first order would
-//!   give ≤ 2.3e-11) and 1e-10 applies, as everywhere else.
+//!   motions that sum to zero), but not at second order, and at ε = 1e-3 with thrust they are
+//!   physical and large. Measured with the FE oracle's own matrices (`mstmm_fem::assemble`, 4
+//!   and 8 elements per piece, right eigenvectors by inverse iteration at the FE eigenvalues,
+//!   while writing this test), largest cross-product within a cluster: N = 4: 1.1e-8 (22.5
+//!   rad/s), 5.0e-6 and 5.4e-6 (82.8 rad/s, the cluster nearest a core-coupled mode, 82.4),
+//!   5e-9 and 8e-9 (103.7, 174.3); N = 8: 1.4e-8, 4.7e-6, 2.3e-8, 6.8e-6. Today's solver gives
+//!   5.41e-6 at N = 4, 82.8 rad/s. At 82.8 rad/s the value falls from 5.0e-6 (ε = 1e-3) to
+//!   4.2e-8 (ε = 1e-4): second order in ε, so about 5e-12 at ε = 1e-6; below ~2e-8 the FE's
+//!   inverse iteration is at its own noise floor with thrust (1e-10 to 4e-10 without thrust,
+//!   where the exact value is 0). So at ε = 1e-3 with thrust the cross-products are allowed up
+//!   to `THRUST_CROSS_1E3` = 3e-5 (4 × the largest measured); at ε ≤ 1e-6, and everywhere
+//!   without thrust, 1e-10.
 //!
 //! Every case prints its run time (solve, FE, shapes). `cargo test -p mstmm-fuzz --test
 //! clusters -- --nocapture --test-threads=1` gives times not shared with other cases.
@@ -82,9 +85,10 @@ const MODES: usize = 24;
 const SINGLE: usize = 10;
 /// Samples per beam of the mode shapes.
 const POINTS: usize = 200;
-/// Mass cross-products allowed within a cluster at ε = 1e-3 with thrust: physical, of order
-/// 1e-8 (1.1e-8 to 2.3e-8 measured by FE; see the header).
-const THRUST_CROSS_1E3: f64 = 1e-7;
+/// Mass cross-products allowed within a cluster at ε = 1e-3 with thrust: physical (the
+/// follower thrust makes the problem non-self-adjoint), up to 6.8e-6 measured by FE (see the
+/// header).
+const THRUST_CROSS_1E3: f64 = 3e-5;
 
 /// The FE oracle at matched accuracy: per mode (ascending, zero modes first) its frequency and
 /// error estimate, and how many are zero modes.
