@@ -23,7 +23,7 @@ pub const COARSE_GROWTH: f64 = 30.0;
 
 /// Largest extent of the provable region (floor below 0, height) counted, in units of the
 /// searched range `max(|z_right|, |lowest root|, ω_scale²)` (see [`SolveError::RegionTooLarge`]).
-pub const MAX_REGION: f64 = 1e4;
+pub const MAX_REGION: f64 = 1e7;
 
 /// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
 pub const CLUSTER_GAP: f64 = 1e-4;
@@ -536,7 +536,10 @@ impl PartSolver {
         }
         let mut counts = Vec::with_capacity(xs.len().saturating_sub(1));
         for i in 0..xs.len() - 1 {
-            let top = self.track(c(xs[i + 1], h), c(xs[i], h), step)?;
+            // A sub-box far wider than the box is tall (a negative part reaching the provable
+            // floor) starts from 256 samples on its top, not from the density of the others.
+            let w = xs[i + 1] - xs[i];
+            let top = self.track(c(xs[i + 1], h), c(xs[i], h), step.max(w / 256.0))?;
             counts.push((up[i + 1] + top - up[i]) / PI);
         }
         Ok(counts)
@@ -695,6 +698,10 @@ impl PartSolver {
         };
         // Completeness loop.
         let mut refinement = 1usize;
+        // Breakpoints added where a contour failed on a sub-box much wider than the roots near
+        // its right end (a negative part reaching the provable floor): geometric steps towards
+        // zero, so that each new sub-box has a well-proportioned circle.
+        let mut extra: Vec<f64> = Vec::new();
         loop {
             roots.sort_by(|a, b| {
                 a.lambda
@@ -722,7 +729,8 @@ impl PartSolver {
             let lowest = members.first().map_or(0.0, |r| r.lambda.re).min(0.0);
             // The box reaches below every root found and below the provable floor of the
             // spectrum (see `bounds`).
-            let z_left = (-0.25 * first_positive + 1.25 * lowest).min(self.lambda_floor);
+            let z_roots = -0.25 * first_positive + 1.25 * lowest;
+            let z_left = z_roots.min(self.lambda_floor);
             // Sub-boxes between the roots; roots closer than `CLUSTER_GAP` (relative) share one
             // (a cluster is counted as a whole: a side between its members would pass closer
             // to them than the phase of Δ can be tracked).
@@ -734,9 +742,18 @@ impl PartSolver {
                 }
             }
             xs.push(z_right);
+            for &x in &extra {
+                if x > z_left && x < z_right && !members.iter().any(|r| (r.lambda.re - x).abs() <= 1e-6 * x.abs()) {
+                    xs.push(x);
+                }
+            }
+            xs.sort_by(f64::total_cmp);
+            xs.dedup();
             let boxes = xs.len() - 1;
             let top = members.iter().map(|r| r.lambda.im.abs()).fold(0.0, f64::max);
-            let height = (0.1 * (z_right - z_left) / (boxes as f64 + 1.0))
+            // (The height scales with the span of the roots, not with the provable floor, which
+            // can lie far below them.)
+            let height = (0.1 * (z_right - z_roots) / (boxes as f64 + 1.0))
                 .max(self.height_bound(z_right))
                 .max(1.25 * top);
             if std::env::var_os("MSTMM_TRACE").is_some() {
@@ -843,6 +860,16 @@ impl PartSolver {
                 let Some(found) = self.contour_roots(xs[i], xs[i + 1], height, c as usize, rigid_here) else {
                     if std::env::var_os("MSTMM_TRACE").is_some() {
                         eprintln!("  contour failed in box {i}");
+                    }
+                    // A negative part far wider than its right end: split it geometrically.
+                    let right = xs[i + 1].abs().max(1e-300);
+                    if xs[i] < 0.0 && -xs[i] > 100.0 * right {
+                        let mut p = 0.1 * xs[i];
+                        while -p > 3.0 * right {
+                            extra.push(p * (1.0 + 1.234e-3));
+                            p *= 0.1;
+                        }
+                        resolved = true;
                     }
                     continue;
                 };
