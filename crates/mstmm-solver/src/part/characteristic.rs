@@ -1,0 +1,175 @@
+//! The characteristic function of a part: the scaled determinant of the condensed `Ū_all`
+//! where its growth is small, of the stacked matrix above (same roots, constant sign), at real
+//! or complex `ω²`; singular values and the null-space dimension.
+
+use super::{PartSolver, COARSE_GROWTH, NULLITY_TOLERANCE, STACKED_GROWTH};
+use crate::det::{balance, ScaledDet};
+use crate::error::SolveError;
+use mstmm_compiler::{Evaluator, StackedEvaluator, Stage};
+use mstmm_elements::Complex;
+use nalgebra::DMatrix;
+
+impl PartSolver {
+    /// Sizes the stacked matrix's sub-pieces for frequencies up to at least `omega` (rebuilt
+    /// with 50 % margin when needed). Sub-pieces add four unknowns each, so the sign
+    /// `(−1)^n_conn` does not change.
+    pub fn design_for(&mut self, omega: f64) {
+        if omega > self.stacked_real.omega_design() {
+            let design = 1.5 * omega;
+            self.stacked_real = self.compiled.stacked_evaluator::<f64>(design);
+            self.stacked_complex = self.compiled.stacked_evaluator::<Complex<f64>>(design);
+            debug_assert_eq!(
+                if self.stacked_real.connections() % 2 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                },
+                self.stacked_sign
+            );
+        }
+    }
+
+    /// The stacked evaluator (for mode shapes).
+    pub fn stacked(&self) -> &StackedEvaluator<f64> {
+        &self.stacked_real
+    }
+
+    /// Whether `Δ` at `|ω|` is taken from the stacked matrix: where the largest growth `g` of a
+    /// condensed transfer product (beams, axial forces, point elements and springs on a path:
+    /// `PathGrowth`) would cost more than about `e^g = e^{10} ≈ 2·10⁴` ulps (see
+    /// `docs/theory.md`, precision).
+    pub fn uses_stacked(&self, omega_abs: f64) -> bool {
+        self.growth_at(omega_abs) > STACKED_GROWTH
+    }
+
+    /// The largest growth of a condensed transfer product at `|ω|`, over the paths.
+    pub(super) fn growth_at(&self, omega_abs: f64) -> f64 {
+        self.growth.iter().map(|g| g.at(omega_abs)).fold(0.0, f64::max)
+    }
+
+    /// The scaled characteristic determinant at real `ω`: from the condensed `Ū_all` where it
+    /// is accurate, from the stacked matrix (same roots and sign) above that.
+    pub fn det(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.det_below(omega, STACKED_GROWTH)
+    }
+
+    /// `Δ` for the scan grid, where only its sign matters: the condensed matrix is used up to
+    /// a growth of [`COARSE_GROWTH`] (a relative error of about `10⁻³`).
+    pub(super) fn det_coarse(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.det_below(omega, COARSE_GROWTH)
+    }
+
+    /// `Δ` from the condensed matrix while its growth is at most `limit`, else from the stacked
+    /// one.
+    pub(super) fn det_below(&mut self, omega: f64, limit: f64) -> ScaledDet<f64> {
+        self.real_evaluations += 1;
+        if self.growth_at(omega.abs()) > limit {
+            self.stacked_det(omega)
+        } else {
+            let u = self.real.evaluate(omega * omega, Stage::Reduced);
+            self.det_real.scaled_det(u)
+        }
+    }
+
+    /// The scaled determinant of the condensed `Ū_all` only (for comparisons).
+    pub fn det_condensed(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.real_evaluations += 1;
+        let u = self.real.evaluate(omega * omega, Stage::Reduced);
+        self.det_real.scaled_det(u)
+    }
+
+    /// The scaled determinant of the stacked matrix only, with the sign of `Ū_all`.
+    pub fn det_stacked(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.real_evaluations += 1;
+        self.stacked_det(omega)
+    }
+
+    /// The stacked determinant (sparse LU), with the sign of `Ū_all`.
+    pub(super) fn stacked_det(&mut self, omega: f64) -> ScaledDet<f64> {
+        let n = self.stacked_real.size();
+        let t = self.stacked_real.evaluate_triplets(omega * omega);
+        let mut d = self.sparse_real.scaled_det(n, t);
+        d.phase *= self.stacked_sign;
+        d
+    }
+
+    /// The stacked matrix at real `ω` (a copy).
+    pub fn stacked_matrix(&mut self, omega: f64) -> DMatrix<f64> {
+        self.stacked_real.evaluate(omega * omega).clone()
+    }
+
+    /// Number of connection unknowns of the stacked matrix (they come first; the boundary
+    /// unknowns follow in the reduced column order).
+    pub fn stacked_connections(&self) -> usize {
+        self.stacked_real.connections()
+    }
+
+    /// `Δ_scaled(ω) ∈ [−1, 1]`.
+    pub fn f(&mut self, omega: f64) -> f64 {
+        self.det(omega).value()
+    }
+
+    /// The coarse `Δ` of the scan grid, with an error where it is not a number (overflow of
+    /// the transfer matrices far beyond the useful range).
+    pub(super) fn det_coarse_checked(&mut self, omega: f64) -> Result<ScaledDet<f64>, SolveError> {
+        let d = self.det_coarse(omega);
+        if d.phase.is_finite() && !d.log_abs.is_nan() && d.log_abs != f64::INFINITY {
+            Ok(d)
+        } else {
+            Err(SolveError::NotFinite {
+                part: self.index,
+                omega,
+            })
+        }
+    }
+
+    /// The scaled determinant at complex `ω²`.
+    pub fn det_complex(&mut self, z: Complex<f64>) -> ScaledDet<Complex<f64>> {
+        self.complex_evaluations += 1;
+        // Only the phase is used (the count): the condensed matrix serves up to COARSE_GROWTH.
+        if self.growth_at(z.norm().sqrt()) > COARSE_GROWTH {
+            let n = self.stacked_complex.size();
+            let t = self.stacked_complex.evaluate_triplets(z);
+            let mut d = self.sparse_complex.scaled_det(n, t);
+            d.phase *= Complex::new(self.stacked_sign, 0.0);
+            d
+        } else {
+            let u = self.complex.evaluate(z, Stage::Reduced);
+            self.det_complex.scaled_det(u)
+        }
+    }
+
+    /// The reduced matrix `Ū_all` at real `ω` (a copy).
+    pub fn reduced_matrix(&mut self, omega: f64) -> DMatrix<f64> {
+        self.real.evaluate(omega * omega, Stage::Reduced).clone()
+    }
+
+    /// The condensed real evaluator (its reduced column map gives the boundary unknowns' order).
+    pub fn evaluator(&mut self) -> &mut Evaluator<f64> {
+        &mut self.real
+    }
+
+    /// Singular values (descending) of the equilibrated `Ū(ω)` (of the stacked matrix where
+    /// [`uses_stacked`](Self::uses_stacked)); the null-space dimensions agree.
+    pub fn singular_values(&mut self, omega: f64) -> Vec<f64> {
+        self.real_evaluations += 1;
+        let mut eq = if self.uses_stacked(omega.abs()) {
+            self.stacked_real.evaluate(omega * omega).clone()
+        } else {
+            self.real.evaluate(omega * omega, Stage::Reduced).clone()
+        };
+        // Balanced to convergence, not once as for the determinant: one pass leaves singular
+        // values far below the largest that are only units (see `balance`).
+        balance(&mut eq);
+        let mut s: Vec<f64> = eq.singular_values().iter().copied().collect();
+        s.sort_by(|a, b| b.total_cmp(a));
+        s
+    }
+
+    /// Null-space dimension of `Ū(ω)`: singular values below [`NULLITY_TOLERANCE`] × the largest.
+    pub fn nullity(&mut self, omega: f64) -> usize {
+        let s = self.singular_values(omega);
+        let max = s.first().copied().unwrap_or(0.0);
+        s.iter().filter(|&&v| v <= NULLITY_TOLERANCE * max).count()
+    }
+}

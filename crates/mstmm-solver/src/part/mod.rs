@@ -1,0 +1,576 @@
+//! The root search of one connected part: scan, bracket and refine with Brent, then prove
+//! completeness with an argument-principle count of the zeros of `Δ(ω²)` in a box around the
+//! searched interval, refining wherever the count and the roots found disagree.
+//!
+//! By responsibility: the characteristic function (`characteristic`), the count (`count`), the
+//! scan of the positive axis (`scan`), the contour search of a sub-box (`contour_search`), the
+//! error estimate (`estimate`); the search policy — which region, which boxes, what to refine —
+//! is [`PartSolver::solve`] here.
+
+mod characteristic;
+mod contour_search;
+mod count;
+mod estimate;
+mod root;
+mod scan;
+
+pub use root::{CompletenessCheck, Root};
+
+use crate::bounds::SpectrumBounds;
+use crate::det::{DetWorkspace, SparseDetWorkspace};
+use crate::error::SolveError;
+use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
+use mstmm_elements::{Complex, PointElement};
+use mstmm_topology::ComponentKind;
+use std::f64::consts::PI;
+
+/// Growth of a condensed transfer product (a path's `wave·√ω + static + Σ ln(1 + mass·ω²)`,
+/// see `PathGrowth`) above which `Δ` is taken from the stacked matrix.
+pub const STACKED_GROWTH: f64 = 10.0;
+
+/// Growth up to which the condensed `Δ` serves where only its sign (the scan grid) or its
+/// phase (the count) matters: a relative error of about `ε·e^30/2 ≈ 10⁻³`.
+pub const COARSE_GROWTH: f64 = 30.0;
+
+/// Largest extent of the provable region (floor below 0, height) counted, in units of the
+/// searched range `max(|z_right|, |lowest root|, ω_scale²)` (see [`SolveError::RegionTooLarge`]).
+pub const MAX_REGION: f64 = 1e7;
+
+/// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
+pub const CLUSTER_GAP: f64 = 1e-4;
+
+/// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
+pub const NULLITY_TOLERANCE: f64 = 1e-9;
+
+/// The growth of one path's condensed transfer product at `|ω|`: `ln` of how far its entries
+/// can exceed the result they cancel to, `wave·√ω + static + Σ ln(1 + mass·ω²)`.
+///
+/// The beams give `Σβl` (`βl = l·(m̄ω²/EI)^{1/4}`, the `cosh βl` of their exponentials) and
+/// `Σ l·√(|S|/EI)` (the axial force); each point element and spring gives `ln(1 + κ)` with its
+/// dimensionless stiffness against the beam's bending stiffness `EI/L³` (a stiff ground spring
+/// or a heavy mass puts `κ·Y` into `Q`, which the next beam turns back into `κ·Y`; a soft
+/// spring between beams puts `Q/K` into `Y`).
+#[derive(Debug, Clone, Default)]
+struct PathGrowth {
+    wave: f64,
+    static_: f64,
+    /// `m·L³/EI + J·L/EI` of the lumped masses on the path.
+    masses: Vec<f64>,
+}
+
+impl PathGrowth {
+    fn at(&self, omega_abs: f64) -> f64 {
+        let w2 = omega_abs * omega_abs;
+        self.wave * omega_abs.sqrt() + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
+    }
+}
+
+/// What the growth estimate and the frequency scale need of one beam of a part.
+#[derive(Debug, Clone, Copy)]
+struct BeamScales {
+    /// Length, m.
+    length: f64,
+    /// Softest `EI` of its segments.
+    ei: f64,
+    /// Heaviest `m̄` of its segments.
+    mass: f64,
+    /// Smallest axial force of its segments (tension positive).
+    axial: f64,
+}
+
+/// Search state of one part.
+pub struct PartSolver {
+    /// 1-based index of the part.
+    pub index: usize,
+    /// The compiled part.
+    pub compiled: CompiledPart,
+    real: Evaluator<f64>,
+    complex: Evaluator<Complex<f64>>,
+    det_real: DetWorkspace<f64>,
+    det_complex: DetWorkspace<Complex<f64>>,
+    stacked_real: StackedEvaluator<f64>,
+    stacked_complex: StackedEvaluator<Complex<f64>>,
+    sparse_real: SparseDetWorkspace<f64>,
+    sparse_complex: SparseDetWorkspace<Complex<f64>>,
+    /// `(−1)^n_conn`: `det(stacked) = stacked_sign · det(Ū_all)`.
+    stacked_sign: f64,
+    /// Growth of the condensed transfer products, per path from a tip to the root.
+    growth: Vec<PathGrowth>,
+    /// A provable lower bound of `Re λ` over the part's spectrum (`0` without compression or
+    /// follower loads; see `bounds`).
+    lambda_floor: f64,
+    /// The provable region of the spectrum.
+    bounds: SpectrumBounds,
+    /// Real `Δ` evaluations so far.
+    pub real_evaluations: usize,
+    /// Complex `Δ` evaluations so far.
+    pub complex_evaluations: usize,
+    /// A frequency scale of the part (rad/s): the first free–free frequency of its softest
+    /// beam (with the string term of a beam in tension), used only to size the first scan.
+    pub omega_scale: f64,
+}
+
+impl std::fmt::Debug for PartSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PartSolver")
+            .field("index", &self.index)
+            .finish_non_exhaustive()
+    }
+}
+
+impl PartSolver {
+    /// Prepares the search of `compiled` (part `index`, 1-based).
+    pub fn new(index: usize, compiled: CompiledPart) -> Self {
+        let real = compiled.evaluator::<f64>();
+        let complex = compiled.evaluator::<Complex<f64>>();
+        let n = real.columns(Stage::Reduced);
+        let stacked_real = compiled.stacked_evaluator::<f64>(0.0);
+        let stacked_complex = compiled.stacked_evaluator::<Complex<f64>>(0.0);
+        let n_stacked = stacked_real.size();
+        let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
+        // Per beam of the part: its length, softest EI, heaviest m̄ and smallest axial force
+        // (tension positive).
+        let mut beams: std::collections::BTreeMap<usize, BeamScales> = Default::default();
+        for c in &compiled.part.components {
+            if let ComponentKind::Piece { beam, x1, segments, .. } = &c.kind {
+                let b = beams.entry(*beam).or_insert(BeamScales {
+                    length: 0.0,
+                    ei: f64::INFINITY,
+                    mass: 0.0,
+                    axial: f64::INFINITY,
+                });
+                b.length = b.length.max(*x1);
+                for s in segments {
+                    b.ei = b.ei.min(s.ei());
+                    b.mass = b.mass.max(s.mass_per_length());
+                    b.axial = b.axial.min(s.axial_force());
+                }
+            }
+        }
+        // The largest bending scale EI/L³ over the beams of the part, each beam with its softest
+        // EI (for springs between beams).
+        let beam_stiffness = beams
+            .values()
+            .filter(|b| b.length > 0.0)
+            .map(|b| b.ei / b.length.powi(3))
+            .fold(0.0_f64, f64::max);
+        let growth = compiled
+            .equations
+            .paths
+            .iter()
+            .map(|path| {
+                let mut g = PathGrowth::default();
+                for f in path {
+                    match &compiled.part.components[f.component].kind {
+                        ComponentKind::Piece { segments, .. } => {
+                            for s in segments {
+                                g.wave += s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt();
+                                g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                            }
+                        }
+                        ComponentKind::Point { beam, element, .. } => {
+                            // A point element adds f·Y to Q and c·Θ to M; against the bending
+                            // stiffness of its beam, κ = |f|·L³/EI + |c|·L/EI.
+                            let (l, ei) = beams.get(beam).map_or((1.0, 1.0), |b| (b.length, b.ei));
+                            let term = match *element {
+                                PointElement::GroundSpring { stiffness } => (stiffness * l.powi(3) / ei, 0.0),
+                                PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
+                                PointElement::LumpedMass { mass, rotary_inertia } => {
+                                    (0.0, mass * l.powi(3) / ei + rotary_inertia * l / ei)
+                                }
+                            };
+                            if term.1 > 0.0 {
+                                g.masses.push(term.1);
+                            } else {
+                                g.static_ += term.0.ln_1p();
+                            }
+                        }
+                        ComponentKind::Spring { element, .. } => {
+                            // A spring on the path adds Q/K to Y: κ = (EI/L³)/K.
+                            g.static_ += (beam_stiffness / element.stiffness()).ln_1p();
+                        }
+                        ComponentKind::Body { .. } => {}
+                    }
+                }
+                g
+            })
+            .collect();
+        // Frequency scale: the first free–free bending frequency 22.37·√(EI/(m̄L⁴)) of each
+        // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
+        // smallest over beams.
+        let mut scale = f64::INFINITY;
+        for b in beams.values() {
+            let (l, m) = (b.length, b.mass);
+            if l > 0.0 && m > 0.0 {
+                let bending = 22.37_f64.powi(2) * b.ei / (m * l.powi(4));
+                scale = scale.min((bending + PI * PI * b.axial.max(0.0) / (m * l * l)).sqrt());
+            }
+        }
+        if !scale.is_finite() {
+            scale = 1.0;
+        }
+        let bounds = SpectrumBounds::new(&compiled.part.components, &compiled.part.boundaries);
+        Self {
+            index,
+            compiled,
+            real,
+            complex,
+            det_real: DetWorkspace::new(n),
+            det_complex: DetWorkspace::new(n),
+            stacked_real,
+            stacked_complex,
+            sparse_real: SparseDetWorkspace::new(n_stacked),
+            sparse_complex: SparseDetWorkspace::new(n_stacked),
+            stacked_sign,
+            growth,
+            lambda_floor: 1.05 * bounds.floor(),
+            bounds,
+            real_evaluations: 0,
+            complex_evaluations: 0,
+            omega_scale: scale,
+        }
+    }
+
+    /// The natural frequencies of this part in `[0, omega_max]`, or its lowest `n` (rigid-body
+    /// roots included), with the argument-principle check.
+    /// `omega_limit` bounds the search for [`Target::Lowest`](crate::Target::Lowest)
+    /// (default `10⁸` × the part's frequency scale).
+    pub fn solve(
+        &mut self,
+        target: crate::Target,
+        omega_limit: Option<f64>,
+    ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
+        let rigid = self.nullity(0.0);
+        let mut roots: Vec<Root> = Vec::new();
+        let base = 64;
+        let limit = omega_limit.unwrap_or(1e8 * self.omega_scale);
+        let (mut hi, wanted) = match target {
+            crate::Target::UpTo(w) => (w, None),
+            crate::Target::Lowest(n) => ((4.0 * self.omega_scale).min(limit), Some(n)),
+        };
+        let lo = hi / (4.0 * base as f64);
+        // First scan; for Lowest(n) extend until n + 1 roots (rigid included) are known, or up
+        // to the limit, which then becomes the right edge of the counting box.
+        self.scan(lo, hi, base, &mut roots)?;
+        let mut edge_at_limit = false;
+        if let Some(n) = wanted {
+            while rigid + total(&roots) < n + 1 {
+                if hi >= limit {
+                    if rigid + total(&roots) < n {
+                        return Err(SolveError::TooFewRoots {
+                            part: self.index,
+                            found: rigid + total(&roots),
+                            wanted: n,
+                            omega_limit: limit,
+                        });
+                    }
+                    edge_at_limit = true;
+                    break;
+                }
+                let next = (2.0 * hi).min(limit);
+                self.scan(hi, next, base, &mut roots)?;
+                hi = next;
+            }
+        }
+        let target = if edge_at_limit {
+            crate::Target::UpTo(limit)
+        } else {
+            target
+        };
+        // Completeness loop.
+        let mut refinement = 1usize;
+        // Breakpoints added where a contour failed on a sub-box much wider than the roots near
+        // its right end (a negative part reaching the provable floor): geometric steps towards
+        // zero, so that each new sub-box has a well-proportioned circle.
+        let mut extra: Vec<f64> = Vec::new();
+        loop {
+            roots.sort_by(|a, b| {
+                a.lambda
+                    .re
+                    .total_cmp(&b.lambda.re)
+                    .then(a.lambda.im.total_cmp(&b.lambda.im))
+            });
+            let (z_right, included) = self.right_edge(target, rigid, &roots, hi);
+            let inc: Vec<Root> = roots[..included].to_vec();
+            // Every root of the box, the rigid-body root at λ = 0 included.
+            let mut members = inc.clone();
+            if rigid > 0 {
+                members.push(Root {
+                    rigid_body: true,
+                    ..Root::real(0.0, rigid)
+                });
+            }
+            members.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re));
+            let first_positive = members
+                .iter()
+                .chain(roots.iter())
+                .map(|r| r.lambda.re)
+                .find(|&l| l > 0.0)
+                .unwrap_or(z_right);
+            let lowest = members.first().map_or(0.0, |r| r.lambda.re).min(0.0);
+            // The box reaches below every root found and below the provable floor of the
+            // spectrum (see `bounds`).
+            let z_roots = -0.25 * first_positive + 1.25 * lowest;
+            let z_left = z_roots.min(self.lambda_floor);
+            // Sub-boxes between the roots; roots closer than `CLUSTER_GAP` (relative) share one
+            // (a cluster is counted as a whole: a side between its members would pass closer
+            // to them than the phase of Δ can be tracked).
+            let mut xs = vec![z_left];
+            for w in members.windows(2) {
+                let (a, b) = (w[0].lambda.re, w[1].lambda.re);
+                if b - a > CLUSTER_GAP * a.abs().max(b.abs()) {
+                    xs.push(0.5 * (a + b));
+                }
+            }
+            xs.push(z_right);
+            for &x in &extra {
+                if x > z_left && x < z_right && !members.iter().any(|r| (r.lambda.re - x).abs() <= 1e-6 * x.abs()) {
+                    xs.push(x);
+                }
+            }
+            xs.sort_by(f64::total_cmp);
+            xs.dedup();
+            let boxes = xs.len() - 1;
+            let top = members.iter().map(|r| r.lambda.im.abs()).fold(0.0, f64::max);
+            // (The height scales with the span of the roots, not with the provable floor, which
+            // can lie far below them.)
+            let height = (0.1 * (z_right - z_roots) / (boxes as f64 + 1.0))
+                .max(self.height_bound(z_right))
+                .max(1.25 * top);
+            if std::env::var_os("MSTMM_TRACE").is_some() {
+                eprintln!(
+                    "count: z ∈ [{z_left:e}, {z_right:e}] ± {height:e}, {boxes} boxes, floor {:e}",
+                    self.lambda_floor
+                );
+            }
+            // The count's cost grows with the region against the features it must resolve.
+            let range = z_right.abs().max(lowest.abs()).max(self.omega_scale * self.omega_scale);
+            let bound_height = self.height_bound(z_right);
+            if !(self.lambda_floor >= -MAX_REGION * range && bound_height <= MAX_REGION * range) {
+                return Err(SolveError::RegionTooLarge {
+                    part: self.index,
+                    floor: self.lambda_floor,
+                    height: bound_height,
+                    z_right,
+                });
+            }
+            let before = self.complex_evaluations;
+            let counts = self.count_boxes(&xs, height)?;
+            let evaluations = self.complex_evaluations - before;
+            let in_box = |i: usize, r: &Root| r.lambda.re > xs[i] && r.lambda.re < xs[i + 1];
+            let mut worst = 0.0_f64;
+            let mut bad = Vec::new();
+            for (i, c) in counts.iter().enumerate() {
+                let expected: usize = members.iter().filter(|r| in_box(i, r)).map(|r| r.multiplicity).sum();
+                worst = worst.max((c - c.round()).abs());
+                if c.round() as i64 != expected as i64 {
+                    bad.push((i, c.round() as i64, expected));
+                }
+            }
+            let counted: i64 = counts.iter().map(|c| c.round() as i64).sum();
+            let found = rigid + total(&inc);
+            if std::env::var_os("MSTMM_TRACE").is_some() {
+                eprintln!("refinement {refinement}: boxes {boxes}, bad {bad:?}, evaluations {evaluations}");
+            }
+            if bad.is_empty() && worst < 0.25 {
+                let check = CompletenessCheck {
+                    part: self.index,
+                    z_left,
+                    z_right,
+                    height,
+                    counted,
+                    found,
+                    worst_rounding: worst,
+                    evaluations,
+                };
+                let mut out = Vec::new();
+                if rigid > 0 {
+                    out.push(Root {
+                        rigid_body: true,
+                        ..Root::real(0.0, rigid)
+                    });
+                }
+                for mut r in inc {
+                    if r.is_stable() && r.omega > 0.0 {
+                        // The distance to the nearest other root bounds the slope's step.
+                        let gap = roots
+                            .iter()
+                            .filter(|q| q.lambda != r.lambda)
+                            .map(|q| (q.omega - r.omega).abs())
+                            .fold(r.omega, f64::min);
+                        let noise = self.root_error_with_gap(r.omega, r.multiplicity, gap);
+                        // A member of a cluster keeps the bound of its contour refinement.
+                        r.error = r.error.max(noise);
+                    }
+                    out.push(r);
+                }
+                return Ok((out, check));
+            }
+            if refinement > 6 {
+                let (i, c, e) = bad.first().copied().unwrap_or((0, counted, found));
+                let lo_w = xs[i].max(0.0).sqrt();
+                let hi_w = xs[i + 1].max(0.0).sqrt();
+                let hint = if c > e as i64 {
+                    format!(
+                        " (the contour search found no more in Re ω² ∈ [{:.6e}, {:.6e}], |Im ω²| ≤ {height:.3e}: \
+                         roots closer than the precision of Δ, or Δ without precision there — a model far outside \
+                         a physical range?)",
+                        xs[i],
+                        xs[i + 1]
+                    )
+                } else {
+                    " (the count is below the roots found: Δ without precision here?)".to_string()
+                };
+                return Err(SolveError::Incomplete {
+                    part: self.index,
+                    omega_lo: lo_w,
+                    omega_hi: hi_w,
+                    counted: c,
+                    found: e,
+                    hint,
+                });
+            }
+            // Boxes with more zeros than roots found: the contour-integral eigenvalues of the
+            // matrix there (clusters, roots of any multiplicity, roots off the positive axis).
+            let mut resolved = false;
+            for &(i, c, e) in &bad {
+                if c <= e as i64 {
+                    continue;
+                }
+                let rigid_here = if xs[i] < 0.0 && xs[i + 1] > 0.0 { rigid } else { 0 };
+                let Some(found) = self.contour_roots(xs[i], xs[i + 1], height, c as usize, rigid_here) else {
+                    if std::env::var_os("MSTMM_TRACE").is_some() {
+                        eprintln!("  contour failed in box {i}");
+                    }
+                    // A negative part far wider than its right end: split it geometrically.
+                    let right = xs[i + 1].abs().max(1e-300);
+                    if xs[i] < 0.0 && -xs[i] > 100.0 * right {
+                        let mut p = 0.1 * xs[i];
+                        while -p > 3.0 * right {
+                            extra.push(p * (1.0 + 1.234e-3));
+                            p *= 0.1;
+                        }
+                        resolved = true;
+                    }
+                    continue;
+                };
+                if std::env::var_os("MSTMM_TRACE").is_some() {
+                    eprintln!(
+                        "  contour in box {i} [{:.6e}, {:.6e}]: {:?}",
+                        xs[i],
+                        xs[i + 1],
+                        found.iter().map(|r| (r.lambda, r.multiplicity)).collect::<Vec<_>>()
+                    );
+                }
+                if total(&found) + rigid_here == c as usize {
+                    roots.retain(|r| !in_box(i, r));
+                    roots.extend(found);
+                    resolved = true;
+                }
+            }
+            if !resolved {
+                // Refine every box whose count exceeds the roots found in it on the positive
+                // axis; a round that finds nothing new ends the search (the next count fails
+                // with the same disagreement: finer grids of the positive axis cannot find roots
+                // that the contour did not see).
+                let known = roots.len();
+                for &(i, c, expected) in &bad {
+                    if c <= expected as i64 {
+                        continue;
+                    }
+                    let a = xs[i].max(0.0).sqrt();
+                    let b = xs[i + 1].max(0.0).sqrt();
+                    if b <= 0.0 {
+                        continue;
+                    }
+                    let n = 128 << refinement.min(6);
+                    let grid = if a > 0.0 {
+                        uniform(a, b, n)
+                    } else {
+                        // The box reaching ω = 0: roots far below the part's frequency scale (a
+                        // structure on soft springs) need a geometric grid, down to 10⁻⁹ of `b`.
+                        let mut g = geometric(1e-9 * b, b / n as f64, 4 * n / 16 + 36);
+                        g.extend(uniform(b / n as f64, b, n - 1).into_iter().skip(1));
+                        g
+                    };
+                    let samples = self.scan_grid(&grid, &mut roots)?;
+                    self.dips(&samples, &mut roots)?;
+                }
+                if roots.len() == known && refinement >= 2 {
+                    refinement = 6;
+                }
+            }
+            refinement += 1;
+        }
+    }
+
+    /// A provable bound of `|Im λ|` over the roots with `Re λ ≤ z_right` (`0` where the part
+    /// is self-adjoint: no follower loads).
+    fn height_bound(&self, z_right: f64) -> f64 {
+        1.05 * self.bounds.height(z_right)
+    }
+
+    /// The right edge of the counting box (in `ω²`) and how many of `roots` lie inside.
+    fn right_edge(&mut self, target: crate::Target, rigid: usize, roots: &[Root], hi: f64) -> (f64, usize) {
+        match target {
+            crate::Target::UpTo(w) => {
+                let mut edge = w;
+                // Keep the edge away from a root.
+                if roots.iter().any(|r| (r.omega - w).abs() <= 1e-6 * w) {
+                    edge = w * (1.0 + 1e-5);
+                }
+                let inc = roots.iter().filter(|r| r.lambda.re <= edge * edge).count();
+                (edge * edge, inc)
+            }
+            crate::Target::Lowest(n) => {
+                let mut acc = rigid;
+                let mut k = 0;
+                while k < roots.len() && acc < n {
+                    acc += roots[k].multiplicity;
+                    k += 1;
+                }
+                // A conjugate pair (or roots of one real part) stays on one side of the edge.
+                let same = |a: &Root, b: &Root| {
+                    (b.lambda.re - a.lambda.re).abs() <= 1e-9 * a.lambda.norm().max(b.lambda.norm())
+                };
+                while k > 0 && k < roots.len() && same(&roots[k - 1], &roots[k]) {
+                    k += 1;
+                }
+                let z = match (
+                    k.checked_sub(1).map(|i| roots[i].lambda.re),
+                    roots.get(k).map(|r| r.lambda.re),
+                ) {
+                    (Some(a), Some(b)) => 0.5 * (a + b),
+                    (None, Some(b)) => 0.25 * b,
+                    (Some(a), None) => a + 0.01 * a.abs(),
+                    (None, None) => hi * hi,
+                };
+                (z, k)
+            }
+        }
+    }
+}
+
+/// `n + 1` equally spaced points from `lo` to `hi`.
+fn uniform(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect()
+}
+
+/// `n + 1` geometrically spaced points from `lo` to `hi` (both positive).
+fn geometric(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let r = (hi / lo).ln();
+    (0..=n).map(|i| lo * (r * i as f64 / n as f64).exp()).collect()
+}
+
+fn total(roots: &[Root]) -> usize {
+    roots.iter().map(|r| r.multiplicity).sum()
+}
+
+fn push_root(roots: &mut Vec<Root>, r: Root) {
+    if !roots
+        .iter()
+        .any(|x| (x.omega - r.omega).abs() <= 1e-9 * r.omega.abs().max(1e-300))
+    {
+        roots.push(r);
+    }
+}

@@ -1,0 +1,118 @@
+//! The scan of the positive axis: sign changes of `Δ(ω)` bracketed and refined by Brent, dips
+//! of `|Δ|` zoomed into (close pairs, roots of even multiplicity).
+
+use super::{push_root, uniform, PartSolver, Root};
+use crate::brent::{brent_min, brent_root};
+use crate::det::ScaledDet;
+use crate::error::SolveError;
+
+impl PartSolver {
+    /// Roots with a sign change of `Δ` on a uniform grid of `n` intervals over `[lo, hi]`
+    /// (`lo > 0`), refined by Brent to a relative `1e-13`.
+    /// Then zooms into the dips of `|Δ|` on that grid ([`dips`](Self::dips)).
+    pub(super) fn scan(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
+        let samples = self.scan_grid(&uniform(lo, hi, n), roots)?;
+        self.dips(&samples, roots)
+    }
+
+    /// Roots with a sign change of `Δ` between consecutive points of `grid` (ascending,
+    /// positive), refined by Brent to a relative `1e-13`. Returns the samples of the coarse `Δ`
+    /// at the grid points.
+    pub(super) fn scan_grid(
+        &mut self,
+        grid: &[f64],
+        roots: &mut Vec<Root>,
+    ) -> Result<Vec<(f64, ScaledDet<f64>)>, SolveError> {
+        let (Some(&lo), Some(&hi)) = (grid.first(), grid.last()) else {
+            return Ok(Vec::new());
+        };
+        self.design_for(hi);
+        // Signs, not values: `|Δ_scaled|` of a large stacked matrix can be far below the
+        // smallest f64 (its logarithm is kept), so only an exactly singular LU is a root.
+        let mut samples = Vec::with_capacity(grid.len());
+        let mut xa = lo;
+        let mut da = self.det_coarse_checked(xa)?;
+        samples.push((xa, da));
+        for &xb in &grid[1..] {
+            let db = self.det_coarse_checked(xb)?;
+            samples.push((xb, db));
+            if da.log_abs == f64::NEG_INFINITY {
+                push_root(roots, Root::real(xa, 1));
+            } else if da.phase != db.phase && db.log_abs != f64::NEG_INFINITY {
+                // Refine with the precise Δ; a sign change the precise Δ does not confirm was
+                // rounding noise of the coarse one near a root (the count catches the rest).
+                let (pa, pb) = (self.det(xa), self.det(xb));
+                if pa.phase == pb.phase {
+                    xa = xb;
+                    da = db;
+                    continue;
+                }
+                // Brent on Δ rescaled by its larger end value, so that it does not underflow.
+                let reference = pa.log_abs.max(pb.log_abs);
+                let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
+                let tol = 1e-13 * xb;
+                let (r, _) = brent_root(|w| value(self.det(w)), xa, xb, value(pa), value(pb), tol)?;
+                push_root(roots, Root::real(r, 1));
+            }
+            xa = xb;
+            da = db;
+        }
+        Ok(samples)
+    }
+
+    /// Zooms into the dips of `|Δ|` among `samples` (ascending grid points with their coarse
+    /// `Δ`): a pair of close roots, or a root of even multiplicity, shows as a local minimum of
+    /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 64-interval
+    /// grid of its own (nested, up to six times, down to 1e-10·ω); a dip that still shows no
+    /// sign change is minimised (Brent) and accepted as a root of even multiplicity where `Ū`
+    /// is singular there — its null-space dimension, at least 2, is the multiplicity. (A
+    /// minimum next to a sign change
+    /// is the root found there; anything else the count catches, and the refinement's finer
+    /// grids resolve.)
+    pub(super) fn dips(&mut self, samples: &[(f64, ScaledDet<f64>)], roots: &mut Vec<Root>) -> Result<(), SolveError> {
+        for i in 1..samples.len().saturating_sub(1) {
+            let ((x0, d0), (_, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
+            // Strictly below both neighbours: a flat |Δ| (a massless structure, whose Δ does not
+            // depend on ω) has no dips.
+            if !(d1.log_abs < d0.log_abs && d1.log_abs < d2.log_abs)
+                || d0.phase != d1.phase
+                || d1.phase != d2.phase
+                || d1.log_abs == f64::NEG_INFINITY
+            {
+                continue;
+            }
+            let (mut a, mut b) = (x0, x2);
+            let before = roots.len();
+            // Nested grids until the pair separates or the dip is 1e-10·ω wide.
+            for _ in 0..6 {
+                if b - a <= 1e-10 * b {
+                    break;
+                }
+                let fine = self.scan_grid(&uniform(a, b, 64), roots)?;
+                if roots.len() > before {
+                    break;
+                }
+                // Narrow to the dip of the finer grid.
+                // (`fine` holds the 65 grid points.)
+                let k = (0..fine.len())
+                    .min_by(|&p, &q| fine[p].1.log_abs.total_cmp(&fine[q].1.log_abs))
+                    .unwrap_or(32)
+                    .clamp(1, 63);
+                a = fine[k - 1].0;
+                b = fine[k + 1].0;
+            }
+            // A root already known in the dip's first bracket (it has no sign change on either
+            // side, so it is one of even multiplicity found before): the dip is that root;
+            // minimising again would land elsewhere in its √ε-wide noise plateau and add it twice.
+            if roots.len() > before || roots.iter().any(|r| r.omega >= x0 && r.omega <= x2) {
+                continue;
+            }
+            let (x, _, _) = brent_min(|w| self.det(w).log_abs, a, b, 1e-14 * b);
+            let m = self.nullity(x);
+            if m >= 1 && !roots.iter().any(|r| (r.omega - x).abs() <= 1e-9 * x) {
+                push_root(roots, Root::real(x, m.max(2)));
+            }
+        }
+        Ok(())
+    }
+}
