@@ -127,7 +127,8 @@ impl PartSolver {
     pub fn det_complex(&mut self, z: Complex<f64>) -> ScaledDet<Complex<f64>> {
         self.complex_evaluations += 1;
         // Only the phase is used (the count): the condensed matrix serves up to COARSE_GROWTH.
-        if self.growth_at(z.norm().sqrt()) > COARSE_GROWTH {
+        let limit = COARSE_GROWTH;
+        if self.growth_at(z.norm().sqrt()) > limit {
             let n = self.stacked_complex.size();
             let t = self.stacked_complex.evaluate_triplets(z);
             let mut d = self.sparse_complex.scaled_det(n, t);

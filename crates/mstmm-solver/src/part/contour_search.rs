@@ -19,6 +19,12 @@ impl PartSolver {
     /// own; a group narrower than `10⁻¹⁰·|λ|` is one root of that multiplicity, and every member
     /// keeps as its error the change of the refinement. `None` where the contour failed or did
     /// not see the rigid-body roots.
+    ///
+    /// Where the sub-box's circle sees fewer than the count (a root just outside it spoils the
+    /// quadrature), circles about each root `known` in the sub-box are tried instead (radius
+    /// 0.4 of the distance to the nearest other root, `known` or `outside`, and to the edges):
+    /// the missing copies of a multiple root, or the members of a cluster, lie next to the one
+    /// the scan found.
     pub(super) fn contour_roots(
         &mut self,
         lo: f64,
@@ -26,6 +32,8 @@ impl PartSolver {
         height: f64,
         count: usize,
         rigid: usize,
+        known: &[Complex<f64>],
+        outside: &[f64],
     ) -> Option<Vec<Root>> {
         let a = 0.5 * (hi - lo);
         // First the circle on [lo, hi] (the real roots; a flat ellipse converges slowly for
@@ -44,6 +52,40 @@ impl PartSolver {
                 .collect();
             if vals.len() >= count || b >= a.max(height) {
                 break;
+            }
+        }
+        if vals.len() + rigid < count && !known.is_empty() {
+            let mut local = Vec::new();
+            for (i, &k) in known.iter().enumerate() {
+                let near = known
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, q)| (q - k).norm())
+                    .chain(outside.iter().map(|&o| (o - k.re).abs()))
+                    .chain([k.re - lo, hi - k.re])
+                    .fold(f64::INFINITY, f64::min);
+                let radius = 0.4 * near;
+                if !(radius > 0.0) {
+                    return None;
+                }
+                let found = if k.im.abs() > 2.0 * radius {
+                    self.contour_circle(k, radius, count)?
+                } else {
+                    let circle = Ellipse {
+                        centre: k.re,
+                        a: radius,
+                        b: radius.max(k.im.abs() + radius),
+                    };
+                    self.contour_eigenvalues(&circle, count)?
+                        .into_iter()
+                        .filter(|z| circle.contains(*z, 0.0))
+                        .collect()
+                };
+                local.extend(found);
+            }
+            if local.len() + rigid >= count {
+                vals = local;
             }
         }
         if rigid > 0 {

@@ -64,6 +64,15 @@ impl PartSolver {
     /// upper half of each box is traversed: count = (1/π)·Δarg along `x_{i+1} → x_{i+1} + ih →
     /// x_i + ih → x_i`.
     pub fn count_boxes(&mut self, xs: &[f64], h: f64) -> Result<Vec<f64>, SolveError> {
+        self.count_boxes_near(xs, h, &[])
+    }
+
+    /// [`count_boxes`](Self::count_boxes) with, per breakpoint, the distance `near[i]` to the
+    /// nearest known root (missing entries: none known). A vertical side that passes closer to
+    /// a root than the box is tall starts from geometric steps `near/2, near, 2·near, …` up
+    /// to `h`: next to a root of multiplicity `m` the phase turns by `m·π/2` within a few
+    /// `near` of the axis, which uniform first steps of `h/64` could alias by whole turns.
+    pub fn count_boxes_near(&mut self, xs: &[f64], h: f64, near: &[f64]) -> Result<Vec<f64>, SolveError> {
         let reach = xs.iter().map(|x| x.abs()).fold(0.0_f64, f64::max);
         self.design_for(Complex::new(reach, h).norm().sqrt());
         let c = |re: f64, im: f64| Complex::new(re, im);
@@ -74,8 +83,21 @@ impl PartSolver {
         // top's density (10⁵ points each).
         let step_up = step.max(h / 64.0);
         let mut up = Vec::with_capacity(xs.len());
-        for &x in xs {
-            up.push(self.track(c(x, 0.0), c(x, h), step_up)?);
+        for (i, &x) in xs.iter().enumerate() {
+            let d = near.get(i).copied().unwrap_or(f64::INFINITY);
+            if 2.0 * d >= h {
+                up.push(self.track(c(x, 0.0), c(x, h), step_up)?);
+                continue;
+            }
+            let mut total = 0.0;
+            let (mut y0, mut y1) = (0.0, 0.5 * d);
+            while y0 < h {
+                let y = y1.min(h);
+                total += self.track(c(x, y0), c(x, y), (y - y0) / 4.0)?;
+                y0 = y;
+                y1 = 2.0 * y;
+            }
+            up.push(total);
         }
         let mut counts = Vec::with_capacity(xs.len().saturating_sub(1));
         for i in 0..xs.len() - 1 {

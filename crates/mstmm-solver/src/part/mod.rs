@@ -101,6 +101,7 @@ pub struct PartSolver {
     lambda_floor: f64,
     /// The provable region of the spectrum.
     bounds: SpectrumBounds,
+
     /// Real `Δ` evaluations so far.
     pub real_evaluations: usize,
     /// Complex `Δ` evaluations so far.
@@ -225,6 +226,7 @@ impl PartSolver {
             growth,
             lambda_floor: 1.05 * bounds.floor(),
             bounds,
+
             real_evaluations: 0,
             complex_evaluations: 0,
             omega_scale: scale,
@@ -355,9 +357,18 @@ impl PartSolver {
                 });
             }
             let before = self.complex_evaluations;
-            let counts = self.count_boxes(&xs, height)?;
+            let near: Vec<f64> = xs
+                .iter()
+                .map(|&x| {
+                    members
+                        .iter()
+                        .map(|r| (r.lambda - Complex::new(x, 0.0)).norm())
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .collect();
+            let counts = self.count_boxes_near(&xs, height, &near)?;
             let evaluations = self.complex_evaluations - before;
-            let in_box = |i: usize, r: &Root| r.lambda.re > xs[i] && r.lambda.re < xs[i + 1];
+            let in_box = |i: usize, r: &Root| in_box_of(&xs, i, r);
             let mut worst = 0.0_f64;
             let mut bad = Vec::new();
             for (i, c) in counts.iter().enumerate() {
@@ -438,7 +449,15 @@ impl PartSolver {
                     continue;
                 }
                 let rigid_here = if xs[i] < 0.0 && xs[i + 1] > 0.0 { rigid } else { 0 };
-                let Some(found) = self.contour_roots(xs[i], xs[i + 1], height, c as usize, rigid_here) else {
+                let known: Vec<Complex<f64>> = members
+                    .iter()
+                    .filter(|r| in_box(i, r) && !r.rigid_body)
+                    .map(|r| r.lambda)
+                    .collect();
+                let outside: Vec<f64> = members.iter().filter(|r| !in_box(i, r)).map(|r| r.lambda.re).collect();
+                let Some(found) =
+                    self.contour_roots(xs[i], xs[i + 1], height, c as usize, rigid_here, &known, &outside)
+                else {
                     if std::env::var_os("MSTMM_TRACE").is_some() {
                         eprintln!("  contour failed in box {i}");
                     }
@@ -549,6 +568,11 @@ impl PartSolver {
             }
         }
     }
+}
+
+/// Whether `r` lies in sub-box `i` of the breakpoints `xs` (by its real part).
+fn in_box_of(xs: &[f64], i: usize, r: &Root) -> bool {
+    r.lambda.re > xs[i] && r.lambda.re < xs[i + 1]
 }
 
 /// `n + 1` equally spaced points from `lo` to `hi`.
