@@ -66,7 +66,7 @@ impl PartSolver {
                     .chain([k.re - lo, hi - k.re])
                     .fold(f64::INFINITY, f64::min);
                 let radius = 0.4 * near;
-                if !(radius > 0.0) {
+                if radius.is_nan() || radius <= 0.0 {
                     return None;
                 }
                 let found = if k.im.abs() > 2.0 * radius {
