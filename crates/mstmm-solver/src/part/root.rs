@@ -18,7 +18,7 @@ pub struct Root {
     /// Whether this is the rigid-body root at `ω = 0`.
     pub rigid_body: bool,
     /// Estimated error of `omega` (rad/s) from the rounding noise of `Δ` near the root (see
-    /// [`PartSolver::root_error`]); `0` for rigid-body roots. For an unstable root, the error
+    /// [`PartSolver::root_error`](super::PartSolver::root_error)); `0` for rigid-body roots. For an unstable root, the error
     /// of `|√λ|`.
     pub error: f64,
 }
