@@ -69,9 +69,10 @@ impl PartSolver {
 
     /// [`count_boxes`](Self::count_boxes) with, per breakpoint, the distance `near[i]` to the
     /// nearest known root (missing entries: none known). A vertical side that passes closer to
-    /// a root than the box is tall starts from geometric steps `near/2, near, 2·near, …` up
-    /// to `h`: next to a root of multiplicity `m` the phase turns by `m·π/2` within a few
-    /// `near` of the axis, which uniform first steps of `h/64` could alias by whole turns.
+    /// a root than the box is tall starts from geometric steps `near/2, 2·near, 8·near, …` up
+    /// to `h` (four first samples each): next to a root of multiplicity `m` the phase turns by
+    /// `m·π/2` within a few `near` of the axis, which uniform first steps of `h/64` could alias
+    /// by whole turns; on `[y, 4y]` it turns by at most `m·0.64` rad.
     pub fn count_boxes_near(&mut self, xs: &[f64], h: f64, near: &[f64]) -> Result<Vec<f64>, SolveError> {
         let reach = xs.iter().map(|x| x.abs()).fold(0.0_f64, f64::max);
         self.design_for(Complex::new(reach, h).norm().sqrt());
@@ -95,7 +96,7 @@ impl PartSolver {
                 let y = y1.min(h);
                 total += self.track(c(x, y0), c(x, y), (y - y0) / 4.0)?;
                 y0 = y;
-                y1 = 2.0 * y;
+                y1 = 4.0 * y;
             }
             up.push(total);
         }
