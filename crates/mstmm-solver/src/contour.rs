@@ -47,17 +47,43 @@ impl Ellipse {
     }
 }
 
-/// The eigenvalues found inside a contour.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct ContourEigen {
-    /// `λ` inside the ellipse, each as often as its multiplicity.
-    pub values: Vec<Complex<f64>>,
-    /// Singular values of `B₀` (descending), relative to the largest.
-    pub singular_values: Vec<f64>,
-}
-
 /// Relative singular value below which `B₀` has no rank left (rounding).
 const RANK_TOLERANCE: f64 = 1e-13;
+
+/// Probe columns `ℓ` and moment blocks `K` for a contour expected to hold `expected` roots of an
+/// `n × n` matrix: `K·ℓ ≥ expected + 4` (a margin for roots the count may straddle and for the
+/// rank decision), `ℓ ≤ n`.
+fn block_sizes(n: usize, expected: usize) -> (usize, usize) {
+    let want = expected + 4;
+    let l = want.min(n).max(1);
+    (l, want.div_ceil(l).max(1))
+}
+
+/// The block Hankel matrices `B₀ = [A_{i+j}]`, `B₁ = [A_{i+j+1}]` (`i, j < K`) of the `2K`
+/// moments `a` (each `n × ℓ`).
+fn block_hankel<T: nalgebra::Scalar + Copy>(a: &[DMatrix<T>], zero: T) -> (DMatrix<T>, DMatrix<T>) {
+    let k_blocks = a.len() / 2;
+    let (n, l) = a[0].shape();
+    let mut b0 = DMatrix::from_element(k_blocks * n, k_blocks * l, zero);
+    let mut b1 = b0.clone();
+    for i in 0..k_blocks {
+        for j in 0..k_blocks {
+            b0.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j]);
+            b1.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j + 1]);
+        }
+    }
+    (b0, b1)
+}
+
+/// The indices of the singular values `s` (in any order) kept at the numerical rank, largest
+/// first.
+fn kept_triplets(s: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..s.len()).collect();
+    order.sort_by(|&p, &q| s[q].total_cmp(&s[p]));
+    let sorted: Vec<f64> = order.iter().map(|&i| s[i]).collect();
+    order.truncate(numerical_rank(&sorted));
+    order
+}
 
 /// The numerical rank of `B₀` from its singular values `s` (descending): the position of the
 /// largest drop `s_k/s_{k+1}` among those above [`RANK_TOLERANCE`] (all of them when no drop
@@ -98,25 +124,19 @@ fn probe(n: usize, l: usize, seed: u64) -> DMatrix<f64> {
 /// block); `solve(z, V)` returns `T(z)⁻¹·V` (`None` where `T(z)` is singular: a node on an
 /// eigenvalue); `nodes` is the number of quadrature nodes on the whole ellipse (even).
 ///
-/// Returns `None` when a solve failed or the moments are not finite.
+/// Returns the eigenvalues inside the ellipse, each as often as its multiplicity, or `None`
+/// when a solve failed or the moments are not finite.
 pub(crate) fn eigenvalues_inside(
     mut solve: impl FnMut(Complex<f64>, &DMatrix<f64>) -> Option<DMatrix<Complex<f64>>>,
     n: usize,
     ellipse: &Ellipse,
     expected: usize,
     nodes: usize,
-) -> Option<ContourEigen> {
+) -> Option<Vec<Complex<f64>>> {
     if n == 0 {
-        return Some(ContourEigen {
-            values: Vec::new(),
-            singular_values: Vec::new(),
-        });
+        return Some(Vec::new());
     }
-    // Probe columns ℓ and moment blocks K with K·ℓ ≥ expected + 4 (a margin for roots the
-    // count may straddle and for the rank decision), ℓ ≤ n.
-    let want = expected + 4;
-    let l = want.min(n).max(1);
-    let k_blocks = want.div_ceil(l).max(1);
+    let (l, k_blocks) = block_sizes(n, expected);
     let v = probe(n, l, 0x6d73_746d_6d00 + n as u64);
     let half = (nodes / 2).max(4);
     let rho = ellipse.rho();
@@ -128,12 +148,7 @@ pub(crate) fn eigenvalues_inside(
         let z = Complex::new(ellipse.centre + ellipse.a * c, ellipse.b * s);
         let dz = Complex::new(-ellipse.a * s, ellipse.b * c) / rho;
         let zeta = (z - Complex::new(ellipse.centre, 0.0)) / rho;
-        let Some(x) = solve(z, &v) else {
-            if std::env::var_os("MSTMM_TRACE").is_some() {
-                eprintln!("      solve failed at {z}");
-            }
-            return None;
-        };
+        let x = solve(z, &v)?;
         let mut w = dz;
         for ap in a.iter_mut() {
             for (dst, src) in ap.iter_mut().zip(x.iter()) {
@@ -150,50 +165,24 @@ pub(crate) fn eigenvalues_inside(
         }
     }
     let (rows, cols) = (k_blocks * n, k_blocks * l);
-    let mut b0 = DMatrix::<f64>::zeros(rows, cols);
-    let mut b1 = DMatrix::<f64>::zeros(rows, cols);
-    for i in 0..k_blocks {
-        for j in 0..k_blocks {
-            b0.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j]);
-            b1.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j + 1]);
-        }
-    }
+    let (b0, b1) = block_hankel(&a, 0.0);
     let svd = b0.svd(true, true);
     let (u, w_t) = (svd.u?, svd.v_t?);
-    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-    order.sort_by(|&p, &q| svd.singular_values[q].total_cmp(&svd.singular_values[p]));
-    let smax = order.first().map(|&i| svd.singular_values[i]).unwrap_or(0.0);
-    let singular_values: Vec<f64> = order
-        .iter()
-        .map(|&i| svd.singular_values[i] / smax.max(f64::MIN_POSITIVE))
-        .collect();
-    if smax == 0.0 {
-        return Some(ContourEigen {
-            values: Vec::new(),
-            singular_values,
-        });
+    if svd.singular_values.iter().all(|&v| v == 0.0) {
+        return Some(Vec::new());
     }
-    let sorted: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
-    let kept: Vec<usize> = order[..numerical_rank(&sorted)].to_vec();
+    let kept = kept_triplets(svd.singular_values.as_slice());
     let k = kept.len();
     let uk = DMatrix::from_fn(rows, k, |r, c| u[(r, kept[c])]);
     let wk = DMatrix::from_fn(cols, k, |r, c| w_t[(kept[c], r)] / svd.singular_values[kept[c]]);
     let d = uk.transpose() * b1 * wk;
-    let Some(mu) = eigenvalues_of(&d) else {
-        if std::env::var_os("MSTMM_TRACE").is_some() {
-            eprintln!("      eigenvalues failed, k = {k}: {d}");
-        }
-        return None;
-    };
-    let values = mu
-        .iter()
-        .map(|m| Complex::new(ellipse.centre, 0.0) + m * rho)
-        .filter(|z| ellipse.contains(*z, 0.0))
-        .collect();
-    Some(ContourEigen {
-        values,
-        singular_values,
-    })
+    let mu = eigenvalues_of(&d)?;
+    Some(
+        mu.iter()
+            .map(|m| Complex::new(ellipse.centre, 0.0) + m * rho)
+            .filter(|z| ellipse.contains(*z, 0.0))
+            .collect(),
+    )
 }
 
 /// The eigenvalues of `T` inside the circle `|z − centre| < radius` (any complex centre: a
@@ -211,9 +200,7 @@ pub(crate) fn eigenvalues_in_circle(
     if n == 0 {
         return Some(Vec::new());
     }
-    let want = expected + 4;
-    let l = want.min(n).max(1);
-    let k_blocks = want.div_ceil(l).max(1);
+    let (l, k_blocks) = block_sizes(n, expected);
     let v = probe(n, l, 0x6d73_746d_6d00 + n as u64);
     let nodes = nodes.max(8);
     let zero = Complex::new(0.0, 0.0);
@@ -238,24 +225,14 @@ pub(crate) fn eigenvalues_in_circle(
         }
     }
     let (rows, cols) = (k_blocks * n, k_blocks * l);
-    let mut b0 = DMatrix::from_element(rows, cols, zero);
-    let mut b1 = DMatrix::from_element(rows, cols, zero);
-    for i in 0..k_blocks {
-        for j in 0..k_blocks {
-            b0.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j]);
-            b1.view_mut((i * n, j * l), (n, l)).copy_from(&a[i + j + 1]);
-        }
-    }
+    let (b0, b1) = block_hankel(&a, zero);
     let svd = b0.svd(true, true);
     let (u, w_t) = (svd.u?, svd.v_t?);
     let smax = svd.singular_values.iter().copied().fold(0.0, f64::max);
     if smax == 0.0 {
         return Some(Vec::new());
     }
-    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-    order.sort_by(|&p, &q| svd.singular_values[q].total_cmp(&svd.singular_values[p]));
-    let sorted: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
-    let kept: Vec<usize> = order[..numerical_rank(&sorted)].to_vec();
+    let kept = kept_triplets(svd.singular_values.as_slice());
     let k = kept.len();
     let uk = DMatrix::from_fn(rows, k, |r, c| u[(r, kept[c])]);
     let wk = DMatrix::from_fn(cols, k, |r, c| w_t[(kept[c], r)].conj() / svd.singular_values[kept[c]]);
@@ -320,9 +297,9 @@ mod tests {
             b: 0.3,
         };
         let out = eigenvalues_inside(diag_solver(ls), 7, &e, 4, 64).unwrap();
-        let mut re: Vec<f64> = out.values.iter().map(|z| z.re).collect();
+        let mut re: Vec<f64> = out.iter().map(|z| z.re).collect();
         re.sort_by(f64::total_cmp);
-        assert_eq!(re.len(), 4, "{:?}", out.values);
+        assert_eq!(re.len(), 4, "{:?}", out);
         for (x, y) in re.iter().zip([2.0, 2.0, 2.0, 2.5]) {
             assert!((x - y).abs() < 1e-8, "{re:?}");
         }
@@ -346,10 +323,10 @@ mod tests {
             b: 0.5,
         };
         let out = eigenvalues_inside(solve, 2, &e, 6, 256).unwrap();
-        let mut re: Vec<f64> = out.values.iter().map(|z| z.re).collect();
+        let mut re: Vec<f64> = out.iter().map(|z| z.re).collect();
         re.sort_by(f64::total_cmp);
         let expect = [0.5 * PI, PI, PI, 1.5 * PI, 2.0 * PI, 2.0 * PI];
-        assert_eq!(re.len(), 6, "{:?}", out.values);
+        assert_eq!(re.len(), 6, "{:?}", out);
         for (x, y) in re.iter().zip(expect) {
             assert!((x - y).abs() < 1e-6, "{re:?}");
         }
@@ -400,8 +377,8 @@ mod tests {
             b: 3.0,
         };
         let out = eigenvalues_inside(solve, 2, &e, 2, 64).unwrap();
-        assert_eq!(out.values.len(), 2);
-        for z in &out.values {
+        assert_eq!(out.len(), 2);
+        for z in &out {
             assert!((z.re - 1.0).abs() < 1e-10 && (z.im.abs() - 2.0).abs() < 1e-10, "{z}");
         }
     }

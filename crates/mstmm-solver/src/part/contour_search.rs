@@ -246,22 +246,7 @@ impl PartSolver {
         let centre = Complex::new(ellipse.centre, 0.0);
         let nodes = 96;
         self.with_contour_solver(reach, centre, |solve, n| {
-            let out = contour::eigenvalues_inside(solve, n, ellipse, expected, nodes);
-            if std::env::var_os("MSTMM_TRACE").is_some() {
-                match &out {
-                    Some(o) => eprintln!(
-                        "    ellipse {ellipse:?} n {n}: {:?}; σ {:?}",
-                        o.values,
-                        o.singular_values
-                            .iter()
-                            .take(expected + 6)
-                            .map(|s| format!("{s:.1e}"))
-                            .collect::<Vec<_>>()
-                    ),
-                    None => eprintln!("    ellipse {ellipse:?} n {n}: failed"),
-                }
-            }
-            out.map(|o| o.values)
+            contour::eigenvalues_inside(solve, n, ellipse, expected, nodes)
         })
     }
 

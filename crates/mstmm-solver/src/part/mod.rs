@@ -339,12 +339,6 @@ impl PartSolver {
             let height = (0.1 * (z_right - z_roots) / (boxes as f64 + 1.0))
                 .max(self.height_bound(z_right))
                 .max(1.25 * top);
-            if std::env::var_os("MSTMM_TRACE").is_some() {
-                eprintln!(
-                    "count: z ∈ [{z_left:e}, {z_right:e}] ± {height:e}, {boxes} boxes, floor {:e}",
-                    self.lambda_floor
-                );
-            }
             // The count's cost grows with the region against the features it must resolve.
             let range = z_right.abs().max(lowest.abs()).max(self.omega_scale * self.omega_scale);
             let bound_height = self.height_bound(z_right);
@@ -380,9 +374,6 @@ impl PartSolver {
             }
             let counted: i64 = counts.iter().map(|c| c.round() as i64).sum();
             let found = rigid + total(&inc);
-            if std::env::var_os("MSTMM_TRACE").is_some() {
-                eprintln!("refinement {refinement}: boxes {boxes}, bad {bad:?}, evaluations {evaluations}");
-            }
             if bad.is_empty() && worst < 0.25 {
                 let check = CompletenessCheck {
                     part: self.index,
@@ -458,9 +449,6 @@ impl PartSolver {
                 let Some(found) =
                     self.contour_roots(xs[i], xs[i + 1], height, c as usize, rigid_here, &known, &outside)
                 else {
-                    if std::env::var_os("MSTMM_TRACE").is_some() {
-                        eprintln!("  contour failed in box {i}");
-                    }
                     // A negative part far wider than its right end: split it geometrically.
                     let right = xs[i + 1].abs().max(1e-300);
                     if xs[i] < 0.0 && -xs[i] > 100.0 * right {
@@ -473,14 +461,6 @@ impl PartSolver {
                     }
                     continue;
                 };
-                if std::env::var_os("MSTMM_TRACE").is_some() {
-                    eprintln!(
-                        "  contour in box {i} [{:.6e}, {:.6e}]: {:?}",
-                        xs[i],
-                        xs[i + 1],
-                        found.iter().map(|r| (r.lambda, r.multiplicity)).collect::<Vec<_>>()
-                    );
-                }
                 if total(&found) + rigid_here == c as usize {
                     roots.retain(|r| !in_box(i, r));
                     roots.extend(found);
