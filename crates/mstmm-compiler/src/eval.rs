@@ -7,7 +7,7 @@
 //! evaluation allocates nothing.
 
 use crate::symbolic::{PartEquations, RowKind, Selector};
-use mstmm_elements::{BeamSegment, Direction, Scalar};
+use mstmm_elements::{BeamSegment, Direction, FollowerForce, Scalar};
 use mstmm_topology::{BoundaryKind, ComponentKind, Part, Upstream, CUT_C};
 use nalgebra::{DMatrix, Matrix4};
 
@@ -28,6 +28,8 @@ pub(crate) enum Elem {
     Piece {
         segments: Vec<BeamSegment>,
         direction: Direction,
+        /// The follower force at the piece's `x0` end (the thrust of its beam, inertial model).
+        follower: Option<FollowerForce>,
     },
     Point {
         element: mstmm_elements::PointElement,
@@ -236,7 +238,7 @@ pub(crate) fn build_elements<T: Scalar>(part: &Part) -> Elements<T> {
     let mut elems = Vec::new();
     let mut elem_slot = Vec::new();
     let real = |m: &Matrix4<f64>| m.map(T::from_real);
-    for comp in &part.components {
+    for (c, comp) in part.components.iter().enumerate() {
         let mut slots = Vec::new();
         match &comp.kind {
             ComponentKind::Piece {
@@ -249,6 +251,7 @@ pub(crate) fn build_elements<T: Scalar>(part: &Part) -> Elements<T> {
                     Elem::Piece {
                         segments: segments.clone(),
                         direction: *direction,
+                        follower: follower_of(part, c),
                     },
                 ));
             }
@@ -281,14 +284,28 @@ pub(crate) fn build_elements<T: Scalar>(part: &Part) -> Elements<T> {
     (elems, elem_slot, mats)
 }
 
+/// The follower force at the `x0` end of piece `c` of `part`, if any.
+pub(crate) fn follower_of(part: &Part, c: usize) -> Option<FollowerForce> {
+    part.follower_at(c)
+        .map(|f| FollowerForce::new(f.thrust).expect("the thrust of a valid model is finite"))
+}
+
 /// Recomputes the ω-dependent element matrices in `mats`.
 pub(crate) fn update_elements<T: Scalar>(elems: &[(usize, Elem)], mats: &mut [Matrix4<T>], omega_sq: T) {
     for (slot, e) in elems {
         match e {
-            Elem::Piece { segments, direction } => {
+            Elem::Piece {
+                segments,
+                direction,
+                follower,
+            } => {
                 let mut m = Matrix4::identity();
                 match direction {
                     Direction::Along => {
+                        // The follower acts at x0, where the transfer enters the piece.
+                        if let Some(f) = follower {
+                            m = f.transfer(*direction);
+                        }
                         for s in segments {
                             m = s.transfer(omega_sq) * m;
                         }
@@ -296,6 +313,9 @@ pub(crate) fn update_elements<T: Scalar>(elems: &[(usize, Elem)], mats: &mut [Ma
                     Direction::Against => {
                         for s in segments.iter().rev() {
                             m = s.reverse_transfer(omega_sq) * m;
+                        }
+                        if let Some(f) = follower {
+                            m = f.transfer::<T>(*direction) * m;
                         }
                     }
                 }

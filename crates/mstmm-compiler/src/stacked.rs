@@ -20,9 +20,9 @@
 //! determinant and the null vectors keep full precision where the condensed products
 //! (entries like `cosh Σβl` of a whole transfer path) have lost it.
 
-use crate::eval::{build_elements, update_elements, Elem};
+use crate::eval::{build_elements, follower_of, update_elements, Elem};
 use crate::symbolic::{PartEquations, RowKind};
-use mstmm_elements::{BeamSegment, Direction, Scalar};
+use mstmm_elements::{BeamSegment, Direction, FollowerForce, Scalar};
 use mstmm_topology::{ComponentKind, Part, Upstream};
 use nalgebra::{DMatrix, Matrix4};
 
@@ -35,9 +35,19 @@ pub const SUB_PIECE_GROWTH: f64 = 2.0;
 /// matrix growing without bound at absurd design frequencies.
 pub const MAX_SUB_PIECES: usize = 160;
 
-/// A sub-piece: its segment parts with signed lengths in transfer order, and the `x` of its
-/// output end.
-type SubPiece = (Vec<(BeamSegment, f64)>, f64);
+/// What a sub-piece transfers over.
+#[derive(Debug, Clone)]
+enum SubElem {
+    /// Segment parts with signed lengths, in transfer order (each in its segment's state).
+    Parts(Vec<(BeamSegment, f64)>),
+    /// The follower force at the piece's `x0` end, crossed in the piece's direction: a
+    /// zero-length sub-piece of its own, so that the node at `x0` holds the state after it
+    /// (inside the piece) and the piece's end state the one before it.
+    Follower(FollowerForce, Direction),
+}
+
+/// A sub-piece and the `x` of its output end.
+type SubPiece = (SubElem, f64);
 
 /// Where a state lives.
 #[derive(Debug, Clone)]
@@ -80,8 +90,8 @@ pub struct PieceNode {
 #[derive(Debug, Clone)]
 pub struct StackedEvaluator<T: Scalar> {
     points: Vec<(usize, Elem)>,
-    /// Sub-pieces: arena slot and the segment parts (signed lengths, in transfer order).
-    subs: Vec<(usize, Vec<(BeamSegment, f64)>)>,
+    /// Sub-pieces: arena slot and what they transfer over.
+    subs: Vec<(usize, SubElem)>,
     mats: Vec<Matrix4<T>>,
     blocks: Vec<BlockRow>,
     /// Per component and input: where the input state lives (for the G and S picks).
@@ -147,7 +157,7 @@ impl<T: Scalar> StackedEvaluator<T> {
             } = &comp.kind
             {
                 // Along the axis first: (parts, x at the sub-piece's far end).
-                let mut list: Vec<SubPiece> = Vec::new();
+                let mut list: Vec<(Vec<(BeamSegment, f64)>, f64)> = Vec::new();
                 let mut cur: Vec<(BeamSegment, f64)> = Vec::new();
                 let (mut g, mut x) = (0.0, *x0);
                 let tol = 1e-9 * (x1 - x0);
@@ -173,19 +183,30 @@ impl<T: Scalar> StackedEvaluator<T> {
                 if !cur.is_empty() {
                     list.push((cur, *x1));
                 }
-                if *direction == Direction::Against {
+                let follower = follower_of(part, c);
+                let subs: Vec<SubPiece> = if *direction == Direction::Against {
                     // From x1 back to x0: reverse order, negative lengths; each sub-piece's output
-                    // end is its smaller x.
+                    // end is its smaller x. The follower at x0 comes last.
                     let mut rev = Vec::new();
                     let mut x = *x1;
                     for (parts, _) in list.iter().rev() {
                         let len: f64 = parts.iter().map(|p| p.1).sum();
                         x -= len;
-                        rev.push((parts.iter().rev().map(|&(s, l)| (s, -l)).collect(), x));
+                        rev.push((SubElem::Parts(parts.iter().rev().map(|&(s, l)| (s, -l)).collect()), x));
                     }
-                    list = rev;
-                }
-                piece_subs[c] = list;
+                    if let Some(f) = follower {
+                        rev.push((SubElem::Follower(f, *direction), *x0));
+                    }
+                    rev
+                } else {
+                    // The follower at x0 comes first.
+                    follower
+                        .map(|f| (SubElem::Follower(f, *direction), *x0))
+                        .into_iter()
+                        .chain(list.into_iter().map(|(parts, x)| (SubElem::Parts(parts), x)))
+                        .collect()
+                };
+                piece_subs[c] = subs;
             }
         }
         // Columns: per component in pre-order, its output (non-root), then its piece nodes from
@@ -396,12 +417,17 @@ impl<T: Scalar> StackedEvaluator<T> {
     /// Computes the element matrices at `ω²` (points and sub-pieces).
     fn update(&mut self, omega_sq: T) {
         update_elements(&self.points, &mut self.mats, omega_sq);
-        for (slot, parts) in &self.subs {
-            let mut m = Matrix4::identity();
-            for (s, l) in parts {
-                m = s.transfer_over(*l, omega_sq) * m;
-            }
-            self.mats[*slot] = m;
+        for (slot, sub) in &self.subs {
+            self.mats[*slot] = match sub {
+                SubElem::Parts(parts) => {
+                    let mut m = Matrix4::identity();
+                    for (s, l) in parts {
+                        m = s.transfer_over(*l, omega_sq) * m;
+                    }
+                    m
+                }
+                SubElem::Follower(f, direction) => f.transfer(*direction),
+            };
         }
     }
 

@@ -1,7 +1,7 @@
 //! Symbolic block rows of `U_all` (the seed's Eqs. 7–12) and their text and LaTeX dumps.
 
 use crate::error::CompileError;
-use mstmm_elements::{Block, Port};
+use mstmm_elements::{Block, Port, ShearEntry};
 use mstmm_topology::{Analysis, BoundaryKind, ComponentKind, Downstream, Part, Upstream};
 use std::fmt::Write;
 
@@ -375,6 +375,55 @@ impl Names<'_> {
     }
 }
 
+/// Which state vector the blocks of `part` use (per group of beam pieces: `Q` under the seed's
+/// axial model, `V` otherwise), and the follower forces inside pieces.
+pub fn state_lines(part: &Part) -> Vec<String> {
+    let mut groups: Vec<(ShearEntry, Vec<&str>)> = Vec::new();
+    for c in &part.components {
+        if let ComponentKind::Piece { segments, .. } = &c.kind {
+            let e = segments.first().map_or(ShearEntry::Q, |s| s.shear_entry());
+            match groups.iter_mut().find(|g| g.0 == e) {
+                Some(g) => g.1.push(&c.label),
+                None => groups.push((e, vec![&c.label])),
+            }
+        }
+    }
+    let meaning = |e: ShearEntry| match e {
+        ShearEntry::Q => "Q = EI·Y''' continuous: the seed's axial model",
+        ShearEntry::V => "V = EI·Y''' − S·Y' continuous: axial model inertial or dead",
+    };
+    let mut lines: Vec<String> = if groups.len() == 1 {
+        let e = groups[0].0;
+        vec![format!(
+            "beam states: Z = [Y, Θ, M, {}] on every beam piece ({})",
+            e.name(),
+            meaning(e)
+        )]
+    } else {
+        groups
+            .iter()
+            .map(|(e, labels)| {
+                format!(
+                    "beam states: Z = [Y, Θ, M, {}] on {} ({})",
+                    e.name(),
+                    labels.join(", "),
+                    meaning(*e)
+                )
+            })
+            .collect()
+    };
+    for f in &part.followers {
+        lines.push(format!(
+            "follower thrust T = {} N at x = {} of {}: U_{} includes F = I + T·e4·e2^T there",
+            f.thrust,
+            mstmm_topology::fmt_x(f.x),
+            part.components[f.component].label,
+            part.components[f.component].label
+        ));
+    }
+    lines
+}
+
 /// Writes the dump of one part's equations.
 pub fn dump_part(part: &Part, eq: &PartEquations, flavour: Flavour) -> String {
     let n = Names { part, flavour };
@@ -399,6 +448,10 @@ pub fn dump_part(part: &Part, eq: &PartEquations, flavour: Flavour) -> String {
     columns.push(0);
     let zs: Vec<String> = columns.iter().map(|&b| n.z(b)).collect();
     let _ = writeln!(out, "{open}{}_{{all}}{eqsign}[{}]^T{close}", n.bold("Z"), zs.join(", "));
+    let comment = if flavour == Flavour::Latex { "% " } else { "# " };
+    for line in state_lines(part) {
+        let _ = writeln!(out, "{comment}{line}");
+    }
     for row in &eq.rows {
         let title = match row.kind {
             RowKind::Transfer => "transfer equations (T), Eq. (7)".to_string(),

@@ -5,6 +5,34 @@ use crate::scalar::Scalar;
 use crate::state::{BeamState, Direction};
 use nalgebra::Matrix4;
 
+/// Which transverse force the fourth entry of a beam state `[Y, Θ, M, ·]` is.
+///
+/// Within a segment of constant axial force `S` the two are related by `V = Q − S·Θ`, so the
+/// transfer matrix of the `V` state is `P(S)·U_Q·P(S)⁻¹` with `P(S)` the identity except
+/// `P[3][1] = −S` (`docs/theory.md`, Sect. 6). What differs is what is *continuous* where two
+/// elements meet: chaining `Q`-state segments keeps `Q` continuous, chaining `V`-state
+/// segments keeps `V` continuous (`P(S_k)⁻¹·P(S_{k−1})` at each interface).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ShearEntry {
+    /// `Q = EI·Y'''` (the seed's Eq. 2 state): continuous across segment interfaces, so a step
+    /// `ΔS` of the axial force acts as a follower point force `ΔS·Θ` there.
+    #[default]
+    Q,
+    /// `V = EI·Y''' − S·Y'`, the transverse component of the section force in the deformed
+    /// configuration: continuous across segment interfaces (the axial forces are dead loads).
+    V,
+}
+
+impl ShearEntry {
+    /// `"Q"` or `"V"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShearEntry::Q => "Q",
+            ShearEntry::V => "V",
+        }
+    }
+}
+
 /// A beam segment with constant properties.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BeamSegment {
@@ -12,6 +40,7 @@ pub struct BeamSegment {
     ei: f64,
     mass_per_length: f64,
     axial_force: f64,
+    shear: ShearEntry,
 }
 
 impl BeamSegment {
@@ -28,7 +57,19 @@ impl BeamSegment {
             ei: positive(E, "EI", ei)?,
             mass_per_length: non_negative(E, "mass_per_length", mass_per_length)?,
             axial_force: finite(E, "axial_force", axial_force)?,
+            shear: ShearEntry::Q,
         })
+    }
+
+    /// The same segment with its state's fourth entry `shear` (`Q` by default): every transfer
+    /// matrix and the system matrix of the segment then act on `[Y, Θ, M, shear]`.
+    pub fn with_shear_entry(&self, shear: ShearEntry) -> Self {
+        Self { shear, ..*self }
+    }
+
+    /// The fourth entry of the state this segment's matrices act on.
+    pub fn shear_entry(&self) -> ShearEntry {
+        self.shear
     }
 
     /// Length `l` in m.
@@ -50,17 +91,22 @@ impl BeamSegment {
     /// The same segment with another length (used where an attachment point splits it; both
     /// pieces keep the segment's axial force).
     pub fn with_length(&self, length: f64) -> Result<Self, ElementError> {
-        Self::new(length, self.ei, self.mass_per_length, self.axial_force)
+        Ok(Self::new(length, self.ei, self.mass_per_length, self.axial_force)?.with_shear_entry(self.shear))
     }
     /// The same segment with another axial force.
     pub fn with_axial_force(&self, axial_force: f64) -> Result<Self, ElementError> {
-        Self::new(self.length, self.ei, self.mass_per_length, axial_force)
+        Ok(Self::new(self.length, self.ei, self.mass_per_length, axial_force)?.with_shear_entry(self.shear))
     }
 
-    /// The system matrix `A` of `Z' = A·Z` at `ω²` (THEORY-NOTES):
-    /// `A = [[0,1,0,0],[0,0,1/EI,0],[0,0,0,1],[m̄ω²,0,S/EI,0]]`.
+    /// The system matrix `A` of `Z' = A·Z` at `ω²` (THEORY-NOTES): in the `Q` state
+    /// `A = [[0,1,0,0],[0,0,1/EI,0],[0,0,0,1],[m̄ω²,0,S/EI,0]]`, in the `V` state
+    /// `P·A·P⁻¹ = [[0,1,0,0],[0,0,1/EI,0],[0,S,0,1],[m̄ω²,0,0,0]]` (`M' = V + S·Θ`, `V' = m̄ω²Y`).
     pub fn system_matrix<T: Scalar>(&self, omega_sq: T) -> Matrix4<T> {
-        system_matrix(self.ei, self.mass_per_length, self.axial_force, omega_sq)
+        let a = system_matrix(self.ei, self.mass_per_length, self.axial_force, omega_sq);
+        match self.shear {
+            ShearEntry::Q => a,
+            ShearEntry::V => to_v_state(a, self.axial_force),
+        }
     }
 
     /// Transfer matrix from the segment's start to its end, `U = exp(A·l)` (the seed's Eq. 3).
@@ -81,13 +127,39 @@ impl BeamSegment {
     /// Transfer matrix over a signed distance `dx` inside the segment (any `dx`, also
     /// negative or zero): `exp(A·dx)`. Used to sample mode shapes.
     pub fn transfer_over<T: Scalar>(&self, dx: f64, omega_sq: T) -> Matrix4<T> {
-        beam_transfer(self.ei, self.mass_per_length, self.axial_force, dx, omega_sq)
+        let u = beam_transfer(self.ei, self.mass_per_length, self.axial_force, dx, omega_sq);
+        match self.shear {
+            ShearEntry::Q => u,
+            ShearEntry::V => to_v_state(u, self.axial_force),
+        }
     }
 
     /// Applies [`transfer`](Self::transfer) to a beam state at real `ω`.
     pub fn transfer_state(&self, omega: f64, state: &BeamState) -> BeamState {
         BeamState(self.transfer(omega * omega) * state.0)
     }
+}
+
+/// `P(S)·X·P(S)⁻¹` with `P(S)` the identity except `P[3][1] = −S`: a matrix `X` acting on
+/// the `Q` state `[Y, Θ, M, Q]` (a transfer matrix or the system matrix of a segment with
+/// axial force `S`) turned into the same map on the `V` state `[Y, Θ, M, V]`, `V = Q − S·Θ`.
+///
+/// Two exact row/column operations: column `Θ` gains `S`·column `Q` (`X·P⁻¹`), then row `V`
+/// loses `S`·row `Θ` (`P·…`). No inverse is formed and the closed form of `X` is kept.
+pub fn to_v_state<T: Scalar>(x: Matrix4<T>, axial_force: f64) -> Matrix4<T> {
+    if axial_force == 0.0 {
+        return x;
+    }
+    let s = T::from_real(axial_force);
+    let mut y = x;
+    for i in 0..4 {
+        y[(i, 1)] += s * x[(i, 3)];
+    }
+    for j in 0..4 {
+        let t = y[(1, j)];
+        y[(3, j)] -= s * t;
+    }
+    y
 }
 
 /// `A` of `Z' = A·Z` for a segment with `EI`, `m̄`, `S` at `ω²`.

@@ -6,8 +6,11 @@
 //! - [`BeamSegment`]: Euler–Bernoulli beam with constant axial force, `U = exp(A·l)` in closed
 //!   form (the seed's Eq. 3, without the ill-conditioned `B(0)⁻¹`), and its reverse transfer.
 //! - [`thrust_axial_forces`]: per-segment axial force from a thrust at the rear end (Eq. 6).
+//!   The state's fourth entry is `Q = EI·Y'''` (the seed's) or `V = EI·Y''' − S·Y'`
+//!   ([`ShearEntry`], [`to_v_state`]).
 //! - [`TranslationalSpring`]: `U = [[1, −1/K], [0, 1]]` (Eq. 5); [`PointElement`]: spring and
-//!   rotational spring to ground, lumped mass with rotary inertia.
+//!   rotational spring to ground, lumped mass with rotary inertia; [`FollowerForce`]: a thrust
+//!   along the beam's tangent (`V⁺ = V⁻ + T·Θ`).
 //! - [`DummyBody`]: the massless junction with its transfer `U_{j,Ik}`, geometric `H_{j,Ik}` and
 //!   supplementary `E_{j,Ik}` blocks.
 //!
@@ -48,11 +51,11 @@ mod spring;
 pub mod state;
 mod thrust;
 
-pub use beam::{beam_transfer, system_matrix, BeamSegment};
+pub use beam::{beam_transfer, system_matrix, to_v_state, BeamSegment, ShearEntry};
 pub use body::{Block, DummyBody, GeometricEquation, Port, Side, SupplementaryEquation};
 pub use error::ElementError;
 pub use scalar::Scalar;
-pub use spring::{PointElement, TranslationalSpring};
+pub use spring::{FollowerForce, PointElement, TranslationalSpring};
 pub use state::{BeamState, Direction, SpringState};
 pub use thrust::thrust_axial_forces;
 

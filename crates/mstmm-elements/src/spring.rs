@@ -106,3 +106,35 @@ impl PointElement {
         u
     }
 }
+
+/// A follower point force: the thrust `T` (N, compressive, pushing towards `+x`) applied at a
+/// beam point along the beam's tangent there (an engine fixed to the structure).
+///
+/// Its transverse component `T·Θ` is a point force on the beam, so in the `V` state
+/// (`docs/theory.md`, Sect. 6) `V⁺ = V⁻ + T·Θ`: along the axis the transfer matrix is
+/// `I + T·e₄e₂ᵀ`, against it the inverse `I − T·e₄e₂ᵀ`. At a free start with `V = 0` before
+/// it this gives `V(0⁺) = T·Θ(0)`, i.e. `EI·Y'''(0) = 0` where the axial force is `−T`: the
+/// end condition of a follower-loaded free end (Beck, Beal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FollowerForce {
+    thrust: f64,
+}
+
+impl FollowerForce {
+    /// A follower force of `thrust` `T` (N, compressive positive). Errors if `T` is not finite.
+    pub fn new(thrust: f64) -> Result<Self, ElementError> {
+        Ok(Self {
+            thrust: crate::error::finite("follower force", "thrust", thrust)?,
+        })
+    }
+    /// The thrust `T`, N.
+    pub fn thrust(&self) -> f64 {
+        self.thrust
+    }
+    /// Transfer matrix in `direction` on the `V` state: `I ± T·e₄e₂ᵀ`.
+    pub fn transfer<T: Scalar>(&self, direction: Direction) -> Matrix4<T> {
+        let mut u = Matrix4::identity();
+        u[(3, 1)] = T::from_real(self.thrust * direction.sign());
+        u
+    }
+}

@@ -264,6 +264,25 @@ pub struct Cut {
 /// The cut relation matrix `C = diag(1, −1)` (the seed's Eq. 11b).
 pub const CUT_C: [f64; 2] = [1.0, -1.0];
 
+/// A follower point force (the thrust of a beam under the inertial axial model): it acts at the
+/// `x0` end of piece `component`, the beam's first piece, between that piece and whatever lies
+/// before it at its start (the start boundary, point elements, a body), in the piece's transfer.
+///
+/// It is carried by the piece and not by a component of its own so that every component kind,
+/// and the tree, stay those of the seed; the compiler applies
+/// [`FollowerForce`](mstmm_elements::FollowerForce) at the piece's `x0` end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Follower {
+    /// The piece (component index) at whose `x0` end the force acts.
+    pub component: usize,
+    /// Beam index.
+    pub beam: usize,
+    /// Position (the piece's `x0`), m.
+    pub x: f64,
+    /// The thrust `T`, N, compressive positive.
+    pub thrust: f64,
+}
+
 /// One connected part of the model, opened into a tree.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Part {
@@ -279,9 +298,16 @@ pub struct Part {
     pub bodies: Vec<usize>,
     /// Number of independent loops (`E − V + 1` of the part's graph).
     pub loops: usize,
+    /// The follower forces of the part's beams (inertial axial model with thrust), by beam.
+    pub followers: Vec<Follower>,
 }
 
 impl Part {
+    /// The follower force acting at the `x0` end of piece `component`, if any.
+    pub fn follower_at(&self, component: usize) -> Option<&Follower> {
+        self.followers.iter().find(|f| f.component == component)
+    }
+
     /// The root boundary.
     pub fn root(&self) -> &Boundary {
         &self.boundaries[0]
@@ -1116,6 +1142,29 @@ fn orient(
     if let Numbering::Labels(_) = options.numbering {
         bodies.sort_by(|&a, &b| label_order(&components[a].label, &components[b].label));
     }
+    // The follower force of each beam under thrust (inertial model) at its first piece.
+    let mut followers = Vec::new();
+    for &b in &beams {
+        let Some(thrust) = model.beams[b].follower_thrust() else {
+            continue;
+        };
+        let first = components
+            .iter()
+            .enumerate()
+            .filter_map(|(c, comp)| match comp.kind {
+                ComponentKind::Piece { beam, x0, .. } if beam == b => Some((c, x0)),
+                _ => None,
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((component, x)) = first {
+            followers.push(Follower {
+                component,
+                beam: b,
+                x,
+                thrust,
+            });
+        }
+    }
     Ok(Part {
         beams,
         components,
@@ -1123,6 +1172,7 @@ fn orient(
         cuts,
         bodies,
         loops,
+        followers,
     })
 }
 

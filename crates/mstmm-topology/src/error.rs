@@ -29,6 +29,14 @@ pub enum TopologyError {
         /// Kind of the second item.
         second: &'static str,
     },
+    /// An `axial_model` that is not `inertial`, `seed` or `dead`.
+    #[error("{item}: `axial_model` must be `inertial`, `seed` or `dead`, got `{value}`")]
+    InvalidAxialModel {
+        /// `model` (the top level) or the beam, e.g. "beam `core`".
+        item: String,
+        /// The value given.
+        value: String,
+    },
     /// A beam has no segment.
     #[error("beam `{beam}` has no segments")]
     EmptySegments {

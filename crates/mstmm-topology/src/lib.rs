@@ -39,9 +39,9 @@ mod seed;
 
 pub use analysis::{
     analyse, fmt_x, Analysis, AnalysisOptions, Boundary, BoundaryKind, Component, ComponentKey, ComponentKind, Cut,
-    Downstream, InputOrder, Numbering, Part, PortRef, Upstream, CUT_C,
+    Downstream, Follower, InputOrder, Numbering, Part, PortRef, Upstream, CUT_C,
 };
 pub use dump::{PartSummary, TopologySummary};
 pub use error::TopologyError;
-pub use model::{BeamEnd, BoundaryCondition, CutRef, EndRef, Model, SpringEnd, ValidModel};
+pub use model::{AxialModel, BeamEnd, BoundaryCondition, CutRef, EndRef, Model, SpringEnd, ValidModel};
 pub use seed::seed_booster_options;

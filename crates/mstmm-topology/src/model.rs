@@ -1,7 +1,7 @@
 //! Model file format v1 (JSON) and its validation. See `docs/model-format.md`.
 
 use crate::error::TopologyError;
-use mstmm_elements::{thrust_axial_forces, BeamSegment, PointElement, TranslationalSpring};
+use mstmm_elements::{thrust_axial_forces, BeamSegment, PointElement, ShearEntry, TranslationalSpring};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
@@ -40,6 +40,51 @@ impl BoundaryCondition {
     }
 }
 
+/// How the axial loads of a beam act on its bending (`docs/theory.md`, Sect. 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum AxialModel {
+    /// The physics of an accelerating vehicle: the inertial axial load is a dead load on every
+    /// element, so the transverse force `V = EI·Y''' − S·Y'` is continuous at every interface;
+    /// the thrust at the beam's start (`thrust: T`) is a follower point force there (the engine
+    /// is fixed to the structure), with the applied `T`. Explicit `axial_force`s are dead loads.
+    #[default]
+    Inertial,
+    /// The seed's convention: `Q = EI·Y'''` continuous everywhere (the state of its Eq. 3), so
+    /// every step of the axial force acts as a follower point force.
+    Seed,
+    /// Every load dead, the thrust included (`V` continuous, `V = 0` at a free end): the
+    /// convention of FE codes. A free vehicle under thrust then diverges in rotation (a root at
+    /// `ω² < 0`).
+    Dead,
+}
+
+impl AxialModel {
+    /// Every model, in the order of the format's documentation.
+    pub const ALL: [AxialModel; 3] = [AxialModel::Inertial, AxialModel::Seed, AxialModel::Dead];
+
+    /// The name in the model format: `"inertial"`, `"seed"` or `"dead"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AxialModel::Inertial => "inertial",
+            AxialModel::Seed => "seed",
+            AxialModel::Dead => "dead",
+        }
+    }
+
+    /// The model called `name` (exactly as in the format), if any.
+    pub fn parse(name: &str) -> Option<AxialModel> {
+        AxialModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The fourth entry of the beam states under this model: `Q` for the seed's, `V` otherwise.
+    pub fn shear_entry(self) -> ShearEntry {
+        match self {
+            AxialModel::Seed => ShearEntry::Q,
+            AxialModel::Inertial | AxialModel::Dead => ShearEntry::V,
+        }
+    }
+}
+
 /// A model as read from a file: beams and springs (format v1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -61,6 +106,11 @@ pub struct Model {
     /// Overrides of the analysis defaults (root, cuts).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis: Option<AnalysisSpec>,
+    /// The axial-load model of every beam without its own (`"inertial"`, `"seed"` or
+    /// `"dead"`; default `"inertial"`, see [`AxialModel`]). Kept as text so that a bad value is
+    /// reported against the item that gives it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_model: Option<String>,
 }
 
 /// One beam: its end conditions and property segments from its start.
@@ -79,6 +129,9 @@ pub struct BeamSpec {
     /// seed's Eq. (6). Not allowed together with a segment's `axial_force`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust: Option<f64>,
+    /// This beam's axial-load model, overriding the model's (see [`AxialModel`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_model: Option<String>,
 }
 
 /// A segment with constant properties.
@@ -241,13 +294,27 @@ pub struct Beam {
     pub start: BoundaryCondition,
     /// Condition at `x = L`.
     pub end: BoundaryCondition,
-    /// Segments from the start, with axial forces (from `thrust` when given).
+    /// Segments from the start, with axial forces (from `thrust` when given) and the state's
+    /// fourth entry of the axial model (`Q` for the seed's, `V` otherwise).
     pub segments: Vec<BeamSegment>,
     /// Total length, m.
     pub length: f64,
+    /// The axial-load model (the beam's own, else the model's, else inertial).
+    pub axial_model: AxialModel,
+    /// The thrust at the start as given (N, compressive positive).
+    pub thrust: Option<f64>,
 }
 
 impl Beam {
+    /// The follower point force at the start: the applied thrust under the inertial model
+    /// (`None` without thrust, for a zero thrust and under the seed's and the dead model).
+    pub fn follower_thrust(&self) -> Option<f64> {
+        match (self.axial_model, self.thrust) {
+            (AxialModel::Inertial, Some(t)) if t != 0.0 => Some(t),
+            _ => None,
+        }
+    }
+
     /// Offsets of the segment boundaries `0 = x₀ < x₁ < … < x_n = L`.
     pub fn segment_offsets(&self) -> Vec<f64> {
         let mut x = vec![0.0];
@@ -324,10 +391,11 @@ impl ValidModel {
             }
             Ok(())
         };
+        let default_model = axial_model("model", spec.axial_model.as_deref(), AxialModel::default())?;
         let mut beams = Vec::new();
         for b in &spec.beams {
             claim(&b.name, "beam")?;
-            beams.push(validate_beam(b)?);
+            beams.push(validate_beam(b, default_model)?);
         }
         let find = |item: &str, a: &Attachment| -> Result<Point, TopologyError> {
             let beam = beams
@@ -426,7 +494,19 @@ impl ValidModel {
     }
 }
 
-fn validate_beam(b: &BeamSpec) -> Result<Beam, TopologyError> {
+/// The axial model named by `value` (of `item`), or `default` when none is given.
+fn axial_model(item: &str, value: Option<&str>, default: AxialModel) -> Result<AxialModel, TopologyError> {
+    match value {
+        None => Ok(default),
+        Some(v) => AxialModel::parse(v).ok_or_else(|| TopologyError::InvalidAxialModel {
+            item: item.to_string(),
+            value: v.to_string(),
+        }),
+    }
+}
+
+fn validate_beam(b: &BeamSpec, default_model: AxialModel) -> Result<Beam, TopologyError> {
+    let model = axial_model(&format!("beam `{}`", b.name), b.axial_model.as_deref(), default_model)?;
     if b.segments.is_empty() {
         return Err(TopologyError::EmptySegments { beam: b.name.clone() });
     }
@@ -452,7 +532,7 @@ fn validate_beam(b: &BeamSpec) -> Result<Beam, TopologyError> {
     };
     let mut segments = Vec::new();
     for (k, s) in b.segments.iter().enumerate() {
-        segments.push(segment(b, k, s, forces[k])?);
+        segments.push(segment(b, k, s, forces[k])?.with_shear_entry(model.shear_entry()));
     }
     let length = segments.iter().map(|s| s.length()).sum();
     Ok(Beam {
@@ -461,6 +541,8 @@ fn validate_beam(b: &BeamSpec) -> Result<Beam, TopologyError> {
         end: b.end,
         segments,
         length,
+        axial_model: model,
+        thrust: b.thrust,
     })
 }
 
