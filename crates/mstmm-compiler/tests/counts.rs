@@ -284,6 +284,7 @@ fn part_with_body(output: Port, inputs: Vec<Port>) -> Part {
         cuts: Vec::new(),
         bodies,
         loops: 0,
+        followers: Vec::new(),
     }
 }
 

@@ -84,6 +84,7 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
             end: condition(rng),
             segments,
             thrust,
+            axial_model: None,
         });
     }
     let mut used: Vec<(usize, f64)> = Vec::new();
@@ -176,6 +177,7 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
         masses,
         rotational_springs,
         analysis,
+        axial_model: None,
     }
 }
 

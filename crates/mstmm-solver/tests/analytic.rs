@@ -52,11 +52,13 @@ fn beam(start: BoundaryCondition, end: BoundaryCondition, l: f64, ei: f64, m: f6
                 })
                 .collect(),
             thrust: None,
+            axial_model: None,
         }],
         springs: vec![],
         masses: vec![],
         rotational_springs: vec![],
         analysis: None,
+        axial_model: None,
     }
 }
 

@@ -95,6 +95,7 @@ fn random_model(rng: &mut fastrand::Rng) -> Model {
             end: bcs[rng.usize(0..4)],
             segments,
             thrust,
+            axial_model: None,
         });
     }
     let lengths: Vec<f64> = beams
@@ -169,6 +170,7 @@ fn random_model(rng: &mut fastrand::Rng) -> Model {
         masses,
         rotational_springs,
         analysis: None,
+        axial_model: None,
     }
 }
 

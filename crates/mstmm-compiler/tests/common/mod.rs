@@ -125,6 +125,7 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
             start: condition(rng),
             end: condition(rng),
             thrust: (mode == 2).then(|| uniform(rng, 0.0, 5.0) * ei0 / (len * len)),
+            axial_model: None,
             segments,
         });
     }
@@ -198,6 +199,7 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
         masses,
         rotational_springs,
         analysis,
+        axial_model: None,
     }
     .validate()
     .expect("random model is valid")
