@@ -259,28 +259,33 @@ fn pinned_pinned_beam_under_axial_force() {
             // Θ = 0 at L/(2n).
             let x1 = 0.3 * len / n as f64;
             let y_node = if n == 1 { len } else { len / n as f64 };
-            let mode = |x: f64| {
-                let (sn, cs) = (k * x).sin_cos();
-                [sn, k * cs, -ei * k * k * sn, -ei * k.powi(3) * cs]
-            };
-            for root in ["start", "end"] {
-                let json = single_beam(
-                    "pinned",
-                    len,
-                    ei,
-                    m,
-                    s,
-                    (x1, len / n as f64 - x1),
-                    y_node,
-                    len / (2.0 * n as f64),
-                    root,
-                );
-                mode_annihilated(
-                    &json,
-                    omega * omega,
-                    &mode,
-                    &format!("pinned–pinned n = {n}, S = {s}, root at the {root}"),
-                );
+            // The state's fourth entry: Q = EI·Y''' (seed), V = Q − S·Θ (inertial, dead).
+            for (axial_model, v_state) in [("seed", false), ("inertial", true)] {
+                let mode = |x: f64| {
+                    let (sn, cs) = (k * x).sin_cos();
+                    let q = -ei * k.powi(3) * cs;
+                    [sn, k * cs, -ei * k * k * sn, if v_state { q - s * k * cs } else { q }]
+                };
+                for root in ["start", "end"] {
+                    let json = single_beam(
+                        "pinned",
+                        len,
+                        ei,
+                        m,
+                        s,
+                        (x1, len / n as f64 - x1),
+                        y_node,
+                        len / (2.0 * n as f64),
+                        root,
+                    )
+                    .replacen("{", &format!(r#"{{"axial_model": "{axial_model}", "#), 1);
+                    mode_annihilated(
+                        &json,
+                        omega * omega,
+                        &mode,
+                        &format!("pinned–pinned n = {n}, S = {s}, root at the {root}, axial model {axial_model}"),
+                    );
+                }
             }
         }
     }

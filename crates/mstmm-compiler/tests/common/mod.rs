@@ -308,18 +308,28 @@ pub fn element<T: Scalar>(part: &Part, c: usize, k: usize, omega_sq: T) -> DMatr
             segments, direction, ..
         } => {
             let mut u = nalgebra::Matrix4::<T>::identity();
+            // A follower force at x0 (inertial model with thrust): V jumps by ±T·Θ there.
+            let follower = |sign: f64| {
+                let mut f = nalgebra::Matrix4::<T>::identity();
+                if let Some(fw) = part.follower_at(c) {
+                    f[(3, 1)] = T::from_real(sign * fw.thrust);
+                }
+                f
+            };
             match direction {
-                // Along x: the first segment acts first.
+                // Along x: the follower acts first, then the first segment.
                 Direction::Along => {
+                    u = follower(1.0);
                     for s in segments {
                         u = s.transfer(omega_sq) * u;
                     }
                 }
-                // Against x: the last segment acts first, each reversed.
+                // Against x: the last segment acts first, each reversed, the follower last.
                 Direction::Against => {
                     for s in segments.iter().rev() {
                         u = s.reverse_transfer(omega_sq) * u;
                     }
+                    u = follower(-1.0) * u;
                 }
             }
             DMatrix::from_fn(4, 4, |i, j| u[(i, j)])
