@@ -62,6 +62,16 @@ pub enum FeError {
         /// The offending value.
         value: f64,
     },
+    /// A beam's follower thrust is not finite.
+    #[error("beam {beam} (`{name}`): `follower_thrust` must be finite, got {value}")]
+    InvalidFollower {
+        /// Beam index.
+        beam: usize,
+        /// Beam name.
+        name: String,
+        /// The offending value.
+        value: f64,
+    },
     /// An attachment refers to a beam index that does not exist.
     #[error("{item}: beam index {beam} does not exist (the model has {beams} beams)")]
     UnknownBeam {

@@ -93,7 +93,7 @@ mod sparse;
 pub use error::{FeError, Item};
 pub use mesh::{assemble, Dof, DofKind, FeSystem, Mesh, MAX_DOFS};
 pub use model::{
-    FeBeam, FeBoundary, FeGroundSpring, FeMass, FeModel, FePoint, FeRotationalSpring, FeSegment, FeSpring,
+    FeAxialModel, FeBeam, FeBoundary, FeGroundSpring, FeMass, FeModel, FePoint, FeRotationalSpring, FeSegment, FeSpring,
 };
 pub use solve::{frequencies, frequencies_with_error, FeEstimate, FeOptions, FeSpectrum, FrequencyEstimate, Modes};
 

@@ -335,8 +335,22 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
 
     // Non-symmetric end terms of the Q = EI·Y''' convention: the boundary term −[S Y' δY] of
     // each segment, i.e. K[v, θ] += S at the segment's start node and −= S at its end node.
+    // Under the dead model there are none; under the inertial model only the follower force
+    // at the start: its virtual work T·Θ(0)·δY(0) is the entry K[v(0), θ(0)] −= T.
     let node_at = |b: usize, x: f64| -> usize { nearest(&nodes_all[b], x).expect("beam has nodes") };
     for (b, beam) in model.beams.iter().enumerate() {
+        match beam.axial_model {
+            crate::model::FeAxialModel::Seed => {}
+            crate::model::FeAxialModel::Dead => continue,
+            crate::model::FeAxialModel::Inertial => {
+                if beam.follower_thrust != 0.0 {
+                    if let [Some(v), Some(t)] = node_dofs_all[b][node_at(b, 0.0)] {
+                        kt.push((v, t, -beam.follower_thrust));
+                    }
+                }
+                continue;
+            }
+        }
         let mut x0 = 0.0;
         for s in &beam.segments {
             let x1 = x0 + s.length;

@@ -54,6 +54,23 @@ impl FeSegment {
     }
 }
 
+/// How the axial forces of a beam act on its bending: which boundary terms the weak form keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FeAxialModel {
+    /// `Q = EI·Y'''` continuous (the seed's convention): the consistent geometric stiffness plus
+    /// the non-symmetric end terms `K[v(x_{k−1}), θ(x_{k−1})] += S_k`, `K[v(x_k), θ(x_k)] −= S_k`
+    /// of every segment `k`.
+    #[default]
+    Seed,
+    /// Every axial force a dead load (`V = EI·Y''' − S·Y'` continuous): the consistent,
+    /// symmetric geometric stiffness only.
+    Dead,
+    /// Dead axial forces plus a follower point force `T` at the start (the thrust of an
+    /// accelerating vehicle, [`FeBeam::follower_thrust`]): one non-symmetric entry
+    /// `K[v(0), θ(0)] −= T`.
+    Inertial,
+}
+
 /// A beam along its own axis `x ∈ [0, L]`, from its start to its end.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeBeam {
@@ -65,6 +82,11 @@ pub struct FeBeam {
     pub end: FeBoundary,
     /// Property segments, in order from the start; `L` is the sum of their lengths.
     pub segments: Vec<FeSegment>,
+    /// Which boundary terms of the axial forces are kept (default: the seed's).
+    pub axial_model: FeAxialModel,
+    /// The follower force at the start (N, compressive positive), used by
+    /// [`FeAxialModel::Inertial`] only.
+    pub follower_thrust: f64,
 }
 
 impl FeBeam {
@@ -75,7 +97,17 @@ impl FeBeam {
             start,
             end,
             segments,
+            axial_model: FeAxialModel::Seed,
+            follower_thrust: 0.0,
         }
+    }
+
+    /// The same beam under `axial_model`, with the follower force `follower_thrust` at its start
+    /// (N, compressive positive; only [`FeAxialModel::Inertial`] uses it).
+    pub fn with_axial_model(mut self, axial_model: FeAxialModel, follower_thrust: f64) -> Self {
+        self.axial_model = axial_model;
+        self.follower_thrust = follower_thrust;
+        self
     }
 
     /// A uniform beam: one segment of length `length`.
@@ -281,6 +313,13 @@ impl FeModel {
                 if !s.axial_force.is_finite() {
                     return Err(bad("axial_force", "must be finite", s.axial_force));
                 }
+            }
+            if !beam.follower_thrust.is_finite() {
+                return Err(FeError::InvalidFollower {
+                    beam: b,
+                    name: beam.name.clone(),
+                    value: beam.follower_thrust,
+                });
             }
         }
         let check = |item: Item, parameter: &'static str, value: f64| {

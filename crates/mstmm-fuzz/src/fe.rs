@@ -3,8 +3,8 @@
 //! the robustness tests use.
 
 use mstmm_elements::PointElement;
-use mstmm_fem::{FeBeam, FeBoundary, FeModel, FePoint, FeSegment};
-use mstmm_topology::{BoundaryCondition, ValidModel};
+use mstmm_fem::{FeAxialModel, FeBeam, FeBoundary, FeModel, FePoint, FeSegment};
+use mstmm_topology::{AxialModel, BoundaryCondition, ValidModel};
 
 /// The FE model of `m`.
 pub fn fe_model(m: &ValidModel) -> FeModel {
@@ -21,7 +21,16 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
             .iter()
             .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
             .collect();
-        fe.add_beam(FeBeam::new(b.name.clone(), bc(b.start), bc(b.end), segs));
+        // The axial-load model passes through: the FE keeps the matching boundary terms.
+        let axial = match b.axial_model {
+            AxialModel::Seed => FeAxialModel::Seed,
+            AxialModel::Dead => FeAxialModel::Dead,
+            AxialModel::Inertial => FeAxialModel::Inertial,
+        };
+        fe.add_beam(
+            FeBeam::new(b.name.clone(), bc(b.start), bc(b.end), segs)
+                .with_axial_model(axial, b.follower_thrust().unwrap_or(0.0)),
+        );
     }
     for s in &m.springs {
         fe.add_spring(
