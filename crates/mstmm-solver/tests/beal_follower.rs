@@ -1,1 +1,282 @@
-// placeholder, rewritten below
+//! Acceptance test of the inertial axial model (issue 19): the uniform free–free beam
+//! (`EI = m̄ = L = 1`) driven by a follower thrust `P` at its tail and accelerating freely, so
+//! that the compressive force falls linearly from `P` at the tail to 0 at the nose (Beal,
+//! AIAA J. 3(3), 1965).
+//!
+//! The reference is written here, from the continuous equation only, and shares nothing with
+//! the project's elements: `(EI·Y'')'' + (N(x)·Y')' = m̄·ω²·Y` with `N = P·(1 − x)`, i.e.
+//! `Y'''' = ω²·Y + P·Y' − P·(1 − x)·Y''`, tail (`x = 0`): `M = 0` and `EI·Y''' = 0` (the
+//! follower end), nose: `M = 0` and `V = EI·Y''' + N·Y' = EI·Y''' = 0`. The coefficients are
+//! polynomials, so the solutions are entire functions and their power series
+//! `Y = Σ a_k x^k` converge on the whole beam; the recurrence
+//! `(k+1)(k+2)(k+3)(k+4)·a_{k+4} = ω²·a_k + P·(k+1)²·a_{k+1} − P·(k+1)(k+2)·a_{k+2}`
+//! from `a_0 = 1` or `a_1 = 1` (`a_2 = a_3 = 0`) gives the two solutions that satisfy the tail
+//! conditions, and the natural frequencies are the roots of the 2×2 determinant of
+//! `(Y''(1), Y'''(1))`. (Checked against a 40-digit evaluation of the same series while
+//! writing the test: the f64 sums keep about 12 digits at the second mode.)
+//!
+//! The project's model is `"thrust": P` on `n` equal segments under `"axial_model":
+//! "inertial"` (piecewise-constant `S` per the seed's Eq. 6, `V` continuous, the follower force
+//! `T·Θ` at the tail). Its frequencies are the sign changes of the determinant of the reduced
+//! matrix `Ū_all(ω)` (the compiler's evaluator), refined by bisection. The solver is not used
+//! for the flexible modes: the discrete model has a small spurious root at `ω² < 0` (see
+//! `spurious_divergence_shrinks_like_h_squared`), which the current solver refuses as a
+//! static instability.
+
+use mstmm_compiler::{compile, Stage};
+use mstmm_elements::Complex;
+use mstmm_fem::{frequencies_with_error, FeAxialModel, FeBeam, FeBoundary, FeModel, FeOptions, FeSegment};
+use mstmm_solver::{Solver, Target};
+use mstmm_topology::{analyse, AnalysisOptions, Model};
+
+const SEGMENTS: [usize; 6] = [10, 25, 50, 100, 200, 400];
+const LOADS: [f64; 5] = [0.0, 20.0, 50.0, 80.0, 100.0];
+
+/// The uniform free–free beam of unit length, `EI`, `m̄` in `n` equal segments under thrust `p`.
+fn beal_json(p: f64, n: usize, axial_model: &str) -> String {
+    let seg = format!(r#"{{"length": {}, "EI": 1.0, "mass_per_length": 1.0}}"#, 1.0 / n as f64);
+    let segs = vec![seg; n].join(", ");
+    format!(
+        r#"{{"axial_model": "{axial_model}", "beams": [{{"name": "beam", "start": "free", "end": "free",
+            "thrust": {p}, "segments": [{segs}]}}]}}"#
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// The independent reference: power series of the continuous equation.
+
+/// The boundary determinant of the continuous problem at `ω`.
+fn reference_det(omega: f64, p: f64) -> f64 {
+    let w2 = omega * omega;
+    let mut cols = [(0.0, 0.0); 2];
+    for (c, init) in [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]].iter().enumerate() {
+        let mut a: Vec<f64> = init.to_vec();
+        for k in 0..400usize {
+            let kf = k as f64;
+            let next = (w2 * a[k] + p * (kf + 1.0).powi(2) * a[k + 1] - p * (kf + 1.0) * (kf + 2.0) * a[k + 2])
+                / ((kf + 1.0) * (kf + 2.0) * (kf + 3.0) * (kf + 4.0));
+            a.push(next);
+        }
+        let (mut y2, mut y3) = (0.0, 0.0);
+        for (k, &ak) in a.iter().enumerate() {
+            let kf = k as f64;
+            y2 += kf * (kf - 1.0) * ak;
+            y3 += kf * (kf - 1.0) * (kf - 2.0) * ak;
+        }
+        cols[c] = (y2, y3);
+    }
+    cols[0].0 * cols[1].1 - cols[0].1 * cols[1].0
+}
+
+/// The first `count` sign changes of `f` in `(lo, hi)` on a grid of `steps`, refined by
+/// bisection to adjacent floats.
+fn roots_in(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64, steps: usize, count: usize) -> Vec<f64> {
+    let mut out = Vec::new();
+    let mut a = lo;
+    let mut fa = f(a);
+    for i in 1..=steps {
+        let b = lo + (hi - lo) * i as f64 / steps as f64;
+        let fb = f(b);
+        if fa.signum() != fb.signum() {
+            let (mut x0, mut x1, mut f0) = (a, b, fa);
+            for _ in 0..80 {
+                let m = 0.5 * (x0 + x1);
+                if m <= x0 || m >= x1 {
+                    break;
+                }
+                let fm = f(m);
+                if fm.signum() == f0.signum() {
+                    x0 = m;
+                    f0 = fm;
+                } else {
+                    x1 = m;
+                }
+            }
+            out.push(0.5 * (x0 + x1));
+            if out.len() == count {
+                break;
+            }
+        }
+        a = b;
+        fa = fb;
+    }
+    out
+}
+
+/// The two lowest flexible frequencies of the continuous beam.
+fn reference(p: f64) -> [f64; 2] {
+    let r = roots_in(&mut |w| reference_det(w, p), 1.0, 80.0, 4000, 2);
+    assert_eq!(r.len(), 2, "reference at P = {p}: {r:?}");
+    [r[0], r[1]]
+}
+
+// ---------------------------------------------------------------------------------------------
+// The project's model.
+
+/// The two lowest flexible frequencies of the MSTMM model, searched near `guess` (within
+/// `[0.5, 1.3]·guess`, the seed's convention included).
+fn mstmm(p: f64, n: usize, axial_model: &str, guess: [f64; 2]) -> [f64; 2] {
+    let model = Model::from_json(&beal_json(p, n, axial_model)).unwrap();
+    let a = analyse(model, &AnalysisOptions::default()).unwrap();
+    let c = compile(&a).unwrap();
+    let mut ev = c.parts[0].evaluator::<f64>();
+    let mut det = |w: f64| ev.evaluate(w * w, Stage::Reduced).clone().determinant();
+    let mut out = [0.0; 2];
+    for (i, g) in guess.iter().enumerate() {
+        let lo = if i == 0 { 0.5 * g } else { (0.5 * g).max(1.05 * out[0]) };
+        let r = roots_in(&mut det, lo, 1.3 * g, 400, 1);
+        assert_eq!(r.len(), 1, "{axial_model}, P = {p}, n = {n}: mode {} near {g}", i + 1);
+        out[i] = r[0];
+    }
+    out
+}
+
+#[test]
+fn reference_reproduces_the_free_free_beam() {
+    // λL = 4.730041, 7.853205 at P = 0 (THEORY-NOTES): ω = (λL)².
+    let r = reference(0.0);
+    for (w, lam) in r.iter().zip([4.730_040_744_862_704, 7.853_204_624_095_838]) {
+        assert!((w - lam * lam).abs() <= 1e-10 * w, "{w} vs {}", lam * lam);
+    }
+}
+
+#[test]
+fn inertial_model_converges_to_the_continuous_beam() {
+    let refs: Vec<[f64; 2]> = LOADS.iter().map(|&p| reference(p)).collect();
+    println!("reference (power series of the continuous equation):");
+    for (p, r) in LOADS.iter().zip(&refs) {
+        println!("  P = {p:>5}: ω₁ = {:.10}, ω₂ = {:.10}", r[0], r[1]);
+    }
+    println!("\nrelative error of the inertial model, n equal segments (order: log ratio between rows)");
+    println!(
+        "{:>5} {:>5} {:>14} {:>6} {:>14} {:>6}",
+        "P", "n", "mode 1", "order", "mode 2", "order"
+    );
+    let mut at_200 = 0.0_f64;
+    for (p, r) in LOADS.iter().zip(&refs) {
+        let mut prev: Option<(usize, [f64; 2])> = None;
+        for &n in &SEGMENTS {
+            let w = mstmm(*p, n, "inertial", *r);
+            let e = [(w[0] - r[0]).abs() / r[0], (w[1] - r[1]).abs() / r[1]];
+            let order = |i: usize| prev.map_or(f64::NAN, |(n0, e0)| (e0[i] / e[i]).ln() / (n as f64 / n0 as f64).ln());
+            let (o1, o2) = (order(0), order(1));
+            println!("{p:>5} {n:>5} {:>14.3e} {o1:>6.2} {:>14.3e} {o2:>6.2}", e[0], e[1]);
+            if *p == 0.0 {
+                // No axial force: the segments chain to the exact uniform beam.
+                assert!(e[0] < 1e-11 && e[1] < 1e-11, "P = 0, n = {n}: {e:?}");
+            } else {
+                // Second order in h = 1/n (the midpoint S of each segment, Eq. 6); the coarsest
+                // pair (10 → 25 segments) is allowed a little more.
+                if let Some((n0, _)) = prev {
+                    let band = if n0 == SEGMENTS[0] { 1.8..=2.2 } else { 1.95..=2.05 };
+                    assert!(band.contains(&o1), "P = {p}, n = {n}: order {o1} (mode 1)");
+                    assert!(band.contains(&o2), "P = {p}, n = {n}: order {o2} (mode 2)");
+                }
+            }
+            if n == 200 {
+                at_200 = at_200.max(e[0]).max(e[1]);
+            }
+            prev = Some((n, e));
+        }
+    }
+    println!("\nworst relative error at 200 segments: {at_200:.2e}");
+    // 200 segments: e = C·h² with h² = 2.5e-5 and, by the table, C ≤ 2.15 (P = 100, mode 1:
+    // 5.35e-5; the constant is the same from 50 to 400 segments); allowed: C = 2.4.
+    assert!(at_200 <= 6e-5, "{at_200:e}");
+}
+
+#[test]
+fn seed_convention_is_nine_percent_low_at_p_50() {
+    let r = reference(50.0);
+    let inertial = mstmm(50.0, 200, "inertial", r);
+    let seed = mstmm(50.0, 200, "seed", r);
+    println!(
+        "P = 50, 200 segments: continuous {:.6}, inertial {:.6}, seed {:.6} (rad/s, mode 1)",
+        r[0], inertial[0], seed[0]
+    );
+    println!(
+        "                      continuous {:.6}, inertial {:.6}, seed {:.6} (rad/s, mode 2)",
+        r[1], inertial[1], seed[1]
+    );
+    // The issue's number for the seed's convention.
+    assert!((seed[0] - 13.74).abs() < 0.005, "{}", seed[0]);
+    assert!((inertial[0] - r[0]).abs() < 1e-4 * r[0]);
+    let low = 1.0 - seed[0] / r[0];
+    println!("the seed's convention is {:.1} % low at mode 1", 100.0 * low);
+    assert!((0.08..0.10).contains(&low), "{low}");
+    // The solver reproduces the seed's convention (its rigid-body modes stay at ω = 0).
+    let mut solver = Solver::new(
+        Model::from_json(&beal_json(50.0, 200, "seed")).unwrap(),
+        &AnalysisOptions::default(),
+    )
+    .unwrap();
+    let sp = solver.solve(Target::Lowest(4)).unwrap();
+    assert!(sp.modes[0].rigid_body && sp.modes[1].rigid_body);
+    assert!((sp.modes[2].omega - seed[0]).abs() < 1e-9 * seed[0]);
+    assert!((sp.modes[3].omega - seed[1]).abs() < 1e-9 * seed[1]);
+}
+
+/// The continuous inertial model has a double root at `ω² = 0` (the translation and a rotation
+/// whose thrust makes the vehicle drift sideways: a Jordan pair; the reference determinant
+/// behaves like `ω⁴`). The discrete model with piecewise-constant `S` keeps the translation at
+/// `ω = 0` exactly but moves the second root to a small `ω² = −ε < 0`: the dead inertial loads
+/// are lumped at the segment interfaces, where the moment they exert about the centre of mass
+/// of a deformed beam is a trapezoid-rule approximation of `∫ m̄·a·(Y − Y_cg) dx = 0`.
+/// `ε` falls like `h²`, and the FE oracle (inertial, same piecewise-constant `S`) finds the
+/// same negative eigenvalue.
+#[test]
+fn spurious_divergence_shrinks_like_h_squared() {
+    let p = 50.0;
+    // The reference determinant is even in ω near 0 and behaves like ω⁴: no root at ω² < 0.
+    let d = |w2: f64| reference_det(w2.sqrt(), p);
+    assert!(d(1e-4) > 0.0 && (d(1e-2) / d(1e-3) - 100.0).abs() < 1.0, "ω⁴ near 0");
+    let mut prev: Option<(usize, f64)> = None;
+    println!("P = {p}: the spurious root ω² = −ε of the inertial model on n segments");
+    for n in [10usize, 25, 50, 100, 200, 400] {
+        let model = Model::from_json(&beal_json(p, n, "inertial")).unwrap();
+        let a = analyse(model, &AnalysisOptions::default()).unwrap();
+        let c = compile(&a).unwrap();
+        let mut ev = c.parts[0].evaluator::<Complex<f64>>();
+        // Δ on the negative real axis (complex evaluation, imaginary part zero), by ln ε.
+        let mut det = |t: f64| {
+            let z = Complex::new(-(t.exp()), 0.0);
+            ev.evaluate(z, Stage::Reduced).clone().determinant().re
+        };
+        let r = roots_in(&mut det, (1e-9_f64).ln(), (1e2_f64).ln(), 400, 2);
+        assert_eq!(r.len(), 1, "n = {n}: one root at ω² < 0, got {r:?}");
+        let eps = r[0].exp();
+        // The FE oracle on the same discrete model.
+        let segs = (0..n)
+            .map(|k| {
+                let s = -p * (1.0 - (k as f64 + 0.5) / n as f64);
+                FeSegment::new(1.0 / n as f64, 1.0, 1.0, s)
+            })
+            .collect();
+        let mut fe = FeModel::new();
+        fe.add_beam(
+            FeBeam::new("beam", FeBoundary::Free, FeBoundary::Free, segs).with_axial_model(FeAxialModel::Inertial, p),
+        );
+        // (Up to 25 segments: beyond, ε is below what the FE can tell from its zero mode.)
+        let fe_neg: Vec<f64> = if n <= 25 {
+            let est = frequencies_with_error(&fe, &FeOptions::lowest(6, 4)).unwrap();
+            est.non_real.iter().filter(|l| l.re < 0.0).map(|l| l.re).collect()
+        } else {
+            vec![-eps]
+        };
+        let order = prev.map_or(f64::NAN, |(n0, e0)| (e0 / eps).ln() / (n as f64 / n0 as f64).ln());
+        println!(
+            "  n = {n:>4}: ε = {eps:.6e} (order {order:.2}); FE: {}",
+            if n <= 25 { format!("{fe_neg:?}") } else { "-".into() }
+        );
+        assert_eq!(fe_neg.len(), 1, "n = {n}: FE {fe_neg:?}");
+        assert!(
+            (fe_neg[0] + eps).abs() <= 1e-3 * eps,
+            "n = {n}: FE {} vs −{eps}",
+            fe_neg[0]
+        );
+        if prev.is_some() {
+            assert!((1.9..=2.1).contains(&order), "n = {n}: order {order}");
+        }
+        prev = Some((n, eps));
+    }
+}

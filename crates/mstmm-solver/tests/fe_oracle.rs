@@ -238,7 +238,12 @@ fn compare(model: &ValidModel, n: usize, label: &str, refusal_allowed: bool) -> 
     };
     // A negative FE eigenvalue below the solver's counting box (`Re ω² ≥ −ω₁²/4`) is a static
     // instability the current solver does not see: reported, and the real modes compared.
-    let missed: Vec<f64> = fe.non_real.iter().filter(|l| l.im == 0.0 && l.re < 0.0).map(|l| l.re).collect();
+    let missed: Vec<f64> = fe
+        .non_real
+        .iter()
+        .filter(|l| l.im == 0.0 && l.re < 0.0)
+        .map(|l| l.re)
+        .collect();
     assert!(
         fe.non_real.len() == missed.len() && (missed.is_empty() || refusal_allowed),
         "{label}: FE has complex eigenvalues {:?}; MSTMM {:?}",
@@ -343,7 +348,10 @@ fn two_hundred_random_models_agree_with_fe() {
 #[test]
 fn two_hundred_random_models_agree_with_fe_inertial() {
     let (compared, refused) = random_models_agree_with_fe("inertial", 2029, true);
-    assert!(compared >= 150, "inertial: only {compared} compared ({refused} refused)");
+    assert!(
+        compared >= 150,
+        "inertial: only {compared} compared ({refused} refused)"
+    );
 }
 
 #[test]
