@@ -102,11 +102,13 @@ impl BeamSegment {
     /// `A = [[0,1,0,0],[0,0,1/EI,0],[0,0,0,1],[m̄ω²,0,S/EI,0]]`, in the `V` state
     /// `P·A·P⁻¹ = [[0,1,0,0],[0,0,1/EI,0],[0,S,0,1],[m̄ω²,0,0,0]]` (`M' = V + S·Θ`, `V' = m̄ω²Y`).
     pub fn system_matrix<T: Scalar>(&self, omega_sq: T) -> Matrix4<T> {
-        let a = system_matrix(self.ei, self.mass_per_length, self.axial_force, omega_sq);
-        match self.shear {
-            ShearEntry::Q => a,
-            ShearEntry::V => to_v_state(a, self.axial_force),
+        let mut a = system_matrix(self.ei, self.mass_per_length, self.axial_force, omega_sq);
+        if self.shear == ShearEntry::V {
+            // P·A·P⁻¹ written out (exactly; `to_v_state` would leave S/EI − S·(1/EI) there).
+            a[(3, 2)] = T::zero();
+            a[(2, 1)] = T::from_real(self.axial_force);
         }
+        a
     }
 
     /// Transfer matrix from the segment's start to its end, `U = exp(A·l)` (the seed's Eq. 3).

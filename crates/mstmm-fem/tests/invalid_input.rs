@@ -224,3 +224,14 @@ fn dof_lookup() {
     assert!(sys.dof_index(5, 0.0, DofKind::Deflection).is_none(), "no such beam");
     assert_eq!(sys.nodes(1).len(), 2 * 2 + 1);
 }
+
+#[test]
+fn bad_follower_thrust_names_the_beam() {
+    let m = model_with(|m| m.beams[1].follower_thrust = f64::NAN);
+    let e = err(&m);
+    assert!(
+        matches!(e, FeError::InvalidFollower { beam: 1, ref name, .. } if name == "second"),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("`follower_thrust` must be finite"), "{e}");
+}

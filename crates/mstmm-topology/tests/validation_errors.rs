@@ -387,3 +387,83 @@ fn seed_numbering_on_a_non_booster_model() {
         "{e:?}"
     );
 }
+
+#[test]
+fn axial_model_values_and_defaults() {
+    use mstmm_elements::ShearEntry;
+    use mstmm_topology::AxialModel;
+    // Default: inertial, V state on every beam.
+    let m = read(&base()).unwrap();
+    assert!(m.beams.iter().all(|b| b.axial_model == AxialModel::Inertial));
+    assert!(m
+        .beams
+        .iter()
+        .all(|b| b.segments.iter().all(|s| s.shear_entry() == ShearEntry::V)));
+    // Model level, and a beam overriding it.
+    let mut v = base();
+    v["axial_model"] = json!("seed");
+    v["beams"][1]["axial_model"] = json!("dead");
+    let m = read(&v).unwrap();
+    assert_eq!(m.beams[0].axial_model, AxialModel::Seed);
+    assert_eq!(m.beams[1].axial_model, AxialModel::Dead);
+    assert!(m.beams[0].segments.iter().all(|s| s.shear_entry() == ShearEntry::Q));
+    assert!(m.beams[1].segments.iter().all(|s| s.shear_entry() == ShearEntry::V));
+    // The follower force exists under the inertial model with a non-zero thrust only.
+    for (model, thrust, follower) in [
+        ("inertial", 5.0, Some(5.0)),
+        ("inertial", 0.0, None),
+        ("seed", 5.0, None),
+        ("dead", 5.0, None),
+    ] {
+        let mut v = base();
+        v["axial_model"] = json!(model);
+        v["beams"][0]["thrust"] = json!(thrust);
+        assert_eq!(
+            read(&v).unwrap().beams[0].follower_thrust(),
+            follower,
+            "{model}, T = {thrust}"
+        );
+    }
+    // Explicit axial forces without thrust are dead loads under the inertial model: no follower.
+    let mut v = base();
+    v["beams"][1]["segments"][0]["axial_force"] = json!(-3.0);
+    assert_eq!(read(&v).unwrap().beams[1].follower_thrust(), None);
+}
+
+#[test]
+fn bad_axial_model_names_the_field_and_the_item() {
+    let mut v = base();
+    v["beams"][1]["axial_model"] = json!("follower");
+    let e = err(&v);
+    assert_eq!(
+        e,
+        TopologyError::InvalidAxialModel {
+            item: "beam `lower`".into(),
+            value: "follower".into()
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "beam `lower`: `axial_model` must be `inertial`, `seed` or `dead`, got `follower`"
+    );
+    // At the top level, reported before any beam; the names are case-sensitive.
+    let mut v = base();
+    v["axial_model"] = json!("Inertial");
+    assert_eq!(
+        err(&v).to_string(),
+        "model: `axial_model` must be `inertial`, `seed` or `dead`, got `Inertial`"
+    );
+    // A wrong type is a JSON error that names the position.
+    let mut v = base();
+    v["beams"][0]["axial_model"] = json!(3);
+    match err(&v) {
+        TopologyError::Json { message, .. } => assert!(message.contains("expected a string"), "{message}"),
+        e => panic!("{e:?}"),
+    }
+    // A bad beam-level value is reported even when the beam is otherwise invalid later on
+    // (the axial model is the first thing checked after the name).
+    let mut v = base();
+    v["beams"][0]["axial_model"] = json!("");
+    v["beams"][0]["segments"] = json!([]);
+    assert!(matches!(err(&v), TopologyError::InvalidAxialModel { .. }));
+}
