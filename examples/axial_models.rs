@@ -177,7 +177,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
             Err(e) => println!("  solver: refused: {e}"),
         }
-        println!("  MSTMM roots at ω² < 0: {neg:?}; FE non-real or negative eigenvalues: {:?}", fe.non_real);
+        println!(
+            "  MSTMM roots at ω² < 0: {neg:?}; FE non-real or negative eigenvalues: {:?}",
+            fe.non_real
+        );
         columns.push((axial, solver.ok(), pos, neg, fe));
     }
     println!("\n| mode | seed: solver | inertial: MSTMM | inertial: FE | dead: MSTMM | dead: FE |");
@@ -189,7 +192,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // The MSTMM sign changes list the flexible roots; the FE lists the zero modes too.
         let flex = |c: &(&str, Option<_>, Vec<f64>, Vec<f64>, mstmm_fem::FeEstimate), zeros: usize| {
             (
-                if k < zeros { Some(0.0) } else { c.2.get(k - zeros).copied() },
+                if k < zeros {
+                    Some(0.0)
+                } else {
+                    c.2.get(k - zeros).copied()
+                },
                 c.4.modes.get(k).map(|m| m.omega),
             )
         };

@@ -23,6 +23,9 @@
 //!   `ΔQ = (m ω² − K_ground)·Y + Σ K·(Y_other − Y)` (lumped masses, ground springs, springs
 //!   between beams, the force each puts on the beam) and `ΔM = (k_rot − Jω²)·Θ`
 //!   (`docs/theory.md` §4: `Q⁺ − Q⁻ = F`, `M⁺ − M⁻ = −C` for a point force `F` and couple `C`).
+//! - Under the inertial and the dead axial model the state is `[Y, Θ, M, V]`, `A` is
+//!   `A_V = [[0,1,0,0],[0,0,1/EI,0],[0,S,0,1],[m̄ω²,0,0,0]]` (`docs/theory.md` §6.1), and the
+//!   start node of a beam with a follower thrust `T` (inertial) has the jump `ΔV = T·Θ`.
 //! - The start condition on `Z_0`, and the end condition on `J_N·Z_N` (the state outside the
 //!   end): two known-zero entries each (free `M = Q = 0`, pinned `Y = M = 0`, clamped
 //!   `Y = Θ = 0`, sliding `Θ = Q = 0`).
@@ -35,7 +38,7 @@
 //! rows and columns are scaled by powers of two (exact) chosen once per root.
 
 use crate::dd::{exponent, Dd};
-use mstmm_elements::PointElement;
+use mstmm_elements::{PointElement, ShearEntry};
 use mstmm_topology::model::ValidModel;
 use mstmm_topology::BoundaryCondition;
 
@@ -78,6 +81,8 @@ struct Jump {
     inertia: f64,
     /// Springs to other nodes: `(first column of the other node, K)`.
     springs: Vec<(usize, f64)>,
+    /// Follower thrust `T` at this node (a beam start under the inertial model): `ΔV = T·Θ`.
+    follower: f64,
 }
 
 impl Jump {
@@ -88,6 +93,7 @@ impl Jump {
             k_rot: 0.0,
             inertia: 0.0,
             springs: Vec::new(),
+            follower: 0.0,
         }
     }
     /// `(f, c)`: `ΔQ = f·Y + Σ K·Y_other`, `ΔM = c·Θ`.
@@ -112,6 +118,8 @@ enum Group {
         mass: Dd,
         axial: Dd,
         length: Dd,
+        /// The state's fourth entry is `V = Q − S·Θ` (inertial and dead models).
+        v_state: bool,
     },
     /// Known-zero entries of `J·Z` at the end node `col`.
     End { col: usize, node: usize, zero: [bool; 4] },
@@ -249,6 +257,11 @@ impl Reference {
                 }
             }
         }
+        for (b, beam) in model.beams.iter().enumerate() {
+            if let Some(t) = beam.follower_thrust() {
+                jumps[col[b][0] / 4].follower += t;
+            }
+        }
         // Row groups.
         let mut groups = Vec::new();
         for (b, beam) in model.beams.iter().enumerate() {
@@ -267,6 +280,7 @@ impl Reference {
                     mass: Dd::new(s.mass_per_length()),
                     axial: Dd::new(s.axial_force()),
                     length: list[i + 1].0 - list[i].0,
+                    v_state: s.shear_entry() == ShearEntry::V,
                 });
             }
             let last = col[b][list.len() - 1];
@@ -391,8 +405,10 @@ impl Reference {
                     mass,
                     axial,
                     length,
+                    v_state,
                 } => {
-                    let u = expm_beam(*ei, *mass, *axial, *length, w2);
+                    let u = expm_beam(*ei, *mass, *axial, *length, w2, *v_state);
+                    let follower = Dd::new(jumps[*node].follower);
                     let (f, c) = jumps[*node].coefficients(w2);
                     let springs = &jumps[*node].springs;
                     for q in 0..4 {
@@ -403,7 +419,7 @@ impl Reference {
                                 v += u[q][3] * f;
                             }
                             if e == 1 {
-                                v += u[q][2] * c;
+                                v += u[q][2] * c + u[q][3] * follower;
                             }
                             self.put(r, from + e, v);
                         }
@@ -645,13 +661,18 @@ fn next_toward(x: f64, y: f64) -> f64 {
 type DdMat4 = [[Dd; 4]; 4];
 
 /// `exp(A·h)` of a beam segment in double-double by its Taylor series (Horner-free: each term
-/// is the previous one times `A·h/n`, `A` sparse).
-pub fn expm_beam(ei: Dd, mass: Dd, axial: Dd, h: Dd, omega_sq: Dd) -> DdMat4 {
+/// is the previous one times `A·h/n`, `A` sparse). With `v_state` the state is `[Y, Θ, M, V]`,
+/// `V = Q − S·Θ`: `A_V` has `S` at `[2][1]` (`M' = V + S·Θ`) and nothing at `[3][2]`.
+pub fn expm_beam(ei: Dd, mass: Dd, axial: Dd, h: Dd, omega_sq: Dd, v_state: bool) -> DdMat4 {
     let b01 = h;
     let b12 = h / ei;
     let b23 = h;
     let b30 = mass * omega_sq * h;
-    let b32 = axial * h / ei;
+    let (b21, b32) = if v_state {
+        (axial * h, Dd::ZERO)
+    } else {
+        (Dd::ZERO, axial * h / ei)
+    };
     let mut sum: DdMat4 = [[Dd::ZERO; 4]; 4];
     let mut term: DdMat4 = [[Dd::ZERO; 4]; 4];
     for i in 0..4 {
@@ -663,7 +684,7 @@ pub fn expm_beam(ei: Dd, mass: Dd, axial: Dd, h: Dd, omega_sq: Dd) -> DdMat4 {
         for i in 0..4 {
             let t = term[i];
             next[i][0] = t[3] * b30;
-            next[i][1] = t[0] * b01;
+            next[i][1] = t[0] * b01 + t[2] * b21;
             next[i][2] = t[1] * b12 + t[3] * b32;
             next[i][3] = t[2] * b23;
             for j in 0..4 {

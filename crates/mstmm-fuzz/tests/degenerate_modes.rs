@@ -31,7 +31,9 @@ fn three_boosters_have_double_roots_at_the_booster_on_ground_springs() {
         .collect();
     assert_eq!(springs.len(), 2);
     // The same axial model as the file (the seed's).
-    let single = model(&serde_json::json!({"axial_model": v["axial_model"], "beams": [booster], "springs": springs}).to_string());
+    let single = model(
+        &serde_json::json!({"axial_model": v["axial_model"], "beams": [booster], "springs": springs}).to_string(),
+    );
     let (alone, _) = solved("one booster on ground springs", &single, 8);
     let w = agrees_with_fe("one booster on ground springs", &single, &alone, Mesh::PerPiece(16));
     println!("one booster on ground springs: worst relative difference to FE {w:.1e}");

@@ -9,9 +9,15 @@ use mstmm_elements::Complex;
 use mstmm_solver::{brent_root, SearchOptions, SolveError, Solver, Target};
 use mstmm_topology::{AnalysisOptions, Model, TopologyError};
 
+/// A unit beam with a constant axial force under the seed's convention (which makes a
+/// compressive force at a free end a follower load: Beck's column below).
 fn beam(start: &str, end: &str, s: f64) -> Solver {
+    beam_under("seed", start, end, s)
+}
+
+fn beam_under(axial_model: &str, start: &str, end: &str, s: f64) -> Solver {
     let json = format!(
-        r#"{{"beams": [{{"name": "b", "start": "{start}", "end": "{end}",
+        r#"{{"axial_model": "{axial_model}", "beams": [{{"name": "b", "start": "{start}", "end": "{end}",
             "segments": [{{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0, "axial_force": {s}}}]}}]}}"#
     );
     Solver::new(Model::from_json(&json).unwrap(), &AnalysisOptions::default()).unwrap()
@@ -158,5 +164,30 @@ fn pinned_column_past_its_euler_load() {
     match &e {
         SolveError::Incomplete { hint, .. } => assert!(hint.contains("ω² < 0"), "{hint}"),
         other => panic!("unexpected {other:?}"),
+    }
+}
+
+/// The same column under the dead and the inertial model (an explicit `axial_force` is a dead
+/// load in both): no flutter, but Euler buckling at `π²/4·EI/L² = 2.47`. Just past it
+/// (`P = 3`) the solver refuses it as a static instability (a root at `ω² < 0`), not with the
+/// complex-roots hint; below buckling it solves. (Far past it, at `P = 15`, the current
+/// solver's counting box, `Re ω² ≥ −ω₁²/4`, does not reach the root and the spectrum is
+/// returned without it: a known limit of the solver, see `fe_oracle.rs`.)
+#[test]
+fn clamped_free_column_under_a_dead_load_buckles_instead() {
+    for axial_model in ["dead", "inertial"] {
+        let e = beam_under(axial_model, "clamped", "free", -3.0)
+            .solve(Target::Lowest(3))
+            .unwrap_err();
+        assert!(matches!(e, SolveError::Incomplete { .. }), "{axial_model}: {e}");
+        assert!(e.to_string().contains("ω² < 0"), "{axial_model}: {e}");
+        let sp = beam_under(axial_model, "clamped", "free", -2.0)
+            .solve(Target::Lowest(2))
+            .unwrap();
+        assert!(
+            sp.modes[0].omega > 0.0 && sp.modes[0].omega < 3.516,
+            "{axial_model}: {:?}",
+            sp.modes
+        );
     }
 }
