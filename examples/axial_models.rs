@@ -166,8 +166,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let json = text.replace(r#""axial_model": "seed""#, &format!(r#""axial_model": "{axial}""#));
         let model = Model::from_json(&json)?;
         let solver = Solver::new(model.clone(), &AnalysisOptions::default())?.solve(Target::Lowest(n_modes));
-        let (pos, neg) = mstmm_roots(&model, 160.0, 32_000, 100.0);
-        let fe = frequencies_with_error(&fe_model(&model), &FeOptions::lowest(n_modes + 2, 16))?;
+        let (pos, neg) = mstmm_roots(&model, 180.0, 36_000, 100.0);
+        let fe = frequencies_with_error(&fe_model(&model), &FeOptions::lowest(n_modes + 2, 12))?;
         println!("booster, axial model {axial}:");
         match &solver {
             Ok(sp) => println!(
@@ -183,37 +183,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         columns.push((axial, solver.ok(), pos, neg, fe));
     }
-    println!("\n| mode | seed: solver | inertial: MSTMM | inertial: FE | dead: MSTMM | dead: FE |");
+    println!("\n| flexible mode | seed: solver | inertial: MSTMM | inertial: FE | dead: MSTMM | dead: FE |");
     println!("|---:|---:|---:|---:|---:|---:|");
     let fmt = |v: Option<f64>| v.map_or("–".to_string(), |w| format!("{w:.4}"));
     let seed = columns[0].1.as_ref().expect("the seed's booster is solved");
-    for k in 0..n_modes {
-        let s = seed.modes.get(k).map(|m| m.omega);
-        // The MSTMM sign changes list the flexible roots; the FE lists the zero modes too.
-        let flex = |c: &(&str, Option<_>, Vec<f64>, Vec<f64>, mstmm_fem::FeEstimate), zeros: usize| {
-            (
-                if k < zeros {
-                    Some(0.0)
-                } else {
-                    c.2.get(k - zeros).copied()
-                },
-                c.4.modes.get(k).map(|m| m.omega),
-            )
-        };
-        let zeros_fe = |c: &(&str, Option<_>, Vec<f64>, Vec<f64>, mstmm_fem::FeEstimate)| {
-            c.4.modes.iter().take_while(|m| m.omega == 0.0).count()
-        };
-        let (zi, zd) = (zeros_fe(&columns[1]), zeros_fe(&columns[2]));
-        let (im, ife) = flex(&columns[1], zi);
-        let (dm, dfe) = flex(&columns[2], zd);
+    let seed_flex: Vec<f64> = seed.modes.iter().filter(|m| !m.rigid_body).map(|m| m.omega).collect();
+    let fe_flex = |c: usize| -> Vec<f64> { columns[c].4.modes.iter().map(|m| m.omega).filter(|&w| w > 0.0).collect() };
+    let (fi, fd) = (fe_flex(1), fe_flex(2));
+    for k in 0..n_modes - 2 {
         println!(
             "| {} | {} | {} | {} | {} | {} |",
             k + 1,
-            fmt(s),
-            fmt(im),
-            fmt(ife),
-            fmt(dm),
-            fmt(dfe)
+            fmt(seed_flex.get(k).copied()),
+            fmt(columns[1].2.get(k).copied()),
+            fmt(fi.get(k).copied()),
+            fmt(columns[2].2.get(k).copied()),
+            fmt(fd.get(k).copied())
         );
     }
 
