@@ -188,7 +188,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fmt = |v: Option<f64>| v.map_or("–".to_string(), |w| format!("{w:.4}"));
     let seed = columns[0].1.as_ref().expect("the seed's booster is solved");
     let seed_flex: Vec<f64> = seed.modes.iter().filter(|m| !m.rigid_body).map(|m| m.omega).collect();
-    let fe_flex = |c: usize| -> Vec<f64> { columns[c].4.modes.iter().map(|m| m.omega).filter(|&w| w > 0.0).collect() };
+    let fe_flex = |c: usize| -> Vec<f64> {
+        columns[c]
+            .4
+            .modes
+            .iter()
+            .map(|m| m.omega)
+            .filter(|&w| w > 0.0)
+            .collect()
+    };
     let (fi, fd) = (fe_flex(1), fe_flex(2));
     for k in 0..n_modes - 2 {
         println!(

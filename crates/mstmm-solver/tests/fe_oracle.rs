@@ -271,13 +271,13 @@ fn compare(model: &ValidModel, n: usize, label: &str, refusal_allowed: bool) -> 
         let tol = 3.0 * (f.error + t.error) + 1e-9 * f.omega;
         assert!(
             diff <= tol,
-            "{label}: mode {}: MSTMM {} ± {} vs FE {} ± {} (difference {diff:e})\n{}",
+            "{label}: mode {}: MSTMM {} ± {} vs FE {} ± {} (difference {diff:e})\n{:?}",
             k + 1,
             t.omega,
             t.error,
             f.omega,
             f.error,
-            format!("{:?}", model.spec)
+            model.spec
         );
         worst_ratio = worst_ratio.max(diff / tol);
         if f.omega > 0.0 && t.omega > 0.0 {
