@@ -280,3 +280,68 @@ fn spurious_divergence_shrinks_like_h_squared() {
         prev = Some((n, eps));
     }
 }
+
+/// Mode shapes under the inertial model with a follower force: every pair of consecutive
+/// samples is related by the `V`-state transfer matrix of the segment between them, except
+/// the first pair, across which the follower acts as well (`V(0⁺) = V(0⁻) + T·Θ(0)`; the
+/// sample at `x = 0` is the state before it). Checks that the stacked evaluator's node at the
+/// thrust point carries the state inside the beam.
+#[test]
+fn mode_shapes_cross_the_follower_force() {
+    use mstmm_elements::{Direction, FollowerForce};
+    let (t, n) = (1.0, 4);
+    // On a ground spring at mid-length and a rotational spring at the tail (a point element at
+    // the thrust point too), so that the structure is stable (the thrust well below buckling:
+    // at T = 8 this soft beam diverges under the dead and the inertial model alike).
+    let seg = format!(r#"{{"length": {}, "EI": 1.0, "mass_per_length": 1.0}}"#, 1.0 / n as f64);
+    let json = format!(
+        r#"{{"beams": [{{"name": "beam", "start": "free", "end": "free", "thrust": {t},
+              "segments": [{}]}}],
+            "springs": [{{"stiffness": 4.0e4, "a": {{"beam": "beam", "x": 0.5}}}}],
+            "rotational_springs": [{{"beam": "beam", "x": 0.0, "stiffness": 3.0e3}}]}}"#,
+        vec![seg; n].join(", ")
+    );
+    let model = Model::from_json(&json).unwrap();
+    let segs = model.beams[0].segments.clone();
+    let mut solver = Solver::new(model, &AnalysisOptions::default()).unwrap();
+    let sp = solver.solve(Target::Lowest(3)).unwrap();
+    let follower = FollowerForce::new(t).unwrap().transfer::<f64>(Direction::Along);
+    for mode in &sp.modes {
+        let shape = solver.mode_shape(mode, 81).unwrap();
+        let b = &shape.beams[0];
+        let z = |i: usize| nalgebra::Vector4::new(b.y[i], b.theta[i], b.m[i], b.q[i]);
+        let scale = (0..b.x.len()).map(|i| z(i).norm()).fold(0.0, f64::max);
+        let mut worst: f64 = 0.0;
+        for i in 0..b.x.len() - 1 {
+            let (x0, x1) = (b.x[i], b.x[i + 1]);
+            if x1 - x0 <= 0.0 {
+                continue;
+            }
+            // Transfer across the segments between the two samples.
+            let mut u = if i == 0 {
+                follower
+            } else {
+                nalgebra::Matrix4::identity()
+            };
+            let mut start = 0.0;
+            for s in &segs {
+                let end = start + s.length();
+                let (a, e) = (start.max(x0), end.min(x1));
+                if e > a {
+                    u = s.transfer_over(e - a, mode.omega * mode.omega) * u;
+                }
+                start = end;
+            }
+            worst = worst.max((u * z(i) - z(i + 1)).norm() / scale);
+        }
+        println!(
+            "mode {} at {:.6} rad/s: worst sample-to-sample residual {worst:.2e}",
+            mode.index, mode.omega
+        );
+        assert!(worst <= 1e-9, "mode {}: {worst:e}", mode.index);
+        // Without the follower the first pair would not match.
+        let mut u = nalgebra::Matrix4::identity();
+        u = segs[0].transfer_over(b.x[1] - b.x[0], mode.omega * mode.omega) * u;
+        assert!((u * z(0) - z(1)).norm() / scale > 1e-6 || z(0)[1].abs() < 1e-6 * scale);
+    }
+}
