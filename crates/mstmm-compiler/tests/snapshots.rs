@@ -90,3 +90,29 @@ fn tree() {
     // Y and Θ rows and a moment balance; 4 + 1 + 2 + 1 = 8 rows = 4·2 unknowns.
     assert!(text.starts_with("U_all: 8x16 -> 8x16 -> 8x8\n"));
 }
+
+/// The booster under the inertial model: the same blocks on the `V` state, and the follower
+/// force of each beam's thrust inside its first piece (the core's root piece, and each
+/// booster's rear piece). The sizes do not change.
+#[test]
+fn booster_inertial() {
+    let mut model = example("triple_beam_booster");
+    model.spec.axial_model = Some("inertial".into());
+    let model = model.spec.validate().unwrap();
+    let text = snapshot("booster_inertial", &seed_numbered(model));
+    assert!(text.starts_with("U_all: 16x32 -> 16x28 -> 16x16\n"));
+    assert!(text.contains("beam states: Z = [Y, Θ, M, V] on every beam piece"), "{text}");
+    assert_eq!(text.matches("follower thrust").count(), 3, "{text}");
+}
+
+/// Mixed models: the core under the seed's, the boosters under the dead model.
+#[test]
+fn booster_mixed_states() {
+    let mut model = example("triple_beam_booster");
+    model.spec.beams[1].axial_model = Some("dead".into());
+    model.spec.beams[2].axial_model = Some("dead".into());
+    let text = snapshot("booster_mixed", &seed_numbered(model.spec.validate().unwrap()));
+    assert!(text.contains("beam states: Z = [Y, Θ, M, Q] on 1, 4, 7 ("), "{text}");
+    assert!(text.contains("beam states: Z = [Y, Θ, M, V] on "), "{text}");
+    assert!(!text.contains("follower"), "{text}");
+}
