@@ -142,3 +142,63 @@ fn seeded_random_models() {
         "{cuts} cuts, {bodies} bodies, {points} points"
     );
 }
+
+#[test]
+fn booster_under_the_inertial_and_dead_models() {
+    for (seed, axial) in [(7, "inertial"), (8, "dead")] {
+        let mut rng = fastrand::Rng::with_seed(seed);
+        let mut model = example("triple_beam_booster");
+        model.spec.axial_model = Some(axial.into());
+        let a = seed_numbered(model.spec.validate().unwrap());
+        let w = check_analysis(&a, &mut rng, 8, axial);
+        eprintln!("booster ({axial}): worst {w:e}");
+    }
+}
+
+/// The stacked matrix (followers as zero-length sub-pieces with their own node) has the
+/// determinant of the condensed one up to the sign `(−1)^n_conn`, under every axial model.
+#[test]
+fn stacked_and_condensed_determinants_agree_under_every_axial_model() {
+    for axial in ["inertial", "seed", "dead"] {
+        let json = format!(
+            r#"{{"axial_model": "{axial}", "beams": [{{"name": "b", "start": "free", "end": "free", "thrust": 30.0,
+                "segments": [{{"length": 0.3, "EI": 1.0, "mass_per_length": 1.0}},
+                             {{"length": 0.3, "EI": 1.5, "mass_per_length": 2.0}},
+                             {{"length": 0.4, "EI": 1.0, "mass_per_length": 1.0}}]}}],
+              "springs": [{{"stiffness": 50.0, "a": {{"beam": "b", "x": 0.0}}}}],
+              "rotational_springs": [{{"beam": "b", "x": 0.5, "stiffness": 5.0}}]}}"#
+        );
+        let a = analyse_default(from_json(&json));
+        for root in ["start", "end"] {
+            let a = if root == "start" {
+                a.clone()
+            } else {
+                let mut m = a.model.spec.clone();
+                m.analysis = Some(mstmm_topology::model::AnalysisSpec {
+                    root: Some(mstmm_topology::EndRef {
+                        beam: "b".into(),
+                        end: mstmm_topology::BeamEnd::End,
+                    }),
+                    cuts: None,
+                });
+                analyse_default(m.validate().unwrap())
+            };
+            let c = compile(&a).unwrap();
+            let p2 = &c.parts[0];
+            assert_eq!(p2.part.followers.len(), usize::from(axial == "inertial"), "{axial}");
+            for w in [3.0_f64, 20.0, 70.0] {
+                let mut cond = p2.evaluator::<f64>();
+                let d1 = cond.evaluate(w * w, Stage::Reduced).clone().determinant();
+                let mut st = p2.stacked_evaluator::<f64>(150.0);
+                let n_conn = st.connections();
+                let d2 = st.evaluate(w * w).clone().determinant();
+                let sign = if n_conn % 2 == 0 { 1.0 } else { -1.0 };
+                let e = (d2 - sign * d1).abs() / d1.abs();
+                assert!(
+                    e <= 1e-9,
+                    "{axial}, root at the {root}, ω = {w}: {d2:e} vs {d1:e} ({e:e})"
+                );
+            }
+        }
+    }
+}

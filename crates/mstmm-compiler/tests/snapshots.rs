@@ -101,7 +101,10 @@ fn booster_inertial() {
     let model = model.spec.validate().unwrap();
     let text = snapshot("booster_inertial", &seed_numbered(model));
     assert!(text.starts_with("U_all: 16x32 -> 16x28 -> 16x16\n"));
-    assert!(text.contains("beam states: Z = [Y, Θ, M, V] on every beam piece"), "{text}");
+    assert!(
+        text.contains("beam states: Z = [Y, Θ, M, V] on every beam piece"),
+        "{text}"
+    );
     assert_eq!(text.matches("follower thrust").count(), 3, "{text}");
 }
 
