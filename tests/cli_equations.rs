@@ -63,3 +63,44 @@ fn booster_in_seed_numbering() {
     assert_eq!(latex, library_dump("triple_beam_booster", true, Flavour::Latex));
     assert!(latex.contains("\\mathbf{U}"), "{latex}");
 }
+
+/// `mstmm equations` states which state vector its blocks use: `Q` for the example models (the
+/// seed's convention), `V` and the follower force under the inertial model.
+#[test]
+fn equations_state_the_state_vector() {
+    let out = ok(&["equations", &model("triple_beam_booster"), "--numbering", "seed"]);
+    assert!(
+        out.contains("# beam states: Z = [Y, Θ, M, Q] on every beam piece"),
+        "{out}"
+    );
+    assert!(!out.contains("follower"), "{out}");
+    let dir = common::scratch("equations_state");
+    let path = dir.join("inertial.json");
+    let text =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(model("triple_beam_booster")))
+            .unwrap()
+            .replace(r#""axial_model": "seed""#, r#""axial_model": "inertial""#);
+    std::fs::write(&path, text).unwrap();
+    let out = ok(&["equations", path.to_str().unwrap(), "--numbering", "seed"]);
+    assert!(
+        out.contains("# beam states: Z = [Y, Θ, M, V] on every beam piece"),
+        "{out}"
+    );
+    assert!(
+        out.contains("# follower thrust T = 2550000 N at x = 0 of 1: U_1 includes F = I + T·e4·e2^T there"),
+        "{out}"
+    );
+    // A bad value is a model error (exit 2) naming the field and the beam.
+    let bad = dir.join("bad.json");
+    let text = std::fs::read_to_string(&path).unwrap().replacen(
+        r#""name": "core","#,
+        r#""name": "core", "axial_model": "follower","#,
+        1,
+    );
+    std::fs::write(&bad, text).unwrap();
+    common::fails(
+        &["equations", bad.to_str().unwrap()],
+        2,
+        &["beam `core`", "`axial_model`", "follower"],
+    );
+}
