@@ -32,6 +32,13 @@
 //! piecewise-constant axial force has `K·1 = 0` and `K·x = 0` exactly: its two rigid-body modes
 //! stay at `ω = 0`.
 //!
+//! That is [`FeAxialModel::Seed`], the default of every [`FeBeam`]. With
+//! [`FeBeam::with_axial_model`] a beam takes one of the project's other axial models instead:
+//! [`FeAxialModel::Dead`] keeps `V = EI·Y''' − S·Y'` continuous, i.e. writes the weak form with
+//! `[V δY − M δY']` (which telescopes): the symmetric geometric stiffness only;
+//! [`FeAxialModel::Inertial`] adds the virtual work `T·Θ(0)·δY(0)` of a follower thrust `T`
+//! at the start, the one non-symmetric entry `K[v(0), θ(0)] −= T`.
+//!
 //! Discretisation: Hermite-cubic elements (`v`, `θ` per node), consistent mass
 //! `m̄h/420·[156, 22h, 54, −13h; …]`, elastic stiffness `EI/h³·[12, 6h, −12, 6h; …]`,
 //! consistent geometric stiffness `S/(30h)·[36, 3h, −36, 3h; …]` (tension stiffens). A node
