@@ -176,11 +176,19 @@ fn pinned_column_past_its_euler_load() {
 #[test]
 fn clamped_free_column_under_a_dead_load_buckles_instead() {
     for axial_model in ["dead", "inertial"] {
-        let e = beam_under(axial_model, "clamped", "free", -3.0)
-            .solve(Target::Lowest(3))
-            .unwrap_err();
-        assert!(matches!(e, SolveError::Incomplete { .. }), "{axial_model}: {e}");
-        assert!(e.to_string().contains("ω² < 0"), "{axial_model}: {e}");
+        // Refused (this solver), or reported as a root at ω² < 0: a mode at ω = 0 that is not a
+        // rigid-body mode (a solver that reports such roots); never the complex-roots hint.
+        match beam_under(axial_model, "clamped", "free", -3.0).solve(Target::Lowest(3)) {
+            Err(e) => {
+                assert!(matches!(e, SolveError::Incomplete { .. }), "{axial_model}: {e}");
+                assert!(e.to_string().contains("ω² < 0"), "{axial_model}: {e}");
+            }
+            Ok(sp) => assert!(
+                sp.modes[0].omega == 0.0 && !sp.modes[0].rigid_body,
+                "{axial_model}: {:?}",
+                sp.modes
+            ),
+        }
         let sp = beam_under(axial_model, "clamped", "free", -2.0)
             .solve(Target::Lowest(2))
             .unwrap();

@@ -205,25 +205,32 @@ enum Outcome {
 fn compare(model: &ValidModel, n: usize, label: &str, refusal_allowed: bool) -> Outcome {
     let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
     let fe = frequencies_with_error(&fe_model(model), &FeOptions::lowest(n + 2, 12));
+    // A static instability: refused by the solver of this branch ("ω² < 0" in the error), or,
+    // by a solver that reports such roots, returned as a mode at `ω = 0` that is not a
+    // rigid-body mode. Either way the FE must see a negative eigenvalue too.
+    let unstable = |what: String| -> Outcome {
+        let fe = fe
+            .as_ref()
+            .unwrap_or_else(|fe_e| panic!("{label}: unstable ({what}) and FE fails ({fe_e})"));
+        let negative = fe
+            .non_real
+            .iter()
+            .filter(|l| l.re < 0.0 && l.im.abs() <= 1e-6 * l.norm())
+            .map(|l| l.re)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            negative < 0.0,
+            "{label}: the solver finds a static instability ({what}) but the FE has no negative eigenvalue: {:?}",
+            fe.non_real
+        );
+        Outcome::BothUnstable(negative)
+    };
     let sp = match solver.solve(Target::Lowest(n)) {
-        Ok(sp) => sp,
-        Err(e) if refusal_allowed && e.to_string().contains("ω² < 0") => {
-            // Only where the solver returns are frequencies compared; a refusal must be a
-            // static instability that the FE sees as well.
-            let fe = fe.unwrap_or_else(|fe_e| panic!("{label}: refused ({e}) and FE fails ({fe_e})"));
-            let negative = fe
-                .non_real
-                .iter()
-                .filter(|l| l.re < 0.0 && l.im.abs() <= 1e-6 * l.norm())
-                .map(|l| l.re)
-                .fold(f64::INFINITY, f64::min);
-            assert!(
-                negative < 0.0,
-                "{label}: the solver refuses ({e}) but the FE has no negative eigenvalue: {:?}",
-                fe.non_real
-            );
-            return Outcome::BothUnstable(negative);
+        Ok(sp) if refusal_allowed && sp.modes.iter().any(|m| m.omega == 0.0 && !m.rigid_body) => {
+            return unstable("a reported root at ω² < 0".into());
         }
+        Ok(sp) => sp,
+        Err(e) if refusal_allowed && e.to_string().contains("ω² < 0") => return unstable(e.to_string()),
         Err(e) => panic!("{label}: {e}\n{:?}", model.spec),
     };
     for c in &sp.checks {
