@@ -156,7 +156,7 @@ fn generated_models_solve_or_refuse() {
     let mut rng = fastrand::Rng::with_seed(0x5eed_0004);
     let stats = fuzz(
         Budget {
-            total: Duration::from_secs(8),
+            total: Duration::from_secs(16),
             max_cases: 2_000,
             per_case: Duration::from_secs(20),
         },

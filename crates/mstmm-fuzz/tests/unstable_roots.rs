@@ -267,7 +267,9 @@ fn two_beams_with_the_lower_beam_past_its_euler_load() {
     }
 }
 
-/// Beck's column (EI = L = m̄ = 1) under the compressive follower force `p`.
+/// Beck's column (EI = L = m̄ = 1) under the compressive follower force `p`: a constant axial
+/// force under the seed's convention, whose `Q = EI·Y'''` state makes the load at the free end
+/// follow the tangent (under the inertial and dead models an explicit `axial_force` is dead).
 fn beck(p: f64, free_start: bool) -> ValidModel {
     let (start, end) = if free_start {
         ("free", "clamped")
@@ -275,7 +277,7 @@ fn beck(p: f64, free_start: bool) -> ValidModel {
         ("clamped", "free")
     };
     model(&format!(
-        r#"{{"beams": [{{"name": "column", "start": "{start}", "end": "{end}",
+        r#"{{"axial_model": "seed", "beams": [{{"name": "column", "start": "{start}", "end": "{end}",
             "segments": [{{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0, "axial_force": {}}}]}}]}}"#,
         -p
     ))

@@ -4,9 +4,13 @@
 //!
 //! For an eigenpair `(λ, Y)` (complex `Y`), `λ·m(Y,Y) = a(Y,Y) + f(Y,Y)`: `m ≥ Σ∫m̄|Y|²` (lumped
 //! masses only add), `a = Σ∫EI|Y''|² + Σ∫S|Y'|² + springs` is Hermitian (springs ≥ 0 are dropped
-//! from below, tension `S > 0` too), and `f` holds the follower terms of the seed's convention
-//! (`Q = EI·Y'''` continuous): a point term `c·Y'(x)·conj Y(x)` wherever `S` jumps (`c = ΔS`) and
-//! at the beam ends (`c = S`). On every slice (a piece of constant properties) two inequalities
+//! from below, tension `S > 0` too), and `f` holds the follower terms.
+//! Under the seed's convention (`Q = EI·Y'''` continuous) they are a point term
+//! `c·Y'(x)·conj Y(x)` wherever `S` jumps (`c = ΔS`) and at the beam ends (`c = S`). In the `V`
+//! state (inertial and dead models, `V = EI·Y''' − S·Y'` continuous) the weak form of
+//! `(EI·Y'')'' − (S·Y')'` has no such terms (its boundary terms `[V·Ȳ − M·Ȳ']` vanish at free
+//! ends and are symmetric at springs); the one follower term is the thrust `T` of the inertial
+//! model at its beam's start (`c = T`, the force `T·Θ` of `FollowerForce`). On every slice (a piece of constant properties) two inequalities
 //! with explicit constants hold for any `h` up to its length:
 //!
 //! * `‖Y'‖² ≤ C₁h²‖Y''‖² + 24h⁻²‖Y‖²` on `[0, h]`, `C₁ = 1/π² + 24/π⁴` (interpolation);
@@ -32,6 +36,9 @@ struct Slice {
     ei: f64,
     mass: f64,
     axial: f64,
+    /// Whether the slice's state is the seed's (`Q` continuous): jumps of `S` and the ends are
+    /// then follower terms.
+    seed_state: bool,
 }
 
 /// The provable region of one part's spectrum: per beam, its worst-case properties and its
@@ -50,13 +57,18 @@ pub(crate) struct SpectrumBounds {
 type Group = (f64, f64, f64, f64, Vec<f64>);
 
 impl SpectrumBounds {
-    /// The bounds of the part made of `components` under the seed's convention.
+    /// The bounds of the part made of `components`, with the follower forces `followers` of the
+    /// inertial model (each beam's state, `Q` or `V`, read from its segments).
     ///
     /// Each beam is bounded as a whole with its softest `EI`, lightest `m̄` and largest
     /// compression (`∫EI|Y''|² ≥ EI_min∫|Y''|²`, `∫m̄|Y|² ≥ m̄_min∫|Y|²`): `Y` is in `H²` along the
     /// whole beam, so the pieces of the inequalities may cross segment and attachment points
     /// (short slices between attachments would otherwise make the constants huge).
-    pub fn new(components: &[mstmm_topology::Component], boundaries: &[mstmm_topology::Boundary]) -> Self {
+    pub fn new(
+        components: &[mstmm_topology::Component],
+        boundaries: &[mstmm_topology::Boundary],
+        followers: &[mstmm_topology::Follower],
+    ) -> Self {
         // Beam ends where `Y` or `Θ` is held: the end term `S·Y'·conj Y` vanishes there.
         let held = |beam: usize, end: BeamEnd| {
             boundaries.iter().any(|b| match b.kind {
@@ -83,6 +95,7 @@ impl SpectrumBounds {
                         ei: s.ei(),
                         mass: s.mass_per_length(),
                         axial: s.axial_force(),
+                        seed_state: s.shear_entry() == mstmm_elements::ShearEntry::Q,
                     });
                     x += s.length();
                 }
@@ -103,32 +116,58 @@ impl SpectrumBounds {
             let ei = run.iter().map(|s| s.ei).fold(f64::INFINITY, f64::min);
             let mass = run.iter().map(|s| s.mass).fold(f64::INFINITY, f64::min);
             let compression = run.iter().map(|s| (-s.axial).max(0.0)).fold(0.0, f64::max);
-            // Follower terms: the axial force at a free end, every jump between slices.
-            let mut followers = Vec::new();
-            if !held(beam, BeamEnd::Start) {
-                followers.push(run[0].axial.abs());
+            // Follower terms of the seed's state: the axial force at a free end, every jump
+            // between slices (a beam's slices share one state). In the `V` state: none but the
+            // thrust of the inertial model.
+            let seed = |k: usize| run[k].seed_state;
+            // (At a start where `Y` or `Θ` is held the term `T·Y'·conj Y` vanishes.)
+            let start = run[0].x0;
+            let thrusts: Vec<(f64, f64)> = followers
+                .iter()
+                .filter(|f| f.beam == beam && f.thrust != 0.0)
+                .filter(|f| !(f.x <= start && held(beam, BeamEnd::Start)))
+                .map(|f| (f.x, f.thrust.abs()))
+                .collect();
+            let mut beam_followers = Vec::new();
+            if seed(0) && !held(beam, BeamEnd::Start) {
+                beam_followers.push(run[0].axial.abs());
             }
-            if !held(beam, BeamEnd::End) {
-                followers.push(run[run.len() - 1].axial.abs());
+            if seed(run.len() - 1) && !held(beam, BeamEnd::End) {
+                beam_followers.push(run[run.len() - 1].axial.abs());
             }
-            for w in run.windows(2) {
-                followers.push((w[1].axial - w[0].axial).abs());
+            for (k, w) in run.windows(2).enumerate() {
+                if seed(k) && seed(k + 1) {
+                    beam_followers.push((w[1].axial - w[0].axial).abs());
+                }
             }
-            followers.retain(|&c| c > 0.0);
-            beams.push((length, ei, mass, compression, followers));
+            beam_followers.extend(thrusts.iter().map(|t| t.1));
+            beam_followers.retain(|&c| c > 0.0);
+            beams.push((length, ei, mass, compression, beam_followers));
             for (k, s) in run.iter().enumerate() {
                 let mut f = Vec::new();
-                if k == 0 && !held(beam, BeamEnd::Start) {
-                    f.push(s.axial.abs());
+                if seed(k) {
+                    if k == 0 && !held(beam, BeamEnd::Start) {
+                        f.push(s.axial.abs());
+                    }
+                    if k + 1 == run.len() && !held(beam, BeamEnd::End) {
+                        f.push(s.axial.abs());
+                    }
+                    if k > 0 && seed(k - 1) {
+                        f.push(0.5 * (s.axial - run[k - 1].axial).abs());
+                    }
+                    if k + 1 < run.len() && seed(k + 1) {
+                        f.push(0.5 * (run[k + 1].axial - s.axial).abs());
+                    }
                 }
-                if k + 1 == run.len() && !held(beam, BeamEnd::End) {
-                    f.push(s.axial.abs());
-                }
-                if k > 0 {
-                    f.push(0.5 * (s.axial - run[k - 1].axial).abs());
-                }
-                if k + 1 < run.len() {
-                    f.push(0.5 * (run[k + 1].axial - s.axial).abs());
+                // The thrust on the slice holding its point (the first one at or after it, the
+                // last if it lies beyond): its piece of the inequalities lies within the slice.
+                let last = k + 1 == run.len();
+                let end = s.x0 + s.length;
+                for &(x, t) in &thrusts {
+                    let inside = x >= s.x0 && x < end;
+                    if inside || (k == 0 && x < s.x0) || (last && x >= end) {
+                        f.push(t);
+                    }
                 }
                 f.retain(|&c| c > 0.0);
                 per_slice.push((s.length, s.ei, s.mass, (-s.axial).max(0.0), f));

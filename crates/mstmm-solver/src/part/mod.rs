@@ -210,7 +210,11 @@ impl PartSolver {
         if !scale.is_finite() {
             scale = 1.0;
         }
-        let bounds = SpectrumBounds::new(&compiled.part.components, &compiled.part.boundaries);
+        let bounds = SpectrumBounds::new(
+            &compiled.part.components,
+            &compiled.part.boundaries,
+            &compiled.part.followers,
+        );
         Self {
             index,
             compiled,
@@ -279,6 +283,9 @@ impl PartSolver {
         } else {
             target
         };
+        // The divergence roots of a self-adjoint part: a scan of the negative axis.
+        let floor = self.lambda_floor;
+        self.scan_negative(floor, &mut roots);
         // Completeness loop.
         let mut refinement = 1usize;
         // Breakpoints added where a contour failed on a sub-box much wider than the roots near
@@ -451,14 +458,27 @@ impl PartSolver {
                 else {
                     // A negative part far wider than its right end: split it geometrically.
                     let right = xs[i + 1].abs().max(1e-300);
+                    let mut new = Vec::new();
                     if xs[i] < 0.0 && -xs[i] > 100.0 * right {
                         let mut p = 0.1 * xs[i];
                         while -p > 3.0 * right {
-                            extra.push(p * (1.0 + 1.234e-3));
+                            new.push(p * (1.0 + 1.234e-3));
                             p *= 0.1;
                         }
-                        resolved = true;
+                    } else if xs[i] < 0.0 && xs[i + 1] < 0.0 {
+                        // A negative sub-box whose roots crowd its right end (the provable floor
+                        // lies far below the divergence roots): steps shrinking by 4 towards
+                        // that end, so that each new sub-box's circle is well proportioned.
+                        let w = xs[i + 1] - xs[i];
+                        let mut d = 0.25 * w;
+                        while d > 0.02 * right && new.len() < 12 {
+                            new.push(xs[i + 1] - d * (1.0 + 1.234e-3));
+                            d *= 0.25;
+                        }
                     }
+                    new.retain(|&x| !extra_known(&xs, x) && !extra_known(&extra, x));
+                    resolved |= !new.is_empty();
+                    extra.extend(new);
                     continue;
                 };
                 if total(&found) + rigid_here == c as usize {
@@ -548,6 +568,11 @@ impl PartSolver {
             }
         }
     }
+}
+
+/// Whether the breakpoint `x` is (nearly) one of `xs` already.
+fn extra_known(xs: &[f64], x: f64) -> bool {
+    xs.iter().any(|&b| (b - x).abs() <= 1e-9 * b.abs().max(x.abs()))
 }
 
 /// Whether `r` lies in sub-box `i` of the breakpoints `xs` (by its real part).

@@ -5,6 +5,7 @@ use super::{push_root, uniform, PartSolver, Root};
 use crate::brent::{brent_min, brent_root};
 use crate::det::ScaledDet;
 use crate::error::SolveError;
+use mstmm_elements::Complex;
 
 impl PartSolver {
     /// Roots with a sign change of `Δ` on a uniform grid of `n` intervals over `[lo, hi]`
@@ -114,5 +115,40 @@ impl PartSolver {
             }
         }
         Ok(())
+    }
+
+    /// The divergence roots of a self-adjoint part (no follower loads, so every root is real):
+    /// sign changes of the real `Δ(λ)` on a geometric grid of `λ < 0` from the provable floor
+    /// up to `10⁻¹²` of it (16 points a decade), each refined by Brent (`polish_real`'s
+    /// bracketing on the negative axis). Roots of even multiplicity and roots closer to `0` are
+    /// left to the count, which the contour search then resolves.
+    pub(super) fn scan_negative(&mut self, floor: f64, roots: &mut Vec<Root>) {
+        if !(floor < 0.0 && floor.is_finite()) || self.bounds.has_followers() {
+            return;
+        }
+        let decades = 12.0;
+        let n = (16.0 * decades) as usize;
+        // λ = floor·10^(−decades·i/n), ascending towards 0.
+        let grid: Vec<f64> = (0..=n)
+            .map(|i| floor * 10f64.powf(-decades * i as f64 / n as f64))
+            .collect();
+        let mut sample = |this: &mut Self, l: f64| {
+            let d = this.det_complex(Complex::new(l, 0.0));
+            (d.phase.re.signum(), d.log_abs)
+        };
+        let (mut la, mut da) = (grid[0], sample(self, grid[0]));
+        for &lb in &grid[1..] {
+            let db = sample(self, lb);
+            if da.0 != db.0 && da.0 != 0.0 && db.0 != 0.0 && da.1.is_finite() && db.1.is_finite() {
+                let reference = da.1.max(db.1);
+                let value = |d: (f64, f64)| d.0 * (d.1 - reference).exp();
+                let tol = 1e-14 * lb.abs();
+                if let Ok((r, _)) = brent_root(|l| value(sample(self, l)), la, lb, value(da), value(db), tol) {
+                    roots.push(Root::at_lambda(Complex::new(r, 0.0), 1));
+                }
+            }
+            la = lb;
+            da = db;
+        }
     }
 }
