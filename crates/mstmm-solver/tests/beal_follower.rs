@@ -18,15 +18,16 @@
 //! The project's model is `"thrust": P` on `n` equal segments under `"axial_model":
 //! "inertial"` (piecewise-constant `S` per the seed's Eq. 6, `V` continuous, the follower force
 //! `T·Θ` at the tail). Its frequencies are the sign changes of the determinant of the reduced
-//! matrix `Ū_all(ω)` (the compiler's evaluator), refined by bisection. The solver is not used
-//! for the flexible modes: the discrete model has a small spurious root at `ω² < 0` (see
-//! `spurious_divergence_shrinks_like_h_squared`), which the current solver refuses as a
-//! static instability.
+//! matrix `Ū_all(ω)` (the compiler's evaluator), refined by bisection, so that the convergence
+//! table does not depend on the solver's search. The discrete model has a small spurious root
+//! at `ω² < 0` (see `spurious_divergence_shrinks_like_h_squared`), which the solver reports as
+//! a divergence; the flutter load (`flutter_load_of_beals_beam`) is taken from the solver's
+//! complex pair.
 
 use mstmm_compiler::{compile, Stage};
 use mstmm_elements::Complex;
 use mstmm_fem::{frequencies_with_error, FeAxialModel, FeBeam, FeBoundary, FeModel, FeOptions, FeSegment};
-use mstmm_solver::{Solver, Target};
+use mstmm_solver::{Solver, Stability, Target};
 use mstmm_topology::{analyse, AnalysisOptions, Model};
 
 const SEGMENTS: [usize; 6] = [10, 25, 50, 100, 200, 400];
@@ -344,4 +345,111 @@ fn mode_shapes_cross_the_follower_force() {
         u = segs[0].transfer_over(b.x[1] - b.x[0], mode.omega * mode.omega) * u;
         assert!((u * z(0) - z(1)).norm() / scale > 1e-6 || z(0)[1].abs() < 1e-6 * scale);
     }
+}
+
+/// Whether the continuous beam's two lowest flexible frequencies are real at `p`: two sign
+/// changes of the reference determinant below 75 rad/s (the third mode stays above 95 rad/s
+/// for `P ≤ 120`); past the flutter load the pair has left the real axis.
+fn reference_pair_is_real(p: f64) -> bool {
+    roots_in(&mut |w| reference_det(w, p), 1.0, 75.0, 6000, 3).len() == 2
+}
+
+/// The lowest flexible pair `(λ₁, λ₂)` of the 200-segment inertial model at `p` from the solver:
+/// both real and stable below the flutter load, a conjugate pair (flutter) above it.
+fn solver_pair(p: f64) -> (Complex<f64>, Complex<f64>) {
+    let model = Model::from_json(&beal_json(p, 200, "inertial")).unwrap();
+    let mut solver = Solver::new(model, &AnalysisOptions::default()).unwrap();
+    let sp = solver
+        .solve(Target::Lowest(4))
+        .unwrap_or_else(|e| panic!("P = {p}: {e}"));
+    for c in &sp.checks {
+        assert_eq!(c.counted as usize, c.found, "P = {p}: {c:?}");
+    }
+    // Translation (ω = 0), the small spurious divergence of the discretisation (above), then
+    // the flexible pair.
+    let flexible: Vec<_> = sp
+        .modes
+        .iter()
+        .filter(|m| !m.rigid_body && !matches!(m.stability, Stability::Divergence))
+        .collect();
+    assert!(flexible.len() >= 2, "P = {p}: {:?}", sp.modes);
+    let (a, b) = (flexible[0], flexible[1]);
+    let fa = matches!(a.stability, Stability::Flutter);
+    let fb = matches!(b.stability, Stability::Flutter);
+    assert_eq!(fa, fb, "P = {p}: one of the pair flutters, the other not");
+    if fa {
+        assert!((a.omega_sq_re - b.omega_sq_re).abs() <= 1e-8 * a.omega_sq_re.abs());
+        assert!((a.omega_sq_im + b.omega_sq_im).abs() <= 1e-8 * a.omega_sq_im.abs());
+    } else {
+        assert!(matches!(a.stability, Stability::Stable) && matches!(b.stability, Stability::Stable));
+    }
+    (
+        Complex::new(a.omega_sq_re, a.omega_sq_im),
+        Complex::new(b.omega_sq_re, b.omega_sq_im),
+    )
+}
+
+/// Bisection of a monotone switch on `[lo, hi]` (`f(lo)` false, `f(hi)` true) to `tol`.
+fn switch_point(mut f: impl FnMut(f64) -> bool, mut lo: f64, mut hi: f64, tol: f64) -> f64 {
+    assert!(!f(lo) && f(hi), "no switch in [{lo}, {hi}]");
+    while hi - lo > tol {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Beal's flutter load: the two lowest flexible frequencies of the free–free beam under a
+/// follower end thrust coalesce at `P ≈ 109.9·EI/L²` and leave the real axis as a complex pair.
+/// The continuous reference (power series, above) must give Beal's value (to his precision).
+/// The solver's pair on 200 inertial segments: the discriminant `d(P) = (λ₂ − λ₁)²` (positive
+/// while the pair is real, `−4·(Im λ)²` once it is complex, smooth through the coalescence)
+/// from solves on both sides, its zero by a quadratic fit; within 0.5 % of the reference. The
+/// pair must be real at the two loads below and complex at the two above.
+#[test]
+fn flutter_load_of_beals_beam() {
+    let reference = switch_point(|p| !reference_pair_is_real(p), 100.0, 120.0, 1e-3);
+    println!("continuous beam: the pair leaves the real axis at P = {reference:.4}");
+    // Beal's 109.9 came from a modal (Galerkin) approximation; later exact solutions of the
+    // same equation give 109.69 (the series here: 109.689). Within 0.25 of Beal's value.
+    assert!((reference - 109.9).abs() < 0.25, "reference flutter load {reference}");
+    let loads = [104.0, 107.0, 112.0, 115.0];
+    let mut d = Vec::new();
+    for &p in &loads {
+        let (a, b) = solver_pair(p);
+        let disc = (b - a) * (b - a);
+        println!("  P = {p}: λ = {a}, {b}; (λ₂ − λ₁)² = {:.6e}", disc.re);
+        assert!(disc.im.abs() <= 1e-6 * disc.re.abs());
+        assert_eq!(
+            disc.re > 0.0,
+            p < reference,
+            "P = {p}: the pair is real below the flutter load only"
+        );
+        d.push(disc.re);
+    }
+    // Least-squares quadratic d(P) ≈ c₀ + c₁·t + c₂·t², t = P − 110; its root near t = 0.
+    let t: Vec<f64> = loads.iter().map(|p| p - 110.0).collect();
+    let mut ata = nalgebra::Matrix3::<f64>::zeros();
+    let mut atb = nalgebra::Vector3::<f64>::zeros();
+    for (ti, di) in t.iter().zip(&d) {
+        let row = nalgebra::Vector3::new(1.0, *ti, ti * ti);
+        ata += row * row.transpose();
+        atb += row * *di;
+    }
+    let c = ata.lu().solve(&atb).unwrap();
+    let mut root = 0.0;
+    for _ in 0..50 {
+        root -= (c[0] + c[1] * root + c[2] * root * root) / (c[1] + 2.0 * c[2] * root);
+    }
+    let solver = 110.0 + root;
+    let rel = (solver - reference).abs() / reference;
+    println!(
+        "solver, 200 inertial segments: flutter at P = {solver:.4} ({:.3} % from the reference)",
+        100.0 * rel
+    );
+    assert!(rel < 5e-3, "solver {solver} vs reference {reference}");
 }
