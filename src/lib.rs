@@ -101,17 +101,25 @@ pub enum Error {
     },
 }
 
-/// Reads and validates the model file at `path` (model format v1, JSON).
+/// Reads and validates the model file at `path` (model format v1, JSON); `-` reads standard
+/// input.
 ///
 /// # Errors
 /// [`Error::Io`] if the file cannot be read, [`Error::Model`] if it is not a valid model;
-/// both name the path.
+/// both name the path (`-` for standard input).
 pub fn read_model(path: impl AsRef<Path>) -> Result<ValidModel, Error> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+    let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
+    let text = if path == Path::new("-") {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).map_err(io)?;
+        text
+    } else {
+        std::fs::read_to_string(path).map_err(io)?
+    };
     Model::from_json(&text).map_err(|source| Error::Model {
         path: path.to_path_buf(),
         source,

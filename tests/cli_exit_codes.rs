@@ -232,3 +232,44 @@ fn unwritable_output_exits_1() {
         &["cannot create"],
     );
 }
+
+/// `-` as the model path reads standard input (issue 18, class 8); a bad model there is named
+/// `-`; a top-level JSON array is refused with exit 2 (class 7).
+#[test]
+fn dash_reads_the_model_from_standard_input() {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let run = |stdin: &str, args: &[&str]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_mstmm"))
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+        let out = child.wait_with_output().unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let text =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(model("two_beam_three_springs")))
+            .unwrap();
+    let (code, from_stdin, _) = run(&text, &["solve", "-", "--modes", "4", "--json"]);
+    assert_eq!(code, 0);
+    let from_file = common::ok(&["solve", &model("two_beam_three_springs"), "--modes", "4", "--json"]);
+    assert_eq!(from_stdin, from_file);
+    let (code, out, err) = run(r#"["x", [["b","free","free",[[1.0,166.67,0.78]]]]]"#, &["solve", "-"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty());
+    assert!(
+        err.contains("-: model file, at `(top level)`: expected a JSON object, found an array"),
+        "{err}"
+    );
+    let (code, _, err) = run(&format!(r#"{{"beams": [{BEAM}], "springz": []}}"#), &["solve", "-"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown field `springz`"), "{err}");
+}

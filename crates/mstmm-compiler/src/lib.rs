@@ -37,8 +37,8 @@ pub use error::CompileError;
 pub use eval::{Evaluator, Stage};
 pub use stacked::{PieceNode, StackedEvaluator, SUB_PIECE_GROWTH};
 pub use symbolic::{
-    compile_rows, dump_part, sizes, state_lines, BlockRow, Factor, Flavour, PartEquations, RowKind, Selector, Sizes,
-    Term,
+    compile_rows, dump_part, latex_text, sizes, state_lines, BlockRow, Factor, Flavour, PartEquations, RowKind,
+    Selector, Sizes, Term,
 };
 
 use mstmm_elements::Scalar;

@@ -275,6 +275,25 @@ struct Names<'a> {
     flavour: Flavour,
 }
 
+/// `s` escaped for LaTeX text mode: every character special to TeX (`\ { } # $ % & _ ^ ~`)
+/// by its command, so that any item name typesets as written.
+pub fn latex_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '\\' => out.push_str("\\textbackslash{}"),
+            '{' | '}' | '#' | '$' | '%' | '&' | '_' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '^' => out.push_str("\\textasciicircum{}"),
+            '~' => out.push_str("\\textasciitilde{}"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
 impl Names<'_> {
     fn label(&self, s: &str) -> String {
         match self.flavour {
@@ -283,7 +302,7 @@ impl Names<'_> {
                 if s.chars().all(|c| c.is_ascii_digit() || c == ',') {
                     s.to_string()
                 } else {
-                    format!("\\text{{{}}}", s.replace('_', "\\_"))
+                    format!("\\text{{{}}}", latex_text(s))
                 }
             }
         }

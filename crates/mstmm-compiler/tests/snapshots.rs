@@ -119,3 +119,32 @@ fn booster_mixed_states() {
     assert!(text.contains("beam states: Z = [Y, Θ, M, V] on "), "{text}");
     assert!(!text.contains("follower"), "{text}");
 }
+
+/// Item names with TeX's special characters typeset as written in `--latex` (issue 18, class
+/// 6): every one is escaped, none is left to TeX.
+#[test]
+fn latex_escapes_every_special_character() {
+    let specials = r"a#b&c%d$e{f}g\h^i~j_k";
+    assert_eq!(
+        mstmm_compiler::latex_text(specials),
+        r"a\#b\&c\%d\$e\{f\}g\textbackslash{}h\textasciicircum{}i\textasciitilde{}j\_k"
+    );
+    let json = format!(
+        r#"{{"beams": [{{"name": "{}", "start": "free", "end": "free",
+            "segments": [{{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0}}]}}]}}"#,
+        specials.replace('\\', "\\\\")
+    );
+    let model = mstmm_topology::Model::from_json(&json).unwrap();
+    let analysis = mstmm_topology::analyse(model, &mstmm_topology::AnalysisOptions::default()).unwrap();
+    let compiled = mstmm_compiler::compile(&analysis).unwrap();
+    let latex = compiled.dump(mstmm_compiler::Flavour::Latex);
+    // Outside comments, no special character of the name survives unescaped.
+    for line in latex.lines().filter(|l| !l.starts_with('%')) {
+        if let Some(i) = line.find("a\\#b") {
+            let rest = &line[i..];
+            assert!(rest.starts_with(r"a\#b\&c\%d\$e\{f\}g\textbackslash{}h"), "{line}");
+        }
+        assert!(!line.contains("a#b"), "{line}");
+    }
+    assert!(latex.contains(r"a\#b\&c"), "{latex}");
+}

@@ -16,6 +16,26 @@ pub enum TopologyError {
         /// The parser's message (names an unknown field).
         message: String,
     },
+    /// A JSON value of the wrong shape where the model has an object: a model file, a beam, a
+    /// segment, a spring, an attachment … are objects (serde would read an array as the
+    /// fields in order).
+    #[error("model file, at `{path}`: expected a JSON object, found {found}")]
+    NotAnObject {
+        /// Where, as `beams[0].segments[1]` (`(top level)` for the file itself).
+        path: String,
+        /// What was found (`an array`, `a string`, …).
+        found: &'static str,
+    },
+    /// An item name that no output can hold: empty, or with a control character.
+    #[error("{kind} name {name:?}: {reason}")]
+    InvalidName {
+        /// The kind of item (`beam`, `spring`, `mass`, `rotational spring`, `model`).
+        kind: &'static str,
+        /// The name as given.
+        name: String,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
     /// The model has no beam.
     #[error("the model has no beams")]
     NoBeams,

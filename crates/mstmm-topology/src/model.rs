@@ -268,11 +268,19 @@ impl Model {
     /// [`TopologyError::Json`] with line and column for malformed JSON, an unknown field or a
     /// wrong type; the validation errors of [`Model::validate`].
     pub fn from_json(text: &str) -> Result<ValidModel, TopologyError> {
-        let model: Model = serde_json::from_str(text).map_err(|e| TopologyError::Json {
+        let json = |e: serde_json::Error| TopologyError::Json {
             line: e.line(),
             column: e.column(),
             message: e.to_string(),
-        })?;
+        };
+        // Objects wherever the model has one: serde reads a struct from an array too. The file
+        // itself first; the items after serde has named any unknown field or wrong type.
+        let value: serde_json::Value = serde_json::from_str(text).map_err(json)?;
+        if !value.is_object() {
+            objects_only(&value, "(top level)")?;
+        }
+        let model: Model = serde_json::from_str(text).map_err(json)?;
+        objects_only(&value, "(top level)")?;
         model.validate()
     }
 
@@ -283,6 +291,47 @@ impl Model {
     pub fn validate(self) -> Result<ValidModel, TopologyError> {
         ValidModel::new(self)
     }
+}
+
+/// The fields of a model file whose value is an array (of objects); every other value that is
+/// not a number, string, boolean or null is an object.
+const ARRAY_FIELDS: [&str; 6] = ["beams", "segments", "springs", "masses", "rotational_springs", "cuts"];
+
+/// Checks that `value` (at `path`) is an object, each of its [`ARRAY_FIELDS`] an array of
+/// objects and every other non-scalar field an object, recursively.
+fn objects_only(value: &serde_json::Value, path: &str) -> Result<(), TopologyError> {
+    use serde_json::Value;
+    let kind = |v: &Value| match v {
+        Value::Array(_) => "an array",
+        Value::String(_) => "a string",
+        Value::Number(_) => "a number",
+        Value::Bool(_) => "a boolean",
+        Value::Null => "null",
+        Value::Object(_) => "an object",
+    };
+    let Value::Object(map) = value else {
+        return Err(TopologyError::NotAnObject {
+            path: path.to_string(),
+            found: kind(value),
+        });
+    };
+    let prefix = if path == "(top level)" {
+        String::new()
+    } else {
+        format!("{path}.")
+    };
+    for (key, v) in map {
+        match v {
+            Value::Array(items) if ARRAY_FIELDS.contains(&key.as_str()) => {
+                for (i, item) in items.iter().enumerate() {
+                    objects_only(item, &format!("{prefix}{key}[{i}]"))?;
+                }
+            }
+            Value::Array(_) | Value::Object(_) => objects_only(v, &format!("{prefix}{key}"))?,
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// A validated beam: element segments with their axial force resolved.
@@ -372,6 +421,23 @@ pub struct ValidModel {
     pub points: Vec<PointItem>,
 }
 
+/// A name every output can hold: no control character (they break CSV rows, SVG and LaTeX),
+/// and not empty unless `may_be_empty` (the model's own name).
+fn check_name(name: &str, kind: &'static str, may_be_empty: bool) -> Result<(), TopologyError> {
+    let reason = if name.is_empty() && !may_be_empty {
+        "is empty"
+    } else if name.chars().any(char::is_control) {
+        "contains a control character"
+    } else {
+        return Ok(());
+    };
+    Err(TopologyError::InvalidName {
+        kind,
+        name: name.to_string(),
+        reason,
+    })
+}
+
 /// Relative tolerance on attachment positions outside a beam and on coincident points.
 pub const POSITION_TOLERANCE: f64 = 1e-9;
 
@@ -381,7 +447,9 @@ impl ValidModel {
             return Err(TopologyError::NoBeams);
         }
         let mut names: HashMap<String, &'static str> = HashMap::new();
+        check_name(&spec.name, "model", true)?;
         let mut claim = |name: &str, kind: &'static str| -> Result<(), TopologyError> {
+            check_name(name, kind, false)?;
             if let Some(first) = names.insert(name.to_string(), kind) {
                 return Err(TopologyError::DuplicateName {
                     name: name.to_string(),

@@ -467,3 +467,103 @@ fn bad_axial_model_names_the_field_and_the_item() {
     v["beams"][0]["segments"] = json!([]);
     assert!(matches!(err(&v), TopologyError::InvalidAxialModel { .. }));
 }
+
+/// Serde reads a struct from an array of its fields in order; a model file is an object, and
+/// so is every beam, segment, spring, mass and attachment in it (issue 18, class 7).
+#[test]
+fn arrays_where_objects_belong_are_refused() {
+    // The issue's reproduction: a whole model as nested arrays.
+    let e = Model::from_json(r#"["x", [["b","free","free",[[1.0,166.67,0.78]]]]]"#).unwrap_err();
+    assert!(
+        matches!(&e, TopologyError::NotAnObject { path, found: "an array" } if path == "(top level)"),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "model file, at `(top level)`: expected a JSON object, found an array"
+    );
+    for text in ["42", "\"model\"", "null", "true"] {
+        let e = Model::from_json(text).unwrap_err();
+        assert!(matches!(e, TopologyError::NotAnObject { .. }), "{text}: {e:?}");
+    }
+    // One segment as an array, inside a valid model.
+    let mut v = base();
+    v["beams"][1]["segments"][0] = json!([2.0, 100.0, 1.0]);
+    let e = err(&v);
+    assert_eq!(
+        e.to_string(),
+        "model file, at `beams[1].segments[0]`: expected a JSON object, found an array"
+    );
+    // An attachment as an array; a beam as a string.
+    let mut v = base();
+    v["springs"][0]["a"] = json!(["upper", 0.5]);
+    assert!(
+        err(&v)
+            .to_string()
+            .contains("at `springs[0].a`: expected a JSON object"),
+        "{}",
+        err(&v)
+    );
+    // A beam as a string is serde's type error (with its line and column).
+    let mut v = base();
+    v["beams"][0] = json!("upper");
+    let e = err(&v);
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("invalid type: string")),
+        "{e:?}"
+    );
+    // The base model (objects throughout) still reads.
+    assert!(read(&base()).is_ok());
+}
+
+/// Names with control characters break CSV rows, SVG (not well-formed XML) and LaTeX; empty
+/// names label nothing (issue 18, class 6). Both are refused, naming the item.
+#[test]
+fn names_no_output_can_hold_are_refused() {
+    for (path, kind) in [
+        (("beams", 0), "beam"),
+        (("springs", 0), "spring"),
+        (("masses", 0), "mass"),
+        (("rotational_springs", 0), "rotational spring"),
+    ] {
+        for (name, reason) in [
+            ("a\u{1}b", "contains a control character"),
+            ("\u{0}", "contains a control character"),
+            ("", "is empty"),
+            ("x\ny", "contains a control character"),
+        ] {
+            let mut v = base();
+            let old = v[path.0][path.1]["name"].as_str().unwrap().to_string();
+            v[path.0][path.1]["name"] = json!(name);
+            if kind == "beam" {
+                // Keep the references to the renamed beam valid.
+                let text = v
+                    .to_string()
+                    .replace(&format!("\"beam\":\"{old}\""), &format!("\"beam\":{}", json!(name)));
+                v = serde_json::from_str(&text).unwrap();
+            }
+            let e = err(&v);
+            match &e {
+                TopologyError::InvalidName {
+                    kind: k,
+                    name: n,
+                    reason: r,
+                } => {
+                    assert_eq!((*k, n.as_str(), *r), (kind, name, reason), "{e}");
+                }
+                _ => panic!("{kind} named {name:?}: {e:?}"),
+            }
+            assert!(e.to_string().starts_with(&format!("{kind} name ")), "{e}");
+        }
+    }
+    // The model's own name may be empty (it is optional), but not hold a control character.
+    let mut v = base();
+    v["name"] = json!("");
+    assert!(read(&v).is_ok());
+    v["name"] = json!("tab\there");
+    assert!(matches!(err(&v), TopologyError::InvalidName { kind: "model", .. }));
+    // Unicode that is not a control character is a fine name.
+    let mut v = base();
+    v["masses"][0]["name"] = json!("m₁ (Δ, ω)");
+    assert!(read(&v).is_ok());
+}
