@@ -156,9 +156,13 @@ fn generated_models_solve_or_refuse() {
     let mut rng = fastrand::Rng::with_seed(0x5eed_0004);
     let stats = fuzz(
         Budget {
-            total: Duration::from_secs(16),
-            max_cases: 2_000,
-            per_case: Duration::from_secs(20),
+            // A fixed set of 40 seeded cases (not a time budget: on a loaded machine a budget
+            // ran fewer, and a slow refusal decided how many); the time limit only guards.
+            total: Duration::from_secs(240),
+            max_cases: 40,
+            // (A guard against hangs: one refused case takes 6 s of CPU, 25 s on a loaded
+            // machine; bounded work for every input is issue 18.)
+            per_case: Duration::from_secs(60),
         },
         move || {
             let seed = rng.u64(..);
@@ -178,9 +182,7 @@ fn generated_models_solve_or_refuse() {
     )
     .unwrap_or_else(|f| panic!("{f}"));
     println!("generated models: {stats}");
-    // The budget is time-bounded: on a loaded machine fewer cases run; 30 still exercise
-    // every kind of outcome.
-    assert!(stats.cases >= 30, "{stats}");
+    assert_eq!(stats.cases, 40, "{stats}");
     assert!(
         stats.outcomes.iter().any(|(k, _)| k.contains("same spectrum")),
         "{stats}"
