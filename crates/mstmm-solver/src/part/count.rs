@@ -74,8 +74,25 @@ impl PartSolver {
     /// `m·π/2` within a few `near` of the axis, which uniform first steps of `h/64` could alias
     /// by whole turns; on `[y, 4y]` it turns by at most `m·0.64` rad.
     pub fn count_boxes_near(&mut self, xs: &[f64], h: f64, near: &[f64]) -> Result<Vec<f64>, SolveError> {
+        Ok(self.count_strip_and_cap(xs, h, h, near)?.0)
+    }
+
+    /// The counts of the strip boxes `[x_i, x_{i+1}] × [−h, h]` (as
+    /// [`count_boxes_near`](Self::count_boxes_near)) and, where `cap > h`, the zeros in the
+    /// two caps `[x_0, x_n] × ±[h, cap]` together: `(1/π)·Δarg` along the upper cap's boundary,
+    /// whose bottom is the strip boxes' tops traversed back and whose sides are the outer
+    /// vertical lines continued up to `cap` (the lower cap holds the conjugates). The union is
+    /// the box of height `cap`, at the cost of its two outer sides and its top: the vertical
+    /// sides between the strip boxes stay short where the phase turns fast, near the roots.
+    pub(super) fn count_strip_and_cap(
+        &mut self,
+        xs: &[f64],
+        h: f64,
+        cap: f64,
+        near: &[f64],
+    ) -> Result<(Vec<f64>, f64), SolveError> {
         let reach = xs.iter().map(|x| x.abs()).fold(0.0_f64, f64::max);
-        self.design_for(Complex::new(reach, h).norm().sqrt());
+        self.design_for(Complex::new(reach, cap.max(h)).norm().sqrt());
         let c = |re: f64, im: f64| Complex::new(re, im);
         let width = xs.last().copied().unwrap_or(0.0) - xs.first().copied().unwrap_or(0.0);
         let step = (0.5 * h).min(width / (16.0 * xs.len() as f64));
@@ -101,14 +118,25 @@ impl PartSolver {
             up.push(total);
         }
         let mut counts = Vec::with_capacity(xs.len().saturating_sub(1));
+        let mut tops = 0.0;
         for i in 0..xs.len() - 1 {
             // A sub-box far wider than the box is tall (a negative part reaching the provable
             // floor) starts from 256 samples on its top, not from the density of the others.
             let w = xs[i + 1] - xs[i];
             let top = self.track(c(xs[i + 1], h), c(xs[i], h), step.max(w / 256.0))?;
+            tops += top;
             counts.push((up[i + 1] + top - up[i]) / PI);
         }
-        Ok(counts)
+        let mut caps = 0.0;
+        if cap > h && xs.len() >= 2 {
+            let (x0, xn) = (xs[0], xs[xs.len() - 1]);
+            let first = ((cap - h) / 64.0).max((xn - x0) / 256.0);
+            let right = self.track(c(xn, h), c(xn, cap), first)?;
+            let top = self.track(c(xn, cap), c(x0, cap), ((xn - x0) / 64.0).max(first))?;
+            let left = self.track(c(x0, cap), c(x0, h), first)?;
+            caps = (right + top + left - tops) / PI;
+        }
+        Ok((counts, caps))
     }
 }
 

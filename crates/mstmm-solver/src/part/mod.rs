@@ -292,6 +292,7 @@ impl PartSolver {
         // its right end (a negative part reaching the provable floor): geometric steps towards
         // zero, so that each new sub-box has a well-proportioned circle.
         let mut extra: Vec<f64> = Vec::new();
+        let mut full_height = false;
         loop {
             roots.sort_by(|a, b| {
                 a.lambda
@@ -342,10 +343,12 @@ impl PartSolver {
             let boxes = xs.len() - 1;
             let top = members.iter().map(|r| r.lambda.im.abs()).fold(0.0, f64::max);
             // (The height scales with the span of the roots, not with the provable floor, which
-            // can lie far below them.)
-            let height = (0.1 * (z_right - z_roots) / (boxes as f64 + 1.0))
-                .max(self.height_bound(z_right))
-                .max(1.25 * top);
+            // can lie far below them.) The sub-boxes are counted on a strip of the height the
+            // roots need and the rest of the provable region up to `height` as two caps over
+            // the whole width (`count_strip_and_cap`), unless a cap once held zeros.
+            let strip = (0.1 * (z_right - z_roots) / (boxes as f64 + 1.0)).max(1.25 * top);
+            let height = strip.max(self.height_bound(z_right));
+            let strip = if full_height { height } else { strip };
             // The count's cost grows with the region against the features it must resolve.
             let range = z_right.abs().max(lowest.abs()).max(self.omega_scale * self.omega_scale);
             let bound_height = self.height_bound(z_right);
@@ -367,10 +370,16 @@ impl PartSolver {
                         .fold(f64::INFINITY, f64::min)
                 })
                 .collect();
-            let counts = self.count_boxes_near(&xs, height, &near)?;
+            let (counts, caps) = self.count_strip_and_cap(&xs, strip, height, &near)?;
             let evaluations = self.complex_evaluations - before;
+            if caps.round() != 0.0 || (caps - caps.round()).abs() >= 0.25 {
+                // Zeros off the strip (flutter roots the search has not seen): the sub-boxes
+                // at full height from now on, so that the count says where they are.
+                full_height = true;
+                continue;
+            }
             let in_box = |i: usize, r: &Root| in_box_of(&xs, i, r);
-            let mut worst = 0.0_f64;
+            let mut worst = (caps - caps.round()).abs();
             let mut bad = Vec::new();
             for (i, c) in counts.iter().enumerate() {
                 let expected: usize = members.iter().filter(|r| in_box(i, r)).map(|r| r.multiplicity).sum();
@@ -453,8 +462,7 @@ impl PartSolver {
                     .map(|r| r.lambda)
                     .collect();
                 let outside: Vec<f64> = members.iter().filter(|r| !in_box(i, r)).map(|r| r.lambda.re).collect();
-                let Some(found) =
-                    self.contour_roots(xs[i], xs[i + 1], height, c as usize, rigid_here, &known, &outside)
+                let Some(found) = self.contour_roots(xs[i], xs[i + 1], strip, c as usize, rigid_here, &known, &outside)
                 else {
                     // A negative part far wider than its right end: split it geometrically.
                     let right = xs[i + 1].abs().max(1e-300);
