@@ -98,7 +98,7 @@ mod solve;
 mod sparse;
 
 pub use error::{FeError, Item};
-pub use mesh::{assemble, Dof, DofKind, FeSystem, Mesh, MAX_DOFS};
+pub use mesh::{assemble, Dof, DofKind, FeSystem, Mesh, MAX_DOFS, SHORT_ELEMENT};
 pub use model::{
     FeAxialModel, FeBeam, FeBoundary, FeGroundSpring, FeMass, FeModel, FePoint, FeRotationalSpring, FeSegment, FeSpring,
 };

@@ -78,6 +78,74 @@ pub struct Dof {
     pub x: f64,
     /// Deflection or rotation.
     pub kind: DofKind,
+    /// Whether this is a relative DOF of a node in a run of short elements (see
+    /// [`SHORT_ELEMENT`]): the node's deflection or rotation minus that of the rigid motion of
+    /// the run's anchor node. Otherwise it is the node's own deflection or rotation.
+    pub relative: bool,
+}
+
+/// An element shorter than this fraction of its beam's length is *short*. A maximal run of
+/// consecutive short elements (two attachment points closer than this, or an attachment point
+/// this close to a segment boundary or an end) is assembled in relative DOFs: every node of
+/// the run but one, its anchor (the run's first node, or the beam end it touches), moves as
+/// the anchor's rigid motion `v_A + (x − x_A)·θ_A, θ_A` plus its own relative DOFs. The
+/// Ritz space is the same; only its basis changes. In physical DOFs the `EI/h³` entries of a
+/// short element meet the entries of its neighbours and of the springs, and their rounding
+/// (`ε·EI/h³`, 1e3 N/m for `h = 1.7e-5` m and `EI = 5e4` N·m²) is a spurious stiffness of
+/// the size of the springs; in relative DOFs they act on the relative DOFs alone.
+pub const SHORT_ELEMENT: f64 = 1e-3;
+
+/// The physical deflection or rotation of a node as a combination `Σ c·q_g` of DOFs.
+type Combo = Vec<(usize, f64)>;
+
+/// For every node of a beam with node coordinates `nodes` (length `len`), the anchor of its
+/// run of short elements, or `None` for an anchor and a node outside every run. A run that
+/// touches a beam end is anchored there (the end's boundary condition stays on its own DOFs);
+/// a run spanning the whole beam keeps physical DOFs.
+fn short_run_anchors(nodes: &[f64], len: f64) -> Vec<Option<usize>> {
+    let mut anchor = vec![None; nodes.len()];
+    let last = nodes.len() - 1;
+    let mut e = 0;
+    while e < last {
+        if nodes[e + 1] - nodes[e] >= SHORT_ELEMENT * len {
+            e += 1;
+            continue;
+        }
+        let first = e;
+        while e < last && nodes[e + 1] - nodes[e] < SHORT_ELEMENT * len {
+            e += 1;
+        }
+        // The run covers nodes first..=e.
+        let a = match (first == 0, e == last) {
+            (true, true) => continue,
+            (false, true) => e,
+            _ => first,
+        };
+        for (i, slot) in anchor.iter_mut().enumerate().take(e + 1).skip(first) {
+            if i != a {
+                *slot = Some(a);
+            }
+        }
+    }
+    anchor
+}
+
+/// Adds `Σ_ij rows[i]ᵀ·m[i][j]·cols[j]` to the triplets `t`.
+fn push_combos<const R: usize, const C: usize>(
+    t: &mut Vec<(usize, usize, f64)>,
+    rows: &[&Combo; R],
+    cols: &[&Combo; C],
+    m: &[[f64; C]; R],
+) {
+    for (ri, mi) in rows.iter().zip(m) {
+        for (cj, &v) in cols.iter().zip(mi) {
+            for &(gi, a) in ri.iter() {
+                for &(gj, c) in cj.iter() {
+                    t.push((gi, gj, a * c * v));
+                }
+            }
+        }
+    }
 }
 
 /// The assembled finite-element system `K φ = ω² M φ` over the free degrees of freedom.
@@ -120,7 +188,8 @@ impl FeSystem {
     }
 
     /// Index of a degree of freedom at a node of beam `beam` at `x` (within `1e-9·L`), or
-    /// `None` if there is no node there or the DOF is constrained.
+    /// `None` if there is no node there or the DOF is constrained. At a node of a run of short
+    /// elements this is the relative DOF ([`Dof::relative`]).
     pub fn dof_index(&self, beam: usize, x: f64, kind: DofKind) -> Option<usize> {
         let nodes = self.nodes.get(beam)?;
         let len = *nodes.last()?;
@@ -262,6 +331,8 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
     let mut dofs = Vec::new();
     let mut nodes_all = Vec::with_capacity(model.beams.len());
     let mut node_dofs_all = Vec::with_capacity(model.beams.len());
+    let mut anchors_all: Vec<Vec<Option<usize>>> = Vec::with_capacity(model.beams.len());
+    let mut phys_all: Vec<Vec<[Combo; 2]>> = Vec::with_capacity(model.beams.len());
     let mut elements = Vec::new(); // (beam, node a, node b, h, segment)
     for (b, beam) in model.beams.iter().enumerate() {
         let (points, piece_segment) = &beam_pieces[b];
@@ -280,6 +351,7 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
             }
         }
         let last = nodes.len() - 1;
+        let anchor = short_run_anchors(&nodes, beam.length());
         let mut nd = Vec::with_capacity(nodes.len());
         for (i, &x) in nodes.iter().enumerate() {
             let bc = if i == 0 {
@@ -289,6 +361,7 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
             } else {
                 None
             };
+            let relative = anchor[i].is_some();
             let mut pair = [None, None];
             if !bc.is_some_and(|c| c.fixes_deflection()) {
                 pair[0] = Some(dofs.len());
@@ -296,6 +369,7 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
                     beam: b,
                     x,
                     kind: DofKind::Deflection,
+                    relative,
                 });
             }
             if !bc.is_some_and(|c| c.fixes_rotation()) {
@@ -304,12 +378,32 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
                     beam: b,
                     x,
                     kind: DofKind::Rotation,
+                    relative,
                 });
             }
             nd.push(pair);
         }
+        // The physical deflection and rotation of every node as combinations of DOFs: a node
+        // of a run of short elements moves with the rigid motion of the run's anchor plus
+        // its own relative DOFs.
+        let own = |pair: [Option<usize>; 2], k: usize| -> Combo { pair[k].map(|g| vec![(g, 1.0)]).unwrap_or_default() };
+        let mut phys: Vec<[Combo; 2]> = nd.iter().map(|&pair| [own(pair, 0), own(pair, 1)]).collect();
+        for (i, a) in anchor.iter().enumerate() {
+            if let Some(a) = *a {
+                let dx = nodes[i] - nodes[a];
+                let [va, ta] = phys[a].clone();
+                let mut v = va;
+                v.extend(ta.iter().map(|&(g, c)| (g, c * dx)));
+                v.extend(own(nd[i], 0));
+                let mut t = ta;
+                t.extend(own(nd[i], 1));
+                phys[i] = [v, t];
+            }
+        }
         nodes_all.push(nodes);
         node_dofs_all.push(nd);
+        anchors_all.push(anchor);
+        phys_all.push(phys);
     }
     if dofs.is_empty() {
         return Err(FeError::NoDegreesOfFreedom);
@@ -321,15 +415,35 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
     for &(b, na, nb, h, seg) in &elements {
         let s = model.beams[b].segments[seg];
         let (ke, me) = element_matrices(h, s.ei, s.mass_per_length, s.axial_force);
-        let nd = &node_dofs_all[b];
-        let loc = [nd[na][0], nd[na][1], nd[nb][0], nd[nb][1]];
-        for i in 0..4 {
-            let Some(gi) = loc[i] else { continue };
-            for j in 0..4 {
-                let Some(gj) = loc[j] else { continue };
-                kt.push((gi, gj, ke[i][j]));
-                mt.push((gi, gj, me[i][j]));
-            }
+        let ph = &phys_all[b];
+        let loc = [&ph[na][0], &ph[na][1], &ph[nb][0], &ph[nb][1]];
+        push_combos(&mut mt, &loc, &loc, &me);
+        let anchor = &anchors_all[b];
+        let (aa, ab) = (anchor[na].unwrap_or(na), anchor[nb].unwrap_or(nb));
+        if (anchor[na].is_some() || anchor[nb].is_some()) && aa == ab {
+            // An element of a run of short elements: its motion is a rigid motion (the
+            // translation c and the anchor's rotation θ_A) plus the nodes' relative DOFs r.
+            // The bending stiffness annihilates rigid motions; the geometric one has
+            // `K·trans = 0`, `K·rot = S·(−1, 0, 1, 0)` and `rotᵀ·K·rot = S·h` for
+            // `rot = (0, 1, h, 1)`. Assembled in that form, the `EI/h³` entries act on the
+            // small relative DOFs only and never cancel against each other.
+            let nd = &node_dofs_all[b];
+            let rel = |i: usize, k: usize| -> Combo {
+                match (anchor[i], nd[i][k]) {
+                    (Some(_), Some(g)) => vec![(g, 1.0)],
+                    _ => Vec::new(),
+                }
+            };
+            let r = [rel(na, 0), rel(na, 1), rel(nb, 0), rel(nb, 1)];
+            let rr = [&r[0], &r[1], &r[2], &r[3]];
+            push_combos(&mut kt, &rr, &rr, &ke);
+            let theta = &ph[aa][1];
+            let sf = s.axial_force;
+            push_combos(&mut kt, &[theta], &rr, &[[-sf, 0.0, sf, 0.0]]);
+            push_combos(&mut kt, &rr, &[theta], &[[-sf], [0.0], [sf], [0.0]]);
+            push_combos(&mut kt, &[theta], &[theta], &[[sf * h]]);
+        } else {
+            push_combos(&mut kt, &loc, &loc, &ke);
         }
     }
 
@@ -344,9 +458,8 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
             crate::model::FeAxialModel::Dead => continue,
             crate::model::FeAxialModel::Inertial => {
                 if beam.follower_thrust != 0.0 {
-                    if let [Some(v), Some(t)] = node_dofs_all[b][node_at(b, 0.0)] {
-                        kt.push((v, t, -beam.follower_thrust));
-                    }
+                    let [v, t] = &phys_all[b][node_at(b, 0.0)];
+                    push_combos(&mut kt, &[v], &[t], &[[-beam.follower_thrust]]);
                 }
                 continue;
             }
@@ -356,53 +469,39 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
             let x1 = x0 + s.length;
             if s.axial_force != 0.0 {
                 for (x, sign) in [(x0, 1.0), (x1, -1.0)] {
-                    let i = node_at(b, x);
-                    if let [Some(v), Some(t)] = node_dofs_all[b][i] {
-                        kt.push((v, t, sign * s.axial_force));
-                    }
+                    let [v, t] = &phys_all[b][node_at(b, x)];
+                    push_combos(&mut kt, &[v], &[t], &[[sign * s.axial_force]]);
                 }
             }
             x0 = x1;
         }
     }
 
-    let dof_of = |item: Item, p: crate::model::FePoint, kind: DofKind| -> Result<Option<usize>, FeError> {
+    let combo_of = |item: Item, p: crate::model::FePoint, kind: DofKind| -> Result<&Combo, FeError> {
         let x = model.locate(item, p)?;
-        let i = node_at(p.beam, x);
-        Ok(node_dofs_all[p.beam][i][kind as usize])
+        Ok(&phys_all[p.beam][node_at(p.beam, x)][kind as usize])
     };
     for (i, sp) in model.springs.iter().enumerate() {
-        let a = dof_of(Item::Spring(i), sp.a, DofKind::Deflection)?;
-        let b = dof_of(Item::Spring(i), sp.b, DofKind::Deflection)?;
-        let k = sp.stiffness;
-        if let Some(a) = a {
-            kt.push((a, a, k));
-        }
-        if let Some(b) = b {
-            kt.push((b, b, k));
-        }
-        if let (Some(a), Some(b)) = (a, b) {
-            kt.push((a, b, -k));
-            kt.push((b, a, -k));
-        }
+        let a = combo_of(Item::Spring(i), sp.a, DofKind::Deflection)?;
+        let b = combo_of(Item::Spring(i), sp.b, DofKind::Deflection)?;
+        // k·(v_a − v_b)²; the coefficients of a DOF common to both ends cancel exactly.
+        let mut d: Combo = a.clone();
+        d.extend(b.iter().map(|&(g, c)| (g, -c)));
+        push_combos(&mut kt, &[&d], &[&d], &[[sp.stiffness]]);
     }
     for (i, sp) in model.ground_springs.iter().enumerate() {
-        if let Some(a) = dof_of(Item::GroundSpring(i), sp.at, DofKind::Deflection)? {
-            kt.push((a, a, sp.stiffness));
-        }
+        let a = combo_of(Item::GroundSpring(i), sp.at, DofKind::Deflection)?;
+        push_combos(&mut kt, &[a], &[a], &[[sp.stiffness]]);
     }
     for (i, sp) in model.rotational_ground_springs.iter().enumerate() {
-        if let Some(a) = dof_of(Item::RotationalGroundSpring(i), sp.at, DofKind::Rotation)? {
-            kt.push((a, a, sp.stiffness));
-        }
+        let a = combo_of(Item::RotationalGroundSpring(i), sp.at, DofKind::Rotation)?;
+        push_combos(&mut kt, &[a], &[a], &[[sp.stiffness]]);
     }
     for (i, m) in model.masses.iter().enumerate() {
-        if let Some(a) = dof_of(Item::Mass(i), m.at, DofKind::Deflection)? {
-            mt.push((a, a, m.mass));
-        }
-        if let Some(a) = dof_of(Item::Mass(i), m.at, DofKind::Rotation)? {
-            mt.push((a, a, m.rotary_inertia));
-        }
+        let v = combo_of(Item::Mass(i), m.at, DofKind::Deflection)?;
+        push_combos(&mut mt, &[v], &[v], &[[m.mass]]);
+        let t = combo_of(Item::Mass(i), m.at, DofKind::Rotation)?;
+        push_combos(&mut mt, &[t], &[t], &[[m.rotary_inertia]]);
     }
     // Keep the patterns of K and M identical (zeros included), so that K − σM has no
     // entries outside the bandwidth of either.
