@@ -411,13 +411,13 @@ fn booster_agrees_with_fe_under_every_axial_model() {
 }
 
 /// Random model 23 of seed 2027 (found while extending this test to the axial models): no axial
-/// force at all, so every axial model gives the same MSTMM spectrum (8.2812, 40.1194, … rad/s),
-/// but the FE oracle finds a mode at 29.2528 ± 0.0067 rad/s between them. The discrepancy does
-/// not depend on the axial model (it is reproduced here under `"seed"`); the two attachment
-/// points 1.7e-5 m apart (spring `k0` and ground spring `g0`) are the suspect. Left for the
-/// solver and FE owners; the inertial test uses seed 2029.
+/// force at all; MSTMM gives 8.2812, 40.1194, … rad/s. The FE oracle used to find a spurious
+/// mode at 29.2528 ± 0.0067 rad/s between them: spring `k0` and ground spring `g0` attach
+/// 1.7e-5 m apart, and the rounding of that element's `EI/h³ ≈ 1e19` entries in physical DOFs
+/// was a spurious stiffness of the springs' size. The FE now assembles runs of short elements
+/// in relative DOFs (`mstmm_fem::SHORT_ELEMENT`); the double-double reference of `mstmm-fuzz`
+/// gives 8.281230206152523 and 40.11941521984525 rad/s (`mstmm-fem/tests/short_elements.rs`).
 #[test]
-#[ignore = "pre-existing MSTMM/FE discrepancy independent of the axial model, see the doc comment"]
 fn random_model_23_of_seed_2027() {
     let j = r#"{"axial_model": "seed", "beams": [{"name": "beam0", "start": "sliding", "end": "free", "segments": [
       {"length": 0.8369246221787714, "EI": 38268.97341592101, "mass_per_length": 1.0515369367873046},
