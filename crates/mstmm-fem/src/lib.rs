@@ -66,9 +66,12 @@
 //! `h⁻⁴`). Each mode carries its own rounding level `ε·(|z|ᵀ|K||x| + |λ||z|ᵀ|M||x|)/|zᵀMx|`
 //! ([`FeSpectrum::rounding_errors`]), measured to lie 3 to 200 times above the actual rounding
 //! noise; it is part of every error estimate. In practice: a uniform beam at 16 to 40 elements
-//! gives 8 to 10 digits after extrapolation; very short elements (an attachment point close to
-//! a segment boundary with [`Mesh::PerPiece`]) and very stiff beams under soft springs cost
-//! digits, and the error estimates say so. Zero modes are those whose `|λ|` is below that level.
+//! gives 8 to 10 digits after extrapolation; very stiff beams under soft springs cost digits,
+//! and the error estimates say so. Very short elements (two attachment points, or one and a
+//! segment boundary, closer than [`SHORT_ELEMENT`] of the beam length) are assembled in
+//! relative DOFs: in physical DOFs the rounding of their `EI/h³` entries is a spurious
+//! stiffness that the entrywise estimate does not see (1.7e-5 m apart it gave a mode that does
+//! not exist, with an estimate of 2e-4). Zero modes are those whose `|λ|` is below that level.
 //!
 //! ## Example
 //!
