@@ -132,7 +132,7 @@ impl PartSolver {
         let grid: Vec<f64> = (0..=n)
             .map(|i| floor * 10f64.powf(-decades * i as f64 / n as f64))
             .collect();
-        let mut sample = |this: &mut Self, l: f64| {
+        let sample = |this: &mut Self, l: f64| {
             let d = this.det_complex(Complex::new(l, 0.0));
             (d.phase.re.signum(), d.log_abs)
         };
