@@ -8,6 +8,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use mstmm::compiler::{compile, Flavour};
+use mstmm::files;
 use mstmm::output::{self, fmt_sig, SpectrumRecord};
 use mstmm::solver::{Mode, ModeShape, SolveError, Solver, Target};
 use mstmm::svg::{self, Chart, Marker, Series, VLine};
@@ -124,7 +125,7 @@ struct ModesArgs {
     /// Output folder (created if missing): mode_NN.csv per mode, modes.csv, modes.svg.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Sample points per beam.
+    /// Sample points per beam (2 to 100,001).
     #[arg(long, value_name = "P", default_value_t = 201)]
     points: usize,
 }
@@ -139,7 +140,7 @@ struct DetArgs {
     /// Upper end of the ω grid, rad/s.
     #[arg(long, value_name = "B", allow_negative_numbers = true)]
     omega_max: f64,
-    /// Grid points.
+    /// Grid points (2 to 1,000,000).
     #[arg(long, value_name = "P", default_value_t = 1000)]
     points: usize,
     /// Which connected part: a 1-based number or `all`.
@@ -187,8 +188,42 @@ fn solver(args: &ModelArgs) -> Result<Solver, Failure> {
     Solver::new(model, &opts).map_err(|e| solve_failure(&args.model, e))
 }
 
+/// Largest `--points` of `mstmm modes` (per beam): every sample of every mode is held until
+/// the files are written (about 40 bytes each).
+const MAX_SHAPE_POINTS: usize = 100_001;
+
+/// Largest number of shape samples (modes × beams × points) of one `mstmm modes` run (about
+/// 1 GB).
+const MAX_SAMPLES: usize = 25_000_000;
+
+/// Largest `--points` of `mstmm det`: one `Δ` evaluation each.
+const MAX_GRID_POINTS: usize = 1_000_000;
+
+/// `--points` within `[2, max]` (memory and time stay bounded).
+fn check_points(points: usize, max: usize) -> Result<(), Failure> {
+    if (2..=max).contains(&points) {
+        Ok(())
+    } else {
+        Err(Failure::Input(format!(
+            "--points: must be from 2 to {max}, got {points}"
+        )))
+    }
+}
+
+/// At most [`MAX_SAMPLES`] shape samples for `modes` modes of `beams` beams at `points` each.
+fn check_samples(modes: usize, beams: usize, points: usize) -> Result<(), Failure> {
+    let samples = modes.saturating_mul(beams).saturating_mul(points);
+    if samples > MAX_SAMPLES {
+        return Err(Failure::Input(format!(
+            "--points {points} for {modes} modes of {beams} beams: {samples} samples, more than the \
+             {MAX_SAMPLES} a run holds; ask for fewer points or modes"
+        )));
+    }
+    Ok(())
+}
+
 fn write_file(path: &Path, contents: &str) -> Result<(), Failure> {
-    std::fs::write(path, contents).map_err(|e| Failure::Run(format!("cannot write {}: {e}", path.display())))
+    files::write_atomic(path, contents).map_err(|e| Failure::Run(e.to_string()))
 }
 
 fn topology(a: &TopologyArgs) -> Result<String, Failure> {
@@ -236,15 +271,17 @@ fn solve(a: &SolveArgs) -> Result<String, Failure> {
 
 fn modes(a: &ModesArgs) -> Result<String, Failure> {
     let target = a.target.target()?;
-    if a.points < 2 {
-        return Err(Failure::Input(format!(
-            "--points: must be at least 2, got {}",
-            a.points
-        )));
-    }
+    check_points(a.points, MAX_SHAPE_POINTS)?;
     let mut solver = solver(&a.model)?;
     let path = &a.model.model;
+    // The samples held are bounded before the solve where the mode count is asked for, and
+    // after it where a frequency limit decides.
+    let beams = solver.analysis.model.beams.len();
+    if let Target::Lowest(n) = target {
+        check_samples(n, beams, a.points)?;
+    }
     let spectrum = solver.solve(target).map_err(|e| solve_failure(path, e))?;
+    check_samples(spectrum.modes.len(), beams, a.points)?;
     let mut shapes: Vec<(Mode, ModeShape)> = Vec::new();
     for m in &spectrum.modes {
         let shape = solver.mode_shape(m, a.points).map_err(|e| solve_failure(path, e))?;
@@ -257,12 +294,16 @@ fn modes(a: &ModesArgs) -> Result<String, Failure> {
         model.spec.name.clone()
     };
     let figure = svg::mode_shapes_figure(model, &shapes, &format!("Mode shapes: {name}"));
-    std::fs::create_dir_all(&a.out).map_err(|e| Failure::Run(format!("cannot create {}: {e}", a.out.display())))?;
+    // Every file staged first and moved into place together: a failure leaves none of this
+    // run's files, and no mode file of an earlier run survives next to them.
+    let run_err = |e: files::WriteError| Failure::Run(e.to_string());
+    let mut set = files::OutputSet::new(&a.out).map_err(run_err)?;
     let mut report = output::spectrum_table(&model.spec.name, &spectrum);
     let width = spectrum.modes.len().to_string().len().max(2);
     for (m, shape) in &shapes {
-        let file = a.out.join(format!("mode_{:0width$}.csv", m.index));
-        write_file(&file, &output::mode_csv(shape))?;
+        let file = set
+            .add(&format!("mode_{:0width$}.csv", m.index), &output::mode_csv(shape))
+            .map_err(run_err)?;
         report.push_str(&format!(
             "wrote {} (mode {}, {} Hz)\n",
             file.display(),
@@ -270,12 +311,13 @@ fn modes(a: &ModesArgs) -> Result<String, Failure> {
             fmt_sig(m.hz(), 5)
         ));
     }
-    let list = a.out.join("modes.csv");
-    write_file(&list, &output::spectrum_csv(&spectrum))?;
+    let list = set
+        .add("modes.csv", &output::spectrum_csv(&spectrum))
+        .map_err(run_err)?;
     report.push_str(&format!("wrote {}\n", list.display()));
-    let fig = a.out.join("modes.svg");
-    write_file(&fig, &figure)?;
+    let fig = set.add("modes.svg", &figure).map_err(run_err)?;
     report.push_str(&format!("wrote {}\n", fig.display()));
+    set.commit(files::is_mode_file).map_err(run_err)?;
     Ok(report)
 }
 
@@ -294,12 +336,7 @@ fn det(a: &DetArgs) -> Result<String, Failure> {
             "--omega-max: must be a finite number > --omega-min ({lo}), got {hi}"
         )));
     }
-    if a.points < 2 {
-        return Err(Failure::Input(format!(
-            "--points: must be at least 2, got {}",
-            a.points
-        )));
-    }
+    check_points(a.points, MAX_GRID_POINTS)?;
     let ext = a
         .out
         .extension()

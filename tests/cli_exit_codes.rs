@@ -273,3 +273,102 @@ fn dash_reads_the_model_from_standard_input() {
     assert_eq!(code, 2);
     assert!(err.contains("unknown field `springz`"), "{err}");
 }
+
+/// `--points` is bounded (issue 18, class 4): a billion points is refused at once with exit 2
+/// and the limit, not run until memory runs out; so is a modest `--points` times many modes.
+#[test]
+fn huge_point_counts_are_refused() {
+    let m = model("two_beam_three_springs");
+    let dir = scratch("huge_points");
+    let out = dir.join("modes");
+    fails(
+        &["modes", &m, "--out", out.to_str().unwrap(), "--points", "1000000000"],
+        2,
+        &["--points: must be from 2 to 100001, got 1000000000"],
+    );
+    assert!(!out.exists(), "nothing written");
+    let csv = dir.join("det.csv");
+    fails(
+        &[
+            "det",
+            &m,
+            "--omega-min",
+            "1",
+            "--omega-max",
+            "2",
+            "--points",
+            "1000000000",
+            "--out",
+            csv.to_str().unwrap(),
+        ],
+        2,
+        &["--points: must be from 2 to 1000000, got 1000000000"],
+    );
+    fails(
+        &[
+            "modes",
+            &m,
+            "--out",
+            out.to_str().unwrap(),
+            "--modes",
+            "400",
+            "--points",
+            "100001",
+        ],
+        2,
+        &["samples, more than the 25000000"],
+    );
+    assert!(!out.exists() && !csv.exists(), "nothing written");
+}
+
+/// `mstmm modes` writes its files as one set (issue 18, class 5): where one cannot be written
+/// none of the run's files appear (and none is truncated), and a second run into the same folder
+/// leaves no mode file of the first behind.
+#[test]
+fn mode_files_are_written_as_one_set() {
+    let m = model("two_beam_three_springs");
+    let dir = scratch("one_set");
+    let out = dir.join("modes");
+    let o = out.to_str().unwrap();
+    // A folder named modes.svg: the figure cannot be written, so nothing is.
+    std::fs::create_dir_all(out.join("modes.svg")).unwrap();
+    fails(
+        &["modes", &m, "--out", o, "--modes", "4"],
+        1,
+        &["cannot write", "modes.svg"],
+    );
+    let names = |p: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_dir(p)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&out), ["modes.svg"], "only the blocker remains");
+    std::fs::remove_dir(out.join("modes.svg")).unwrap();
+    // Four modes, then two: the folder holds the second run's files only.
+    common::ok(&["modes", &m, "--out", o, "--modes", "4", "--points", "5"]);
+    assert_eq!(
+        names(&out),
+        [
+            "mode_01.csv",
+            "mode_02.csv",
+            "mode_03.csv",
+            "mode_04.csv",
+            "modes.csv",
+            "modes.svg"
+        ]
+    );
+    common::ok(&["modes", &m, "--out", o, "--modes", "2", "--points", "5"]);
+    assert_eq!(names(&out), ["mode_01.csv", "mode_02.csv", "modes.csv", "modes.svg"]);
+    // A staging folder an interrupted run left behind is removed by the next run.
+    std::fs::create_dir_all(out.join(".mstmm-partial-99999")).unwrap();
+    std::fs::write(out.join(".mstmm-partial-99999").join("mode_01.csv"), "trunc").unwrap();
+    common::ok(&["modes", &m, "--out", o, "--modes", "2", "--points", "5"]);
+    assert_eq!(names(&out), ["mode_01.csv", "mode_02.csv", "modes.csv", "modes.svg"]);
+    // Files other than mode files are not the run's to remove.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    common::ok(&["modes", &m, "--out", o, "--modes", "1", "--points", "5"]);
+    assert_eq!(names(&out), ["mode_01.csv", "modes.csv", "modes.svg", "notes.txt"]);
+}
