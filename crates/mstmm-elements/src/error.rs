@@ -2,6 +2,21 @@
 
 use thiserror::Error;
 
+/// `x` for a message: as written for ordinary magnitudes (`0.25`, `166.67`, `2.55e6` stays
+/// `2550000`), in exponent form outside `[1e-5, 1e15)` (`1e308`, not 309 digits), and `0` for
+/// both zeros (no `-0`).
+pub fn compact(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if a.is_finite() && !(1e-5..1e15).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// An element could not be built because one of its parameters is invalid.
 ///
 /// Every variant names the element kind, the parameter and the offending value, so that a
@@ -9,7 +24,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ElementError {
     /// A parameter is NaN or infinite where a finite number is required.
-    #[error("{element}: parameter `{parameter}` must be finite, got {value}")]
+    #[error("{element}: parameter `{parameter}` must be finite, got {}", compact(*value))]
     NonFinite {
         /// Element kind, e.g. `"beam segment"`.
         element: &'static str,
@@ -19,7 +34,7 @@ pub enum ElementError {
         value: f64,
     },
     /// A parameter must be strictly positive (length, bending stiffness, spring stiffness).
-    #[error("{element}: parameter `{parameter}` must be > 0, got {value}")]
+    #[error("{element}: parameter `{parameter}` must be > 0, got {}", compact(*value))]
     NonPositive {
         /// Element kind.
         element: &'static str,
@@ -29,7 +44,7 @@ pub enum ElementError {
         value: f64,
     },
     /// A parameter must be non-negative (mass, rotary inertia).
-    #[error("{element}: parameter `{parameter}` must be >= 0, got {value}")]
+    #[error("{element}: parameter `{parameter}` must be >= 0, got {}", compact(*value))]
     Negative {
         /// Element kind.
         element: &'static str,

@@ -53,7 +53,7 @@ mod thrust;
 
 pub use beam::{beam_transfer, system_matrix, to_v_state, BeamSegment, ShearEntry};
 pub use body::{Block, DummyBody, GeometricEquation, Port, Side, SupplementaryEquation};
-pub use error::ElementError;
+pub use error::{compact, ElementError};
 pub use scalar::Scalar;
 pub use spring::{FollowerForce, PointElement, TranslationalSpring};
 pub use state::{BeamState, Direction, SpringState};

@@ -558,14 +558,10 @@ fn end_name(end: SpringEnd) -> &'static str {
     }
 }
 
-/// Formats a position for labels: shortest round-trip form.
+/// Formats a position for labels: shortest round-trip form, in exponent form outside
+/// `[1e-5, 1e15)` and `0` for both zeros ([`mstmm_elements::compact`]).
 pub fn fmt_x(x: f64) -> String {
-    let s = format!("{x}");
-    if s.contains('e') {
-        format!("{x:.6}")
-    } else {
-        s
-    }
+    mstmm_elements::compact(x)
 }
 
 /// Analyses a validated model.

@@ -88,7 +88,7 @@ pub enum TopologyError {
         spring: String,
     },
     /// An attachment lies outside its beam.
-    #[error("{item}: x = {x} is outside beam `{beam}` (length {length})")]
+    #[error("{item}: x = {} is outside beam `{beam}` (length {})", mstmm_elements::compact(*x), mstmm_elements::compact(*length))]
     OutsideBeam {
         /// The item.
         item: String,

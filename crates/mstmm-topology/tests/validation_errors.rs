@@ -567,3 +567,34 @@ fn names_no_output_can_hold_are_refused() {
     v["masses"][0]["name"] = json!("m₁ (Δ, ω)");
     assert!(read(&v).is_ok());
 }
+
+/// Numbers in messages and labels stay short (issue 18, class 8): `1e308` and `1e-300` in
+/// exponent form, not hundreds of digits; `x = -0.0` labels a point `@0`, not `@-0`.
+#[test]
+fn numbers_in_messages_and_labels_are_compact() {
+    let mut v = base();
+    v["beams"][0]["segments"][0]["EI"] = json!(-1e308);
+    let e = err(&v).to_string();
+    assert!(e.ends_with("must be > 0, got -1e308"), "{e}");
+    let mut v = base();
+    v["masses"][0]["mass"] = json!(-1e-300);
+    let e = err(&v).to_string();
+    assert!(e.ends_with("must be >= 0, got -1e-300"), "{e}");
+    let mut v = base();
+    v["springs"][0]["a"]["x"] = json!(1e300);
+    let e = err(&v).to_string();
+    assert!(e.contains("x = 1e300 is outside beam `upper` (length 2)"), "{e}");
+    assert!(e.len() < 100, "{e}");
+    // Ordinary magnitudes as written.
+    assert_eq!(mstmm_elements::compact(166.67), "166.67");
+    assert_eq!(mstmm_elements::compact(2.55e6), "2550000");
+    assert_eq!(mstmm_elements::compact(-0.0), "0");
+    assert_eq!(mstmm_topology::fmt_x(-0.0), "0");
+    // A spring at x = -0.0: its point is labelled like x = 0.
+    let mut v = base();
+    v["springs"][0]["a"]["x"] = json!(-0.0);
+    let a = mstmm_topology::analyse(read(&v).unwrap(), &Default::default()).unwrap();
+    let text = a.to_string();
+    assert!(!text.contains("@-0"), "{text}");
+    assert!(text.contains("upper@0"), "{text}");
+}
