@@ -74,8 +74,14 @@ fn check_parameter_error(
         text.contains(&format!("`{want_parameter}`")),
         "`{text}` does not name the parameter"
     );
+    // (Both zeros print as `0`: a message never shows `-0`.)
+    let shown = if want_value == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{want_value}")
+    };
     assert!(
-        text.contains(&format!("got {want_value}")),
+        text.contains(&format!("got {shown}")),
         "`{text}` does not show the value"
     );
 }
