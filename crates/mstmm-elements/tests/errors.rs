@@ -74,9 +74,13 @@ fn check_parameter_error(
         text.contains(&format!("`{want_parameter}`")),
         "`{text}` does not name the parameter"
     );
-    // (Both zeros print as `0`: a message never shows `-0`.)
+    // (Both zeros print as `0`, a message never shows `-0`; magnitudes outside [1e-5, 1e15)
+    // in exponent form, not hundreds of digits: issue 18.)
+    let a = want_value.abs();
     let shown = if want_value == 0.0 {
         "0".to_string()
+    } else if a.is_finite() && !(1e-5..1e15).contains(&a) {
+        format!("{want_value:e}")
     } else {
         format!("{want_value}")
     };
