@@ -105,10 +105,9 @@ fn column(s: f64) -> String {
 #[test]
 fn pinned_column_past_its_euler_load() {
     let b = PI.powi(4) * EI / MBAR;
-    // At exactly k = 100 the n = 10 root sits at λ = 0 (a neutral buckling mode next to the
-    // null space the rigid-body detection reads at ω = 0): the solve is refused there today
-    // (its count and the roots found disagree next to λ = 0), so 99.9 stands for "100 times".
-    for k in [2.0_f64, 3.0, 10.0, 99.9] {
+    // At exactly k = 100 the n = 10 root sits at λ = 0 (a neutral buckling mode, not a
+    // rigid-body one), and λ_6 = λ_8 = −2304·b is a double root; 99.9 moves both apart.
+    for k in [2.0_f64, 3.0, 10.0, 99.9, 100.0] {
         let label = format!("pinned–pinned column at {k}× its Euler load");
         let m = model(&column(-k * PI * PI * EI));
         // Every n with n² ≤ k, then three more.
@@ -138,6 +137,10 @@ fn pinned_column_past_its_euler_load() {
                 (mode.omega_sq_re - lambda).abs() / lambda.abs().max(b)
             );
             let zero = (nf * nf - k).abs() < 0.5;
+            if zero && k == 100.0 {
+                // The neutral mode at λ = 0 is not a rigid-body motion (a pinned column has none).
+                assert!(!mode.rigid_body, "{label}: the neutral mode at λ = 0 reported as rigid-body");
+            }
             if !zero {
                 let want = if lambda < 0.0 { "divergence" } else { "stable" };
                 assert_eq!(stability_name(&mode.stability), want, "{label}: λ_{n} = {lambda}");
