@@ -139,7 +139,10 @@ fn pinned_column_past_its_euler_load() {
             let zero = (nf * nf - k).abs() < 0.5;
             if zero && k == 100.0 {
                 // The neutral mode at λ = 0 is not a rigid-body motion (a pinned column has none).
-                assert!(!mode.rigid_body, "{label}: the neutral mode at λ = 0 reported as rigid-body");
+                assert!(
+                    !mode.rigid_body,
+                    "{label}: the neutral mode at λ = 0 reported as rigid-body"
+                );
             }
             if !zero {
                 let want = if lambda < 0.0 { "divergence" } else { "stable" };

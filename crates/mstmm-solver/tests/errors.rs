@@ -211,3 +211,29 @@ fn clamped_free_column_under_a_dead_load_buckles_instead() {
         );
     }
 }
+
+/// Absurd magnitudes end promptly with an error (issue 18, class 2): an axial force of ±1e300
+/// or a tension of 1e15 N on the seed's two-beam model, a thrust of 1e300 N on the booster.
+/// Their transfer matrices overflow already at ω = 0 (`l·√(|S|/EI)` in the thousands and far
+/// beyond); the SVD of `Ū(0)` once iterated forever on the non-finite matrix.
+#[test]
+fn absurd_magnitudes_are_refused_promptly() {
+    let two_beam = include_str!("../../../examples/models/two_beam_three_springs.json");
+    let booster = include_str!("../../../examples/models/triple_beam_booster.json");
+    let mut cases = Vec::new();
+    for s in [1e300, -1e300, 1e15] {
+        let mut v: serde_json::Value = serde_json::from_str(two_beam).unwrap();
+        v["beams"][0]["segments"][0]["axial_force"] = serde_json::json!(s);
+        cases.push((format!("two-beam model, axial force {s:e}"), v.to_string()));
+    }
+    let mut v: serde_json::Value = serde_json::from_str(booster).unwrap();
+    v["beams"][0]["thrust"] = serde_json::json!(1e300);
+    cases.push(("booster, thrust 1e300".to_string(), v.to_string()));
+    for (label, json) in cases {
+        let t = std::time::Instant::now();
+        let mut solver = Solver::new(Model::from_json(&json).unwrap(), &AnalysisOptions::default()).unwrap();
+        let r = solver.solve(Target::Lowest(5));
+        assert!(matches!(r, Err(SolveError::NotFinite { .. })), "{label}: {r:?}");
+        println!("{label}: {} ({:.3} s)", r.unwrap_err(), t.elapsed().as_secs_f64());
+    }
+}

@@ -162,7 +162,19 @@ impl PartSolver {
         // Balanced to convergence, not once as for the determinant: one pass leaves singular
         // values far below the largest that are only units (see `balance`).
         balance(&mut eq);
-        let mut s: Vec<f64> = eq.singular_values().iter().copied().collect();
+        // Bounded: nalgebra's `singular_values` iterates without limit, forever on a matrix
+        // with non-finite entries (axial forces far outside a physical range). NaN where it
+        // fails.
+        let n = eq.nrows().max(eq.ncols()).max(1);
+        let svd = if eq.iter().all(|v| v.is_finite()) {
+            nalgebra::SVD::try_new(eq, false, false, f64::EPSILON, 100 * n)
+        } else {
+            None
+        };
+        let Some(svd) = svd else {
+            return vec![f64::NAN; n];
+        };
+        let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
         s.sort_by(|a, b| b.total_cmp(a));
         s
     }

@@ -246,6 +246,14 @@ impl PartSolver {
         target: crate::Target,
         omega_limit: Option<f64>,
     ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
+        if self.singular_values(0.0).iter().any(|v| !v.is_finite()) {
+            // `Ū(0)` itself overflows or its SVD does not converge: far outside the range of
+            // f64 (axial forces, stiffnesses or masses of absurd size).
+            return Err(SolveError::NotFinite {
+                part: self.index,
+                omega: 0.0,
+            });
+        }
         let rigid = self.nullity(0.0);
         let mut roots: Vec<Root> = Vec::new();
         let base = 64;
