@@ -314,7 +314,7 @@ impl Solver {
                 option: "mode",
                 reason: format!("no part {}", mode.part),
             })?;
-        let shapes = modes::mode_shapes(&model, part, mode.omega, mode.multiplicity, points);
+        let shapes = modes::root_shapes(&model, part, mode.omega, mode.multiplicity, points);
         Ok(shapes
             .into_iter()
             .nth(mode.copy)

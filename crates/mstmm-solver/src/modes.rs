@@ -6,7 +6,7 @@ use crate::part::PartSolver;
 use mstmm_compiler::Stage;
 use mstmm_elements::{BeamSegment, PointElement};
 use mstmm_topology::{ComponentKind, Upstream, ValidModel};
-use nalgebra::{DVector, Vector4};
+use nalgebra::{DMatrix, DVector, Vector4};
 
 /// `Y, Θ, M, Q` sampled along one beam.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,6 +98,257 @@ fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVect
     (out, residual)
 }
 
+/// Relative gap in `λ = ω²` below which neighbouring roots form a cluster whose shapes are
+/// computed together ([`cluster_shapes`]). A null vector of `T` at a root `g` (relative) away
+/// from the next carries about `u·κ/g` of that root's shape (`u` the unit roundoff, `κ` how much
+/// the rounding of `T` exceeds `u·‖T‖`; measured `κ ≈ 3·10³` on the booster clusters of
+/// `mstmm-fuzz/tests/clusters.rs`, whose members at `g = 10⁻³` had mass cross-products of
+/// `3.5·10⁻¹⁰`), so below `g = 10⁻²` the shapes computed one by one can be `10⁻¹¹` from
+/// mass-orthogonal; above it they are as good as the cluster's (which costs a null vector of
+/// every member per cluster).
+pub(crate) const RITZ_GAP: f64 = 1e-2;
+
+/// The shapes of the root at `omega` of `solver`'s part (as many as `multiplicity`): those of
+/// its cluster ([`cluster_shapes`]) when the last solve put other roots within [`RITZ_GAP`] of
+/// it, else [`mode_shapes`]. The last cluster's shapes are kept, so that asking for every
+/// member costs one computation.
+pub(crate) fn root_shapes(
+    model: &ValidModel,
+    solver: &mut PartSolver,
+    omega: f64,
+    multiplicity: usize,
+    points: usize,
+) -> Vec<ModeShape> {
+    let group = cluster_of(solver, omega);
+    if group.len() < 2 {
+        return mode_shapes(model, solver, omega, multiplicity, points);
+    }
+    let key: Vec<f64> = group.iter().map(|g| g.0).collect();
+    let Some(k) = key.iter().position(|&w| w == omega) else {
+        return mode_shapes(model, solver, omega, multiplicity, points);
+    };
+    if let Some((kk, pts, shapes)) = &solver.cluster_shapes {
+        if *kk == key && *pts == points {
+            return shapes[k].clone();
+        }
+    }
+    match cluster_shapes(model, solver, &group, points) {
+        Some(all) => {
+            let out = all[k].clone();
+            solver.cluster_shapes = Some((key, points, all));
+            out
+        }
+        None => mode_shapes(model, solver, omega, multiplicity, points),
+    }
+}
+
+/// The stable roots `(ω, multiplicity)` of the last solve that are chained to the root at
+/// `omega` by relative gaps in `λ` below [`RITZ_GAP`], ascending (empty if `omega` is not a
+/// positive root of it).
+fn cluster_of(solver: &PartSolver, omega: f64) -> Vec<(f64, usize)> {
+    let mut roots: Vec<(f64, usize)> = solver
+        .roots
+        .iter()
+        .filter(|r| r.is_stable() && !r.rigid_body && r.omega > 0.0)
+        .map(|r| (r.omega, r.multiplicity))
+        .collect();
+    roots.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let Some(k) = roots.iter().position(|r| r.0 == omega) else {
+        return Vec::new();
+    };
+    let close = |a: f64, b: f64| (b * b - a * a) < RITZ_GAP * b * b;
+    let (mut lo, mut hi) = (k, k);
+    while lo > 0 && close(roots[lo - 1].0, roots[lo].0) {
+        lo -= 1;
+    }
+    while hi + 1 < roots.len() && close(roots[hi].0, roots[hi + 1].0) {
+        hi += 1;
+    }
+    roots[lo..=hi].to_vec()
+}
+
+/// The relative residual `‖Ū x‖ / (‖Ū‖·‖x‖)` of `x` at `omega` in the equilibrated stacked
+/// matrix (`x` in the unknowns of the unscaled matrix), as [`null_vectors`] measures it.
+fn residual_of(solver: &mut PartSolver, omega: f64, x: &DVector<f64>) -> f64 {
+    let mut a = solver.stacked_matrix(omega);
+    let col_scale = balance(&mut a);
+    let y = DVector::from_iterator(x.len(), (0..x.len()).map(|j| x[j] * col_scale[j]));
+    let smax = a.singular_values().max();
+    (&a * &y).norm() / (smax.max(1e-300) * y.norm().max(1e-300))
+}
+
+/// The shapes of a cluster of roots `(ω, multiplicity)` (ascending), per root as many as its
+/// multiplicity, by Rayleigh–Ritz in the span of every member's null vectors.
+///
+/// With the shapes `φ_j` of all null vectors (each at its own root, all on one quadrature),
+/// `M_ij = m(φ_j, φ_i)` and `K_ij = k(φ_j, φ_i)` are the weak form's mass and stiffness forms
+/// ([`Forms`]; docs/theory.md §9.6), and the Ritz vectors are the eigenvectors of the small
+/// pencil `K·c = μ·M·c`. With `M = LLᵀ` it is the matrix `A = L⁻¹KL⁻ᵀ`, symmetric but for
+/// rounding where the part is self-adjoint (no follower terms): there its eigenvectors
+/// (`SymmetricEigen` of `½(A + Aᵀ)`) give `M`-orthonormal Ritz vectors, as the exact modes
+/// are, whatever the gaps. With follower terms the exact modes are the right eigenvectors of the
+/// non-symmetric `A`, not mass-orthogonal: in the eigenbasis `Q` of its symmetric part
+/// (eigenvalues `μ_k`) the antisymmetric part is `E = Qᵀ·½(A − Aᵀ)·Q`, and the eigenvector of
+/// `Λ + E` at `μ_k` is the fixed point `x_k = 1`, `x_l = (E·x)_l / (μ_k + (E·x)_k − μ_l)` for
+/// the `l` outside `k`'s root (Rayleigh–Schrödinger; a repeated root keeps the symmetric
+/// part's orthonormal basis, in which `E` vanishes for an exact eigenspace). Its
+/// cross-products are then `2E_lk/(μ_k − μ_l)` to first order: the physical ones, computed
+/// from `E`, not from the rounding of the gaps. The members keep their certified roots.
+///
+/// `None` (the caller falls back to [`mode_shapes`]) if `M` is not positive definite, the
+/// fixed point does not contract (`Σ_m|E_lm| ≥ ½|μ_k − μ_l|`: roots about to meet), or a Ritz
+/// value is farther from its root than from any other member.
+fn cluster_shapes(
+    model: &ValidModel,
+    solver: &mut PartSolver,
+    group: &[(f64, usize)],
+    points: usize,
+) -> Option<Vec<Vec<ModeShape>>> {
+    let top = group.iter().map(|g| g.0).fold(0.0, f64::max);
+    // One layout of the stacked unknowns for every member.
+    solver.design_for(top);
+    let mut basis: Vec<(DVector<f64>, Forms)> = Vec::new();
+    let mut owner = Vec::new();
+    for (g, &(w, m)) in group.iter().enumerate() {
+        let (vectors, residual) = null_vectors(solver, w, m);
+        for v in vectors {
+            let (_, forms, scale) = shape_from(model, solver, w, top, &v, points, residual);
+            basis.push((v * scale, forms));
+            owner.push(g);
+        }
+    }
+    let p = basis.len();
+    let mass = DMatrix::from_fn(p, p, |i, j| basis[j].1.mass_product(&basis[i].1));
+    let stiff = DMatrix::from_fn(p, p, |i, j| basis[j].1.stiffness_product(&basis[i].1));
+    let l = mass.clone().cholesky()?.l();
+    // A = L⁻¹·K·L⁻ᵀ.
+    let lk = l.solve_lower_triangular(&stiff)?;
+    let a = l.solve_lower_triangular(&lk.transpose())?.transpose();
+    let (values, vectors) = jacobi_eigen((&a + a.transpose()) * 0.5);
+    let mut order: Vec<usize> = (0..p).collect();
+    order.sort_by(|&i, &j| values[i].total_cmp(&values[j]));
+    let mu: Vec<f64> = order.iter().map(|&i| values[i]).collect();
+    let q = DMatrix::from_fn(p, p, |r, c| vectors[(r, order[c])]);
+    if std::env::var("RITZ_DEBUG").is_ok() {
+        let lam: Vec<f64> = owner.iter().map(|&g| group[g].0 * group[g].0).collect();
+        let rq: Vec<f64> = (0..p).map(|i| (stiff[(i, i)] / mass[(i, i)] - lam[i]) / lam[i]).collect();
+        let ritz: Vec<f64> = (0..p).map(|k| (mu[k] - lam[k]) / lam[k]).collect();
+        let asym = (&stiff - stiff.transpose()).amax() / stiff.amax();
+        let offm = (0..p).flat_map(|i| (0..i).map(move |j| (i, j))).map(|(i, j)| mass[(i, j)].abs()).fold(0.0, f64::max);
+        let kd = DMatrix::from_fn(p, p, |i, j| (stiff[(i, j)] - 0.5 * (lam[i] + lam[j]) * mass[(i, j)]) / lam[i]);
+        eprintln!("  K - lam M (rel) = {kd:.3e}");
+        eprintln!("RITZ group {:?}\n  rayleigh-quotient rel {:?}\n  ritz rel {:?}\n  K asym {:e}, max |M_ij| {:e}", group, rq, ritz, asym, offm);
+    }
+    // The Ritz values in ascending order belong to the members in ascending order.
+    let block: Vec<usize> = owner.clone();
+    for (k, &b) in block.iter().enumerate() {
+        let lambda = group[b].0 * group[b].0;
+        let d = (mu[k] - lambda).abs();
+        if group
+            .iter()
+            .enumerate()
+            .any(|(g, r)| g != b && (mu[k] - r.0 * r.0).abs() < d)
+        {
+            return None;
+        }
+    }
+    let mut x = DMatrix::<f64>::identity(p, p);
+    if solver.has_followers() {
+        let e = q.transpose() * ((&a - a.transpose()) * 0.5) * &q;
+        for k in 0..p {
+            let outside: Vec<usize> = (0..p).filter(|&l| block[l] != block[k]).collect();
+            let contraction = outside
+                .iter()
+                .map(|&l| e.row(l).iter().map(|v| v.abs()).sum::<f64>() / (mu[k] - mu[l]).abs())
+                .fold(0.0, f64::max);
+            if !(contraction < 0.5) {
+                return None;
+            }
+            let mut xk = DVector::<f64>::zeros(p);
+            xk[k] = 1.0;
+            for _ in 0..60 {
+                let ex = &e * &xk;
+                let shifted = mu[k] + ex[k];
+                let mut next = DVector::<f64>::zeros(p);
+                next[k] = 1.0;
+                for &l in &outside {
+                    next[l] = ex[l] / (shifted - mu[l]);
+                }
+                let change = (&next - &xk).amax();
+                xk = next;
+                if change <= 1e-17 {
+                    break;
+                }
+            }
+            x.set_column(k, &xk);
+        }
+    }
+    // Coefficients in the shapes φ_j: c = L⁻ᵀ·Q·x.
+    let c = l.transpose().solve_upper_triangular(&(&q * &x))?;
+    if std::env::var("RITZ_DEBUG").is_ok() {
+        eprintln!("  c = {c:.3e}  lens {:?}", basis.iter().map(|b| (b.1.mass.len(), b.1.stiff.len())).collect::<Vec<_>>());
+    }
+    let mut out: Vec<Vec<ModeShape>> = vec![Vec::new(); group.len()];
+    for k in 0..p {
+        let w = group[block[k]].0;
+        let mut v = DVector::<f64>::zeros(basis[0].0.len());
+        for (j, (vj, _)) in basis.iter().enumerate() {
+            v += vj * c[(j, k)];
+        }
+        let residual = residual_of(solver, w, &v);
+        out[block[k]].push(shape_from(model, solver, w, w, &v, points, residual).0);
+    }
+    Some(out)
+}
+
+/// Eigenvalues and orthonormal eigenvectors (columns) of the symmetric matrix `a` by cyclic
+/// Jacobi rotations (Rutishauser's formulas), swept until every off-diagonal entry is below
+/// `ε·√|a_ii·a_jj|` or underflows. Unlike a QR iteration after a tridiagonal reduction, it
+/// keeps the small off-diagonal entries of a nearly diagonal matrix with their relative
+/// accuracy, so that the eigenvectors of close eigenvalues are as accurate as the entries
+/// allow (Demmel & Veselić 1992); the matrices here are a cluster's size.
+fn jacobi_eigen(mut a: DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
+    let n = a.nrows();
+    let mut v = DMatrix::<f64>::identity(n, n);
+    for _sweep in 0..100 {
+        let mut rotated = false;
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = a[(p, q)];
+                if apq == 0.0 || apq.abs() <= f64::EPSILON * (a[(p, p)] * a[(q, q)]).abs().sqrt() * 1e-3 {
+                    continue;
+                }
+                rotated = true;
+                // t = tan φ of the rotation that zeroes a_pq, the smaller root.
+                let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a[(k, p)], a[(k, q)]);
+                    a[(k, p)] = c * akp - s * akq;
+                    a[(k, q)] = s * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a[(p, k)], a[(q, k)]);
+                    a[(p, k)] = c * apk - s * aqk;
+                    a[(q, k)] = s * apk + c * aqk;
+                }
+                for k in 0..n {
+                    let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
+                    v[(k, p)] = c * vkp - s * vkq;
+                    v[(k, q)] = s * vkp + c * vkq;
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    ((0..n).map(|i| a[(i, i)]).collect(), v)
+}
+
 /// Mode shapes of `solver`'s part at `omega` (as many as `multiplicity`), sampled with about
 /// `points` points per beam, mass-normalised.
 pub(crate) fn mode_shapes(
@@ -111,21 +362,21 @@ pub(crate) fn mode_shapes(
     if vectors.len() < 2 {
         return vectors
             .iter()
-            .map(|v| shape_from(model, solver, omega, v, points, residual).0)
+            .map(|v| shape_from(model, solver, omega, omega, v, points, residual).0)
             .collect();
     }
     // A repeated root: a mass-orthonormal basis of its null space. At ω = 0 with two rigid-body
     // modes, the first is the pure translation (no rotation anywhere: the combination with
     // Θ = 0 where the shapes rotate most) and the second, mass-orthogonal to it, the rotation
     // about the centre of mass.
-    let first: Vec<(ModeShape, Vec<f64>, f64)> = vectors
+    let first: Vec<(ModeShape, Forms, f64)> = vectors
         .iter()
-        .map(|v| shape_from(model, solver, omega, v, points, residual))
+        .map(|v| shape_from(model, solver, omega, omega, v, points, residual))
         .collect();
     let mut basis: Vec<(DVector<f64>, Vec<f64>)> = vectors
         .iter()
         .zip(&first)
-        .map(|(v, (_, mv, s))| (v * *s, mv.clone()))
+        .map(|(v, (_, f, s))| (v * *s, f.mass.clone()))
         .collect();
     if omega == 0.0 && basis.len() == 2 {
         let theta = |sh: &ModeShape| {
@@ -173,22 +424,93 @@ pub(crate) fn mode_shapes(
     }
     ortho
         .iter()
-        .map(|(v, _)| shape_from(model, solver, omega, v, points, residual).0)
+        .map(|(v, _)| shape_from(model, solver, omega, omega, v, points, residual).0)
         .collect()
 }
 
-/// The shape of the null vector `v`, mass-normalised, with its mass vector: the entries
-/// `√(w·m̄)·Y` at the quadrature points and `√m·Y`, `√J·Θ` at the lumped masses of the
-/// normalised shape, so that the mass inner product of two shapes is the dot product of their
-/// mass vectors; and the factor `s` of the normalisation (the shape is that of `s·v`).
+/// The quadrature entries of one shape for the bilinear forms of the weak form
+/// (docs/theory.md §9.8): `m(u, v) = mass_u · mass_v` and
+/// `k(u, v) = Σ_q w_q·stiff_u[q]·stiff_v[q] + Σ_p f_p·Θ_u(x_p)·Y_v(x_p)` (`u` the trial shape,
+/// `v` the test shape), so that `k(Y, v) = λ·m(Y, v)` for every test shape `v` when `Y` is an
+/// eigenfunction at `λ`. The weights are those of the quadrature, the same for every shape
+/// computed with the same quadrature frequency.
+#[derive(Debug, Clone)]
+struct Forms {
+    /// `√(w·m̄)·Y` at the Gauss points, `√m·Y` and `√J·Θ` at the lumped masses.
+    mass: Vec<f64>,
+    /// `M` at the Gauss points (weight `w/EI`), `Θ` there (weight `w·S`), `Y` at the ground
+    /// springs (weight `K`), `Θ` at the rotational ground springs (weight `k`), `Y_a − Y_b` of
+    /// the springs between beams (weight `K`).
+    stiff: Vec<f64>,
+    /// The weights of `stiff` (signed: `S < 0` in compression).
+    stiff_w: Vec<f64>,
+    /// `Θ` at the ends of every segment.
+    end_theta: Vec<f64>,
+    /// `Y` at the ends of every segment.
+    end_y: Vec<f64>,
+    /// The weights of the end terms: `+S` at a segment's start, `−S` at its end.
+    end_w: Vec<f64>,
+}
+
+impl Forms {
+    /// `m(u, v)`.
+    fn mass_product(&self, other: &Forms) -> f64 {
+        self.mass.iter().zip(&other.mass).map(|(a, b)| a * b).sum()
+    }
+
+    /// `k(u, v)` with `self = u` (trial), `test = v`: the symmetric part
+    /// `Σ∫(EI·Y_u''·Y_v'' + S·Y_u'·Y_v') + springs`, and the segment-end terms
+    /// `−Σ_seg [S·Θ_u·Y_v]` from integrating `−S·Y''·v` by parts on each segment, which sum to
+    /// the follower terms `ΔS·Θ_u·Y_v` where `S` jumps and `∓S·Θ_u·Y_v` at free beam ends
+    /// (zero where `Y` or `Θ` is held).
+    fn stiffness_product(&self, test: &Forms) -> f64 {
+        let sym: f64 = self
+            .stiff_w
+            .iter()
+            .zip(self.stiff.iter().zip(&test.stiff))
+            .map(|(w, (a, b))| w * a * b)
+            .sum();
+        let ends: f64 = self
+            .end_w
+            .iter()
+            .zip(self.end_theta.iter().zip(&test.end_y))
+            .map(|(w, (t, y))| w * t * y)
+            .sum();
+        sym + ends
+    }
+}
+
+/// The state of piece `p` at `x`, transferred from the nearest node (piece end or sub-piece
+/// node) with the matrix of the segment that holds the interval.
+fn piece_state(p: &PieceState, x: f64, w2: f64) -> Vector4<f64> {
+    let i = p.nodes.partition_point(|nd| nd.0 < x).min(p.nodes.len() - 1);
+    let (a, b) = if i == 0 {
+        (0, 1.min(p.nodes.len() - 1))
+    } else {
+        (i - 1, i)
+    };
+    let near = if (x - p.nodes[a].0).abs() <= (p.nodes[b].0 - x).abs() {
+        a
+    } else {
+        b
+    };
+    transfer_along(&p.segments, p.x0, p.nodes[near].0, x, w2, p.nodes[near].1)
+}
+
+/// The shape of the null vector `v`, mass-normalised, with its quadrature entries ([`Forms`],
+/// of the normalised shape: the mass inner product of two shapes is the dot product of their
+/// mass vectors), and the factor `s` of the normalisation (the shape is that of `s·v`). The
+/// quadrature is sized for `quad_omega` (≥ `omega`), so that shapes computed with the same
+/// `quad_omega` share their quadrature points.
 fn shape_from(
     model: &ValidModel,
     solver: &mut PartSolver,
     omega: f64,
+    quad_omega: f64,
     v: &DVector<f64>,
     points: usize,
     residual: f64,
-) -> (ModeShape, Vec<f64>, f64) {
+) -> (ModeShape, Forms, f64) {
     let part = solver.compiled.part.clone();
     let n_conn = solver.stacked_connections();
     // The reduced column map (static: no evaluation needed).
@@ -274,7 +596,15 @@ fn shape_from(
         .collect();
     pieces.sort_by(|a, b| (a.beam, a.x0).partial_cmp(&(b.beam, b.x0)).expect("finite"));
     let mut modal_mass = 0.0;
-    let mut mass_vector = Vec::new();
+    let mut forms = Forms {
+        mass: Vec::new(),
+        stiff: Vec::new(),
+        stiff_w: Vec::new(),
+        end_theta: Vec::new(),
+        end_y: Vec::new(),
+        end_w: Vec::new(),
+    };
+    let wq = quad_omega.max(omega);
     for p in &pieces {
         let len = model.beams[p.beam].length;
         let n_pts = ((points as f64 * (p.x1 - p.x0) / len).ceil() as usize).max(2);
@@ -286,20 +616,7 @@ fn shape_from(
             xe += s.length();
             seg_ends.push(xe);
         }
-        let state_at = |x: f64| -> Vector4<f64> {
-            let i = p.nodes.partition_point(|nd| nd.0 < x).min(p.nodes.len() - 1);
-            let (a, b) = if i == 0 {
-                (0, 1.min(p.nodes.len() - 1))
-            } else {
-                (i - 1, i)
-            };
-            let near = if (x - p.nodes[a].0).abs() <= (p.nodes[b].0 - x).abs() {
-                a
-            } else {
-                b
-            };
-            transfer_along(&p.segments, p.x0, p.nodes[near].0, x, w2, p.nodes[near].1)
-        };
+        let state_at = |x: f64| piece_state(p, x, w2);
         for i in 0..n_pts {
             let x = p.x0 + (p.x1 - p.x0) * i as f64 / (n_pts - 1) as f64;
             let z = state_at(x);
@@ -310,26 +627,69 @@ fn shape_from(
             bs.m.push(z[2]);
             bs.q.push(z[3]);
         }
-        // Generalised mass by Gauss–Legendre on sub-intervals of each segment.
+        // The forms by 5-point Gauss–Legendre on chunks of each segment with κh ≤ ¼ at the
+        // quadrature frequency (κ⁴ = m̄ω²/EI; the rule's error on the products of two shapes,
+        // ~(2κh)¹⁰·4·10⁻¹³, is then below 10⁻¹⁵ of the integral): `m̄·Y²` for the generalised
+        // mass, `M²/EI = EI·Y''²` and `S·Θ²` for the stiffness.
         for (k, s) in p.segments.iter().enumerate() {
-            let kk = (s.mass_per_length() * w2 / s.ei()).sqrt().sqrt();
-            let chunks = ((kk * s.length()).ceil() as usize + 1).clamp(1, 10_000);
+            let kk = (s.mass_per_length() * wq * wq / s.ei()).sqrt().sqrt();
+            let chunks = ((std::env::var("RITZ_CH").map(|v| v.parse::<f64>().unwrap()).unwrap_or(4.0) * kk * s.length()).ceil() as usize + 1).clamp(1, 40_000);
             let h = s.length() / chunks as f64;
             let start = seg_ends[k] - s.length();
             for c in 0..chunks {
                 for (t, wt) in GAUSS5 {
                     let z = state_at(start + (c as f64 + t) * h);
                     modal_mass += wt * h * s.mass_per_length() * z[0] * z[0];
-                    mass_vector.push((wt * h * s.mass_per_length()).sqrt() * z[0]);
+                    forms.mass.push((wt * h * s.mass_per_length()).sqrt() * z[0]);
+                    forms.stiff.push(z[2]);
+                    forms.stiff_w.push(wt * h / s.ei());
+                    forms.stiff.push(z[1]);
+                    forms.stiff_w.push(wt * h * s.axial_force());
                 }
+            }
+            // −[S·Θ·v] over the segment (the by-parts term of −S·Y''·v).
+            for (x, w) in [(start, s.axial_force()), (seg_ends[k], -s.axial_force())] {
+                let z = state_at(x);
+                forms.end_theta.push(z[1]);
+                forms.end_y.push(z[0]);
+                forms.end_w.push(w);
             }
         }
     }
     for (item, z) in &point_states {
-        if let PointElement::LumpedMass { mass, rotary_inertia } = model.points[*item].element {
-            modal_mass += mass * z[0] * z[0] + rotary_inertia * z[1] * z[1];
-            mass_vector.push(mass.sqrt() * z[0]);
-            mass_vector.push(rotary_inertia.sqrt() * z[1]);
+        match model.points[*item].element {
+            PointElement::LumpedMass { mass, rotary_inertia } => {
+                modal_mass += mass * z[0] * z[0] + rotary_inertia * z[1] * z[1];
+                forms.mass.push(mass.sqrt() * z[0]);
+                forms.mass.push(rotary_inertia.sqrt() * z[1]);
+            }
+            // §4: F = −K·Y does the virtual work −K·Y·v; C = −k·Θ the work −k·Θ·v'.
+            PointElement::GroundSpring { stiffness } => {
+                forms.stiff.push(z[0]);
+                forms.stiff_w.push(stiffness);
+            }
+            PointElement::RotationalGroundSpring { stiffness } => {
+                forms.stiff.push(z[1]);
+                forms.stiff_w.push(stiffness);
+            }
+        }
+    }
+    // Springs between beams of this part: K·(Y_a − Y_b)·(v_a − v_b) (a rigid link, K = ∞, holds
+    // Y_a = Y_b for every shape and does no work).
+    let y_at = |beam: usize, x: f64| {
+        let tol = 1e-9 * model.beams[beam].length;
+        pieces
+            .iter()
+            .find(|p| p.beam == beam && p.x0 - tol <= x && x <= p.x1 + tol)
+            .map(|p| piece_state(p, x, w2)[0])
+    };
+    for spring in &model.springs {
+        let k = spring.element.stiffness();
+        if let (Some(ya), Some(yb)) = (y_at(spring.a.beam, spring.a.x), y_at(spring.b.beam, spring.b.x)) {
+            if k.is_finite() {
+                forms.stiff.push(ya - yb);
+                forms.stiff_w.push(k);
+            }
         }
     }
     // Normalise: unit generalised mass, largest |Y| positive.
@@ -366,7 +726,15 @@ fn shape_from(
             b.q = vec![0.0; 2];
         }
     }
-    mass_vector.iter_mut().for_each(|m| *m *= scale);
+    for x in forms
+        .mass
+        .iter_mut()
+        .chain(forms.stiff.iter_mut())
+        .chain(forms.end_theta.iter_mut())
+        .chain(forms.end_y.iter_mut())
+    {
+        *x *= scale;
+    }
     (
         ModeShape {
             omega,
@@ -374,7 +742,7 @@ fn shape_from(
             residual,
             modal_mass,
         },
-        mass_vector,
+        forms,
         scale,
     )
 }

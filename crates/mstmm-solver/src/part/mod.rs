@@ -101,6 +101,12 @@ pub struct PartSolver {
     lambda_floor: f64,
     /// The provable region of the spectrum.
     bounds: SpectrumBounds,
+    /// The roots of the last successful [`solve`](Self::solve) (for the mode shapes of a
+    /// cluster, which are computed together).
+    pub(crate) roots: Vec<Root>,
+    /// The shapes of the last cluster computed: its roots' `ω`, the sampling, one list of
+    /// shapes per root.
+    pub(crate) cluster_shapes: Option<(Vec<f64>, usize, Vec<Vec<crate::modes::ModeShape>>)>,
 
     /// Real `Δ` evaluations so far.
     pub real_evaluations: usize,
@@ -226,6 +232,8 @@ impl PartSolver {
             growth,
             lambda_floor: 1.05 * bounds.floor(),
             bounds,
+            roots: Vec::new(),
+            cluster_shapes: None,
 
             real_evaluations: 0,
             complex_evaluations: 0,
@@ -406,6 +414,8 @@ impl PartSolver {
                     }
                     out.push(r);
                 }
+                self.roots = out.clone();
+                self.cluster_shapes = None;
                 return Ok((out, check));
             }
             if refinement > 6 {
@@ -501,6 +511,13 @@ impl PartSolver {
             }
             refinement += 1;
         }
+    }
+
+    /// Whether the part has follower terms (the seed's `Q = EI·Y'''` convention with a jump of
+    /// `S` or an axial force at a free end, docs/theory.md §6): a non-self-adjoint problem,
+    /// whose eigenvectors need not be mass-orthogonal.
+    pub(crate) fn has_followers(&self) -> bool {
+        self.bounds.has_followers()
     }
 
     /// A provable bound of `|Im λ|` over the roots with `Re λ ≤ z_right` (`0` where the part
