@@ -221,24 +221,14 @@ fn cluster_shapes(
     let mass = DMatrix::from_fn(p, p, |i, j| basis[j].1.mass_product(&basis[i].1));
     let stiff = DMatrix::from_fn(p, p, |i, j| basis[j].1.stiffness_product(&basis[i].1));
     let l = mass.clone().cholesky()?.l();
-    // A = L⁻¹·K·L⁻ᵀ.
-    let lk = l.solve_lower_triangular(&stiff)?;
-    let a = l.solve_lower_triangular(&lk.transpose())?.transpose();
-    let (values, vectors) = jacobi_eigen((&a + a.transpose()) * 0.5);
+    // A = L⁻¹·K·L⁻ᵀ: the eigenvectors of its symmetric part.
+    let l_inv = l.clone().try_inverse()?;
+    let a_sym = &l_inv * ((&stiff + stiff.transpose()) * 0.5) * l_inv.transpose();
+    let (values, vectors) = jacobi_eigen((&a_sym + a_sym.transpose()) * 0.5);
     let mut order: Vec<usize> = (0..p).collect();
     order.sort_by(|&i, &j| values[i].total_cmp(&values[j]));
     let mu: Vec<f64> = order.iter().map(|&i| values[i]).collect();
     let q = DMatrix::from_fn(p, p, |r, c| vectors[(r, order[c])]);
-    if std::env::var("RITZ_DEBUG").is_ok() {
-        let lam: Vec<f64> = owner.iter().map(|&g| group[g].0 * group[g].0).collect();
-        let rq: Vec<f64> = (0..p).map(|i| (stiff[(i, i)] / mass[(i, i)] - lam[i]) / lam[i]).collect();
-        let ritz: Vec<f64> = (0..p).map(|k| (mu[k] - lam[k]) / lam[k]).collect();
-        let asym = (&stiff - stiff.transpose()).amax() / stiff.amax();
-        let offm = (0..p).flat_map(|i| (0..i).map(move |j| (i, j))).map(|(i, j)| mass[(i, j)].abs()).fold(0.0, f64::max);
-        let kd = DMatrix::from_fn(p, p, |i, j| (stiff[(i, j)] - 0.5 * (lam[i] + lam[j]) * mass[(i, j)]) / lam[i]);
-        eprintln!("  K - lam M (rel) = {kd:.3e}");
-        eprintln!("RITZ group {:?}\n  rayleigh-quotient rel {:?}\n  ritz rel {:?}\n  K asym {:e}, max |M_ij| {:e}", group, rq, ritz, asym, offm);
-    }
     // The Ritz values in ascending order belong to the members in ascending order.
     let block: Vec<usize> = owner.clone();
     for (k, &b) in block.iter().enumerate() {
@@ -253,15 +243,41 @@ fn cluster_shapes(
         }
     }
     let mut x = DMatrix::<f64>::identity(p, p);
-    if solver.has_followers() {
-        let e = q.transpose() * ((&a - a.transpose()) * 0.5) * &q;
+    // With follower terms, the antisymmetric part in that eigenbasis, `E = T·½(K − Kᵀ)·Tᵀ` with
+    // `T = Qᵀ·L⁻¹`, where it is resolved: above its rounding, `RESOLVED_ASYMMETRY·u` times the
+    // magnitudes of the forms' terms carried by `|T|` (an entry below it is taken as zero: the
+    // exact modes' cross-product it would give is below what the forms can show).
+    let e = if solver.has_followers() {
+        let t = q.transpose() * &l_inv;
+        let t_abs = t.abs();
+        let noise = DMatrix::from_fn(p, p, |i, j| {
+            0.5 * RESOLVED_ASYMMETRY
+                * f64::EPSILON
+                * (basis[j].1.stiffness_magnitude(&basis[i].1) + basis[i].1.stiffness_magnitude(&basis[j].1))
+        });
+        let raw = &t * ((&stiff - stiff.transpose()) * 0.5) * t.transpose();
+        let bound = &t_abs * noise * t_abs.transpose();
+        let mut e = DMatrix::from_fn(p, p, |i, j| {
+            if raw[(i, j)].abs() > bound[(i, j)] {
+                raw[(i, j)]
+            } else {
+                0.0
+            }
+        });
+        // Exactly antisymmetric.
+        e = (&e - e.transpose()) * 0.5;
+        Some(e)
+    } else {
+        None
+    };
+    if let Some(e) = e.filter(|e| e.iter().any(|&v| v != 0.0)) {
         for k in 0..p {
             let outside: Vec<usize> = (0..p).filter(|&l| block[l] != block[k]).collect();
             let contraction = outside
                 .iter()
                 .map(|&l| e.row(l).iter().map(|v| v.abs()).sum::<f64>() / (mu[k] - mu[l]).abs())
                 .fold(0.0, f64::max);
-            if !(contraction < 0.5) {
+            if contraction.is_nan() || contraction >= 0.5 {
                 return None;
             }
             let mut xk = DVector::<f64>::zeros(p);
@@ -285,9 +301,6 @@ fn cluster_shapes(
     }
     // Coefficients in the shapes φ_j: c = L⁻ᵀ·Q·x.
     let c = l.transpose().solve_upper_triangular(&(&q * &x))?;
-    if std::env::var("RITZ_DEBUG").is_ok() {
-        eprintln!("  c = {c:.3e}  lens {:?}", basis.iter().map(|b| (b.1.mass.len(), b.1.stiff.len())).collect::<Vec<_>>());
-    }
     let mut out: Vec<Vec<ModeShape>> = vec![Vec::new(); group.len()];
     for k in 0..p {
         let w = group[block[k]].0;
@@ -300,6 +313,14 @@ fn cluster_shapes(
     }
     Some(out)
 }
+
+/// How many times the unit roundoff times the magnitudes of its terms an antisymmetric entry
+/// `K_ij − K_ji` of a cluster's stiffness must be to count as resolved. Measured on the
+/// booster clusters with thrust (`mstmm-fuzz/tests/clusters.rs`): 4 to 12 where the exact
+/// asymmetry is far below the rounding (spreads ε = 10⁻⁶, 10⁻⁹: the cross-products of the exact
+/// modes are `O(ε²)`), `1.6·10⁴` to `2.7·10⁹` where it is physical (ε = 10⁻³, cross-products up
+/// to `5·10⁻⁶`, as the FE oracle's right eigenvectors give).
+const RESOLVED_ASYMMETRY: f64 = 1000.0;
 
 /// Eigenvalues and orthonormal eigenvectors (columns) of the symmetric matrix `a` by cyclic
 /// Jacobi rotations (Rutishauser's formulas), swept until every off-diagonal entry is below
@@ -478,6 +499,24 @@ impl Forms {
             .sum();
         sym + ends
     }
+
+    /// [`stiffness_product`](Self::stiffness_product) with every term by its magnitude: the
+    /// scale of its rounding.
+    fn stiffness_magnitude(&self, test: &Forms) -> f64 {
+        let sym: f64 = self
+            .stiff_w
+            .iter()
+            .zip(self.stiff.iter().zip(&test.stiff))
+            .map(|(w, (a, b))| (w * a * b).abs())
+            .sum();
+        let ends: f64 = self
+            .end_w
+            .iter()
+            .zip(self.end_theta.iter().zip(&test.end_y))
+            .map(|(w, (t, y))| (w * t * y).abs())
+            .sum();
+        sym + ends
+    }
 }
 
 /// The state of piece `p` at `x`, transferred from the nearest node (piece end or sub-piece
@@ -633,7 +672,7 @@ fn shape_from(
         // mass, `M²/EI = EI·Y''²` and `S·Θ²` for the stiffness.
         for (k, s) in p.segments.iter().enumerate() {
             let kk = (s.mass_per_length() * wq * wq / s.ei()).sqrt().sqrt();
-            let chunks = ((std::env::var("RITZ_CH").map(|v| v.parse::<f64>().unwrap()).unwrap_or(4.0) * kk * s.length()).ceil() as usize + 1).clamp(1, 40_000);
+            let chunks = ((4.0 * kk * s.length()).ceil() as usize + 1).clamp(1, 40_000);
             let h = s.length() / chunks as f64;
             let start = seg_ends[k] - s.length();
             for c in 0..chunks {
