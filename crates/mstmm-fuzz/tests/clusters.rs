@@ -56,13 +56,16 @@
 //!   and 8 elements per piece, right eigenvectors by inverse iteration at the FE eigenvalues,
 //!   while writing this test), largest cross-product within a cluster: N = 4: 1.1e-8 (22.5
 //!   rad/s), 5.0e-6 and 5.4e-6 (82.8 rad/s, the cluster nearest a core-coupled mode, 82.4),
-//!   5e-9 and 8e-9 (103.7, 174.3); N = 8: 1.4e-8, 4.7e-6, 2.3e-8, 6.8e-6. Today's solver gives
-//!   5.41e-6 at N = 4, 82.8 rad/s. At 82.8 rad/s the value falls from 5.0e-6 (ε = 1e-3) to
+//!   5e-9 and 8e-9 (103.7, 174.3); N = 8: 1.4e-8, 4.7e-6, 2.3e-8, 6.8e-6. The solver's
+//!   Rayleigh–Ritz shapes (which keep the antisymmetric part of the weak form where it is above
+//!   its rounding) give 5.4e-6 at N = 4 and 5.1e-6 at N = 8, 82.8 rad/s. At 82.8 rad/s the value falls from 5.0e-6 (ε = 1e-3) to
 //!   4.2e-8 (ε = 1e-4): second order in ε, so about 5e-12 at ε = 1e-6; below ~2e-8 the FE's
 //!   inverse iteration is at its own noise floor with thrust (1e-10 to 4e-10 without thrust,
 //!   where the exact value is 0). So at ε = 1e-3 with thrust the cross-products are allowed up
 //!   to `THRUST_CROSS_1E3` = 3e-5 (4 × the largest measured); at ε ≤ 1e-6, and everywhere
-//!   without thrust, 1e-10.
+//!   without thrust, 1e-10. (At ε ≤ 1e-6 the asymmetry within a cluster is below the rounding
+//!   of the weak form, and the solver returns mass-orthogonal members there: within that
+//!   rounding of the exact ones, whose cross-products are O(ε²).)
 //!
 //! Every case prints its run time (solve, FE, shapes). `cargo test -p mstmm-fuzz --test
 //! clusters -- --nocapture --test-threads=1` gives times not shared with other cases.
@@ -544,20 +547,20 @@ cases! {
     identical_08_thrust, shapes_identical_08_thrust: 8, true, 0.0;
     identical_16_no_thrust, shapes_identical_16_no_thrust: 16, false, 0.0;
     identical_16_thrust, shapes_identical_16_thrust: 16, true, 0.0;
-    spread_04_no_thrust_1e03, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_04_no_thrust_1e03: 4, false, 1e-3;
-    spread_04_no_thrust_1e06, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_04_no_thrust_1e06: 4, false, 1e-6;
-    spread_04_no_thrust_1e09, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_04_no_thrust_1e09: 4, false, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_04_no_thrust_1e12, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_04_no_thrust_1e12: 4, false, 1e-12;
+    spread_04_no_thrust_1e03, shapes_spread_04_no_thrust_1e03: 4, false, 1e-3;
+    spread_04_no_thrust_1e06, shapes_spread_04_no_thrust_1e06: 4, false, 1e-6;
+    spread_04_no_thrust_1e09, shapes_spread_04_no_thrust_1e09: 4, false, 1e-9;
+    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_04_no_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_04_no_thrust_1e12: 4, false, 1e-12;
     spread_04_thrust_1e03, shapes_spread_04_thrust_1e03: 4, true, 1e-3;
-    spread_04_thrust_1e06, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_04_thrust_1e06: 4, true, 1e-6;
-    spread_04_thrust_1e09, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_04_thrust_1e09: 4, true, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_04_thrust_1e12, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_04_thrust_1e12: 4, true, 1e-12;
-    spread_08_no_thrust_1e03, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_08_no_thrust_1e03: 8, false, 1e-3;
-    spread_08_no_thrust_1e06, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_08_no_thrust_1e06: 8, false, 1e-6;
-    spread_08_no_thrust_1e09, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_08_no_thrust_1e09: 8, false, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_08_no_thrust_1e12, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_08_no_thrust_1e12: 8, false, 1e-12;
+    spread_04_thrust_1e06, shapes_spread_04_thrust_1e06: 4, true, 1e-6;
+    spread_04_thrust_1e09, shapes_spread_04_thrust_1e09: 4, true, 1e-9;
+    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_04_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_04_thrust_1e12: 4, true, 1e-12;
+    spread_08_no_thrust_1e03, shapes_spread_08_no_thrust_1e03: 8, false, 1e-3;
+    spread_08_no_thrust_1e06, shapes_spread_08_no_thrust_1e06: 8, false, 1e-6;
+    spread_08_no_thrust_1e09, shapes_spread_08_no_thrust_1e09: 8, false, 1e-9;
+    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_08_no_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_08_no_thrust_1e12: 8, false, 1e-12;
     spread_08_thrust_1e03, shapes_spread_08_thrust_1e03: 8, true, 1e-3;
-    spread_08_thrust_1e06, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_08_thrust_1e06: 8, true, 1e-6;
-    spread_08_thrust_1e09, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_08_thrust_1e09: 8, true, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_08_thrust_1e12, #[ignore = "known open (issue 11): members of a cluster of distinct close roots are computed one by one and not mass-orthogonalised within the cluster (cross-products 3.5e-10 at 1e-3 up to 7e-5 at 1e-9)"] shapes_spread_08_thrust_1e12: 8, true, 1e-12;
+    spread_08_thrust_1e06, shapes_spread_08_thrust_1e06: 8, true, 1e-6;
+    spread_08_thrust_1e09, shapes_spread_08_thrust_1e09: 8, true, 1e-9;
+    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_08_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_08_thrust_1e12: 8, true, 1e-12;
 }

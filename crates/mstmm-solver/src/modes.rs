@@ -101,7 +101,7 @@ fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVect
 /// Relative gap in `λ = ω²` below which neighbouring roots form a cluster whose shapes are
 /// computed together ([`cluster_shapes`]). A null vector of `T` at a root `g` (relative) away
 /// from the next carries about `u·κ/g` of that root's shape (`u` the unit roundoff, `κ` how much
-/// the rounding of `T` exceeds `u·‖T‖`; measured `κ ≈ 3·10³` on the booster clusters of
+/// the rounding of `T` exceeds `u·‖T‖`; measured `κ ≈ 2·10³` on the booster clusters of
 /// `mstmm-fuzz/tests/clusters.rs`, whose members at `g = 10⁻³` had mass cross-products of
 /// `3.5·10⁻¹⁰`), so below `g = 10⁻²` the shapes computed one by one can be `10⁻¹¹` from
 /// mass-orthogonal; above it they are as good as the cluster's (which costs a null vector of
