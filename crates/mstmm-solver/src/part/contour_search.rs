@@ -38,15 +38,21 @@ impl PartSolver {
         let a = 0.5 * (hi - lo);
         // First the circle on [lo, hi] (the real roots; a flat ellipse converges slowly for
         // them), then, if it holds fewer than the count, the ellipse reaching `height`.
+        // A first pass that fails (its moments without a clear rank: a root just outside the
+        // ellipse spoils the quadrature) sees nothing; the circles about the known roots below
+        // may still find them all.
         let mut vals: Vec<Complex<f64>> = Vec::new();
+        let mut first_failed = false;
         for b in [a, a.max(height)] {
             let ellipse = Ellipse {
                 centre: 0.5 * (hi + lo),
                 a,
                 b,
             };
-            vals = self
-                .contour_eigenvalues(&ellipse, count)?
+            let all = self.contour_eigenvalues(&ellipse, count);
+            first_failed = all.is_none();
+            vals = all
+                .unwrap_or_default()
                 .into_iter()
                 .filter(|z| z.re > lo && z.re < hi && z.im.abs() <= height)
                 .collect();
@@ -86,7 +92,11 @@ impl PartSolver {
             }
             if local.len() + rigid >= count {
                 vals = local;
+                first_failed = false;
             }
+        }
+        if first_failed {
+            return None;
         }
         if rigid > 0 {
             vals.sort_by(|p, q| p.norm().total_cmp(&q.norm()));
