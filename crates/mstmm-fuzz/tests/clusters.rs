@@ -550,17 +550,17 @@ cases! {
     spread_04_no_thrust_1e03, shapes_spread_04_no_thrust_1e03: 4, false, 1e-3;
     spread_04_no_thrust_1e06, shapes_spread_04_no_thrust_1e06: 4, false, 1e-6;
     spread_04_no_thrust_1e09, shapes_spread_04_no_thrust_1e09: 4, false, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_04_no_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_04_no_thrust_1e12: 4, false, 1e-12;
+    spread_04_no_thrust_1e12, shapes_spread_04_no_thrust_1e12: 4, false, 1e-12;
     spread_04_thrust_1e03, shapes_spread_04_thrust_1e03: 4, true, 1e-3;
     spread_04_thrust_1e06, shapes_spread_04_thrust_1e06: 4, true, 1e-6;
     spread_04_thrust_1e09, shapes_spread_04_thrust_1e09: 4, true, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_04_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_04_thrust_1e12: 4, true, 1e-12;
+    spread_04_thrust_1e12, shapes_spread_04_thrust_1e12: 4, true, 1e-12;
     spread_08_no_thrust_1e03, shapes_spread_08_no_thrust_1e03: 8, false, 1e-3;
     spread_08_no_thrust_1e06, shapes_spread_08_no_thrust_1e06: 8, false, 1e-6;
     spread_08_no_thrust_1e09, shapes_spread_08_no_thrust_1e09: 8, false, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_08_no_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_08_no_thrust_1e12: 8, false, 1e-12;
+    spread_08_no_thrust_1e12, shapes_spread_08_no_thrust_1e12: 8, false, 1e-12;
     spread_08_thrust_1e03, shapes_spread_08_thrust_1e03: 8, true, 1e-3;
     spread_08_thrust_1e06, shapes_spread_08_thrust_1e06: 8, true, 1e-6;
     spread_08_thrust_1e09, shapes_spread_08_thrust_1e09: 8, true, 1e-9;
-    #[ignore = "known open (issue 11): a spread of 1e-12, below the contour's resolution, is refused (counts N - 1, finds 1) instead of reported as one root of multiplicity N - 1"] spread_08_thrust_1e12, #[ignore = "known open (issue 11): the solve refuses a spread of 1e-12 (see the frequency case), so no shapes are computed"] shapes_spread_08_thrust_1e12: 8, true, 1e-12;
+    spread_08_thrust_1e12, shapes_spread_08_thrust_1e12: 8, true, 1e-12;
 }

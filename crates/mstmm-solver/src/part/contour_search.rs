@@ -36,66 +36,43 @@ impl PartSolver {
         outside: &[f64],
     ) -> Option<Vec<Root>> {
         let a = 0.5 * (hi - lo);
-        // First the circle on [lo, hi] (the real roots; a flat ellipse converges slowly for
-        // them), then, if it holds fewer than the count, the ellipse reaching `height`.
-        // A first pass that fails (its moments without a clear rank: a root just outside the
-        // ellipse spoils the quadrature) sees nothing; the circles about the known roots below
-        // may still find them all.
-        let mut vals: Vec<Complex<f64>> = Vec::new();
-        let mut first_failed = false;
-        for b in [a, a.max(height)] {
-            let ellipse = Ellipse {
-                centre: 0.5 * (hi + lo),
-                a,
-                b,
-            };
-            let all = self.contour_eigenvalues(&ellipse, count);
-            first_failed = all.is_none();
-            vals = all
-                .unwrap_or_default()
-                .into_iter()
+        let centre = 0.5 * (hi + lo);
+        let inside = |v: Vec<Complex<f64>>| -> Vec<Complex<f64>> {
+            v.into_iter()
                 .filter(|z| z.re > lo && z.re < hi && z.im.abs() <= height)
-                .collect();
-            if vals.len() >= count || b >= a.max(height) {
-                break;
-            }
-        }
-        if vals.len() + rigid < count && !known.is_empty() {
-            let mut local = Vec::new();
-            for (i, &k) in known.iter().enumerate() {
-                let near = known
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, q)| (q - k).norm())
-                    .chain(outside.iter().map(|&o| (o - k.re).abs()))
-                    .chain([k.re - lo, hi - k.re])
-                    .fold(f64::INFINITY, f64::min);
-                let radius = 0.4 * near;
-                if radius.is_nan() || radius <= 0.0 {
-                    return None;
-                }
-                let found = if k.im.abs() > 2.0 * radius {
-                    self.contour_circle(k, radius, count)?
-                } else {
-                    let circle = Ellipse {
-                        centre: k.re,
-                        a: radius,
-                        b: radius.max(k.im.abs() + radius),
-                    };
-                    self.contour_eigenvalues(&circle, count)?
-                        .into_iter()
-                        .filter(|z| circle.contains(*z, 0.0))
-                        .collect()
-                };
-                local.extend(found);
-            }
+                .collect()
+        };
+        // First the circle on [lo, hi] (the real roots; a flat ellipse converges slowly for
+        // them), then, if it holds fewer than the count, the ellipse reaching `height`, then
+        // circles about the known roots. A circle that fails (its moments without a clear
+        // rank: a root just outside it spoils the quadrature) sees nothing; then the circles
+        // about the known roots come before the tall ellipse (which resolves real roots far
+        // less well than a circle).
+        let circle = self.contour_eigenvalues(&Ellipse { centre, a, b: a }, count);
+        let mut failed = circle.is_none();
+        let mut vals = inside(circle.unwrap_or_default());
+        let mut local_tried = false;
+        if failed && !known.is_empty() {
+            local_tried = true;
+            let local = self.local_roots(lo, hi, count, known, outside)?;
             if local.len() + rigid >= count {
                 vals = local;
-                first_failed = false;
+                failed = false;
             }
         }
-        if first_failed {
+        if vals.len() < count && height > a {
+            let tall = self.contour_eigenvalues(&Ellipse { centre, a, b: height }, count);
+            failed = tall.is_none();
+            vals = inside(tall.unwrap_or_default());
+        }
+        if !local_tried && vals.len() + rigid < count && !known.is_empty() {
+            let local = self.local_roots(lo, hi, count, known, outside)?;
+            if local.len() + rigid >= count {
+                vals = local;
+                failed = false;
+            }
+        }
+        if failed {
             return None;
         }
         if rigid > 0 {
@@ -206,6 +183,49 @@ impl PartSolver {
             }
         }
         Some(out)
+    }
+
+    /// The contour eigenvalues on circles about each root `known` in the sub-box `(lo, hi)`
+    /// (radius 0.4 of the distance to the nearest other root, `known` or `outside`, and to the
+    /// edges); `None` where a circle fails.
+    fn local_roots(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        count: usize,
+        known: &[Complex<f64>],
+        outside: &[f64],
+    ) -> Option<Vec<Complex<f64>>> {
+        let mut local = Vec::new();
+        for (i, &k) in known.iter().enumerate() {
+            let near = known
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(_, q)| (q - k).norm())
+                .chain(outside.iter().map(|&o| (o - k.re).abs()))
+                .chain([k.re - lo, hi - k.re])
+                .fold(f64::INFINITY, f64::min);
+            let radius = 0.4 * near;
+            if radius.is_nan() || radius <= 0.0 {
+                return None;
+            }
+            let found = if k.im.abs() > 2.0 * radius {
+                self.contour_circle(k, radius, count)?
+            } else {
+                let circle = Ellipse {
+                    centre: k.re,
+                    a: radius,
+                    b: radius.max(k.im.abs() + radius),
+                };
+                self.contour_eigenvalues(&circle, count)?
+                    .into_iter()
+                    .filter(|z| circle.contains(*z, 0.0))
+                    .collect()
+            };
+            local.extend(found);
+        }
+        Some(local)
     }
 
     /// A simple real root near `lambda` (within `8·delta`), refined by Brent on a sign change
