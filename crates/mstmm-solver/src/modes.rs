@@ -195,9 +195,10 @@ fn residual_of(solver: &mut PartSolver, omega: f64, x: &DVector<f64>) -> f64 {
 /// cross-products are then `2E_lk/(μ_k − μ_l)` to first order: the physical ones, computed
 /// from `E`, not from the rounding of the gaps. The members keep their certified roots.
 ///
-/// `None` (the caller falls back to [`mode_shapes`]) if `M` is not positive definite, the
-/// fixed point does not contract (`Σ_m|E_lm| ≥ ½|μ_k − μ_l|`: roots about to meet), or a Ritz
-/// value is farther from its root than from any other member.
+/// `None` (the caller falls back to [`mode_shapes`]) if a member's Rayleigh quotient is
+/// farther than [`RITZ_CONSISTENCY`] from its root (the forms are not accurate enough), `M` is
+/// not positive definite, the fixed point does not contract (`Σ_m|E_lm| ≥ ½|μ_k − μ_l|`: roots
+/// about to meet), or a Ritz value is farther from its root than from any other member.
 fn cluster_shapes(
     model: &ValidModel,
     solver: &mut PartSolver,
@@ -220,6 +221,16 @@ fn cluster_shapes(
     let p = basis.len();
     let mass = DMatrix::from_fn(p, p, |i, j| basis[j].1.mass_product(&basis[i].1));
     let stiff = DMatrix::from_fn(p, p, |i, j| basis[j].1.stiffness_product(&basis[i].1));
+    // The forms' accuracy: each shape's Rayleigh quotient against its certified root.
+    let consistency = (0..p)
+        .map(|i| {
+            let lambda = group[owner[i]].0 * group[owner[i]].0;
+            (stiff[(i, i)] / mass[(i, i)] - lambda).abs() / lambda
+        })
+        .fold(0.0, f64::max);
+    if consistency.is_nan() || consistency > RITZ_CONSISTENCY {
+        return None;
+    }
     let l = mass.clone().cholesky()?.l();
     // A = L⁻¹·K·L⁻ᵀ: the eigenvectors of its symmetric part.
     let l_inv = l.clone().try_inverse()?;
@@ -313,6 +324,15 @@ fn cluster_shapes(
     }
     Some(out)
 }
+
+/// Largest relative difference between a member's Rayleigh quotient `K_ii/M_ii` and its
+/// certified root for which a cluster's Ritz vectors are kept. An error `δ` of the forms
+/// rotates the Ritz vectors by `δ/g` within a cluster of relative gap `g`, which costs them a
+/// residual of about `δ`: measured `δ ≤ 4·10⁻¹¹` on the booster clusters below 350 rad/s, but
+/// `10⁻⁸` at 1800 rad/s (`mstmm-fuzz/tests/high_modes.rs`, modes 41 and 42, where the Ritz
+/// vectors' residual was `7·10⁻¹⁰` against `1.5·10⁻¹⁵` of the null vectors). Above it the
+/// shapes are the null vectors one by one.
+const RITZ_CONSISTENCY: f64 = 1e-10;
 
 /// How many times the unit roundoff times the magnitudes of its terms an antisymmetric entry
 /// `K_ij − K_ji` of a cluster's stiffness must be to count as resolved. Measured on the
