@@ -564,3 +564,85 @@ cases! {
     spread_08_thrust_1e09, shapes_spread_08_thrust_1e09: 8, true, 1e-9;
     spread_08_thrust_1e12, shapes_spread_08_thrust_1e12: 8, true, 1e-12;
 }
+
+/// Cluster shapes in the `V` state (the inertial and dead axial models, and the seed's
+/// convention beside them): the core with four
+/// boosters under thrust, masses spread by 1e-6, the core clamped at its start (a free core
+/// under these models has a divergence or a spurious near-rigid root, not a rigid pair). Every
+/// group of roots within 1e-4 of each other is a booster cluster; its members' shapes are
+/// mass-orthogonal to 1e-10 under `dead` (self-adjoint) and the seed's convention (at this
+/// spread its asymmetry within a cluster is below its rounding); under `inertial` the boosters'
+/// follower thrusts make the problem non-self-adjoint with a resolved asymmetry, so only the
+/// residual (below 1e-10) and the unit generalised mass are asserted there.
+/// Without the `V`-state weak form (no segment-end terms, the follower's `−T·Θ·Y` at the
+/// start) the Rayleigh quotients miss their roots (by 2e-2 under `inertial`) and the members
+/// fall back to one-by-one null vectors.
+#[test]
+fn shapes_in_the_v_state() {
+    let eps = 1e-6;
+    for axial in ["seed", "dead", "inertial"] {
+        let mut v: serde_json::Value = serde_json::from_str(&core_with_boosters(4, true, eps)).unwrap();
+        v["axial_model"] = serde_json::json!(axial);
+        v["beams"][0]["start"] = serde_json::json!("clamped");
+        let label = format!("4 boosters, thrust, {axial}, core clamped, spread {eps:e}");
+        let m = model(&v.to_string());
+        let (mut solver, sp, _) = solve_complete(&label, &m);
+        let top = sp.modes.last().expect("modes").omega;
+        let mut shape = |mode: &Mode| {
+            solver
+                .mode_shape(mode, POINTS)
+                .unwrap_or_else(|e| panic!("{label}: mode {}: {e}", mode.index))
+        };
+        let template = shape(&sp.modes[0]);
+        let q = MassQuadrature::new(&m, &template, top);
+        // Groups of roots within 1e-4 (relative) of their neighbour.
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        for (k, mode) in sp.modes.iter().enumerate() {
+            match groups.last_mut() {
+                Some(g) if (mode.omega - sp.modes[g[g.len() - 1]].omega).abs() <= 1e-4 * mode.omega => g.push(k),
+                _ => groups.push(vec![k]),
+            }
+        }
+        // (A group that reaches the last mode listed may be cut by the list's end.)
+        let last = sp.modes.len() - 1;
+        let clusters: Vec<&Vec<usize>> = groups.iter().filter(|g| g.len() > 1 && !g.contains(&last)).collect();
+        assert!(!clusters.is_empty(), "{label}: no cluster among the lowest modes");
+        let mut worst = 0.0_f64;
+        for g in &clusters {
+            assert_eq!(g.len(), 3, "{label}: a booster cluster has N - 1 = 3 members: {g:?}");
+            let values: Vec<Vec<f64>> = g
+                .iter()
+                .map(|&k| {
+                    // (Not `single_shape_checks`: its free-end check does not hold at the
+                    // clamped start.)
+                    let s = shape(&sp.modes[k]);
+                    assert!(s.residual < 1e-10, "{label}: mode {k}: residual {:e}", s.residual);
+                    let v = q.values(&m, &s);
+                    let g = q.product(&v, &v);
+                    // (Under `inertial` the Ritz vectors mix null vectors of roots 1e-6 apart
+                    // with resolved weights: 1.3e-10 measured, an open point of issue 11.)
+                    let tol = if axial == "inertial" { 1e-9 } else { 1e-10 };
+                    assert!((g - 1.0).abs() < tol, "{label}: mode {k}: generalised mass {g}");
+                    v
+                })
+                .collect();
+            for i in 0..values.len() {
+                for j in 0..i {
+                    let c = q.product(&values[i], &values[j]);
+                    worst = worst.max(c.abs());
+                    // Under `inertial` the exact modes need not be mass-orthogonal: the
+X
+                    assert!(
+                        axial == "inertial" || c.abs() < 1e-10,
+                        "{label}: cluster at {}: mass cross-product {c:e}",
+                        sp.modes[g[0]].omega
+                    );
+                }
+            }
+        }
+        println!(
+            "{label}: {} clusters, worst mass cross-product {worst:.1e}",
+            clusters.len()
+        );
+    }
+}

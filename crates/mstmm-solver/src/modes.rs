@@ -72,6 +72,8 @@ struct PieceState {
     /// States at the piece's ends and sub-piece nodes, ascending in `x`.
     nodes: Vec<(f64, Vector4<f64>)>,
     segments: Vec<BeamSegment>,
+    /// The thrust `T` of a follower force at `x0` (inertial axial model), if any.
+    follower: Option<f64>,
 }
 
 /// The `count` null vectors of the stacked matrix at `omega` (right singular vectors of the
@@ -633,6 +635,7 @@ fn shape_from(
                     x1: *x1,
                     nodes,
                     segments: segments.clone(),
+                    follower: part.follower_at(c).map(|f| f.thrust),
                 });
             }
             ComponentKind::Point { item, .. } => point_states.push((*item, input(0))),
@@ -706,13 +709,31 @@ fn shape_from(
                     forms.stiff_w.push(wt * h * s.axial_force());
                 }
             }
-            // −[S·Θ·v] over the segment (the by-parts term of −S·Y''·v).
+            // −[S·Θ·v] over the segment (the by-parts term of −S·Y''·v) in the seed's `Q` state;
+            // in the `V` state the by-parts terms are `[V·v − M·v']`, which the point elements
+            // and the free ends account for (docs/theory.md §9.8): none here.
+            if s.shear_entry() == mstmm_elements::ShearEntry::V {
+                continue;
+            }
             for (x, w) in [(start, s.axial_force()), (seg_ends[k], -s.axial_force())] {
                 let z = state_at(x);
                 forms.end_theta.push(z[1]);
                 forms.end_y.push(z[0]);
                 forms.end_w.push(w);
             }
+        }
+    }
+    // The follower thrust of the inertial model at its piece's start: the force `T·Θ` (in
+    // `+y`, `V⁺ = V⁻ + T·Θ`) does the virtual work `T·Θ_u·v`, so `k(u, v)` holds `−T·Θ_u·Y_v`
+    // (the FE oracle's `K[v, θ] −= T`). Checked by the Rayleigh quotients: with it the members
+    // of a cluster under the inertial model reproduce their roots to 8·10⁻¹², with the opposite
+    // sign to 2·10⁻² (`clusters::shapes_in_the_v_state`).
+    for p in &pieces {
+        if let Some(t) = p.follower {
+            let z = piece_state(p, p.x0, w2);
+            forms.end_theta.push(z[1]);
+            forms.end_y.push(z[0]);
+            forms.end_w.push(-t);
         }
     }
     for (item, z) in &point_states {
