@@ -631,7 +631,8 @@ fn shapes_in_the_v_state() {
                     let c = q.product(&values[i], &values[j]);
                     worst = worst.max(c.abs());
                     // Under `inertial` the exact modes need not be mass-orthogonal: the
-X
+                    // follower thrusts' asymmetry is resolved here (cross-products up to 6e-5,
+                    // not yet checked against the FE oracle's right eigenvectors).
                     assert!(
                         axial == "inertial" || c.abs() < 1e-10,
                         "{label}: cluster at {}: mass cross-product {c:e}",
