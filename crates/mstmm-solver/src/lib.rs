@@ -69,7 +69,8 @@ pub struct SearchOptions {
 }
 
 /// Whether a root is a stable oscillation or grows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Stability {
     /// Real `λ = ω² ≥ 0`: an oscillation at `ω`.
     Stable,
@@ -102,7 +103,7 @@ impl Stability {
 }
 
 /// One natural mode.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Mode {
     /// 1-based index in the merged spectrum.
     pub index: usize,
@@ -135,7 +136,7 @@ impl Mode {
 }
 
 /// The merged spectrum of all parts, with each part's completeness check.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Spectrum {
     /// Modes in ascending `ω`, each root listed once per multiplicity.
     pub modes: Vec<Mode>,

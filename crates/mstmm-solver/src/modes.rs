@@ -9,7 +9,7 @@ use mstmm_topology::{ComponentKind, Upstream, ValidModel};
 use nalgebra::{DVector, Vector4};
 
 /// `Y, Θ, M, Q` sampled along one beam.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BeamShape {
     /// Beam name.
     pub beam: String,
@@ -26,7 +26,7 @@ pub struct BeamShape {
 }
 
 /// A mode shape of the whole model.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ModeShape {
     /// Angular frequency, rad/s.
     pub omega: f64,

@@ -53,7 +53,7 @@ impl Root {
 }
 
 /// The argument-principle check of one part.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CompletenessCheck {
     /// 1-based part.
     pub part: usize,
