@@ -178,6 +178,7 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
         rotational_springs,
         analysis,
         axial_model: None,
+        stations: Vec::new(),
     }
 }
 

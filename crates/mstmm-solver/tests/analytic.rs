@@ -59,6 +59,7 @@ fn beam(start: BoundaryCondition, end: BoundaryCondition, l: f64, ei: f64, m: f6
         rotational_springs: vec![],
         analysis: None,
         axial_model: None,
+        stations: Vec::new(),
     }
 }
 

@@ -180,6 +180,7 @@ fn random_model(rng: &mut fastrand::Rng, axial_model: &str) -> Model {
         rotational_springs,
         analysis: None,
         axial_model: Some(axial_model.to_string()),
+        stations: Vec::new(),
     }
 }
 

@@ -29,7 +29,7 @@ pub enum TopologyError {
     /// An item name that no output can hold: empty, or with a control character.
     #[error("{kind} name {name:?}: {reason}")]
     InvalidName {
-        /// The kind of item (`beam`, `spring`, `mass`, `rotational spring`, `model`).
+        /// The kind of item (`beam`, `spring`, `mass`, `rotational spring`, `station`, `model`).
         kind: &'static str,
         /// The name as given.
         name: String,

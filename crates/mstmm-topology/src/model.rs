@@ -111,6 +111,22 @@ pub struct Model {
     /// reported against the item that gives it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axial_model: Option<String>,
+    /// Named output points (engine gimbal, IMU, payload interface) at which every mode's
+    /// `Y, Θ, M, Q` are reported. They do not change the model: no body, no split of a beam.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stations: Vec<StationSpec>,
+}
+
+/// A named output point on a beam.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StationSpec {
+    /// Unique name (shared with every other item of the model).
+    pub name: String,
+    /// Beam name.
+    pub beam: String,
+    /// Position, m from the beam's start.
+    pub x: f64,
 }
 
 /// One beam: its end conditions and property segments from its start.
@@ -295,7 +311,15 @@ impl Model {
 
 /// The fields of a model file whose value is an array (of objects); every other value that is
 /// not a number, string, boolean or null is an object.
-const ARRAY_FIELDS: [&str; 6] = ["beams", "segments", "springs", "masses", "rotational_springs", "cuts"];
+const ARRAY_FIELDS: [&str; 7] = [
+    "beams",
+    "segments",
+    "springs",
+    "masses",
+    "rotational_springs",
+    "cuts",
+    "stations",
+];
 
 /// Checks that `value` (at `path`) is an object, each of its [`ARRAY_FIELDS`] an array of
 /// objects and every other non-scalar field an object, recursively.
@@ -407,6 +431,15 @@ pub struct PointItem {
     pub element: PointElement,
 }
 
+/// A validated station: a named output point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Station {
+    /// Name.
+    pub name: String,
+    /// Where it sits.
+    pub at: Point,
+}
+
 /// A model whose every item has been checked; the input of the topology analysis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidModel {
@@ -419,6 +452,8 @@ pub struct ValidModel {
     /// Point elements (ground springs first, in file order, then masses, then rotational
     /// springs).
     pub points: Vec<PointItem>,
+    /// Output stations, in file order.
+    pub stations: Vec<Station>,
 }
 
 /// A name every output can hold: no control character (they break CSV rows, SVG and LaTeX),
@@ -544,17 +579,38 @@ impl ValidModel {
             let element = PointElement::rotational_ground_spring(r.stiffness).map_err(element_error(&item))?;
             points.push(PointItem { name, at, element });
         }
+        let mut stations = Vec::new();
+        for st in &spec.stations {
+            claim(&st.name, "station")?;
+            let item = format!("station `{}`", st.name);
+            let at = find(
+                &item,
+                &Attachment {
+                    beam: st.beam.clone(),
+                    x: st.x,
+                },
+            )?;
+            stations.push(Station {
+                name: st.name.clone(),
+                at,
+            });
+        }
         Ok(Self {
             spec,
             beams,
             springs,
             points,
+            stations,
         })
     }
 
     /// Index of the beam called `name`.
     pub fn beam_index(&self, name: &str) -> Option<usize> {
         self.beams.iter().position(|b| b.name == name)
+    }
+    /// Index of the station called `name`.
+    pub fn station_index(&self, name: &str) -> Option<usize> {
+        self.stations.iter().position(|s| s.name == name)
     }
     /// Index of the spring (between two beams) called `name`.
     pub fn spring_index(&self, name: &str) -> Option<usize> {

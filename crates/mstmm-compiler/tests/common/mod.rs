@@ -200,6 +200,7 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
         rotational_springs,
         analysis,
         axial_model: None,
+        stations: Vec::new(),
     }
     .validate()
     .expect("random model is valid")
