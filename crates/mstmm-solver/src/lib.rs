@@ -37,6 +37,7 @@ mod brent;
 mod contour;
 mod det;
 mod error;
+pub mod modal;
 mod modes;
 mod part;
 
