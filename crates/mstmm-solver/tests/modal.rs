@@ -324,3 +324,243 @@ fn generalized_stiffness_is_omega_squared_under_every_axial_model() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The FE oracle's eigenvectors.
+
+/// The FE model of a validated MSTMM model (built from the same physical data only).
+fn fe_model(m: &ValidModel) -> FeModel {
+    let bc = |c: BoundaryCondition| match c {
+        BoundaryCondition::Free => FeBoundary::Free,
+        BoundaryCondition::Pinned => FeBoundary::Pinned,
+        BoundaryCondition::Clamped => FeBoundary::Clamped,
+        BoundaryCondition::Sliding => FeBoundary::Sliding,
+    };
+    let mut fe = FeModel::new();
+    for b in &m.beams {
+        let segs = b
+            .segments
+            .iter()
+            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
+            .collect();
+        let axial = match b.axial_model {
+            AxialModel::Seed => FeAxialModel::Seed,
+            AxialModel::Dead => FeAxialModel::Dead,
+            AxialModel::Inertial => FeAxialModel::Inertial,
+        };
+        fe.add_beam(
+            FeBeam::new(b.name.clone(), bc(b.start), bc(b.end), segs)
+                .with_axial_model(axial, b.follower_thrust().unwrap_or(0.0)),
+        );
+    }
+    for s in &m.springs {
+        fe.add_spring(
+            FePoint::new(s.a.beam, s.a.x),
+            FePoint::new(s.b.beam, s.b.x),
+            s.element.stiffness(),
+        );
+    }
+    for p in &m.points {
+        let at = FePoint::new(p.at.beam, p.at.x);
+        match p.element {
+            PointElement::GroundSpring { stiffness } => {
+                fe.add_ground_spring(at, stiffness);
+            }
+            PointElement::RotationalGroundSpring { stiffness } => {
+                fe.add_rotational_ground_spring(at, stiffness);
+            }
+            PointElement::LumpedMass { mass, rotary_inertia } => {
+                fe.add_mass(at, mass, rotary_inertia);
+            }
+        }
+    }
+    fe
+}
+
+/// The FE modes of a self-adjoint model: `K·φ = λ·M·φ` by Cholesky of `M` and the symmetric
+/// eigenproblem of `L⁻¹·K·L⁻ᵀ`; `φ` mass-normalised, ascending `λ`.
+struct FeModes {
+    system: mstmm_fem::FeSystem,
+    m: DMatrix<f64>,
+    modes: Vec<(f64, DVector<f64>)>,
+}
+
+fn fe_modes(model: &ValidModel, mesh: Mesh) -> FeModes {
+    let system = assemble(&fe_model(model), mesh).unwrap();
+    let k = system.stiffness();
+    let m = system.mass();
+    let asym = (&k - k.transpose()).norm() / k.norm();
+    assert!(asym < 1e-12, "K is not symmetric ({asym:e}): not a self-adjoint model");
+    let l = m.clone().cholesky().expect("M positive definite").l();
+    let linv = l.try_inverse().unwrap();
+    let c = &linv * &k * linv.transpose();
+    let c = (&c + c.transpose()) * 0.5;
+    let eig = c.symmetric_eigen();
+    let mut modes: Vec<(f64, DVector<f64>)> = (0..eig.eigenvalues.len())
+        .map(|i| (eig.eigenvalues[i], linv.transpose() * eig.eigenvectors.column(i)))
+        .collect();
+    modes.sort_by(|a, b| a.0.total_cmp(&b.0));
+    FeModes { system, m, modes }
+}
+
+/// `(translation, rotation)` rigid vectors over the free DOFs, rotation about `z_ref` with
+/// the beams' axial offsets.
+fn rigid_vectors(fe: &FeModes, offsets: &[f64], z_ref: f64) -> (DVector<f64>, DVector<f64>) {
+    let dofs = fe.system.dofs();
+    let t = DVector::from_iterator(dofs.len(), dofs.iter().map(|d| f64::from(d.kind == DofKind::Deflection)));
+    let r = DVector::from_iterator(
+        dofs.len(),
+        dofs.iter().map(|d| match d.kind {
+            DofKind::Deflection => offsets[d.beam] + d.x - z_ref,
+            DofKind::Rotation => 1.0,
+        }),
+    );
+    (t, r)
+}
+
+/// Compares the lowest `n` modes of `model` with the FE's: effective masses, cumulative
+/// fractions, kinetic energy per beam, spring strain energies, and the shape `Y` at every FE
+/// node. Returns the worst differences (effective masses of the total mass / inertia, energy
+/// fractions, shape of its largest entry).
+fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Mesh, label: &str) -> [f64; 4] {
+    let (mut solver, modal, omegas) = solve(model, n, reference, 200);
+    let g = &modal.geometry;
+    let fe = fe_modes(model, mesh);
+    let (rt, rr) = rigid_vectors(&fe, &g.offsets, g.reference);
+    let dofs = fe.system.dofs().to_vec();
+    let spectrum = solver.solve(Target::Lowest(n)).unwrap();
+    let (mut w_eff, mut w_cum, mut w_energy, mut w_shape) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    let mut cum = (0.0, 0.0);
+    for i in 0..n {
+        let (lam, phi) = &fe.modes[i];
+        let mphi = &fe.m * phi;
+        let (gt, gr) = (rt.dot(&mphi), rr.dot(&mphi));
+        cum.0 += gt * gt;
+        cum.1 += gr * gr;
+        let p = modal.modes[i].as_ref().unwrap();
+        // Frequencies first: the same mode.
+        let w = lam.max(0.0).sqrt();
+        assert!((w - omegas[i]).abs() <= 1e-5 * omegas[i].max(omegas[2]), "{label} mode {}: ω {} vs FE {w}", i + 1, omegas[i]);
+        // Close pairs (sym./antisym. boosters 0.06 % apart are still apart).
+        let apart = |j: usize| j >= n || (fe.modes[j].0 - lam).abs() > 1e-4 * lam.abs().max(fe.modes[2].0);
+        let distinct = lam.abs() > 1e-6 * fe.modes[2].0 && apart(i + 1) && (i == 0 || apart(i - 1));
+        w_cum = w_cum
+            .max((p.cumulative.translation - cum.0 / g.total_mass).abs())
+            .max((p.cumulative.rotation - cum.1 / g.inertia).abs());
+        if !distinct {
+            continue;
+        }
+        w_eff = w_eff
+            .max((p.effective_mass.translation - gt * gt).abs() / g.total_mass)
+            .max((p.effective_mass.rotation - gr * gr).abs() / g.inertia);
+        // Kinetic energy per beam (M couples no two beams) and each spring's strain energy.
+        let elastic = p.stiffness_terms.bending + p.stiffness_terms.springs;
+        for (b, beam) in model.beams.iter().enumerate() {
+            let idx: Vec<usize> = (0..dofs.len()).filter(|&j| dofs[j].beam == b).collect();
+            let kin: f64 = idx.iter().map(|&r| idx.iter().map(|&c| phi[r] * fe.m[(r, c)] * phi[c]).sum::<f64>()).sum();
+            w_energy = w_energy.max((p.energy.kinetic[&beam.name] - kin).abs());
+        }
+        let y_at = |beam: usize, x: f64| fe.system.dof_index(beam, x, DofKind::Deflection).map_or(0.0, |j| phi[j]);
+        for s in &model.springs {
+            let e = s.element.stiffness() * (y_at(s.a.beam, s.a.x) - y_at(s.b.beam, s.b.x)).powi(2);
+            w_energy = w_energy.max((p.energy.strain[&s.name] * elastic - e).abs() / lam);
+        }
+        // The shape at every FE node, sign aligned.
+        let shape = solver.mode_shape(&spectrum.modes[i], 200).unwrap();
+        let ours: Vec<(f64, f64)> = dofs
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| d.kind == DofKind::Deflection)
+            .map(|(j, d)| (modal::state_at(model, &shape, d.beam, d.x).unwrap()[0], phi[j]))
+            .collect();
+        let sign = if ours.iter().map(|(a, b)| a * b).sum::<f64>() >= 0.0 { 1.0 } else { -1.0 };
+        let peak = ours.iter().map(|(_, b)| b.abs()).fold(0.0, f64::max);
+        let mut e_shape = 0.0_f64;
+        for (a, b) in &ours {
+            e_shape = e_shape.max((a - sign * b).abs() / peak);
+        }
+        if std::env::var("MODAL_DEBUG").is_ok() {
+            println!(
+                "  mode {}: ω {:.6} eff_t {:.3e} vs {:.3e}, shape {e_shape:.2e}",
+                i + 1,
+                omegas[i],
+                p.effective_mass.translation,
+                gt * gt
+            );
+        }
+        w_shape = w_shape.max(e_shape);
+        // The stations at FE nodes are the shape there. (The properties of this very shape:
+        // a mode's sign may differ between two computations of it, see issue 13.)
+        let p = &modal::properties(model, g, &shape);
+        for st in &model.stations {
+            if let Some(j) = fe.system.dof_index(st.at.beam, st.at.x, DofKind::Deflection) {
+                let e = (p.stations[&st.name].y - sign * phi[j]).abs() / peak;
+                if std::env::var("MODAL_DEBUG").is_ok() && e > 1e-5 {
+                    println!("  station {} Y {} vs FE {}", st.name, p.stations[&st.name].y, sign * phi[j]);
+                }
+                w_shape = w_shape.max(e);
+            }
+            if let Some(j) = fe.system.dof_index(st.at.beam, st.at.x, DofKind::Rotation) {
+                let tpeak = (0..dofs.len()).filter(|&j| dofs[j].kind == DofKind::Rotation).map(|j| phi[j].abs()).fold(0.0, f64::max);
+                let e = (p.stations[&st.name].theta - sign * phi[j]).abs() / tpeak;
+                if std::env::var("MODAL_DEBUG").is_ok() && e > 1e-5 {
+                    println!("  station {} Θ {} vs FE {}", st.name, p.stations[&st.name].theta, sign * phi[j]);
+                }
+                w_shape = w_shape.max(e);
+            }
+        }
+    }
+    println!(
+        "{label}: {n} modes against the FE: effective masses {w_eff:.2e}, cumulative {w_cum:.2e}, energies {w_energy:.2e}, shapes {w_shape:.2e}"
+    );
+    [w_eff, w_cum, w_energy, w_shape]
+}
+
+#[test]
+fn clamped_booster_matches_the_fe_oracle_and_its_sums_converge() {
+    for (label, axial) in [("booster, core clamped, no thrust", None), ("booster, core clamped, dead thrust", Some("dead"))] {
+        let model = booster(true, axial);
+        let reference = Reference::Point("core".into(), 0.0);
+        let h: f64 = std::env::var("MODAL_H").ok().and_then(|s| s.parse().ok()).unwrap_or(0.25);
+        let w = compare_with_fe(&model, 20, &reference, Mesh::MaxElementLength(h), label);
+        // The bounds are the FE's accuracy: at h = 0.25 m its differences to ours were 8.2e-7,
+        // 4.0e-6, 2.2e-7 and 2.0e-6; at h = 0.125 m the cumulative one fell to 5.0e-7 (h³)
+        // while the lowest modes' shapes rose to 9e-7 (the rounding of the dense FE problem,
+        // whose condition grows like h⁻⁴).
+        assert!(w[0] < 5e-6 && w[1] < 2e-5 && w[2] < 2e-6 && w[3] < 1e-5, "{label}: {w:?}");
+    }
+    // The sums over many modes: the FE's complete sum is `rᵀMr` over its free DOFs, which
+    // tends to the total mass (and inertia about the clamp) as the mesh is refined; ours
+    // converge towards it as modes are added.
+    let model = booster(true, None);
+    let n = 40;
+    let (_, modal, _) = solve(&model, n, &Reference::Point("core".into(), 0.0), 200);
+    let cum: Vec<_> = modal.modes.iter().map(|p| p.as_ref().unwrap().cumulative).collect();
+    let h = 0.25;
+    let system = assemble(&fe_model(&model), Mesh::MaxElementLength(h)).unwrap();
+    let fe = FeModes {
+        m: system.mass(),
+        system,
+        modes: vec![],
+    };
+    let (rt, rr) = rigid_vectors(&fe, &modal.geometry.offsets, 0.0);
+    let all_t = rt.dot(&(&fe.m * &rt)) / modal.geometry.total_mass;
+    let all_r = rr.dot(&(&fe.m * &rr)) / modal.geometry.inertia;
+    println!(
+        "clamped booster: cumulative after 10, 20, 40 modes: translation {:.6} {:.6} {:.6}, rotation {:.8} {:.8} {:.8}; FE complete sums {all_t:.6} {all_r:.8}",
+        cum[9].translation, cum[19].translation, cum[39].translation, cum[9].rotation, cum[19].rotation, cum[39].rotation
+    );
+    assert!(cum.windows(2).all(|w| w[1].translation >= w[0].translation && w[1].rotation >= w[0].rotation));
+    assert!(cum[n - 1].translation < all_t && cum[n - 1].rotation < 1.0);
+    // The remaining fraction falls like 1/N (the cantilever's tail is 8/(π²N)): measured
+    // 0.0367 after 20 modes, 0.0181 after 40.
+    let rest = |k: usize| 1.0 - cum[k - 1].translation;
+    assert!(rest(40) < 0.6 * rest(20) && rest(40) > 0.4 * rest(20), "{} {}", rest(20), rest(40));
+    assert!(rest(40) < 0.02 && 1.0 - cum[n - 1].rotation < 1e-4);
+    // The FE's complete sum misses exactly the consistent mass of the clamped node's
+    // deflection, (156 + 2·54)/420·m̄·h of the core's first element (the rotation misses
+    // nothing at first order: its lever arm vanishes at the clamp).
+    let missing = 264.0 / 420.0 * 3000.0 * h / modal.geometry.total_mass;
+    assert!((1.0 - all_t - missing).abs() < 1e-12, "{} vs {missing}", 1.0 - all_t);
+    assert!((all_r - 1.0).abs() < 1e-6);
+}
