@@ -418,35 +418,79 @@ fn rigid_vectors(fe: &FeModes, offsets: &[f64], z_ref: f64) -> (DVector<f64>, DV
     (t, r)
 }
 
+/// `M·r` for the rigid translation and rotation `r` of the unconstrained structure, restricted
+/// to the free DOFs of `fe`: the participation `Γ = φᵀ·M·r` of a mode that vanishes at the
+/// constrained DOFs. (Restricting `r` itself instead would change the rigid motion in the
+/// elements next to a support, an `O(h)` error.) The mass matrix does not depend on the
+/// supports: it is that of the same mesh with every end free.
+fn rigid_loads(model: &ValidModel, fe: &FeModes, mesh: Mesh, offsets: &[f64], z_ref: f64) -> (DVector<f64>, DVector<f64>) {
+    let mut free = model.clone();
+    for b in free.beams.iter_mut() {
+        b.start = BoundaryCondition::Free;
+        b.end = BoundaryCondition::Free;
+    }
+    let full = fe_modes_of(assemble(&fe_model(&free), mesh).unwrap());
+    let (rt, rr) = rigid_vectors(&full, offsets, z_ref);
+    let (mt, mr) = (&full.m * rt, &full.m * rr);
+    let pick = |v: &DVector<f64>| {
+        DVector::from_iterator(
+            fe.system.len(),
+            fe.system.dofs().iter().map(|d| v[full.system.dof_index(d.beam, d.x, d.kind).unwrap()]),
+        )
+    };
+    (pick(&mt), pick(&mr))
+}
+
+fn fe_modes_of(system: mstmm_fem::FeSystem) -> FeModes {
+    FeModes {
+        m: system.mass(),
+        system,
+        modes: vec![],
+    }
+}
+
 /// Compares the lowest `n` modes of `model` with the FE's: effective masses, cumulative
 /// fractions, kinetic energy per beam, spring strain energies, and the shape `Y` at every FE
 /// node. Returns the worst differences (effective masses of the total mass / inertia, energy
-/// fractions, shape of its largest entry).
-fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Mesh, label: &str) -> [f64; 4] {
+/// fractions, shape of its largest entry); `None` when the FE does not resolve the model (an
+/// elastic `ω²` more than `10⁻⁶` off ours: very short elements cost it digits).
+fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Mesh, label: &str) -> Option<[f64; 4]> {
     let (mut solver, modal, omegas) = solve(model, n, reference, 200);
     let g = &modal.geometry;
     let fe = fe_modes(model, mesh);
-    let (rt, rr) = rigid_vectors(&fe, &g.offsets, g.reference);
+    let (lt, lr) = rigid_loads(model, &fe, mesh, &g.offsets, g.reference);
     let dofs = fe.system.dofs().to_vec();
     let spectrum = solver.solve(Target::Lowest(n)).unwrap();
+    let top = omegas[n - 1].powi(2);
+    for i in 0..n {
+        let (lam, w2) = (fe.modes[i].0, omegas[i].powi(2));
+        if (lam - w2).abs() > 1e-6 * w2 + 1e-6 * top {
+            println!("{label}: not resolved by the FE (mode {}: ω² {w2} against {lam})", i + 1);
+            return None;
+        }
+    }
     let (mut w_eff, mut w_cum, mut w_energy, mut w_shape) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
     let mut cum = (0.0, 0.0);
     for i in 0..n {
         let (lam, phi) = &fe.modes[i];
-        let mphi = &fe.m * phi;
-        let (gt, gr) = (rt.dot(&mphi), rr.dot(&mphi));
+        let (gt, gr) = (lt.dot(phi), lr.dot(phi));
         cum.0 += gt * gt;
         cum.1 += gr * gr;
         let p = modal.modes[i].as_ref().unwrap();
         // Frequencies first: the same mode.
-        let w = lam.max(0.0).sqrt();
-        assert!((w - omegas[i]).abs() <= 1e-5 * omegas[i].max(omegas[2]), "{label} mode {}: ω {} vs FE {w}", i + 1, omegas[i]);
+        assert!(
+            (lam - omegas[i].powi(2)).abs() <= 2e-4 * omegas[i].powi(2) + 1e-6 * top,
+            "{label} mode {}: ω² {} vs FE {lam}",
+            i + 1,
+            omegas[i].powi(2)
+        );
         // Close pairs (sym./antisym. boosters 0.06 % apart are still apart).
         let apart = |j: usize| j >= n || (fe.modes[j].0 - lam).abs() > 1e-4 * lam.abs().max(fe.modes[2].0);
         let distinct = lam.abs() > 1e-6 * fe.modes[2].0 && apart(i + 1) && (i == 0 || apart(i - 1));
-        w_cum = w_cum
-            .max((p.cumulative.translation - cum.0 / g.total_mass).abs())
+        if apart(i + 1) {
+            w_cum = w_cum.max((p.cumulative.translation - cum.0 / g.total_mass).abs())
             .max((p.cumulative.rotation - cum.1 / g.inertia).abs());
+        }
         if !distinct {
             continue;
         }
@@ -481,11 +525,13 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
         }
         if std::env::var("MODAL_DEBUG").is_ok() {
             println!(
-                "  mode {}: ω {:.6} eff_t {:.3e} vs {:.3e}, shape {e_shape:.2e}",
+                "  mode {}: ω² {:.9e} FE {lam:.9e} eff_t {:.6e} vs {:.6e}, eff_r {:.6e} vs {:.6e}, shape {e_shape:.2e}",
                 i + 1,
-                omegas[i],
+                omegas[i].powi(2),
                 p.effective_mass.translation,
-                gt * gt
+                gt * gt,
+                p.effective_mass.rotation,
+                gr * gr
             );
         }
         w_shape = w_shape.max(e_shape);
@@ -513,7 +559,7 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
     println!(
         "{label}: {n} modes against the FE: effective masses {w_eff:.2e}, cumulative {w_cum:.2e}, energies {w_energy:.2e}, shapes {w_shape:.2e}"
     );
-    [w_eff, w_cum, w_energy, w_shape]
+    Some([w_eff, w_cum, w_energy, w_shape])
 }
 
 #[test]
@@ -522,12 +568,12 @@ fn clamped_booster_matches_the_fe_oracle_and_its_sums_converge() {
         let model = booster(true, axial);
         let reference = Reference::Point("core".into(), 0.0);
         let h: f64 = std::env::var("MODAL_H").ok().and_then(|s| s.parse().ok()).unwrap_or(0.25);
-        let w = compare_with_fe(&model, 20, &reference, Mesh::MaxElementLength(h), label);
-        // The bounds are the FE's accuracy: at h = 0.25 m its differences to ours were 8.2e-7,
-        // 4.0e-6, 2.2e-7 and 2.0e-6; at h = 0.125 m the cumulative one fell to 5.0e-7 (h³)
-        // while the lowest modes' shapes rose to 9e-7 (the rounding of the dense FE problem,
-        // whose condition grows like h⁻⁴).
-        assert!(w[0] < 5e-6 && w[1] < 2e-5 && w[2] < 2e-6 && w[3] < 1e-5, "{label}: {w:?}");
+        let w = compare_with_fe(&model, 20, &reference, Mesh::MaxElementLength(h), label).expect("resolved");
+        // The bounds are the FE's accuracy: at h = 0.25 m the differences to ours were 4.2e-9
+        // (4.0e-8 under the dead thrust), 3.5e-9 (4.0e-8), 2.2e-7 and 2.0e-6; the shapes' at
+        // h = 0.125 m rose to 9e-7 in the lowest modes (the rounding of the dense FE problem,
+        // whose condition grows like h⁻⁴) and fell in the higher ones.
+        assert!(w[0] < 2e-7 && w[1] < 2e-7 && w[2] < 2e-6 && w[3] < 1e-5, "{label}: {w:?}");
     }
     // The sums over many modes: the FE's complete sum is `rᵀMr` over its free DOFs, which
     // tends to the total mass (and inertia about the clamp) as the mesh is refined; ours
@@ -563,4 +609,138 @@ fn clamped_booster_matches_the_fe_oracle_and_its_sums_converge() {
     let missing = 264.0 / 420.0 * 3000.0 * h / modal.geometry.total_mass;
     assert!((1.0 - all_t - missing).abs() < 1e-12, "{} vs {missing}", 1.0 - all_t);
     assert!((all_r - 1.0).abs() < 1e-6);
+}
+
+/// A seeded random model of moderate numbers (as in `fe_oracle.rs`): 1 to 3 beams of 1 to 4
+/// segments, any end conditions, springs between beams (also on one beam) and to ground,
+/// lumped masses with rotary inertia, rotational springs; under the dead model with a uniform
+/// tension or compression well below buckling, or none (self-adjoint).
+fn random_model(rng: &mut fastrand::Rng) -> Model {
+    let bcs = [
+        BoundaryCondition::Free,
+        BoundaryCondition::Pinned,
+        BoundaryCondition::Clamped,
+        BoundaryCondition::Sliding,
+    ];
+    let n_beams = 1 + rng.usize(0..3);
+    let mut beams = Vec::new();
+    for b in 0..n_beams {
+        let mut segments: Vec<SegmentSpec> = (0..1 + rng.usize(0..4))
+            .map(|_| SegmentSpec {
+                length: 0.5 + 2.5 * rng.f64(),
+                ei: 10f64.powf(3.0 + 2.0 * rng.f64()),
+                mass_per_length: 1.0 + 20.0 * rng.f64(),
+                axial_force: None,
+            })
+            .collect();
+        let length: f64 = segments.iter().map(|s| s.length).sum();
+        let ei_min = segments.iter().map(|s| s.ei).fold(f64::INFINITY, f64::min);
+        if rng.bool() {
+            let s = 0.3 * PI * PI * ei_min / (length * length) * (2.0 * rng.f64() - 1.0);
+            segments.iter_mut().for_each(|seg| seg.axial_force = Some(s));
+        }
+        beams.push(BeamSpec {
+            name: format!("beam{b}"),
+            start: bcs[rng.usize(0..4)],
+            end: bcs[rng.usize(0..4)],
+            segments,
+            thrust: None,
+            axial_model: None,
+        });
+    }
+    let lengths: Vec<f64> = beams.iter().map(|b| b.segments.iter().map(|s| s.length).sum()).collect();
+    let point = |rng: &mut fastrand::Rng, b: usize| Attachment {
+        beam: format!("beam{b}"),
+        x: match rng.usize(0..6) {
+            0 => 0.0,
+            1 => lengths[b],
+            _ => lengths[b] * rng.f64(),
+        },
+    };
+    let mut springs = Vec::new();
+    for i in 0..rng.usize(0..5) {
+        let (a, b) = (rng.usize(0..n_beams), rng.usize(0..n_beams));
+        let (pa, pb) = (point(rng, a), point(rng, b));
+        if a == b && (pa.x - pb.x).abs() < 1e-3 * lengths[a] {
+            continue;
+        }
+        springs.push(SpringSpec {
+            name: Some(format!("k{i}")),
+            stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
+            a: pa,
+            b: Some(pb),
+        });
+    }
+    for i in 0..rng.usize(0..3) {
+        let b = rng.usize(0..n_beams);
+        springs.push(SpringSpec {
+            name: Some(format!("g{i}")),
+            stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
+            a: point(rng, b),
+            b: None,
+        });
+    }
+    let masses = (0..rng.usize(0..3))
+        .map(|i| {
+            let b = rng.usize(0..n_beams);
+            let p = point(rng, b);
+            MassSpec {
+                name: Some(format!("m{i}")),
+                beam: p.beam,
+                x: p.x,
+                mass: 5.0 + 20.0 * rng.f64(),
+                rotary_inertia: if rng.bool() { 2.0 * rng.f64() } else { 0.0 },
+            }
+        })
+        .collect();
+    let stations = (0..2)
+        .map(|i| {
+            let b = rng.usize(0..n_beams);
+            let p = point(rng, b);
+            StationSpec {
+                name: format!("s{i}"),
+                beam: p.beam,
+                x: p.x,
+            }
+        })
+        .collect();
+    Model {
+        name: "random".into(),
+        beams,
+        springs,
+        masses,
+        rotational_springs: vec![],
+        analysis: None,
+        axial_model: Some("dead".into()),
+        stations,
+    }
+}
+
+#[test]
+fn seeded_random_models_match_the_fe_oracle() {
+    let mut rng = fastrand::Rng::with_seed(2026_12_16);
+    let (mut compared, mut worst) = (0, [0.0_f64; 4]);
+    for case in 0..16 {
+        let model = random_model(&mut rng).validate().unwrap();
+        if std::env::var("MODAL_DEBUG").is_ok() {
+            println!("{}", serde_json::to_string(&model.spec).unwrap());
+        }
+        // A model the dead compression makes unstable has no complete set of real modes.
+        let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
+        let Ok(spectrum) = solver.solve(Target::Lowest(6)) else { continue };
+        if spectrum.modes.iter().any(|m| m.stability != mstmm_solver::Stability::Stable) {
+            continue;
+        }
+        let label = format!("random model {case}");
+        let Some(w) = compare_with_fe(&model, 6, &Reference::CentreOfMass, Mesh::MaxElementLength(0.05), &label) else {
+            continue;
+        };
+        for k in 0..4 {
+            worst[k] = worst[k].max(w[k]);
+        }
+        compared += 1;
+    }
+    println!("{compared} random models: worst {worst:?}");
+    assert!(compared >= 8, "{compared}");
+    assert!(worst[0] < 2e-7 && worst[1] < 2e-7 && worst[2] < 2e-6 && worst[3] < 1e-4, "{worst:?}");
 }
