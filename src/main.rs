@@ -9,6 +9,7 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use mstmm::compiler::{compile, Flavour};
 use mstmm::output::{self, fmt_sig, SpectrumRecord};
+use mstmm::solver::modal::{self, Reference};
 use mstmm::solver::{Mode, ModeShape, SolveError, Solver, Target};
 use mstmm::svg::{self, Chart, Marker, Series, VLine};
 use mstmm::topology::{analyse, seed_booster_options, AnalysisOptions, ValidModel};
@@ -107,12 +108,21 @@ struct SolveArgs {
     model: ModelArgs,
     #[command(flatten)]
     target: TargetArgs,
-    /// JSON: {"model", "modes": [{index, omega, hz, rigid_body, part, multiplicity}], "checks"}.
+    /// JSON: {"model", "modes": [{index, omega, hz, rigid_body, part, multiplicity, ..., "modal",
+    /// "stations"}], "checks", "modal_reference"}.
     #[arg(long, conflicts_with = "csv")]
     json: bool,
     /// CSV: index,omega,hz,rigid_body,part,multiplicity,omega_error.
     #[arg(long)]
     csv: bool,
+    /// After the table, the modal summary: effective masses with cumulative percentages, the
+    /// generalised stiffness check and the slope at every station.
+    #[arg(long, conflicts_with_all = ["csv", "json"])]
+    summary: bool,
+    /// Reference point of the rotational participation: BEAM:X (m from the beam's start) or
+    /// `cg` (the centre of mass, the default).
+    #[arg(long, value_name = "BEAM:X", default_value = "cg")]
+    reference: String,
 }
 
 #[derive(Debug, Args)]
@@ -217,20 +227,47 @@ fn equations(a: &EquationsArgs) -> Result<String, Failure> {
     Ok(s)
 }
 
+/// Sample points per beam of the mode shapes behind the modal quantities.
+const MODAL_POINTS: usize = 201;
+
 fn solve(a: &SolveArgs) -> Result<String, Failure> {
     let target = a.target.target()?;
+    let reference = Reference::parse(&a.reference).map_err(|e| match e {
+        SolveError::InvalidOption { reason, .. } => Failure::Input(format!("--reference: {reason}")),
+        e => Failure::Input(format!("--reference: {e}")),
+    })?;
     let mut solver = solver(&a.model)?;
-    let spectrum = solver.solve(target).map_err(|e| solve_failure(&a.model.model, e))?;
+    let path = &a.model.model;
+    // The reference point is checked before the solve: a bad one is a bad argument.
+    if a.json || a.summary {
+        modal::geometry(&solver.analysis.model, &reference)
+            .map_err(|e| Failure::Input(format!("{}: --reference {}: {e}", path.display(), a.reference)))?;
+    }
+    let spectrum = solver.solve(target).map_err(|e| solve_failure(path, e))?;
     let name = solver.analysis.model.spec.name.clone();
     eprint!("{}", output::stability_warnings(&spectrum));
+    let analysis = if a.json || a.summary {
+        Some(modal::analyse_modes(&mut solver, &spectrum.modes, &reference, MODAL_POINTS).map_err(|e| solve_failure(path, e))?)
+    } else {
+        None
+    };
+    let model = &solver.analysis.model;
     Ok(if a.json {
-        let mut s = serde_json::to_string_pretty(&SpectrumRecord::new(&name, &spectrum)).expect("serialises");
+        let record = match &analysis {
+            Some(m) => SpectrumRecord::with_modal(model, &spectrum, m),
+            None => SpectrumRecord::new(&name, &spectrum),
+        };
+        let mut s = serde_json::to_string_pretty(&record).expect("serialises");
         s.push('\n');
         s
     } else if a.csv {
         output::spectrum_csv(&spectrum)
     } else {
-        output::spectrum_table(&name, &spectrum)
+        let mut s = output::spectrum_table(&name, &spectrum);
+        if let Some(m) = &analysis {
+            s.push_str(&output::modal_summary(model, &spectrum, m));
+        }
+        s
     })
 }
 

@@ -1,8 +1,11 @@
 //! Text, CSV and JSON renderings of a spectrum and of mode shapes (what `mstmm solve` and
 //! `mstmm modes` print or write).
 
+use mstmm_solver::modal::{ModalAnalysis, StationState};
 use mstmm_solver::{CompletenessCheck, ModeShape, Spectrum, Stability};
+use mstmm_topology::ValidModel;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// `v` with `digits` significant digits, in plain notation for moderate magnitudes and in
@@ -44,6 +47,36 @@ pub struct ModeRecord {
     pub omega_sq_re: f64,
     /// `Im ω²` (rad²/s²).
     pub omega_sq_im: f64,
+    /// The modal quantities (`generalized_mass`, `generalized_stiffness`, `stiffness_terms`,
+    /// `participation`, `effective_mass`, `cumulative`, `energy`; see
+    /// [`mstmm_solver::modal::ModalProperties`]); `null` for an unstable mode, absent when
+    /// not computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modal: Option<serde_json::Value>,
+    /// `{NAME: {Y, Theta, M, Q}}` at the model's stations; `null` for an unstable mode,
+    /// absent when not computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stations: Option<Option<BTreeMap<String, StationState>>>,
+}
+
+/// The mass data and the axial geometry the modal quantities of `mstmm solve --json` refer to.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModalReferenceRecord {
+    /// `"centre of mass"` or `"beam:x"`.
+    pub reference: String,
+    /// Axial position of the reference point, m.
+    pub z: f64,
+    /// Axial position of the centre of mass, m.
+    pub centre_of_mass: f64,
+    /// Total mass, kg (the 100 % of the translational effective masses).
+    pub total_mass: f64,
+    /// Moment of inertia about the reference point, kg·m² (the 100 % of the rotational ones).
+    pub inertia: f64,
+    /// Axial position `z` of every beam's start, from the springs (a spring is transverse).
+    pub axial_offsets: BTreeMap<String, f64>,
+    /// Whether every spring joins two points at the same `z` (else no rigid rotation leaves
+    /// every spring unstretched and the rotational quantities are not those of one).
+    pub consistent: bool,
 }
 
 /// One part's completeness check as printed by `mstmm solve --json`.
@@ -94,6 +127,9 @@ pub struct SpectrumRecord {
     pub modes: Vec<ModeRecord>,
     /// One completeness check per connected part.
     pub checks: Vec<CheckRecord>,
+    /// What the modal quantities refer to; absent when they are not computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modal_reference: Option<ModalReferenceRecord>,
 }
 
 impl SpectrumRecord {
@@ -115,11 +151,105 @@ impl SpectrumRecord {
                     stability: m.stability.name(),
                     omega_sq_re: m.omega_sq_re,
                     omega_sq_im: m.omega_sq_im,
+                    modal: None,
+                    stations: None,
                 })
                 .collect(),
             checks: spectrum.checks.iter().map(CheckRecord::from).collect(),
+            modal_reference: None,
         }
     }
+
+    /// [`new`](Self::new) with the modal quantities of every mode (`modal.modes` in the
+    /// spectrum's order) and their reference.
+    pub fn with_modal(model: &ValidModel, spectrum: &Spectrum, modal: &ModalAnalysis) -> Self {
+        let mut r = Self::new(&model.spec.name, spectrum);
+        for (rec, p) in r.modes.iter_mut().zip(&modal.modes) {
+            match p {
+                Some(p) => {
+                    let mut v = serde_json::to_value(p).expect("serialises");
+                    if let Some(o) = v.as_object_mut() {
+                        o.remove("stations");
+                    }
+                    rec.modal = Some(v);
+                    rec.stations = Some(Some(p.stations.clone()));
+                }
+                None => {
+                    rec.modal = Some(serde_json::Value::Null);
+                    rec.stations = Some(None);
+                }
+            }
+        }
+        let g = &modal.geometry;
+        r.modal_reference = Some(ModalReferenceRecord {
+            reference: g.reference_label.clone(),
+            z: g.reference,
+            centre_of_mass: g.centre_of_mass,
+            total_mass: g.total_mass,
+            inertia: g.inertia,
+            axial_offsets: model.beams.iter().map(|b| b.name.clone()).zip(g.offsets.iter().copied()).collect(),
+            consistent: g.consistent,
+        });
+        r
+    }
+}
+
+/// The `mstmm solve --summary` table: per mode its frequency, translational effective mass
+/// (kg) and cumulative percentage, rotational effective mass (kg·m²) about the reference and
+/// cumulative percentage, generalised stiffness over `ω²` (1 for an exact mode of unit
+/// generalised mass), then the slope `Θ` at every station; a header line names the reference,
+/// the total mass and the inertia.
+pub fn modal_summary(model: &ValidModel, spectrum: &Spectrum, modal: &ModalAnalysis) -> String {
+    let g = &modal.geometry;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "effective masses: translation of {} kg, rotation about the {} (z = {} m) of {} kg·m²{}",
+        fmt_sig(g.total_mass, 6),
+        g.reference_label,
+        fmt_sig(g.reference, 6),
+        fmt_sig(g.inertia, 6),
+        if g.consistent {
+            ""
+        } else {
+            " (springs at different axial positions: no rigid rotation)"
+        }
+    );
+    let _ = write!(
+        s,
+        "{:>5}  {:>12}  {:>13}  {:>8}  {:>13}  {:>8}  {:>10}",
+        "mode", "f [Hz]", "m_t [kg]", "cum %", "m_r [kg m²]", "cum %", "K/ω²m"
+    );
+    for st in &model.stations {
+        let _ = write!(s, "  {:>13}", format!("Θ {}", st.name));
+    }
+    s.push('\n');
+    for (m, p) in spectrum.modes.iter().zip(&modal.modes) {
+        let _ = write!(s, "{:>5}  {:>12.6}", m.index, m.hz());
+        let Some(p) = p else {
+            let _ = writeln!(s, "  ({}: no shape)", m.stability.name());
+            continue;
+        };
+        let ratio = if m.omega > 0.0 {
+            format!("{:.9}", p.generalized_stiffness / (m.omega * m.omega * p.generalized_mass))
+        } else {
+            "-".to_string()
+        };
+        let _ = write!(
+            s,
+            "  {:>13.6e}  {:>8.4}  {:>13.6e}  {:>8.4}  {:>10}",
+            p.effective_mass.translation,
+            100.0 * p.cumulative.translation,
+            p.effective_mass.rotation,
+            100.0 * p.cumulative.rotation,
+            ratio
+        );
+        for st in &model.stations {
+            let _ = write!(s, "  {:>13.6e}", p.stations.get(&st.name).map_or(f64::NAN, |z| z.theta + 0.0));
+        }
+        s.push('\n');
+    }
+    s
 }
 
 /// The completeness line of one part, e.g.
