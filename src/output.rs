@@ -204,9 +204,13 @@ pub fn modal_summary(model: &ValidModel, spectrum: &Spectrum, modal: &ModalAnaly
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "effective masses: translation of {} kg, rotation about the {} (z = {} m) of {} kg·m²{}",
+        "effective masses: translation of {} kg, rotation about {} (z = {} m) of {} kg·m²{}",
         fmt_sig(g.total_mass, 6),
-        g.reference_label,
+        if g.reference_label == "centre of mass" {
+            "the centre of mass"
+        } else {
+            &g.reference_label
+        },
         fmt_sig(g.reference, 6),
         fmt_sig(g.inertia, 6),
         if g.consistent {
