@@ -247,7 +247,10 @@ fn solve(a: &SolveArgs) -> Result<String, Failure> {
     let name = solver.analysis.model.spec.name.clone();
     eprint!("{}", output::stability_warnings(&spectrum));
     let analysis = if a.json || a.summary {
-        Some(modal::analyse_modes(&mut solver, &spectrum.modes, &reference, MODAL_POINTS).map_err(|e| solve_failure(path, e))?)
+        Some(
+            modal::analyse_modes(&mut solver, &spectrum.modes, &reference, MODAL_POINTS)
+                .map_err(|e| solve_failure(path, e))?,
+        )
     } else {
         None
     };

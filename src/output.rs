@@ -187,7 +187,12 @@ impl SpectrumRecord {
             centre_of_mass: g.centre_of_mass,
             total_mass: g.total_mass,
             inertia: g.inertia,
-            axial_offsets: model.beams.iter().map(|b| b.name.clone()).zip(g.offsets.iter().copied()).collect(),
+            axial_offsets: model
+                .beams
+                .iter()
+                .map(|b| b.name.clone())
+                .zip(g.offsets.iter().copied())
+                .collect(),
             consistent: g.consistent,
         });
         r
@@ -235,7 +240,10 @@ pub fn modal_summary(model: &ValidModel, spectrum: &Spectrum, modal: &ModalAnaly
             continue;
         };
         let ratio = if m.omega > 0.0 {
-            format!("{:.9}", p.generalized_stiffness / (m.omega * m.omega * p.generalized_mass))
+            format!(
+                "{:.9}",
+                p.generalized_stiffness / (m.omega * m.omega * p.generalized_mass)
+            )
         } else {
             "-".to_string()
         };
@@ -249,7 +257,11 @@ pub fn modal_summary(model: &ValidModel, spectrum: &Spectrum, modal: &ModalAnaly
             ratio
         );
         for st in &model.stations {
-            let _ = write!(s, "  {:>13.6e}", p.stations.get(&st.name).map_or(f64::NAN, |z| z.theta + 0.0));
+            let _ = write!(
+                s,
+                "  {:>13.6e}",
+                p.stations.get(&st.name).map_or(f64::NAN, |z| z.theta + 0.0)
+            );
         }
         s.push('\n');
     }

@@ -64,7 +64,10 @@ fn solve_json_reports_the_closed_form_cantilevers_modal_quantities() {
         let f = |k: &str, q: &str| modal[k][q].as_f64().unwrap();
         let eff_t = 4.0 * sigma(bl).powi(2) / (bl * bl) * M * L;
         let eff_r = 12.0 / bl.powi(4) * M * L.powi(3) / 3.0;
-        assert!((f("effective_mass", "translation") - eff_t).abs() < 1e-9 * M * L, "mode {n}");
+        assert!(
+            (f("effective_mass", "translation") - eff_t).abs() < 1e-9 * M * L,
+            "mode {n}"
+        );
         assert!((f("effective_mass", "rotation") - eff_r).abs() < 1e-9 * M * L.powi(3));
         cum += eff_t / (M * L);
         assert!((f("cumulative", "translation") - cum).abs() < 1e-9);
@@ -74,7 +77,10 @@ fn solve_json_reports_the_closed_form_cantilevers_modal_quantities() {
         assert!((modal["energy"]["kinetic"]["b"].as_f64().unwrap() - 1.0).abs() < 1e-15);
         // The tip station: |φ(L)| = 2/√(mL) for every cantilever mode (closed form).
         let tip = &mode["stations"]["tip"];
-        assert!((tip["Y"].as_f64().unwrap().abs() - 2.0 / (M * L).sqrt()).abs() < 1e-8, "mode {n}: {tip}");
+        assert!(
+            (tip["Y"].as_f64().unwrap().abs() - 2.0 / (M * L).sqrt()).abs() < 1e-8,
+            "mode {n}: {tip}"
+        );
         assert!(tip["M"].as_f64().unwrap().abs() < 1e-6 * EI && tip["Q"].as_f64().unwrap().abs() < 1e-6 * EI);
         for k in ["Y", "Theta", "M", "Q"] {
             assert!(mode["stations"]["mid"][k].is_f64());
@@ -86,7 +92,10 @@ fn solve_json_reports_the_closed_form_cantilevers_modal_quantities() {
 fn summary_prints_effective_masses_cumulative_percentages_and_station_slopes() {
     let p = cantilever();
     let s = ok(&["solve", &p, "--modes", "3", "--summary", "--reference", "b:0"]);
-    assert!(s.contains("effective masses: translation of 10.0000 kg, rotation about b:0 (z = 0 m) of 13.3333 kg·m²"), "{s}");
+    assert!(
+        s.contains("effective masses: translation of 10.0000 kg, rotation about b:0 (z = 0 m) of 13.3333 kg·m²"),
+        "{s}"
+    );
     assert!(s.contains("Θ mid") && s.contains("Θ tip"), "{s}");
     // Mode 1's row: cum % of the translation is 100·4σ²/(βL)² = 61.3076 %.
     let b1 = beta(1);
@@ -110,10 +119,26 @@ fn summary_prints_effective_masses_cumulative_percentages_and_station_slopes() {
 #[test]
 fn a_bad_reference_is_refused_naming_it() {
     let p = cantilever();
-    fails(&["solve", &p, "--json", "--reference", "b"], 2, &["--reference", "BEAM:X"]);
-    fails(&["solve", &p, "--json", "--reference", "b:far"], 2, &["--reference", "`far`"]);
-    fails(&["solve", &p, "--summary", "--reference", "c:0"], 2, &["--reference", "unknown beam `c`"]);
-    fails(&["solve", &p, "--summary", "--reference", "b:3"], 2, &["--reference", "outside beam `b`"]);
+    fails(
+        &["solve", &p, "--json", "--reference", "b"],
+        2,
+        &["--reference", "BEAM:X"],
+    );
+    fails(
+        &["solve", &p, "--json", "--reference", "b:far"],
+        2,
+        &["--reference", "`far`"],
+    );
+    fails(
+        &["solve", &p, "--summary", "--reference", "c:0"],
+        2,
+        &["--reference", "unknown beam `c`"],
+    );
+    fails(
+        &["solve", &p, "--summary", "--reference", "b:3"],
+        2,
+        &["--reference", "outside beam `b`"],
+    );
     fails(&["solve", &p, "--summary", "--json"], 2, &["--json"]);
 }
 

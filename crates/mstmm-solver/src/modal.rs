@@ -267,7 +267,11 @@ pub fn geometry(model: &ValidModel, reference: &Reference) -> Result<ModalGeomet
         }
     }
     for p in &model.points {
-        if let PointElement::LumpedMass { mass: m, rotary_inertia } = p.element {
+        if let PointElement::LumpedMass {
+            mass: m,
+            rotary_inertia,
+        } = p.element
+        {
             let d = offsets[p.at.beam] + p.at.x - z_ref;
             inertia += m * d * d + rotary_inertia;
         }

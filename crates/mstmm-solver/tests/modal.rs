@@ -31,7 +31,10 @@ fn solve(model: &ValidModel, n: usize, reference: &Reference, points: usize) -> 
 }
 
 fn booster_json() -> Value {
-    let path = format!("{}/../../examples/models/triple_beam_booster.json", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../../examples/models/triple_beam_booster.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
@@ -158,7 +161,11 @@ fn cantilever_effective_masses_stations_and_sum_rules_match_the_closed_form() {
         // The frequency first: the closed form's.
         let w = bl * bl / (l * l) * (ei / m).sqrt();
         assert!((omegas[i] - w).abs() < 1e-8 * w, "mode {n}: {} vs {w}", omegas[i]);
-        assert!((p.generalized_mass - 1.0).abs() < 1e-9, "mode {n}: {}", p.generalized_mass);
+        assert!(
+            (p.generalized_mass - 1.0).abs() < 1e-9,
+            "mode {n}: {}",
+            p.generalized_mass
+        );
         worst_k = worst_k.max((p.generalized_stiffness - omegas[i].powi(2)).abs() / omegas[i].powi(2));
         let s = cantilever_sigma(bl);
         let eff_t = 4.0 * s * s / (bl * bl) * m * l;
@@ -207,7 +214,11 @@ fn cantilever_effective_masses_stations_and_sum_rules_match_the_closed_form() {
     assert!((last.translation + tail_t - 1.0).abs() < 1e-8);
     assert!((last.rotation + tail_r - 1.0).abs() < 1e-10);
     // Monotone convergence.
-    let cum: Vec<f64> = modal.modes.iter().map(|p| p.as_ref().unwrap().cumulative.translation).collect();
+    let cum: Vec<f64> = modal
+        .modes
+        .iter()
+        .map(|p| p.as_ref().unwrap().cumulative.translation)
+        .collect();
     assert!(cum.windows(2).all(|w| w[1] > w[0]));
 }
 
@@ -222,7 +233,13 @@ fn free_booster_rigid_pair_carries_every_rigid_body_quantity() {
     assert!(g.consistent);
     assert_eq!(g.offsets, vec![0.0, 0.0, 0.0]);
     // Total mass and inertia from the segments: sums written out here.
-    let core = [(10.0, 3000.0), (10.0, 2800.0), (10.0, 2000.0), (6.0, 1200.0), (4.0, 400.0)];
+    let core = [
+        (10.0, 3000.0),
+        (10.0, 2800.0),
+        (10.0, 2000.0),
+        (6.0, 1200.0),
+        (4.0, 400.0),
+    ];
     let boost = [(8.0, 2200.0), (12.0, 2000.0), (4.0, 300.0)];
     let segs: Vec<(f64, f64, f64)> = {
         let mut v = Vec::new();
@@ -239,7 +256,10 @@ fn free_booster_rigid_pair_carries_every_rigid_body_quantity() {
     };
     let mass: f64 = segs.iter().map(|(a, b, m)| m * (b - a)).sum();
     let cg: f64 = segs.iter().map(|(a, b, m)| m * (b * b - a * a) / 2.0).sum::<f64>() / mass;
-    let inertia: f64 = segs.iter().map(|(a, b, m)| m * ((b - cg).powi(3) - (a - cg).powi(3)) / 3.0).sum();
+    let inertia: f64 = segs
+        .iter()
+        .map(|(a, b, m)| m * ((b - cg).powi(3) - (a - cg).powi(3)) / 3.0)
+        .sum();
     assert!((g.total_mass - mass).abs() < 1e-12 * mass);
     assert!((g.centre_of_mass - cg).abs() < 1e-12 * 40.0);
     assert!((g.inertia - inertia).abs() < 1e-12 * inertia);
@@ -281,7 +301,10 @@ fn free_booster_rigid_pair_carries_every_rigid_body_quantity() {
 fn generalized_stiffness_is_omega_squared_under_every_axial_model() {
     // The booster as given (seed's model, thrust, free): the follower steps enter.
     let cases: Vec<(&str, ValidModel)> = vec![
-        ("seed, free, thrust", Model::from_json(&booster_json().to_string()).unwrap()),
+        (
+            "seed, free, thrust",
+            Model::from_json(&booster_json().to_string()).unwrap(),
+        ),
         ("seed, clamped, thrust", {
             let mut v = booster_json();
             v["beams"][0]["start"] = json!("clamped");
@@ -306,12 +329,20 @@ fn generalized_stiffness_is_omega_squared_under_every_axial_model() {
         let mut follower = 0.0_f64;
         for (p, w) in modal.modes.iter().zip(&omegas) {
             let Some(p) = p else { continue };
-            assert!((p.generalized_mass - 1.0).abs() < 1e-9, "{label}: {}", p.generalized_mass);
+            assert!(
+                (p.generalized_mass - 1.0).abs() < 1e-9,
+                "{label}: {}",
+                p.generalized_mass
+            );
             if *w > 0.0 {
                 worst = worst.max((p.generalized_stiffness - w * w * p.generalized_mass).abs() / (w * w));
                 follower = follower.max(p.stiffness_terms.follower.abs() / (w * w));
             } else {
-                assert!(p.generalized_stiffness.abs() < 1e-6, "{label}: {}", p.generalized_stiffness);
+                assert!(
+                    p.generalized_stiffness.abs() < 1e-6,
+                    "{label}: {}",
+                    p.generalized_stiffness
+                );
             }
         }
         println!("{label}: |K_gen − ω²·m_gen|/ω² ≤ {worst:.2e}; follower term up to {follower:.2e} of ω²");
@@ -407,7 +438,10 @@ fn fe_modes(model: &ValidModel, mesh: Mesh) -> FeModes {
 /// the beams' axial offsets.
 fn rigid_vectors(fe: &FeModes, offsets: &[f64], z_ref: f64) -> (DVector<f64>, DVector<f64>) {
     let dofs = fe.system.dofs();
-    let t = DVector::from_iterator(dofs.len(), dofs.iter().map(|d| f64::from(d.kind == DofKind::Deflection)));
+    let t = DVector::from_iterator(
+        dofs.len(),
+        dofs.iter().map(|d| f64::from(d.kind == DofKind::Deflection)),
+    );
     let r = DVector::from_iterator(
         dofs.len(),
         dofs.iter().map(|d| match d.kind {
@@ -423,7 +457,13 @@ fn rigid_vectors(fe: &FeModes, offsets: &[f64], z_ref: f64) -> (DVector<f64>, DV
 /// constrained DOFs. (Restricting `r` itself instead would change the rigid motion in the
 /// elements next to a support, an `O(h)` error.) The mass matrix does not depend on the
 /// supports: it is that of the same mesh with every end free.
-fn rigid_loads(model: &ValidModel, fe: &FeModes, mesh: Mesh, offsets: &[f64], z_ref: f64) -> (DVector<f64>, DVector<f64>) {
+fn rigid_loads(
+    model: &ValidModel,
+    fe: &FeModes,
+    mesh: Mesh,
+    offsets: &[f64],
+    z_ref: f64,
+) -> (DVector<f64>, DVector<f64>) {
     let mut free = model.clone();
     for b in free.beams.iter_mut() {
         b.start = BoundaryCondition::Free;
@@ -435,7 +475,10 @@ fn rigid_loads(model: &ValidModel, fe: &FeModes, mesh: Mesh, offsets: &[f64], z_
     let pick = |v: &DVector<f64>| {
         DVector::from_iterator(
             fe.system.len(),
-            fe.system.dofs().iter().map(|d| v[full.system.dof_index(d.beam, d.x, d.kind).unwrap()]),
+            fe.system
+                .dofs()
+                .iter()
+                .map(|d| v[full.system.dof_index(d.beam, d.x, d.kind).unwrap()]),
         )
     };
     (pick(&mt), pick(&mr))
@@ -465,7 +508,10 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
     for i in 0..n {
         let (lam, w2) = (fe.modes[i].0, omegas[i].powi(2));
         if (lam - w2).abs() > 1e-6 * w2 + 1e-6 * top {
-            println!("{label}: not resolved by the FE (mode {}: ω² {w2} against {lam})", i + 1);
+            println!(
+                "{label}: not resolved by the FE (mode {}: ω² {w2} against {lam})",
+                i + 1
+            );
             return None;
         }
     }
@@ -488,8 +534,9 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
         let apart = |j: usize| j >= n || (fe.modes[j].0 - lam).abs() > 1e-4 * lam.abs().max(fe.modes[2].0);
         let distinct = lam.abs() > 1e-6 * fe.modes[2].0 && apart(i + 1) && (i == 0 || apart(i - 1));
         if apart(i + 1) {
-            w_cum = w_cum.max((p.cumulative.translation - cum.0 / g.total_mass).abs())
-            .max((p.cumulative.rotation - cum.1 / g.inertia).abs());
+            w_cum = w_cum
+                .max((p.cumulative.translation - cum.0 / g.total_mass).abs())
+                .max((p.cumulative.rotation - cum.1 / g.inertia).abs());
         }
         if !distinct {
             continue;
@@ -501,10 +548,17 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
         let elastic = p.stiffness_terms.bending + p.stiffness_terms.springs;
         for (b, beam) in model.beams.iter().enumerate() {
             let idx: Vec<usize> = (0..dofs.len()).filter(|&j| dofs[j].beam == b).collect();
-            let kin: f64 = idx.iter().map(|&r| idx.iter().map(|&c| phi[r] * fe.m[(r, c)] * phi[c]).sum::<f64>()).sum();
+            let kin: f64 = idx
+                .iter()
+                .map(|&r| idx.iter().map(|&c| phi[r] * fe.m[(r, c)] * phi[c]).sum::<f64>())
+                .sum();
             w_energy = w_energy.max((p.energy.kinetic[&beam.name] - kin).abs());
         }
-        let y_at = |beam: usize, x: f64| fe.system.dof_index(beam, x, DofKind::Deflection).map_or(0.0, |j| phi[j]);
+        let y_at = |beam: usize, x: f64| {
+            fe.system
+                .dof_index(beam, x, DofKind::Deflection)
+                .map_or(0.0, |j| phi[j])
+        };
         for s in &model.springs {
             let e = s.element.stiffness() * (y_at(s.a.beam, s.a.x) - y_at(s.b.beam, s.b.x)).powi(2);
             w_energy = w_energy.max((p.energy.strain[&s.name] * elastic - e).abs() / lam);
@@ -517,7 +571,11 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
             .filter(|(_, d)| d.kind == DofKind::Deflection)
             .map(|(j, d)| (modal::state_at(model, &shape, d.beam, d.x).unwrap()[0], phi[j]))
             .collect();
-        let sign = if ours.iter().map(|(a, b)| a * b).sum::<f64>() >= 0.0 { 1.0 } else { -1.0 };
+        let sign = if ours.iter().map(|(a, b)| a * b).sum::<f64>() >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
         let peak = ours.iter().map(|(_, b)| b.abs()).fold(0.0, f64::max);
         let mut e_shape = 0.0_f64;
         for (a, b) in &ours {
@@ -542,15 +600,28 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
             if let Some(j) = fe.system.dof_index(st.at.beam, st.at.x, DofKind::Deflection) {
                 let e = (p.stations[&st.name].y - sign * phi[j]).abs() / peak;
                 if std::env::var("MODAL_DEBUG").is_ok() && e > 1e-5 {
-                    println!("  station {} Y {} vs FE {}", st.name, p.stations[&st.name].y, sign * phi[j]);
+                    println!(
+                        "  station {} Y {} vs FE {}",
+                        st.name,
+                        p.stations[&st.name].y,
+                        sign * phi[j]
+                    );
                 }
                 w_shape = w_shape.max(e);
             }
             if let Some(j) = fe.system.dof_index(st.at.beam, st.at.x, DofKind::Rotation) {
-                let tpeak = (0..dofs.len()).filter(|&j| dofs[j].kind == DofKind::Rotation).map(|j| phi[j].abs()).fold(0.0, f64::max);
+                let tpeak = (0..dofs.len())
+                    .filter(|&j| dofs[j].kind == DofKind::Rotation)
+                    .map(|j| phi[j].abs())
+                    .fold(0.0, f64::max);
                 let e = (p.stations[&st.name].theta - sign * phi[j]).abs() / tpeak;
                 if std::env::var("MODAL_DEBUG").is_ok() && e > 1e-5 {
-                    println!("  station {} Θ {} vs FE {}", st.name, p.stations[&st.name].theta, sign * phi[j]);
+                    println!(
+                        "  station {} Θ {} vs FE {}",
+                        st.name,
+                        p.stations[&st.name].theta,
+                        sign * phi[j]
+                    );
                 }
                 w_shape = w_shape.max(e);
             }
@@ -564,16 +635,25 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
 
 #[test]
 fn clamped_booster_matches_the_fe_oracle_and_its_sums_converge() {
-    for (label, axial) in [("booster, core clamped, no thrust", None), ("booster, core clamped, dead thrust", Some("dead"))] {
+    for (label, axial) in [
+        ("booster, core clamped, no thrust", None),
+        ("booster, core clamped, dead thrust", Some("dead")),
+    ] {
         let model = booster(true, axial);
         let reference = Reference::Point("core".into(), 0.0);
-        let h: f64 = std::env::var("MODAL_H").ok().and_then(|s| s.parse().ok()).unwrap_or(0.25);
+        let h: f64 = std::env::var("MODAL_H")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.25);
         let w = compare_with_fe(&model, 20, &reference, Mesh::MaxElementLength(h), label).expect("resolved");
         // The bounds are the FE's accuracy: at h = 0.25 m the differences to ours were 4.2e-9
         // (4.0e-8 under the dead thrust), 3.5e-9 (4.0e-8), 2.2e-7 and 2.0e-6; the shapes' at
         // h = 0.125 m rose to 9e-7 in the lowest modes (the rounding of the dense FE problem,
         // whose condition grows like h⁻⁴) and fell in the higher ones.
-        assert!(w[0] < 2e-7 && w[1] < 2e-7 && w[2] < 2e-6 && w[3] < 1e-5, "{label}: {w:?}");
+        assert!(
+            w[0] < 2e-7 && w[1] < 2e-7 && w[2] < 2e-6 && w[3] < 1e-5,
+            "{label}: {w:?}"
+        );
     }
     // The sums over many modes: the FE's complete sum is `rᵀMr` over its free DOFs, which
     // tends to the total mass (and inertia about the clamp) as the mesh is refined; ours
@@ -596,12 +676,19 @@ fn clamped_booster_matches_the_fe_oracle_and_its_sums_converge() {
         "clamped booster: cumulative after 10, 20, 40 modes: translation {:.6} {:.6} {:.6}, rotation {:.8} {:.8} {:.8}; FE complete sums {all_t:.6} {all_r:.8}",
         cum[9].translation, cum[19].translation, cum[39].translation, cum[9].rotation, cum[19].rotation, cum[39].rotation
     );
-    assert!(cum.windows(2).all(|w| w[1].translation >= w[0].translation && w[1].rotation >= w[0].rotation));
+    assert!(cum
+        .windows(2)
+        .all(|w| w[1].translation >= w[0].translation && w[1].rotation >= w[0].rotation));
     assert!(cum[n - 1].translation < all_t && cum[n - 1].rotation < 1.0);
     // The remaining fraction falls like 1/N (the cantilever's tail is 8/(π²N)): measured
     // 0.0367 after 20 modes, 0.0181 after 40.
     let rest = |k: usize| 1.0 - cum[k - 1].translation;
-    assert!(rest(40) < 0.6 * rest(20) && rest(40) > 0.4 * rest(20), "{} {}", rest(20), rest(40));
+    assert!(
+        rest(40) < 0.6 * rest(20) && rest(40) > 0.4 * rest(20),
+        "{} {}",
+        rest(20),
+        rest(40)
+    );
     assert!(rest(40) < 0.02 && 1.0 - cum[n - 1].rotation < 1e-4);
     // The FE's complete sum misses exactly the consistent mass of the clamped node's
     // deflection, (156 + 2·54)/420·m̄·h of the core's first element (the rotation misses
@@ -648,7 +735,10 @@ fn random_model(rng: &mut fastrand::Rng) -> Model {
             axial_model: None,
         });
     }
-    let lengths: Vec<f64> = beams.iter().map(|b| b.segments.iter().map(|s| s.length).sum()).collect();
+    let lengths: Vec<f64> = beams
+        .iter()
+        .map(|b| b.segments.iter().map(|s| s.length).sum())
+        .collect();
     let point = |rng: &mut fastrand::Rng, b: usize| Attachment {
         beam: format!("beam{b}"),
         x: match rng.usize(0..6) {
@@ -718,7 +808,7 @@ fn random_model(rng: &mut fastrand::Rng) -> Model {
 
 #[test]
 fn seeded_random_models_match_the_fe_oracle() {
-    let mut rng = fastrand::Rng::with_seed(2026_12_16);
+    let mut rng = fastrand::Rng::with_seed(20_261_216);
     let (mut compared, mut worst) = (0, [0.0_f64; 4]);
     for case in 0..16 {
         let model = random_model(&mut rng).validate().unwrap();
@@ -727,12 +817,24 @@ fn seeded_random_models_match_the_fe_oracle() {
         }
         // A model the dead compression makes unstable has no complete set of real modes.
         let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
-        let Ok(spectrum) = solver.solve(Target::Lowest(6)) else { continue };
-        if spectrum.modes.iter().any(|m| m.stability != mstmm_solver::Stability::Stable) {
+        let Ok(spectrum) = solver.solve(Target::Lowest(6)) else {
+            continue;
+        };
+        if spectrum
+            .modes
+            .iter()
+            .any(|m| m.stability != mstmm_solver::Stability::Stable)
+        {
             continue;
         }
         let label = format!("random model {case}");
-        let Some(w) = compare_with_fe(&model, 6, &Reference::CentreOfMass, Mesh::MaxElementLength(0.05), &label) else {
+        let Some(w) = compare_with_fe(
+            &model,
+            6,
+            &Reference::CentreOfMass,
+            Mesh::MaxElementLength(0.05),
+            &label,
+        ) else {
             continue;
         };
         for k in 0..4 {
@@ -742,5 +844,8 @@ fn seeded_random_models_match_the_fe_oracle() {
     }
     println!("{compared} random models: worst {worst:?}");
     assert!(compared >= 8, "{compared}");
-    assert!(worst[0] < 2e-7 && worst[1] < 2e-7 && worst[2] < 2e-6 && worst[3] < 1e-4, "{worst:?}");
+    assert!(
+        worst[0] < 2e-7 && worst[1] < 2e-7 && worst[2] < 2e-6 && worst[3] < 1e-4,
+        "{worst:?}"
+    );
 }

@@ -43,5 +43,7 @@ pub use analysis::{
 };
 pub use dump::{PartSummary, TopologySummary};
 pub use error::TopologyError;
-pub use model::{AxialModel, BeamEnd, BoundaryCondition, CutRef, EndRef, Model, SpringEnd, Station, StationSpec, ValidModel};
+pub use model::{
+    AxialModel, BeamEnd, BoundaryCondition, CutRef, EndRef, Model, SpringEnd, Station, StationSpec, ValidModel,
+};
 pub use seed::seed_booster_options;

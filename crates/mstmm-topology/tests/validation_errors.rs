@@ -582,13 +582,19 @@ fn with_stations() -> Value {
 fn stations_are_read_and_leave_the_tree_alone() {
     let m = read(&with_stations()).unwrap();
     assert_eq!(m.stations.len(), 2);
-    assert_eq!((m.stations[1].name.as_str(), m.stations[1].at.beam, m.stations[1].at.x), ("imu", 1, 1.25));
+    assert_eq!(
+        (m.stations[1].name.as_str(), m.stations[1].at.beam, m.stations[1].at.x),
+        ("imu", 1, 1.25)
+    );
     assert_eq!(m.station_index("imu"), Some(1));
     // A station is no attachment: the analysis (bodies, boundaries, unknowns) is unchanged.
     let opts = mstmm_topology::AnalysisOptions::default();
     let a = mstmm_topology::analyse(read(&base()).unwrap(), &opts).unwrap();
     let b = mstmm_topology::analyse(m, &opts).unwrap();
-    assert_eq!((a.boundaries(), a.unknowns(), a.loops()), (b.boundaries(), b.unknowns(), b.loops()));
+    assert_eq!(
+        (a.boundaries(), a.unknowns(), a.loops()),
+        (b.boundaries(), b.unknowns(), b.loops())
+    );
     assert_eq!(a.parts[0].components.len(), b.parts[0].components.len());
 }
 
@@ -616,7 +622,10 @@ fn station_outside_its_beam_is_named() {
         let e = err(&v);
         if x.is_nan() {
             // JSON has no NaN: serde_json writes null, a type error naming the field.
-            assert!(matches!(&e, TopologyError::Json { message, .. } if message.contains("invalid type")), "{e}");
+            assert!(
+                matches!(&e, TopologyError::Json { message, .. } if message.contains("invalid type")),
+                "{e}"
+            );
             continue;
         }
         let TopologyError::OutsideBeam { item, beam, length, .. } = &e else {
@@ -669,5 +678,9 @@ fn bad_station_items_are_refused() {
     assert!(matches!(err(&v), TopologyError::Json { message, .. } if message.contains("missing field `x`")));
     let mut v = with_stations();
     v["stations"][1] = json!(["imu", "lower", 1.0]);
-    assert!(matches!(err(&v), TopologyError::NotAnObject { path, .. } if path == "stations[1]"), "{:?}", err(&v));
+    assert!(
+        matches!(err(&v), TopologyError::NotAnObject { path, .. } if path == "stations[1]"),
+        "{:?}",
+        err(&v)
+    );
 }
