@@ -137,6 +137,10 @@ struct ModesArgs {
     /// Sample points per beam.
     #[arg(long, value_name = "P", default_value_t = 201)]
     points: usize,
+    /// Also write DIR/modes.json: {"model", "modes": [{"mode": {...}, "shape": {"omega",
+    /// "beams": [{"beam", "x", "y", "theta", "m", "q"}], "residual", "modal_mass"}}]}.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -313,6 +317,17 @@ fn modes(a: &ModesArgs) -> Result<String, Failure> {
     let list = a.out.join("modes.csv");
     write_file(&list, &output::spectrum_csv(&spectrum))?;
     report.push_str(&format!("wrote {}\n", list.display()));
+    if a.json {
+        let doc = serde_json::json!({
+            "model": model.spec.name,
+            "modes": shapes.iter().map(|(m, sh)| serde_json::json!({"mode": m, "shape": sh})).collect::<Vec<_>>(),
+        });
+        let file = a.out.join("modes.json");
+        let mut text = serde_json::to_string_pretty(&doc).expect("serialises");
+        text.push('\n');
+        write_file(&file, &text)?;
+        report.push_str(&format!("wrote {}\n", file.display()));
+    }
     let fig = a.out.join("modes.svg");
     write_file(&fig, &figure)?;
     report.push_str(&format!("wrote {}\n", fig.display()));

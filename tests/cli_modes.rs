@@ -95,3 +95,54 @@ fn booster_figure_has_twelve_panels() {
     assert!(titles[0].contains("rigid body") && titles[1].contains("rigid body") && !titles[2].contains("rigid"));
     assert!(dir.join("mode_12.csv").exists());
 }
+
+#[test]
+fn json_holds_the_same_shapes_as_the_csv_files() {
+    let name = "two_beam_three_springs";
+    let dir = scratch("modes_json");
+    let out = ok(&[
+        "modes",
+        &model(name),
+        "--out",
+        dir.to_str().unwrap(),
+        "--modes",
+        "3",
+        "--points",
+        "21",
+        "--json",
+    ]);
+    assert!(out.contains("modes.json"), "{out}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("modes.json")).unwrap()).unwrap();
+    let (_, lib) = library_spectrum(name, Target::Lowest(3));
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 3);
+    for (j, m) in modes.iter().zip(&lib.modes) {
+        assert_eq!(j["mode"]["index"].as_u64().unwrap() as usize, m.index);
+        close(j["mode"]["omega"].as_f64().unwrap(), m.omega, 1e-14);
+        assert_eq!(j["mode"]["stability"], "stable");
+        // The CSV of the same run, row by row.
+        let csv = std::fs::read_to_string(dir.join(format!("mode_{:02}.csv", m.index))).unwrap();
+        let rows: Vec<Vec<f64>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').skip(1).map(|c| c.parse().unwrap()).collect())
+            .collect();
+        let beams = j["shape"]["beams"].as_array().unwrap();
+        let mut k = 0;
+        for b in beams {
+            let col = |c: &str| {
+                b[c].as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect::<Vec<_>>()
+            };
+            let (x, y, t, mm, q) = (col("x"), col("y"), col("theta"), col("m"), col("q"));
+            for i in 0..x.len() {
+                assert_eq!(rows[k], vec![x[i], y[i], t[i], mm[i], q[i]]);
+                k += 1;
+            }
+        }
+        assert_eq!(k, rows.len());
+    }
+}
