@@ -285,7 +285,8 @@ impl Solver {
     }
 
     /// The mode shape of `mode`, sampled with about `points` points per beam and
-    /// mass-normalised (unit generalised mass, largest displacement positive).
+    /// mass-normalised (unit generalised mass), its sign by [`modal::apply_sign_rule`] (the
+    /// first of the largest displacements in model order positive).
     ///
     /// # Errors
     /// [`SolveError::InvalidOption`] if `mode.part` does not exist or `points < 2`.
@@ -317,10 +318,12 @@ impl Solver {
                 reason: format!("no part {}", mode.part),
             })?;
         let shapes = modes::mode_shapes(&model, part, mode.omega, mode.multiplicity, points);
-        Ok(shapes
+        let mut shape = shapes
             .into_iter()
             .nth(mode.copy)
-            .unwrap_or_else(|| unreachable!("one shape per multiplicity")))
+            .unwrap_or_else(|| unreachable!("one shape per multiplicity"));
+        modal::apply_sign_rule(&mut shape);
+        Ok(shape)
     }
 
     /// The seed's fMin1D-style search: `n_x0` samples of `|Δ|` on `[lo, hi]` in part `part`,

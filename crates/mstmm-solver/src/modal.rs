@@ -172,6 +172,44 @@ pub struct ModalProperties {
     pub stations: BTreeMap<String, StationState>,
 }
 
+/// Relative tolerance of the mode-sign rule: displacements within this fraction of the
+/// largest one count as ties.
+pub const SIGN_TIE_TOLERANCE: f64 = 1e-6;
+
+/// The deterministic sign rule of every mode shape: the first sample, in model order (beams in
+/// file order, then ascending `x`), whose `|Y|` is within [`SIGN_TIE_TOLERANCE`] of the largest
+/// `|Y|` is made positive. Where two displacements tie (the antisymmetric modes of identical
+/// boosters) rounding does not decide which one is largest, so the rule does not depend on it.
+/// Applied by [`Solver::mode_shape`](crate::Solver::mode_shape).
+pub fn apply_sign_rule(shape: &mut ModeShape) {
+    let peak = shape
+        .beams
+        .iter()
+        .flat_map(|b| b.y.iter())
+        .fold(0.0_f64, |a, y| a.max(y.abs()));
+    let Some(lead) = shape
+        .beams
+        .iter()
+        .flat_map(|b| b.y.iter())
+        .find(|y| y.abs() >= (1.0 - SIGN_TIE_TOLERANCE) * peak)
+        .copied()
+    else {
+        return;
+    };
+    if lead < 0.0 {
+        for b in shape.beams.iter_mut() {
+            for v in
+                b.y.iter_mut()
+                    .chain(b.theta.iter_mut())
+                    .chain(b.m.iter_mut())
+                    .chain(b.q.iter_mut())
+            {
+                *v = -*v;
+            }
+        }
+    }
+}
+
 /// The axial geometry and the mass data of `model` with the rotational reference `reference`.
 ///
 /// # Errors

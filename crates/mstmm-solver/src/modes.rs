@@ -39,8 +39,8 @@ pub struct ModeShape {
 }
 
 impl ModeShape {
-    /// The same shape scaled so that its largest displacement `|Y|` is 1 (positive), instead
-    /// of the default unit generalised mass; its generalised mass is then `1/Y_peak²`, with
+    /// The same shape scaled so that its largest displacement `|Y|` is 1 (its sign kept),
+    /// instead of the default unit generalised mass; its generalised mass is then `1/Y_peak²`, with
     /// `Y_peak` the largest displacement of the mass-normalised shape.
     pub fn normalised_to_peak(&self) -> ModeShape {
         let peak = self
@@ -48,7 +48,9 @@ impl ModeShape {
             .iter()
             .flat_map(|b| &b.y)
             .fold(0.0_f64, |a, &y| if y.abs() > a.abs() { y } else { a });
-        let k = if peak != 0.0 { 1.0 / peak } else { 1.0 };
+        // The magnitude only: the sign is the shape's own (the sign rule of `Solver::mode_shape`;
+        // with two tied peaks the one found first here is decided by rounding).
+        let k = if peak != 0.0 { 1.0 / peak.abs() } else { 1.0 };
         let mut out = self.clone();
         for b in out.beams.iter_mut() {
             for v in

@@ -849,3 +849,46 @@ fn seeded_random_models_match_the_fe_oracle() {
         "{worst:?}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// Mode signs.
+
+/// The largest difference between two computations of each mode's shape, of its peak.
+fn sign_mismatch(model: &ValidModel, a: usize, b: usize) -> Vec<f64> {
+    let shapes = |n: usize| {
+        let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
+        let spectrum = solver.solve(Target::Lowest(n)).unwrap();
+        spectrum
+            .modes
+            .iter()
+            .map(|m| solver.mode_shape(m, 101).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let (sa, sb) = (shapes(a), shapes(b));
+    // The rule itself: the first sample within 10⁻⁶ of the largest |Y| is positive.
+    for sh in sa.iter().chain(&sb) {
+        let ys: Vec<f64> = sh.beams.iter().flat_map(|b| b.y.iter().copied()).collect();
+        let peak = ys.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let lead = ys.iter().find(|y| y.abs() >= (1.0 - 1e-6) * peak).unwrap();
+        assert!(*lead > 0.0);
+    }
+    sa.iter()
+        .zip(&sb)
+        .map(|(x, y)| {
+            let ya: Vec<f64> = x.beams.iter().flat_map(|b| b.y.iter().copied()).collect();
+            let yb: Vec<f64> = y.beams.iter().flat_map(|b| b.y.iter().copied()).collect();
+            let peak = ya.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            ya.iter().zip(&yb).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max) / peak
+        })
+        .collect()
+}
+
+#[test]
+fn mode_signs_do_not_depend_on_how_many_modes_are_asked() {
+    // The booster's antisymmetric modes have two equal peaks (one per booster): the largest
+    // displacement alone decides the sign by rounding.
+    let model = Model::from_json(&booster_json().to_string()).unwrap();
+    let d = sign_mismatch(&model, 20, 24);
+    println!("booster, 20 vs 24 modes: shape differences {d:?}");
+    assert!(d.iter().all(|&x| x < 1e-6), "{d:?}");
+}
