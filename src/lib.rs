@@ -67,6 +67,7 @@ pub use mstmm_elements as elements;
 pub use mstmm_solver as solver;
 pub use mstmm_topology as topology;
 
+pub mod mac;
 pub mod output;
 pub mod shapes;
 pub mod svg;

@@ -41,6 +41,21 @@ enum Command {
     Modes(ModesArgs),
     /// The scaled characteristic determinant |Δ(ω)| on a grid, with the roots marked.
     Det(DetArgs),
+    /// The modal assurance criterion between two mode sets: at shared stations (`solve --json`)
+    /// or shared sample points (`modes --json`); CSV on stdout, optionally an SVG heat map.
+    Mac(MacArgs),
+}
+
+#[derive(Debug, Args)]
+struct MacArgs {
+    /// First mode set (rows): `mstmm solve --json` output with stations, or `mstmm modes --json`'s
+    /// modes.json.
+    a: PathBuf,
+    /// Second mode set (columns), of the same kind.
+    b: PathBuf,
+    /// Also write the matrix as an SVG heat map.
+    #[arg(long, value_name = "FILE.svg")]
+    svg: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -505,6 +520,43 @@ fn det(a: &DetArgs) -> Result<String, Failure> {
     ))
 }
 
+fn mac(a: &MacArgs) -> Result<String, Failure> {
+    let read = |p: &Path| -> Result<mstmm::mac::ModeSet, Failure> {
+        let text = if p.as_os_str() == "-" {
+            let mut t = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut t)
+                .map_err(|e| Failure::Input(format!("-: {e}")))?;
+            t
+        } else {
+            std::fs::read_to_string(p).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))?
+        };
+        mstmm::mac::read_mode_set(&text).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))
+    };
+    let (sa, sb) = (read(&a.a)?, read(&a.b)?);
+    let (m, shared) = mstmm::mac::mac_matrix(&sa, &sb)
+        .map_err(|e| Failure::Input(format!("{} and {}: {e}", a.a.display(), a.b.display())))?;
+    if shared.len() < sa.modes.len().max(sb.modes.len()) {
+        eprintln!(
+            "warning: {} shared {} for {} and {} modes: the MAC cannot tell every mode apart",
+            shared.len(),
+            sa.kind,
+            sa.modes.len(),
+            sb.modes.len()
+        );
+    }
+    if let Some(svg) = &a.svg {
+        let title = format!(
+            "MAC: {} (rows) against {} (columns), {} shared {}",
+            a.a.display(),
+            a.b.display(),
+            shared.len(),
+            sa.kind
+        );
+        write_file(svg, &mstmm::mac::mac_svg(&sa, &sb, &m, &title))?;
+    }
+    Ok(mstmm::mac::mac_csv(&sa, &sb, &m))
+}
+
 fn run(cli: &Cli) -> Result<String, Failure> {
     match &cli.command {
         Command::Topology(a) => topology(a),
@@ -512,6 +564,7 @@ fn run(cli: &Cli) -> Result<String, Failure> {
         Command::Solve(a) => solve(a),
         Command::Modes(a) => modes(a),
         Command::Det(a) => det(a),
+        Command::Mac(a) => mac(a),
     }
 }
 
