@@ -214,26 +214,12 @@ fn pinned_pinned_mode_shapes_are_mass_normalised_sines() {
         let b = &shape.beams[0];
         let k = (n + 1) as f64 * PI / l;
         let amp = (2.0 / (m * l)).sqrt();
-        // The sign is fixed by the largest |Y| being positive.
-        let sign = if b
-            .y
-            .iter()
-            .copied()
-            .fold(0.0_f64, |a, y| if y.abs() > a.abs() { y } else { a })
-            < 0.0
-        {
-            -1.0
-        } else {
-            1.0
-        };
-        let peak_sign = {
-            let (i, _) = b.y.iter().enumerate().fold(
-                (0, 0.0_f64),
-                |acc, (i, &y)| if y.abs() > acc.1 { (i, y.abs()) } else { acc },
-            );
-            (k * b.x[i]).sin().signum()
-        };
-        assert_eq!(sign, 1.0);
+        // The sign rule: the first sample within 1e-6 of the largest |Y| is positive (mode 2's
+        // two peaks tie: the one at L/4 comes first).
+        let peak = b.y.iter().fold(0.0_f64, |a, y| a.max(y.abs()));
+        let i = b.y.iter().position(|y| y.abs() >= (1.0 - 1e-6) * peak).unwrap();
+        assert!(b.y[i] > 0.0);
+        let peak_sign = (k * b.x[i]).sin().signum();
         for (x, y) in b.x.iter().zip(&b.y) {
             let want = peak_sign * amp * (k * x).sin();
             assert!(
