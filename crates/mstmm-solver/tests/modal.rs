@@ -496,11 +496,18 @@ fn fe_modes_of(system: mstmm_fem::FeSystem) -> FeModes {
 /// fractions, kinetic energy per beam, spring strain energies, and the shape `Y` at every FE
 /// node. Returns the worst differences (effective masses of the total mass / inertia, energy
 /// fractions, shape of its largest entry); `None` when the FE does not resolve the model (an
-/// elastic `ω²` more than `10⁻⁶` off ours: very short elements cost it digits).
+/// elastic `ω²` more than `10⁻⁶` off ours: very short elements cost it digits) or uses
+/// relative DOFs.
 fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Mesh, label: &str) -> Option<[f64; 4]> {
     let (mut solver, modal, omegas) = solve(model, n, reference, 200);
     let g = &modal.geometry;
     let fe = fe_modes(model, mesh);
+    // Runs of short elements are assembled in relative DOFs (`Dof::relative`): their entries
+    // are not the physical deflections and rotations this comparison reads.
+    if fe.system.dofs().iter().any(|d| d.relative) {
+        println!("{label}: the FE mesh has relative DOFs (short elements): not compared");
+        return None;
+    }
     let (lt, lr) = rigid_loads(model, &fe, mesh, &g.offsets, g.reference);
     let dofs = fe.system.dofs().to_vec();
     let spectrum = solver.solve(Target::Lowest(n)).unwrap();
