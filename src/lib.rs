@@ -68,6 +68,7 @@ pub use mstmm_solver as solver;
 pub use mstmm_topology as topology;
 
 pub mod files;
+pub mod mac;
 pub mod output;
 pub mod shapes;
 pub mod svg;

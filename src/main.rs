@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use mstmm::compiler::{compile, Flavour};
 use mstmm::files;
 use mstmm::output::{self, fmt_sig, SpectrumRecord};
+use mstmm::solver::modal::{self, Reference};
 use mstmm::solver::{Mode, ModeShape, SolveError, Solver, Target};
 use mstmm::svg::{self, Chart, Marker, Series, VLine};
 use mstmm::topology::{analyse, seed_booster_options, AnalysisOptions, ValidModel};
@@ -41,6 +42,21 @@ enum Command {
     Modes(ModesArgs),
     /// The scaled characteristic determinant |Δ(ω)| on a grid, with the roots marked.
     Det(DetArgs),
+    /// The modal assurance criterion between two mode sets: at shared stations (`solve --json`)
+    /// or shared sample points (`modes --json`); CSV on stdout, optionally an SVG heat map.
+    Mac(MacArgs),
+}
+
+#[derive(Debug, Args)]
+struct MacArgs {
+    /// First mode set (rows): `mstmm solve --json` output with stations, or `mstmm modes --json`'s
+    /// modes.json.
+    a: PathBuf,
+    /// Second mode set (columns), of the same kind.
+    b: PathBuf,
+    /// Also write the matrix as an SVG heat map.
+    #[arg(long, value_name = "FILE.svg")]
+    svg: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -108,12 +124,21 @@ struct SolveArgs {
     model: ModelArgs,
     #[command(flatten)]
     target: TargetArgs,
-    /// JSON: {"model", "modes": [{index, omega, hz, rigid_body, part, multiplicity}], "checks"}.
+    /// JSON: {"model", "modes": [{index, omega, hz, rigid_body, part, multiplicity, ..., "modal",
+    /// "stations"}], "checks", "modal_reference"}.
     #[arg(long, conflicts_with = "csv")]
     json: bool,
     /// CSV: index,omega,hz,rigid_body,part,multiplicity,omega_error.
     #[arg(long)]
     csv: bool,
+    /// After the table, the modal summary: effective masses with cumulative percentages, the
+    /// generalised stiffness check and the slope at every station.
+    #[arg(long, conflicts_with_all = ["csv", "json"])]
+    summary: bool,
+    /// Reference point of the rotational participation: BEAM:X (m from the beam's start) or
+    /// `cg` (the centre of mass, the default).
+    #[arg(long, value_name = "BEAM:X", default_value = "cg")]
+    reference: String,
 }
 
 #[derive(Debug, Args)]
@@ -128,6 +153,10 @@ struct ModesArgs {
     /// Sample points per beam (2 to 100,001).
     #[arg(long, value_name = "P", default_value_t = 201)]
     points: usize,
+    /// Also write DIR/modes.json: {"model", "modes": [{"mode": {...}, "shape": {"omega",
+    /// "beams": [{"beam", "x", "y", "theta", "m", "q"}], "residual", "modal_mass"}}]}.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -252,20 +281,50 @@ fn equations(a: &EquationsArgs) -> Result<String, Failure> {
     Ok(s)
 }
 
+/// Sample points per beam of the mode shapes behind the modal quantities.
+const MODAL_POINTS: usize = 201;
+
 fn solve(a: &SolveArgs) -> Result<String, Failure> {
     let target = a.target.target()?;
+    let reference = Reference::parse(&a.reference).map_err(|e| match e {
+        SolveError::InvalidOption { reason, .. } => Failure::Input(format!("--reference: {reason}")),
+        e => Failure::Input(format!("--reference: {e}")),
+    })?;
     let mut solver = solver(&a.model)?;
-    let spectrum = solver.solve(target).map_err(|e| solve_failure(&a.model.model, e))?;
+    let path = &a.model.model;
+    // The reference point is checked before the solve: a bad one is a bad argument.
+    if a.json || a.summary {
+        modal::geometry(&solver.analysis.model, &reference)
+            .map_err(|e| Failure::Input(format!("{}: --reference {}: {e}", path.display(), a.reference)))?;
+    }
+    let spectrum = solver.solve(target).map_err(|e| solve_failure(path, e))?;
     let name = solver.analysis.model.spec.name.clone();
     eprint!("{}", output::stability_warnings(&spectrum));
+    let analysis = if a.json || a.summary {
+        Some(
+            modal::analyse_modes(&mut solver, &spectrum.modes, &reference, MODAL_POINTS)
+                .map_err(|e| solve_failure(path, e))?,
+        )
+    } else {
+        None
+    };
+    let model = &solver.analysis.model;
     Ok(if a.json {
-        let mut s = serde_json::to_string_pretty(&SpectrumRecord::new(&name, &spectrum)).expect("serialises");
+        let record = match &analysis {
+            Some(m) => SpectrumRecord::with_modal(model, &spectrum, m),
+            None => SpectrumRecord::new(&name, &spectrum),
+        };
+        let mut s = serde_json::to_string_pretty(&record).expect("serialises");
         s.push('\n');
         s
     } else if a.csv {
         output::spectrum_csv(&spectrum)
     } else {
-        output::spectrum_table(&name, &spectrum)
+        let mut s = output::spectrum_table(&name, &spectrum);
+        if let Some(m) = &analysis {
+            s.push_str(&output::modal_summary(model, &spectrum, m));
+        }
+        s
     })
 }
 
@@ -315,9 +374,21 @@ fn modes(a: &ModesArgs) -> Result<String, Failure> {
         .add("modes.csv", &output::spectrum_csv(&spectrum))
         .map_err(run_err)?;
     report.push_str(&format!("wrote {}\n", list.display()));
+    if a.json {
+        let doc = serde_json::json!({
+            "model": model.spec.name,
+            "modes": shapes.iter().map(|(m, sh)| serde_json::json!({"mode": m, "shape": sh})).collect::<Vec<_>>(),
+        });
+        let mut text = serde_json::to_string_pretty(&doc).expect("serialises");
+        text.push('\n');
+        let file = set.add("modes.json", &text).map_err(run_err)?;
+        report.push_str(&format!("wrote {}\n", file.display()));
+    }
     let fig = set.add("modes.svg", &figure).map_err(run_err)?;
     report.push_str(&format!("wrote {}\n", fig.display()));
-    set.commit(files::is_mode_file).map_err(run_err)?;
+    // A modes.json of an earlier `--json` run is stale without `--json`.
+    set.commit(|n| files::is_mode_file(n) || (!a.json && n == "modes.json"))
+        .map_err(run_err)?;
     Ok(report)
 }
 
@@ -487,6 +558,43 @@ fn det(a: &DetArgs) -> Result<String, Failure> {
     ))
 }
 
+fn mac(a: &MacArgs) -> Result<String, Failure> {
+    let read = |p: &Path| -> Result<mstmm::mac::ModeSet, Failure> {
+        let text = if p.as_os_str() == "-" {
+            let mut t = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut t)
+                .map_err(|e| Failure::Input(format!("-: {e}")))?;
+            t
+        } else {
+            std::fs::read_to_string(p).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))?
+        };
+        mstmm::mac::read_mode_set(&text).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))
+    };
+    let (sa, sb) = (read(&a.a)?, read(&a.b)?);
+    let (m, shared) = mstmm::mac::mac_matrix(&sa, &sb)
+        .map_err(|e| Failure::Input(format!("{} and {}: {e}", a.a.display(), a.b.display())))?;
+    if shared.len() < sa.modes.len().max(sb.modes.len()) {
+        eprintln!(
+            "warning: {} shared {} for {} and {} modes: the MAC cannot tell every mode apart",
+            shared.len(),
+            sa.kind,
+            sa.modes.len(),
+            sb.modes.len()
+        );
+    }
+    if let Some(svg) = &a.svg {
+        let title = format!(
+            "MAC: {} (rows) against {} (columns), {} shared {}",
+            a.a.display(),
+            a.b.display(),
+            shared.len(),
+            sa.kind
+        );
+        write_file(svg, &mstmm::mac::mac_svg(&sa, &sb, &m, &title))?;
+    }
+    Ok(mstmm::mac::mac_csv(&sa, &sb, &m))
+}
+
 fn run(cli: &Cli) -> Result<String, Failure> {
     match &cli.command {
         Command::Topology(a) => topology(a),
@@ -494,6 +602,7 @@ fn run(cli: &Cli) -> Result<String, Failure> {
         Command::Solve(a) => solve(a),
         Command::Modes(a) => modes(a),
         Command::Det(a) => det(a),
+        Command::Mac(a) => mac(a),
     }
 }
 

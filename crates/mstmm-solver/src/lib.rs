@@ -37,6 +37,7 @@ mod brent;
 mod contour;
 mod det;
 mod error;
+pub mod modal;
 mod modes;
 mod part;
 
@@ -69,7 +70,8 @@ pub struct SearchOptions {
 }
 
 /// Whether a root is a stable oscillation or grows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Stability {
     /// Real `λ = ω² ≥ 0`: an oscillation at `ω`.
     Stable,
@@ -102,7 +104,7 @@ impl Stability {
 }
 
 /// One natural mode.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Mode {
     /// 1-based index in the merged spectrum.
     pub index: usize,
@@ -135,7 +137,7 @@ impl Mode {
 }
 
 /// The merged spectrum of all parts, with each part's completeness check.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Spectrum {
     /// Modes in ascending `ω`, each root listed once per multiplicity.
     pub modes: Vec<Mode>,
@@ -283,7 +285,8 @@ impl Solver {
     }
 
     /// The mode shape of `mode`, sampled with about `points` points per beam and
-    /// mass-normalised (unit generalised mass, largest displacement positive).
+    /// mass-normalised (unit generalised mass), its sign by [`modal::apply_sign_rule`] (the
+    /// first of the largest displacements in model order positive).
     ///
     /// # Errors
     /// [`SolveError::InvalidOption`] if `mode.part` does not exist or `points < 2`.
@@ -315,10 +318,12 @@ impl Solver {
                 reason: format!("no part {}", mode.part),
             })?;
         let shapes = modes::root_shapes(&model, part, mode.omega, mode.multiplicity, points);
-        Ok(shapes
+        let mut shape = shapes
             .into_iter()
             .nth(mode.copy)
-            .unwrap_or_else(|| unreachable!("one shape per multiplicity")))
+            .unwrap_or_else(|| unreachable!("one shape per multiplicity"));
+        modal::apply_sign_rule(&mut shape);
+        Ok(shape)
     }
 
     /// The seed's fMin1D-style search: `n_x0` samples of `|Δ|` on `[lo, hi]` in part `part`,
