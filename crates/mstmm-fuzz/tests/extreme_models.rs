@@ -612,3 +612,40 @@ fn thrust_past_buckling_is_refused_from_the_first_count() {
     println!("thrust past buckling: {evaluations} real Δ evaluations: {r:?}");
     assert!(evaluations < 5_000, "{evaluations} real Δ evaluations");
 }
+
+/// A wide range (issue 18, class 3): the seed's two-beam model up to ω = 10⁶ rad/s (once "counts
+/// −1 root(s)"). Solved and complete, and the number of roots checked against a bound that
+/// shares nothing with the solver: the uncoupled free–free beam has `floor(βL/π − ½) + 2` roots
+/// below `ω` (`βL ≈ (n + ½)π`, plus the rigid pair), the pinned–pinned one `floor(βL/π)`
+/// (`βL = nπ`; its tension of 666.68 N moves `βL` by 10⁻⁴ at these frequencies), `β⁴ = m̄ω²/EI`;
+/// each of the three springs, a positive rank-one stiffness on a self-adjoint problem, lowers
+/// the count below `ω` by at most one (interlacing). With `W = Σ βL/π`:
+/// `W − 3.5 ≤ N ≤ W + 1.5`. Every simple root is also a sign change of the double-double
+/// reference determinant.
+#[test]
+fn two_beam_model_up_to_a_million_rad_per_s() {
+    let m = model(include_str!("../../../examples/models/two_beam_three_springs.json"));
+    let mut solver = Solver::new(m.clone(), &AnalysisOptions::default()).unwrap();
+    let t = std::time::Instant::now();
+    let sp = solver
+        .solve(Target::UpTo(1e6))
+        .unwrap_or_else(|e| panic!("refused: {e}"));
+    let dt = t.elapsed().as_secs_f64();
+    for c in &sp.checks {
+        assert_eq!(c.counted as usize, c.found, "{c:?}");
+        assert!(c.counted >= 0);
+    }
+    let n: usize = sp.modes.len();
+    let beta_l = (0.78_f64 * 1e12 / 166.67).powf(0.25);
+    let w = 2.0 * beta_l / PI;
+    println!("two-beam model up to 1e6 rad/s: {n} modes in {dt:.1} s; Weyl term W = {w:.2}");
+    assert!(
+        (n as f64) >= w - 3.5 && (n as f64) <= w + 1.5,
+        "{n} modes against W = {w}"
+    );
+    assert!(sp
+        .modes
+        .iter()
+        .all(|m| m.omega <= 1e6 && matches!(m.stability, Stability::Stable)));
+    roots_of_reference("two-beam model to 1e6 rad/s", &m, &sp);
+}
