@@ -3,8 +3,9 @@
 //! [`OutputSet`] stages every file of a run in a hidden folder next to its destination
 //! (`.mstmm-partial-<pid>`), and [`OutputSet::commit`] renames them into place only when all
 //! were written: a failure (a full disk, an unwritable name) or an interrupted run never leaves
-//! a truncated or half-updated set behind, only the hidden staging folder, which the next run
-//! into the same folder removes. A run of `mstmm modes` also removes the `mode_NN.csv` files of
+//! a truncated file behind, nor a half-updated set (but for a kill within the microseconds of the
+//! renames themselves), only the hidden staging folder, which the next run into the same folder
+//! removes. A run of `mstmm modes` also removes the `mode_NN.csv` files of
 //! an earlier run that this one does not rewrite, so that the folder holds one run's modes.
 
 use std::path::{Path, PathBuf};

@@ -372,3 +372,85 @@ fn mode_files_are_written_as_one_set() {
     common::ok(&["modes", &m, "--out", o, "--modes", "1", "--points", "5"]);
     assert_eq!(names(&out), ["mode_01.csv", "modes.csv", "modes.svg", "notes.txt"]);
 }
+
+/// A `modes` run stopped by SIGTERM, SIGINT or SIGKILL at any moment of its writing leaves no
+/// half-written file (issue 18, class 5): the folder holds either nothing of the run or the
+/// whole set, byte for byte that of an uninterrupted run (the staging folder aside, which the
+/// next run removes).
+#[test]
+fn an_interrupted_modes_run_leaves_no_partial_file() {
+    use std::process::{Command, Stdio};
+    let m = model("two_beam_three_springs");
+    let dir = scratch("interrupted");
+    let full = dir.join("full");
+    let args = |out: &std::path::Path| {
+        vec![
+            "modes".to_string(),
+            m.clone(),
+            "--modes".into(),
+            "12".into(),
+            "--points".into(),
+            "20001".into(),
+            "--out".into(),
+            out.to_str().unwrap().to_string(),
+        ]
+    };
+    let a = args(&full);
+    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    common::ok(&a);
+    let visible = |p: &std::path::Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(p)
+            .map(|r| {
+                r.map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+                    .filter(|n| !n.starts_with('.'))
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    };
+    let complete = visible(&full);
+    assert_eq!(complete.len(), 14, "{complete:?}");
+    let mut outcomes = (0, 0);
+    for (k, (signal, delay_ms)) in [
+        ("-TERM", 150u64),
+        ("-INT", 300),
+        ("-KILL", 450),
+        ("-TERM", 600),
+        ("-KILL", 800),
+        ("-INT", 1000),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let out = dir.join(format!("run{k}"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_mstmm"))
+            .args(args(&out))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = Command::new("kill").args([signal, &child.id().to_string()]).status();
+        let _ = child.wait();
+        let names = visible(&out);
+        if names.is_empty() {
+            outcomes.0 += 1;
+            continue;
+        }
+        assert_eq!(names, complete, "{signal} after {delay_ms} ms: a partial set {names:?}");
+        for n in &names {
+            let (a, b) = (
+                std::fs::read(full.join(n)).unwrap(),
+                std::fs::read(out.join(n)).unwrap(),
+            );
+            assert!(a == b, "{signal} after {delay_ms} ms: {n} differs from the full run's");
+        }
+        outcomes.1 += 1;
+    }
+    println!(
+        "interrupted runs: {} left nothing, {} the whole set",
+        outcomes.0, outcomes.1
+    );
+}
