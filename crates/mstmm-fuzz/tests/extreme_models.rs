@@ -649,3 +649,70 @@ fn two_beam_model_up_to_a_million_rad_per_s() {
         .all(|m| m.omega <= 1e6 && matches!(m.stability, Stability::Stable)));
     roots_of_reference("two-beam model to 1e6 rad/s", &m, &sp);
 }
+
+/// Hundreds of modes (issue 18, class 3): the booster's lowest 200 (once 175 s and "counts 13
+/// root(s) in ω ∈ [0, 20.09]", with a false hint of static instability): solved and complete
+/// up to 47,631 rad/s (modes 199 and 200 a pair 1.5e-10 apart, 139 and 140 one 2e-13 apart:
+/// the two boosters' modes at high frequency), and every simple root not in such a pair a sign
+/// change of the double-double reference determinant across its error bar; a pair closer than
+/// its error bars has no sign change across both, so its bracket must show the same sign on
+/// both sides (two roots, not one, inside).
+#[test]
+fn booster_lowest_two_hundred() {
+    let m = model(include_str!("../../../examples/models/triple_beam_booster.json"));
+    let mut solver = Solver::new(m.clone(), &AnalysisOptions::default()).unwrap();
+    let t = std::time::Instant::now();
+    let sp = solver
+        .solve(Target::Lowest(200))
+        .unwrap_or_else(|e| panic!("refused: {e}"));
+    println!(
+        "booster, lowest 200: {:.1} s, ω₂₀₀ = {}",
+        t.elapsed().as_secs_f64(),
+        sp.modes[199].omega
+    );
+    assert_eq!(sp.modes.len(), 200);
+    for c in &sp.checks {
+        assert_eq!(c.counted as usize, c.found, "{c:?}");
+    }
+    assert!(sp.modes.windows(2).all(|w| w[0].omega <= w[1].omega));
+    assert_eq!(sp.modes.iter().filter(|m| m.rigid_body).count(), 2);
+    assert!(sp.modes.iter().all(|m| matches!(m.stability, Stability::Stable)));
+    let top = sp.modes[199].omega;
+    let mut r = mstmm_fuzz::reference::Reference::new(&m, 1.05 * top);
+    let flexible: Vec<_> = sp.modes.iter().filter(|m| !m.rigid_body).collect();
+    let tol = |k: usize| 3.0 * flexible[k].error + 1e-9 * flexible[k].omega;
+    let (mut isolated, mut pairs) = (0, 0);
+    let mut k = 0;
+    while k < flexible.len() {
+        let w = flexible[k].omega;
+        let close = k + 1 < flexible.len() && flexible[k + 1].omega - w <= tol(k) + tol(k + 1);
+        let (a, b) = if close {
+            (w - tol(k), flexible[k + 1].omega + tol(k + 1))
+        } else {
+            (w - tol(k), w + tol(k))
+        };
+        r.rescale(w);
+        let (sa, sb) = (r.det(a).sign, r.det(b).sign);
+        if close {
+            assert_eq!(
+                sa,
+                sb,
+                "modes {} and {} at {w}: an odd number of reference roots",
+                flexible[k].index,
+                flexible[k + 1].index
+            );
+            pairs += 1;
+            k += 2;
+        } else {
+            assert!(
+                sa != sb || sa == 0.0,
+                "mode {} at {w} ± {:e}: no sign change of the reference",
+                flexible[k].index,
+                tol(k)
+            );
+            isolated += 1;
+            k += 1;
+        }
+    }
+    println!("booster, lowest 200: {isolated} isolated roots, {pairs} close pairs checked against the reference");
+}
