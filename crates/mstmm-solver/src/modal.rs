@@ -28,7 +28,7 @@
 //! self-adjoint problems: no thrust, or the `dead` model.
 
 use crate::error::SolveError;
-use crate::modes::{BeamShape, ModeShape};
+use crate::modes::{transfer_along, BeamShape, ModeShape};
 use crate::{Mode, Solver, Stability};
 use mstmm_elements::{Direction, FollowerForce, PointElement};
 use mstmm_topology::model::POSITION_TOLERANCE;
@@ -369,40 +369,15 @@ impl BeamSamples<'_> {
         } else {
             i + 1
         };
-        transfer(self.model, self.beam, xs[from], x, self.omega_sq, self.sample(from))
+        // (No point element or body lies between a sample and `x` in its interval.)
+        let segments = &self.model.beams[self.beam].segments;
+        transfer_along(segments, 0.0, xs[from], x, self.omega_sq, self.sample(from))
     }
 
     /// The state at `x` (side towards larger `x` at a jump).
     fn state_at(&self, x: f64) -> Option<Vector4<f64>> {
         self.interval_of(x).map(|i| self.state_in(i, x))
     }
-}
-
-/// Transfers `z` from `from` to `to` along beam `beam` across its segments (no point element
-/// or body may lie in between).
-fn transfer(model: &ValidModel, beam: usize, from: f64, to: f64, w2: f64, z: Vector4<f64>) -> Vector4<f64> {
-    let (lo, hi) = (from.min(to), from.max(to));
-    let mut parts = Vec::new();
-    let mut start = 0.0;
-    for s in &model.beams[beam].segments {
-        let end = start + s.length();
-        let (a, b) = (start.max(lo), end.min(hi));
-        if b > a {
-            parts.push((s, b - a));
-        }
-        start = end;
-    }
-    let mut z = z;
-    if to >= from {
-        for (s, l) in parts {
-            z = s.transfer_over(l, w2) * z;
-        }
-    } else {
-        for (s, l) in parts.into_iter().rev() {
-            z = s.transfer_over(-l, w2) * z;
-        }
-    }
-    z
 }
 
 /// The state of `shape` at `x` on beam `beam` (the side towards larger `x` where `M` or `Q`

@@ -831,7 +831,14 @@ fn shape_from(
 
 /// Transfers the state `z` at `from` to `to` (either way) across the segments of a piece that
 /// starts at `x0`.
-fn transfer_along(segments: &[BeamSegment], x0: f64, from: f64, to: f64, w2: f64, z: Vector4<f64>) -> Vector4<f64> {
+pub(crate) fn transfer_along(
+    segments: &[BeamSegment],
+    x0: f64,
+    from: f64,
+    to: f64,
+    w2: f64,
+    z: Vector4<f64>,
+) -> Vector4<f64> {
     let mut z = z;
     let mut start = x0;
     let (lo, hi) = (from.min(to), from.max(to));

@@ -7,61 +7,13 @@
 //! own error estimate, with the same number of rigid-body modes and no missed or extra root.
 //! The test prints the worst relative difference. The booster is compared the same way.
 
-use mstmm_elements::PointElement;
-use mstmm_fem::{frequencies_with_error, FeAxialModel, FeBeam, FeBoundary, FeModel, FeOptions, FePoint, FeSegment};
+use mstmm_fem::{frequencies_with_error, FeOptions};
 use mstmm_solver::{Solver, Target};
 use mstmm_topology::model::{Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec};
-use mstmm_topology::{AnalysisOptions, AxialModel, BoundaryCondition, Model, ValidModel};
+use mstmm_topology::{AnalysisOptions, BoundaryCondition, Model, ValidModel};
 
-/// The FE model of a validated MSTMM model (built from the same physical data only).
-fn fe_model(m: &ValidModel) -> FeModel {
-    let bc = |c: BoundaryCondition| match c {
-        BoundaryCondition::Free => FeBoundary::Free,
-        BoundaryCondition::Pinned => FeBoundary::Pinned,
-        BoundaryCondition::Clamped => FeBoundary::Clamped,
-        BoundaryCondition::Sliding => FeBoundary::Sliding,
-    };
-    let mut fe = FeModel::new();
-    for b in &m.beams {
-        let segs = b
-            .segments
-            .iter()
-            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
-            .collect();
-        // The axial-load model passes through: the FE keeps the matching boundary terms.
-        let axial = match b.axial_model {
-            AxialModel::Seed => FeAxialModel::Seed,
-            AxialModel::Dead => FeAxialModel::Dead,
-            AxialModel::Inertial => FeAxialModel::Inertial,
-        };
-        fe.add_beam(
-            FeBeam::new(b.name.clone(), bc(b.start), bc(b.end), segs)
-                .with_axial_model(axial, b.follower_thrust().unwrap_or(0.0)),
-        );
-    }
-    for s in &m.springs {
-        fe.add_spring(
-            FePoint::new(s.a.beam, s.a.x),
-            FePoint::new(s.b.beam, s.b.x),
-            s.element.stiffness(),
-        );
-    }
-    for p in &m.points {
-        let at = FePoint::new(p.at.beam, p.at.x);
-        match p.element {
-            PointElement::GroundSpring { stiffness } => {
-                fe.add_ground_spring(at, stiffness);
-            }
-            PointElement::RotationalGroundSpring { stiffness } => {
-                fe.add_rotational_ground_spring(at, stiffness);
-            }
-            PointElement::LumpedMass { mass, rotary_inertia } => {
-                fe.add_mass(at, mass, rotary_inertia);
-            }
-        }
-    }
-    fe
-}
+mod common;
+use common::fe_model;
 
 fn random_model(rng: &mut fastrand::Rng, axial_model: &str) -> Model {
     let bcs = [

@@ -12,12 +12,13 @@
 //! `generalized_stiffness = ω²·generalized_mass` (the weak form tested with the mode itself)
 //! holds there, and that is what is tested under every model.
 
-use mstmm_elements::PointElement;
-use mstmm_fem::{assemble, DofKind, FeAxialModel, FeBeam, FeBoundary, FeModel, FePoint, FeSegment, Mesh};
+mod common;
+use common::fe_model;
+use mstmm_fem::{assemble, DofKind, Mesh};
 use mstmm_solver::modal::{self, ModalAnalysis, Reference};
 use mstmm_solver::{Solver, Target};
 use mstmm_topology::model::{Attachment, BeamSpec, MassSpec, SegmentSpec, SpringSpec, StationSpec};
-use mstmm_topology::{AnalysisOptions, AxialModel, BoundaryCondition, Model, ValidModel};
+use mstmm_topology::{AnalysisOptions, BoundaryCondition, Model, ValidModel};
 use nalgebra::{DMatrix, DVector};
 use serde_json::{json, Value};
 use std::f64::consts::PI;
@@ -358,55 +359,6 @@ fn generalized_stiffness_is_omega_squared_under_every_axial_model() {
 
 // ---------------------------------------------------------------------------------------------
 // The FE oracle's eigenvectors.
-
-/// The FE model of a validated MSTMM model (built from the same physical data only).
-fn fe_model(m: &ValidModel) -> FeModel {
-    let bc = |c: BoundaryCondition| match c {
-        BoundaryCondition::Free => FeBoundary::Free,
-        BoundaryCondition::Pinned => FeBoundary::Pinned,
-        BoundaryCondition::Clamped => FeBoundary::Clamped,
-        BoundaryCondition::Sliding => FeBoundary::Sliding,
-    };
-    let mut fe = FeModel::new();
-    for b in &m.beams {
-        let segs = b
-            .segments
-            .iter()
-            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
-            .collect();
-        let axial = match b.axial_model {
-            AxialModel::Seed => FeAxialModel::Seed,
-            AxialModel::Dead => FeAxialModel::Dead,
-            AxialModel::Inertial => FeAxialModel::Inertial,
-        };
-        fe.add_beam(
-            FeBeam::new(b.name.clone(), bc(b.start), bc(b.end), segs)
-                .with_axial_model(axial, b.follower_thrust().unwrap_or(0.0)),
-        );
-    }
-    for s in &m.springs {
-        fe.add_spring(
-            FePoint::new(s.a.beam, s.a.x),
-            FePoint::new(s.b.beam, s.b.x),
-            s.element.stiffness(),
-        );
-    }
-    for p in &m.points {
-        let at = FePoint::new(p.at.beam, p.at.x);
-        match p.element {
-            PointElement::GroundSpring { stiffness } => {
-                fe.add_ground_spring(at, stiffness);
-            }
-            PointElement::RotationalGroundSpring { stiffness } => {
-                fe.add_rotational_ground_spring(at, stiffness);
-            }
-            PointElement::LumpedMass { mass, rotary_inertia } => {
-                fe.add_mass(at, mass, rotary_inertia);
-            }
-        }
-    }
-    fe
-}
 
 /// The FE modes of a self-adjoint model: `K·φ = λ·M·φ` by Cholesky of `M` and the symmetric
 /// eigenproblem of `L⁻¹·K·L⁻ᵀ`; `φ` mass-normalised, ascending `λ`.

@@ -181,8 +181,13 @@ impl PartSolver {
 
     /// Null-space dimension of `Ū(ω)`: singular values below [`NULLITY_TOLERANCE`] × the largest.
     pub fn nullity(&mut self, omega: f64) -> usize {
-        let s = self.singular_values(omega);
-        let max = s.first().copied().unwrap_or(0.0);
-        s.iter().filter(|&&v| v <= NULLITY_TOLERANCE * max).count()
+        nullity_of(&self.singular_values(omega))
     }
+}
+
+/// The null-space dimension of descending singular values: those below [`NULLITY_TOLERANCE`]
+/// × the largest.
+pub(super) fn nullity_of(s: &[f64]) -> usize {
+    let max = s.first().copied().unwrap_or(0.0);
+    s.iter().filter(|&&v| v <= NULLITY_TOLERANCE * max).count()
 }

@@ -19,6 +19,7 @@ pub use root::{CompletenessCheck, Root};
 use crate::bounds::SpectrumBounds;
 use crate::det::{DetWorkspace, SparseDetWorkspace};
 use crate::error::SolveError;
+use characteristic::nullity_of;
 use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
 use mstmm_elements::{Complex, PointElement};
 use mstmm_topology::ComponentKind;
@@ -254,7 +255,8 @@ impl PartSolver {
         target: crate::Target,
         omega_limit: Option<f64>,
     ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
-        if self.singular_values(0.0).iter().any(|v| !v.is_finite()) {
+        let at_zero = self.singular_values(0.0);
+        if at_zero.iter().any(|v| !v.is_finite()) {
             // `Ū(0)` itself overflows or its SVD does not converge: far outside the range of
             // f64 (axial forces, stiffnesses or masses of absurd size).
             return Err(SolveError::NotFinite {
@@ -262,7 +264,7 @@ impl PartSolver {
                 omega: 0.0,
             });
         }
-        let rigid = self.nullity(0.0);
+        let rigid = nullity_of(&at_zero);
         let mut roots: Vec<Root> = Vec::new();
         let base = 64;
         let limit = omega_limit.unwrap_or(1e8 * self.omega_scale);
