@@ -11,9 +11,10 @@ const L: f64 = 2.0;
 const EI: f64 = 3.0e4;
 const M: f64 = 5.0;
 
-/// A uniform cantilever in two segments with two stations, written to a scratch file.
-fn cantilever() -> String {
-    let dir = scratch("modal_cantilever");
+/// A uniform cantilever in two segments with two stations, written to test `test`'s scratch file.
+fn cantilever(test: &str) -> String {
+    // One folder per test: the tests run in parallel and `scratch` empties its folder.
+    let dir = scratch(&format!("modal_cantilever_{test}"));
     let text = format!(
         r#"{{"name": "cantilever", "beams": [{{"name": "b", "start": "clamped", "end": "free",
             "segments": [{{"length": {h}, "EI": {EI}, "mass_per_length": {M}}},
@@ -48,7 +49,7 @@ fn sigma(b: f64) -> f64 {
 
 #[test]
 fn solve_json_reports_the_closed_form_cantilevers_modal_quantities() {
-    let p = cantilever();
+    let p = cantilever("json");
     let v: Value = serde_json::from_str(&ok(&["solve", &p, "--modes", "5", "--json", "--reference", "b:0"])).unwrap();
     let r = &v["modal_reference"];
     assert_eq!(r["reference"], "b:0");
@@ -90,7 +91,7 @@ fn solve_json_reports_the_closed_form_cantilevers_modal_quantities() {
 
 #[test]
 fn summary_prints_effective_masses_cumulative_percentages_and_station_slopes() {
-    let p = cantilever();
+    let p = cantilever("summary");
     let s = ok(&["solve", &p, "--modes", "3", "--summary", "--reference", "b:0"]);
     assert!(
         s.contains("effective masses: translation of 10.0000 kg, rotation about b:0 (z = 0 m) of 13.3333 kg·m²"),
@@ -118,7 +119,7 @@ fn summary_prints_effective_masses_cumulative_percentages_and_station_slopes() {
 
 #[test]
 fn a_bad_reference_is_refused_naming_it() {
-    let p = cantilever();
+    let p = cantilever("reference");
     fails(
         &["solve", &p, "--json", "--reference", "b"],
         2,
