@@ -14,6 +14,7 @@
 //! | [`compiler`] | `mstmm-compiler` | the symbolic `T`, `G`, `S` rows of `U_all` and a fast evaluator |
 //! | [`solver`] | `mstmm-solver` | scaled determinant, certified root search, mode shapes |
 //! | [`output`], [`svg`], [`shapes`] | this crate | tables, CSV, JSON, SVG figures, symmetry of a mode shape |
+//! | [`sweep`] | this crate | parameter sweeps and flight tables, modes tracked by MAC (crossings, veerings) |
 //!
 //! ## Tutorial: the seed's two beams and three springs
 //!
@@ -72,6 +73,7 @@ pub mod mac;
 pub mod output;
 pub mod shapes;
 pub mod svg;
+pub mod sweep;
 
 /// The Rust snippets of `README.md`, compiled and run as doc tests.
 #[cfg(doctest)]

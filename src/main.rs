@@ -45,6 +45,47 @@ enum Command {
     /// The modal assurance criterion between two mode sets: at shared stations (`solve --json`)
     /// or shared sample points (`modes --json`); CSV on stdout, optionally an SVG heat map.
     Mac(MacArgs),
+    /// A parameter sweep or flight table: every step solved (in parallel, resumable, in
+    /// shards), the modes tracked by MAC into branches; writes DIR/sweep.csv, sweep.json,
+    /// sweep.svg. `mstmm sweep merge --out DIR SHARD_DIR...` joins shards.
+    Sweep(SweepArgs),
+}
+
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+struct SweepArgs {
+    #[command(subcommand)]
+    merge: Option<SweepCommand>,
+    /// Sweep file (JSON; docs/sweeps.md).
+    #[arg(value_name = "SWEEP.json", required = true)]
+    sweep: Option<PathBuf>,
+    /// Output folder (created if missing): plan.json, steps/NNNNN.json, sweep.csv, sweep.json,
+    /// sweep.svg.
+    #[arg(long, value_name = "DIR", required = true)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Keep the step files of an interrupted run of the same sweep and solve only the rest.
+    #[arg(long)]
+    resume: bool,
+    /// Solve only every n-th step, from step i (0 <= i < n), for a job array; no final outputs
+    /// (join the shards with `mstmm sweep merge`).
+    #[arg(long, value_name = "i/n")]
+    shard: Option<String>,
+}
+
+#[derive(Debug, Subcommand)]
+enum SweepCommand {
+    /// Join the shard folders of one sweep into DIR, then track and write the outputs.
+    Merge {
+        /// Output folder.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// The shard folders (`--out` of each `--shard` run).
+        #[arg(value_name = "SHARD_DIR", required = true)]
+        shards: Vec<PathBuf>,
+    },
 }
 
 #[derive(Debug, Args)]
@@ -595,6 +636,74 @@ fn mac(a: &MacArgs) -> Result<String, Failure> {
     Ok(mstmm::mac::mac_csv(&sa, &sb, &m))
 }
 
+fn sweep_failure(e: mstmm::sweep::SweepError) -> Failure {
+    if e.is_input() {
+        Failure::Input(e.to_string())
+    } else {
+        Failure::Run(e.to_string())
+    }
+}
+
+/// `i/n` with `0 <= i < n`.
+fn parse_shard(text: &str) -> Result<(usize, usize), Failure> {
+    let bad = || Failure::Input(format!("--shard {text}: must be i/n with 0 <= i < n, e.g. 0/4"));
+    let (i, n) = text.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+fn sweep(a: &SweepArgs) -> Result<String, Failure> {
+    use mstmm::sweep::{self, EventKind, RunOptions, RunReport, Sweep};
+    use std::io::IsTerminal;
+    let summary = |r: RunReport, what: String| -> String {
+        let mut s = what;
+        if let Some((result, files)) = r.result {
+            let count = |k: EventKind| result.tracking.events.iter().filter(|e| e.kind == k).count();
+            s.push_str(&format!(
+                "{} steps, {} branches, {} crossing(s), {} veering(s)\n",
+                result.steps.len(),
+                result.tracking.branches,
+                count(EventKind::Crossing),
+                count(EventKind::Veering)
+            ));
+            for f in files {
+                s.push_str(&format!("wrote {}\n", f.display()));
+            }
+        }
+        s
+    };
+    if let Some(SweepCommand::Merge { out, shards }) = &a.merge {
+        let r = sweep::merge(out, shards).map_err(sweep_failure)?;
+        return Ok(summary(r, format!("merged {} shard folder(s) into {}\n", shards.len(), out.display())));
+    }
+    let (Some(path), Some(out)) = (&a.sweep, &a.out) else {
+        return Err(Failure::Input("sweep: SWEEP.json and --out DIR are required".into()));
+    };
+    if a.threads == Some(0) {
+        return Err(Failure::Input("--threads: must be at least 1".into()));
+    }
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let plan = Sweep::read(path).and_then(|s| s.plan()).map_err(sweep_failure)?;
+    let options = RunOptions {
+        threads: a.threads,
+        resume: a.resume,
+        shard,
+        progress: std::io::stderr().is_terminal(),
+    };
+    let r = sweep::run(&plan, out, &options).map_err(sweep_failure)?;
+    let what = format!(
+        "{}: solved {} step(s), {} already done{}\n",
+        path.display(),
+        r.solved,
+        r.skipped,
+        shard.map(|(i, n)| format!(" (shard {i}/{n}: merge the shards with `mstmm sweep merge`)")).unwrap_or_default()
+    );
+    Ok(summary(r, what))
+}
+
 fn run(cli: &Cli) -> Result<String, Failure> {
     match &cli.command {
         Command::Topology(a) => topology(a),
@@ -603,6 +712,7 @@ fn run(cli: &Cli) -> Result<String, Failure> {
         Command::Modes(a) => modes(a),
         Command::Det(a) => det(a),
         Command::Mac(a) => mac(a),
+        Command::Sweep(a) => sweep(a),
     }
 }
 
