@@ -7,10 +7,13 @@
 //!   mass inner product `∫ m̄·Y_a·Y_b dx` (lumped masses left out): the modes of one step are
 //!   then about orthogonal and the MAC of consecutive steps about a permutation matrix.
 //! - **Groups.** The modes of a repeated root (and roots closer than [`CLUSTER_TOLERANCE`]),
-//!   whose shapes are an arbitrary basis of their eigenspace, form a group; the score of a
-//!   pair `(i, j)` of consecutive steps is the subspace MAC
-//!   `‖P_I·P_J‖²_F / max(dim I, dim J)` of the groups `I ∋ i` and `J ∋ j` (`P` the orthogonal
-//!   projectors), the plain MAC for two single modes.
+//!   whose shapes are an arbitrary basis of their eigenspace, form a group. The score of a
+//!   mode `i` of step `s−1` against a mode `j` of step `s` is `‖P_J·e_i‖²`, with `P_J` the
+//!   orthogonal projector on the span of `j`'s group and `e_i` the unit vector standing for
+//!   `i`: the plain MAC for single modes, and the same for every member of a group. In a
+//!   group, each member then stands for the projection of its predecessor onto the group
+//!   (made orthonormal), not for its arbitrary solver shape, so that two branches that meet
+//!   at a double root leave it with their own shapes.
 //! - **Assignment.** The Hungarian method maximises the sum of the scores between the modes
 //!   of step `s−1` and those of step `s`; a mode whose assigned score is below
 //!   [`MIN_MAC`] (or that has no partner) starts a new branch. Unstable modes have no shape:
@@ -161,16 +164,68 @@ fn groups(step: &StepRecord) -> (Vec<Option<usize>>, Vec<Vec<Vec<f64>>>) {
     (of, bases)
 }
 
-/// `‖P_I·P_J‖²_F / max(dim I, dim J)` of two orthonormal bases (0 if either is empty).
-fn subspace_mac(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
-    if a.is_empty() || b.is_empty() {
-        return 0.0;
-    }
-    let s: f64 = a
+/// `‖P·e‖²` of a unit vector `e` on the span of an orthonormal basis (0 if either is empty).
+fn projected(e: &[f64], basis: &[Vec<f64>]) -> f64 {
+    basis
         .iter()
-        .map(|p| b.iter().map(|q| if p.len() == q.len() { dot(p, q).powi(2) } else { 0.0 }).sum::<f64>())
-        .sum();
-    (s / a.len().max(b.len()) as f64).min(1.0)
+        .map(|q| if q.len() == e.len() { dot(e, q).powi(2) } else { 0.0 })
+        .sum::<f64>()
+        .min(1.0)
+}
+
+/// Removes from `v` its components along `against` (unit vectors) and normalises it; `None`
+/// when little is left.
+fn orthonormalised(mut v: Vec<f64>, against: &[&Vec<f64>]) -> Option<Vec<f64>> {
+    let n0 = dot(&v, &v).sqrt();
+    for _ in 0..2 {
+        for q in against {
+            let c = dot(&v, q);
+            v.iter_mut().zip(q.iter()).for_each(|(x, y)| *x -= c * y);
+        }
+    }
+    let n = dot(&v, &v).sqrt();
+    (n0 > 0.0 && n > 1e-6 * n0).then(|| v.into_iter().map(|x| x / n).collect())
+}
+
+/// The unit vectors that stand for the modes of a step in the comparison with the next one:
+/// a single mode's own shape; in a group, the projections of the predecessors assigned to
+/// its members (`pred[j]`), made orthonormal in mode order, the members without one filled
+/// up from the group's basis.
+fn aligned(of: &[Option<usize>], bases: &[Vec<Vec<f64>>], pred: &[Option<&Vec<f64>>]) -> Vec<Vec<f64>> {
+    let mut eff: Vec<Vec<f64>> = vec![Vec::new(); of.len()];
+    for (g, basis) in bases.iter().enumerate() {
+        let members: Vec<usize> = (0..of.len()).filter(|&j| of[j] == Some(g)).collect();
+        if members.len() == 1 || basis.len() < 2 {
+            for &j in &members {
+                eff[j] = basis.first().cloned().unwrap_or_default();
+            }
+            continue;
+        }
+        for &j in &members {
+            if let Some(e) = pred[j] {
+                let v: Vec<f64> = basis.iter().fold(vec![0.0; e.len()], |mut acc, q| {
+                    let c = if q.len() == e.len() { dot(e, q) } else { 0.0 };
+                    acc.iter_mut().zip(q).for_each(|(a, x)| *a += c * x);
+                    acc
+                });
+                let done: Vec<&Vec<f64>> = members.iter().map(|&m| &eff[m]).filter(|v| !v.is_empty()).collect();
+                if let Some(v) = orthonormalised(v, &done) {
+                    eff[j] = v;
+                }
+            }
+        }
+        let mut spare = basis.iter();
+        for &j in &members {
+            while eff[j].is_empty() {
+                let Some(q) = spare.next() else { break };
+                let done: Vec<&Vec<f64>> = members.iter().map(|&m| &eff[m]).filter(|v| !v.is_empty()).collect();
+                if let Some(v) = orthonormalised(q.clone(), &done) {
+                    eff[j] = v;
+                }
+            }
+        }
+    }
+    eff
 }
 
 /// The assignment of rows to columns that maximises the total score (Hungarian method,
@@ -253,22 +308,23 @@ pub fn assign(score: &[Vec<f64>], cols: usize) -> Vec<Option<usize>> {
 pub fn track(steps: &[StepRecord]) -> Tracking {
     let mut modes: Vec<Vec<Tracked>> = Vec::with_capacity(steps.len());
     let mut next = 1;
-    let mut prev: Option<(&StepRecord, Vec<Option<usize>>, Vec<Vec<Vec<f64>>>)> = None;
+    // The previous step and the unit vectors standing for its modes.
+    let mut prev: Option<(&StepRecord, Vec<Vec<f64>>)> = None;
     for step in steps {
         let (of, bases) = groups(step);
         let n = step.modes.len();
         let mut row: Vec<Option<Tracked>> = vec![None; n];
-        if let Some((ps, pof, pbases)) = &prev {
+        let mut pred: Vec<Option<&Vec<f64>>> = vec![None; n];
+        if let Some((ps, peff)) = &prev {
             let pm = &modes[modes.len() - 1];
-            let stable_prev: Vec<usize> = (0..ps.modes.len()).filter(|&i| pof[i].is_some()).collect();
+            let stable_prev: Vec<usize> = (0..ps.modes.len()).filter(|&i| !peff[i].is_empty()).collect();
             let stable_cur: Vec<usize> = (0..n).filter(|&j| of[j].is_some()).collect();
             let score: Vec<Vec<f64>> = stable_prev
                 .iter()
                 .map(|&i| {
-                    let pi = &pbases[pof[i].unwrap_or(0)];
                     stable_cur
                         .iter()
-                        .map(|&j| subspace_mac(pi, &bases[of[j].unwrap_or(0)]))
+                        .map(|&j| projected(&peff[i], &bases[of[j].unwrap_or(0)]))
                         .collect()
                 })
                 .collect();
@@ -280,6 +336,7 @@ pub fn track(steps: &[StepRecord]) -> Tracking {
                             branch: pm[stable_prev[r]].branch,
                             mac_prev: Some(s),
                         });
+                        pred[stable_cur[c]] = Some(&peff[stable_prev[r]]);
                     }
                 }
             }
@@ -295,6 +352,7 @@ pub fn track(steps: &[StepRecord]) -> Tracking {
                 }
             }
         }
+        let eff = aligned(&of, &bases, &pred);
         let row: Vec<Tracked> = row
             .into_iter()
             .map(|t| {
@@ -308,7 +366,7 @@ pub fn track(steps: &[StepRecord]) -> Tracking {
             })
             .collect();
         modes.push(row);
-        prev = Some((step, of, bases));
+        prev = Some((step, eff));
     }
     let branches = next - 1;
     let events = events(steps, &modes, branches);
@@ -437,18 +495,126 @@ mod tests {
     }
 
     #[test]
-    fn subspace_mac_is_basis_independent() {
-        let e = |i: usize| {
-            let mut v = vec![0.0; 3];
-            v[i] = 1.0;
-            v
-        };
+    fn projections_and_mac() {
         let r = std::f64::consts::FRAC_1_SQRT_2;
         let rotated = vec![vec![r, r, 0.0], vec![r, -r, 0.0]];
-        assert!((subspace_mac(&[e(0), e(1)], &rotated) - 1.0).abs() < 1e-15);
-        assert!((subspace_mac(&[e(0)], &[e(1)])).abs() < 1e-15);
-        assert!((subspace_mac(&[e(0)], &rotated) - 0.5).abs() < 1e-15);
+        assert!((projected(&[1.0, 0.0, 0.0], &rotated) - 1.0).abs() < 1e-15);
+        assert!((projected(&[0.0, 0.0, 1.0], &rotated)).abs() < 1e-15);
+        assert!((projected(&[1.0, 0.0, 0.0], &rotated[..1]) - 0.5).abs() < 1e-15);
         assert_eq!(mac(&[vec![1.0, 2.0]], &[vec![-2.0, -4.0]]), 1.0);
         assert_eq!(mac(&[], &[vec![1.0]]), 0.0);
+        assert!(orthonormalised(vec![1.0, 0.0], &[&vec![1.0, 0.0]]).is_none());
+    }
+
+    use crate::sweep::{StepMode, StepRecord};
+
+    fn mode(index: usize, omega: f64, shape: Vec<f64>) -> StepMode {
+        StepMode {
+            index,
+            omega,
+            omega_sq_re: omega * omega,
+            omega_sq_im: 0.0,
+            stability: "stable".into(),
+            rigid_body: false,
+            part: 1,
+            multiplicity: 1,
+            copy: 0,
+            error: 0.0,
+            shape: vec![shape],
+        }
+    }
+
+    /// The eigenpairs of `[[a, c], [c, b]]` (ω² = λ), ascending, as a step.
+    fn two_by_two(step: usize, a: f64, b: f64, c: f64) -> StepRecord {
+        let (m, d) = (0.5 * (a + b), (0.25 * (a - b).powi(2) + c * c).sqrt());
+        let vec_of = |l: f64| {
+            // (A − λ)v = 0: v = (c, λ − a), or (λ − b, c); the better conditioned one.
+            let (p, q) = if (l - a).abs() + c.abs() >= (l - b).abs() + c.abs() {
+                (c, l - a)
+            } else {
+                (l - b, c)
+            };
+            if p == 0.0 && q == 0.0 {
+                vec![1.0, 0.0]
+            } else {
+                vec![p, q]
+            }
+        };
+        let (l1, l2) = (m - d, m + d);
+        let (v1, v2) = if c == 0.0 {
+            if a <= b {
+                (vec![1.0, 0.0], vec![0.0, 1.0])
+            } else {
+                (vec![0.0, 1.0], vec![1.0, 0.0])
+            }
+        } else {
+            (vec_of(l1), vec_of(l2))
+        };
+        StepRecord {
+            step,
+            label: String::new(),
+            values: vec![],
+            modes: vec![mode(1, l1.sqrt(), v1), mode(2, l2.sqrt(), v2)],
+        }
+    }
+
+    #[test]
+    fn two_uncoupled_modes_cross_and_keep_their_shapes() {
+        let steps: Vec<StepRecord> = (0..11).map(|k| two_by_two(k, 1.0, 0.5 + 0.1 * k as f64, 0.0)).collect();
+        let t = track(&steps);
+        assert_eq!(t.branches, 2);
+        // Mode 2 at the first step is the second unit vector: its branch (2) is mode 1 after
+        // the crossing at b = 1 (step 5, a double root where no order holds).
+        assert_eq!(t.modes[0][1].branch, 2);
+        assert_eq!(t.modes[10][0].branch, 2);
+        assert!(t.events.iter().all(|e| e.kind == EventKind::Crossing), "{:?}", t.events);
+        assert_eq!(t.events.len(), 1);
+        assert_eq!(t.events[0].branches, [1, 2]);
+    }
+
+    #[test]
+    fn two_weakly_coupled_modes_veer() {
+        // Gap² = (a − b)² + 4c² in λ: smallest at b = a = 1 (step 10).
+        let steps: Vec<StepRecord> = (0..21).map(|k| two_by_two(k, 1.0, 0.8 + 0.02 * k as f64, 0.01)).collect();
+        let t = track(&steps);
+        assert_eq!(t.branches, 2);
+        assert!(t.modes.iter().all(|r| r[0].branch == 1 && r[1].branch == 2));
+        assert_eq!(t.events.len(), 1, "{:?}", t.events);
+        let e = t.events[0];
+        assert_eq!((e.kind, e.branches, e.step, e.steps), (EventKind::Veering, [1, 2], 10, [0, 20]));
+        assert!((e.gap - (1.01f64.sqrt() - 0.99f64.sqrt())).abs() < 1e-12, "{}", e.gap);
+        assert!(e.exchange.unwrap() > 0.9);
+    }
+
+    #[test]
+    fn a_repeated_root_in_any_basis_continues_as_one_group() {
+        let r = std::f64::consts::FRAC_1_SQRT_2;
+        let step = |k: usize, basis: [Vec<f64>; 2]| {
+            let [u, v] = basis;
+            let mut a = mode(1, 1.0, u);
+            let mut b = mode(2, 1.0, v);
+            a.multiplicity = 2;
+            b.multiplicity = 2;
+            b.copy = 1;
+            StepRecord {
+                step: k,
+                label: String::new(),
+                values: vec![],
+                modes: vec![a, b, mode(3, 2.0, vec![0.0, 0.0, 1.0])],
+            }
+        };
+        let steps = vec![
+            step(0, [vec![1.0, 0.0, 0.0], vec![0.0, 1.0, 0.0]]),
+            step(1, [vec![r, r, 0.0], vec![r, -r, 0.0]]),
+        ];
+        let t = track(&steps);
+        assert_eq!(t.branches, 3);
+        let mut b: Vec<usize> = t.modes[1][..2].iter().map(|m| m.branch).collect();
+        b.sort();
+        assert_eq!(b, [1, 2]);
+        assert_eq!(t.modes[1][2].branch, 3);
+        for m in &t.modes[1] {
+            assert!((m.mac_prev.unwrap() - 1.0).abs() < 1e-12);
+        }
     }
 }
