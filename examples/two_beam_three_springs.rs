@@ -5,9 +5,14 @@
 //!   certified roots marked; the first eight `ω̄` are compared with an independent
 //!   finite-element model, and the seed's fMin1D search (`N_x0 = 1000`, `ε = 10⁻⁶`) is run
 //!   over the same range.
-//! - Fig. 8b: the first eight `ω̄` against `ξ₁ = 0, 0.02, …, 0.5`, each mode classified as
-//!   symmetric or antisymmetric about `x = L/2` by the sign of `Σ∫ Y(x)·Y(L−x) dx` over both
-//!   beams ([`mstmm::shapes::symmetry`]).
+//! - Fig. 8b: the first eight `ω̄` against `ξ₁ = 0, 0.02, …, 0.5`, run as a sweep
+//!   ([`mstmm::sweep`]: four spring positions zipped, the modes tracked into branches by the
+//!   MAC of their shapes), each mode classified as symmetric or antisymmetric about `x = L/2`
+//!   by the sign of `Σ Y(x)·Y(L−x)` over both beams on the tracking grid
+//!   ([`mstmm::sweep::StepMode::symmetry`]); every branch must keep its class (modes of one
+//!   class cannot cross, so the symmetric/antisymmetric split comes out of the tracking) and
+//!   every crossing joins two classes. The sweep's own folder (step files, `sweep.csv`,
+//!   `sweep.json`, `sweep.svg`) is `target/examples/two_beam/fig8b_sweep`, whatever `OUT_DIR`.
 //!
 //! Writes `two_beam_fig8a.svg`, `two_beam_fig8a.csv`, `two_beam_fig8b.svg` and
 //! `two_beam_fig8b.csv` into the folder given as the first argument (default
@@ -19,11 +24,12 @@
 //! ```
 
 use mstmm::output::fmt_sig;
-use mstmm::shapes::symmetry;
 use mstmm::solver::{Solver, Target};
 use mstmm::svg::{Chart, Legend, Marker, Series, VLine};
+use mstmm::sweep::{self, Combine, EventKind, Parameter, RunOptions, Sweep, TargetSpec};
 use mstmm::topology::{AnalysisOptions, Model};
-use std::io::{IsTerminal, Write};
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -77,42 +83,6 @@ fn solver(xi1: f64) -> Result<Solver, Box<dyn std::error::Error>> {
         Model::from_json(&model_json(xi1))?,
         &AnalysisOptions::default(),
     )?)
-}
-
-/// A one-line progress bar on stderr (only drawn when stderr is a terminal).
-struct Progress {
-    total: usize,
-    enabled: bool,
-}
-
-impl Progress {
-    fn new(total: usize) -> Self {
-        Self {
-            total,
-            enabled: std::io::stderr().is_terminal(),
-        }
-    }
-    fn show(&self, done: usize, what: &str) {
-        if !self.enabled {
-            return;
-        }
-        let width = 30;
-        let filled = width * done / self.total.max(1);
-        let mut err = std::io::stderr().lock();
-        let _ = write!(
-            err,
-            "\r[{}{}] {done:>2}/{} {what}   ",
-            "#".repeat(filled),
-            "-".repeat(width - filled),
-            self.total
-        );
-        let _ = err.flush();
-    }
-    fn finish(&self) {
-        if self.enabled {
-            let _ = writeln!(std::io::stderr());
-        }
-    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -232,73 +202,121 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         found.join(", ")
     );
 
-    // ---- Fig. 8b: the first eight ω̄ against ξ₁. ----------------------------------------------
+    // ---- Fig. 8b: the first eight ω̄ against ξ₁, as a sweep. -------------------------------
     let steps = 26;
-    let progress = Progress::new(steps);
-    let mut rows: Vec<(f64, Vec<(f64, f64)>)> = Vec::new(); // (ξ₁, [(ω̄, symmetry)])
-    let mut csv = String::from("xi1,mode,omega_bar,omega,symmetry,class\n");
-    for k in 0..steps {
-        let xi1 = 0.5 * k as f64 / (steps - 1) as f64;
-        progress.show(k, &format!("xi1 = {xi1:.2}"));
-        let mut s = solver(xi1)?;
-        let spectrum = s.solve(Target::Lowest(8))?;
+    let xi: Vec<f64> = (0..steps).map(|k| 0.5 * k as f64 / (steps - 1) as f64).collect();
+    let at = |f: &dyn Fn(f64) -> f64| xi.iter().map(|&x| serde_json::Value::from(f(x) * L)).collect::<Vec<_>>();
+    let parameter = |pointer: &str, values| Parameter {
+        pointer: pointer.into(),
+        values,
+    };
+    let sweep = Sweep {
+        name: "Fig. 8b: two beams, three springs at xi1, 0.5, 1 - xi1".into(),
+        model: serde_json::from_str(&model_json(0.0))?,
+        parameters: vec![
+            parameter("/springs/0/a/x", at(&|x| x)),
+            parameter("/springs/0/b/x", at(&|x| x)),
+            parameter("/springs/2/a/x", at(&|x| 1.0 - x)),
+            parameter("/springs/2/b/x", at(&|x| 1.0 - x)),
+        ],
+        combine: Combine::Zip,
+        target: TargetSpec::Modes(8),
+        points: sweep::DEFAULT_POINTS,
+        labels: None,
+    };
+    let options = RunOptions {
+        progress: std::io::stderr().is_terminal(),
+        ..RunOptions::default()
+    };
+    let report = sweep::run(
+        &sweep.plan()?,
+        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/examples/two_beam/fig8b_sweep"),
+        &options,
+    )?;
+    let (result, _) = report.result.ok_or("a sweep without shards has a result")?;
+    // (ξ₁, [(branch, ω̄, symmetry)]) per step.
+    let mut rows: Vec<(f64, Vec<(usize, f64, f64)>)> = Vec::new();
+    let mut class: BTreeMap<usize, bool> = BTreeMap::new();
+    let mut class_changes = 0;
+    let mut csv = String::from("xi1,mode,branch,omega_bar,omega,symmetry,class\n");
+    for ((step, tracked), &xi1) in result.steps.iter().zip(&result.tracking.modes).zip(&xi) {
         let mut modes = Vec::new();
-        for m in &spectrum.modes {
-            let shape = s.mode_shape(m, 201)?;
-            let sym = symmetry(&shape);
+        for (m, t) in step.modes.iter().zip(tracked) {
+            let sym = m.symmetry();
             if sym.abs() < 0.9 {
                 eprintln!(
-                    "\nwarning: xi1 = {xi1:.2}, mode {}: symmetry {sym:.3} is neither clearly symmetric nor antisymmetric",
+                    "warning: xi1 = {xi1:.2}, mode {}: symmetry {sym:.3} is neither clearly symmetric nor antisymmetric",
                     m.index
                 );
             }
-            let class = if sym >= 0.0 { "symmetric" } else { "antisymmetric" };
+            if *class.entry(t.branch).or_insert(sym >= 0.0) != (sym >= 0.0) {
+                class_changes += 1;
+                eprintln!("warning: xi1 = {xi1:.2}: branch {} changes its symmetry class", t.branch);
+            }
+            let name = if sym >= 0.0 { "symmetric" } else { "antisymmetric" };
             csv.push_str(&format!(
-                "{xi1},{},{},{},{sym},{class}\n",
+                "{xi1},{},{},{},{},{sym},{name}\n",
                 m.index,
+                t.branch,
                 bar_of(m.omega),
                 m.omega
             ));
-            modes.push((bar_of(m.omega), sym));
+            modes.push((t.branch, bar_of(m.omega), sym));
         }
         rows.push((xi1, modes));
     }
-    progress.show(steps, "done");
-    progress.finish();
     std::fs::write(out.join("two_beam_fig8b.csv"), csv)?;
+    let events = &result.tracking.events;
+    let mixed_crossings = events
+        .iter()
+        .filter(|e| e.kind == EventKind::Crossing && class[&e.branches[0]] != class[&e.branches[1]])
+        .count();
+    let crossings = events.iter().filter(|e| e.kind == EventKind::Crossing).count();
 
-    // Curves: the j-th symmetric and the j-th antisymmetric mode of each ξ₁ (modes of one
-    // symmetry class do not cross).
+    // One curve per branch, coloured by its class; crossings marked.
     let mut series = Vec::new();
-    for (class_sym, name, color, marker) in [
-        (true, "symmetric", "#1f77b4", Marker::Circle),
-        (false, "antisymmetric", "#d62728", Marker::OpenTriangle),
-    ] {
-        let max_j = rows
-            .iter()
-            .map(|(_, m)| m.iter().filter(|(_, s)| (*s >= 0.0) == class_sym).count())
-            .max()
-            .unwrap_or(0);
-        for j in 0..max_j {
-            let points: Vec<(f64, f64)> = rows
+    let mut named = [false, false];
+    for (&b, &sym) in &class {
+        let (name, color, marker) = if sym {
+            ("symmetric", "#1f77b4", Marker::Circle)
+        } else {
+            ("antisymmetric", "#d62728", Marker::OpenTriangle)
+        };
+        let first = !named[sym as usize];
+        named[sym as usize] = true;
+        series.push(Series {
+            name: if first { name.to_string() } else { String::new() },
+            color: color.to_string(),
+            points: rows
                 .iter()
-                .map(|(xi, m)| {
-                    let v = m.iter().filter(|(_, s)| (*s >= 0.0) == class_sym).nth(j).map(|p| p.0);
-                    (*xi, v.unwrap_or(f64::NAN))
-                })
-                .collect();
-            series.push(Series {
-                name: if j == 0 { name.to_string() } else { String::new() },
-                color: color.to_string(),
-                points,
-                line: true,
-                marker,
-            });
-        }
+                .filter_map(|(x, m)| m.iter().find(|p| p.0 == b).map(|p| (*x, p.1)))
+                .collect(),
+            line: true,
+            marker,
+        });
     }
+    let bar_at = |b: usize, s: usize| rows[s].1.iter().find(|p| p.0 == b).map(|p| p.1);
+    let marks: Vec<(f64, f64)> = events
+        .iter()
+        .filter(|e| e.kind == EventKind::Crossing)
+        .filter_map(|e| {
+            let [s0, s1] = e.steps;
+            let [a, b] = e.branches;
+            let (a0, b0, a1, b1) = (bar_at(a, s0)?, bar_at(b, s0)?, bar_at(a, s1)?, bar_at(b, s1)?);
+            let t = (a0 - b0) / ((a0 - b0) - (a1 - b1));
+            Some((xi[s0] + t * (xi[s1] - xi[s0]), a0 + t * (a1 - a0)))
+        })
+        .collect();
+    series.push(Series {
+        name: "crossing".into(),
+        color: "#000000".into(),
+        points: marks,
+        line: false,
+        marker: Marker::OpenCircle,
+    });
     let chart = Chart {
         title: "Fig. 8b: the first eight ω̄ against the spring position ξ₁ (springs at ξ₁, 0.5, 1 − ξ₁)".into(),
-        caption: "free–free beam over a pinned–pinned beam under tension S = 4EI/L², K = 100 EI/L³; class from Σ∫Y(x)Y(L−x)dx"
+        caption: "free–free beam over a pinned–pinned beam under tension S = 4EI/L², K = 100 EI/L³; branches tracked by MAC, class from ΣY(x)Y(L−x)"
             .into(),
         x_label: "ξ₁ = x₁/L".into(),
         y_label: "ω̄ = (m̄ω²L⁴/EI)^¼".into(),
@@ -310,17 +328,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Chart::default()
     };
     std::fs::write(out.join("two_beam_fig8b.svg"), chart.to_svg())?;
-    let first = &rows[0].1;
-    let last = &rows[rows.len() - 1].1;
-    let fmt_row = |m: &[(f64, f64)]| {
+    let fmt_row = |m: &[(usize, f64, f64)]| {
         m.iter()
-            .map(|(b, s)| format!("{:.4}{}", b, if *s >= 0.0 { "s" } else { "a" }))
+            .map(|(_, b, s)| format!("{:.4}{}", b, if *s >= 0.0 { "s" } else { "a" }))
             .collect::<Vec<_>>()
             .join(" ")
     };
-    println!("\n  Fig. 8b sweep: {steps} values of xi1 in [0, 0.5], 8 modes each (s symmetric, a antisymmetric)");
-    println!("    xi1 = 0.0: {}", fmt_row(first));
-    println!("    xi1 = 0.5: {}", fmt_row(last));
+    println!(
+        "\n  Fig. 8b sweep: {steps} values of xi1 in [0, 0.5], 8 modes each (s symmetric, a antisymmetric), {} branches",
+        result.tracking.branches
+    );
+    println!("    xi1 = 0.0: {}", fmt_row(&rows[0].1));
+    println!("    xi1 = 0.5: {}", fmt_row(&rows[rows.len() - 1].1));
+    println!(
+        "    every branch keeps its class: {}; crossings {crossings}, all between the classes: {}; veerings {}",
+        if class_changes == 0 { "yes" } else { "NO" },
+        if mixed_crossings == crossings { "yes" } else { "NO" },
+        events.iter().filter(|e| e.kind == EventKind::Veering).count()
+    );
     println!(
         "\n  wrote two_beam_fig8a.svg, two_beam_fig8a.csv, two_beam_fig8b.svg, two_beam_fig8b.csv into {} ({:.2} s)",
         out.display(),
