@@ -78,6 +78,9 @@ fn model_json(xi1: f64) -> String {
     )
 }
 
+/// `(branch, ω̄, symmetry)` of one mode of one step.
+type BranchPoint = (usize, f64, f64);
+
 fn solver(xi1: f64) -> Result<Solver, Box<dyn std::error::Error>> {
     Ok(Solver::new(
         Model::from_json(&model_json(xi1))?,
@@ -205,7 +208,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // ---- Fig. 8b: the first eight ω̄ against ξ₁, as a sweep. -------------------------------
     let steps = 26;
     let xi: Vec<f64> = (0..steps).map(|k| 0.5 * k as f64 / (steps - 1) as f64).collect();
-    let at = |f: &dyn Fn(f64) -> f64| xi.iter().map(|&x| serde_json::Value::from(f(x) * L)).collect::<Vec<_>>();
+    let at = |f: &dyn Fn(f64) -> f64| {
+        xi.iter()
+            .map(|&x| serde_json::Value::from(f(x) * L))
+            .collect::<Vec<_>>()
+    };
     let parameter = |pointer: &str, values| Parameter {
         pointer: pointer.into(),
         values,
@@ -235,7 +242,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let (result, _) = report.result.ok_or("a sweep without shards has a result")?;
     // (ξ₁, [(branch, ω̄, symmetry)]) per step.
-    let mut rows: Vec<(f64, Vec<(usize, f64, f64)>)> = Vec::new();
+    let mut rows: Vec<(f64, Vec<BranchPoint>)> = Vec::new();
     let mut class: BTreeMap<usize, bool> = BTreeMap::new();
     let mut class_changes = 0;
     let mut csv = String::from("xi1,mode,branch,omega_bar,omega,symmetry,class\n");
@@ -251,7 +258,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             if *class.entry(t.branch).or_insert(sym >= 0.0) != (sym >= 0.0) {
                 class_changes += 1;
-                eprintln!("warning: xi1 = {xi1:.2}: branch {} changes its symmetry class", t.branch);
+                eprintln!(
+                    "warning: xi1 = {xi1:.2}: branch {} changes its symmetry class",
+                    t.branch
+                );
             }
             let name = if sym >= 0.0 { "symmetric" } else { "antisymmetric" };
             csv.push_str(&format!(
@@ -314,6 +324,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         line: false,
         marker: Marker::OpenCircle,
     });
+    let veer_marks: Vec<(f64, f64)> = events
+        .iter()
+        .filter(|e| e.kind == EventKind::Veering)
+        .flat_map(|e| e.branches.map(|b| bar_at(b, e.step).map(|w| (xi[e.step], w))))
+        .flatten()
+        .collect();
+    if !veer_marks.is_empty() {
+        series.push(Series {
+            name: "veering (smallest gap)".into(),
+            color: "#000000".into(),
+            points: veer_marks,
+            line: false,
+            marker: Marker::Square,
+        });
+    }
     let chart = Chart {
         title: "Fig. 8b: the first eight ω̄ against the spring position ξ₁ (springs at ξ₁, 0.5, 1 − ξ₁)".into(),
         caption: "free–free beam over a pinned–pinned beam under tension S = 4EI/L², K = 100 EI/L³; branches tracked by MAC, class from ΣY(x)Y(L−x)"
@@ -328,7 +353,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Chart::default()
     };
     std::fs::write(out.join("two_beam_fig8b.svg"), chart.to_svg())?;
-    let fmt_row = |m: &[(usize, f64, f64)]| {
+    let fmt_row = |m: &[BranchPoint]| {
         m.iter()
             .map(|(_, b, s)| format!("{:.4}{}", b, if *s >= 0.0 { "s" } else { "a" }))
             .collect::<Vec<_>>()

@@ -648,7 +648,10 @@ fn sweep_failure(e: mstmm::sweep::SweepError) -> Failure {
 fn parse_shard(text: &str) -> Result<(usize, usize), Failure> {
     let bad = || Failure::Input(format!("--shard {text}: must be i/n with 0 <= i < n, e.g. 0/4"));
     let (i, n) = text.split_once('/').ok_or_else(bad)?;
-    let (i, n): (usize, usize) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
     if n == 0 || i >= n {
         return Err(bad());
     }
@@ -677,7 +680,10 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
     };
     if let Some(SweepCommand::Merge { out, shards }) = &a.merge {
         let r = sweep::merge(out, shards).map_err(sweep_failure)?;
-        return Ok(summary(r, format!("merged {} shard folder(s) into {}\n", shards.len(), out.display())));
+        return Ok(summary(
+            r,
+            format!("merged {} shard folder(s) into {}\n", shards.len(), out.display()),
+        ));
     }
     let (Some(path), Some(out)) = (&a.sweep, &a.out) else {
         return Err(Failure::Input("sweep: SWEEP.json and --out DIR are required".into()));
@@ -699,7 +705,9 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
         path.display(),
         r.solved,
         r.skipped,
-        shard.map(|(i, n)| format!(" (shard {i}/{n}: merge the shards with `mstmm sweep merge`)")).unwrap_or_default()
+        shard
+            .map(|(i, n)| format!(" (shard {i}/{n}: merge the shards with `mstmm sweep merge`)"))
+            .unwrap_or_default()
     );
     Ok(summary(r, what))
 }

@@ -82,7 +82,10 @@ pub enum SweepError {
         step: usize,
     },
     /// The model of a step is invalid.
-    #[error("step {step}{}: {parameters} makes the model invalid: {message}", label_suffix(label))]
+    #[error(
+        "step {step}{}: {parameters} makes the model invalid: {message}",
+        label_suffix(label)
+    )]
     InvalidStep {
         /// 0-based step.
         step: usize,
@@ -139,7 +142,12 @@ fn label_suffix(label: &str) -> String {
 }
 
 fn list(steps: &[usize]) -> String {
-    steps.iter().take(10).map(|s| s.to_string()).collect::<Vec<_>>().join(", ")
+    steps
+        .iter()
+        .take(10)
+        .map(|s| s.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 impl SweepError {

@@ -23,8 +23,7 @@ fn write(path: &Path, v: &Value) {
 }
 
 fn read_json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())))
-        .unwrap()
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
 }
 
 fn s(p: &Path) -> &str {
@@ -42,7 +41,11 @@ fn csv_rows(dir: &Path, n_params: usize) -> Vec<Vec<(usize, usize, f64)>> {
             out.resize(step + 1, Vec::new());
         }
         let b = 2 + n_params;
-        out[step].push((f[b].parse().unwrap(), f[b + 1].parse().unwrap(), f[b + 2].parse().unwrap()));
+        out[step].push((
+            f[b].parse().unwrap(),
+            f[b + 1].parse().unwrap(),
+            f[b + 2].parse().unwrap(),
+        ));
     }
     out
 }
@@ -50,7 +53,10 @@ fn csv_rows(dir: &Path, n_params: usize) -> Vec<Vec<(usize, usize, f64)>> {
 /// The library's spectrum of a model JSON.
 fn solve(model: &Value, target: Target) -> mstmm::solver::Spectrum {
     let m = Model::from_json(&model.to_string()).unwrap();
-    Solver::new(m, &AnalysisOptions::default()).unwrap().solve(target).unwrap()
+    Solver::new(m, &AnalysisOptions::default())
+        .unwrap()
+        .solve(target)
+        .unwrap()
 }
 
 #[test]
@@ -94,7 +100,12 @@ fn each_step_equals_an_independent_solve_bit_for_bit() {
     // The two rigid-body modes (a double root at ω = 0) are one branch pair from step to step.
     let doc = read_json(&out.join("sweep.json"));
     for st in doc["steps"].as_array().unwrap() {
-        let b: Vec<u64> = st["modes"].as_array().unwrap().iter().map(|m| m["branch"].as_u64().unwrap()).collect();
+        let b: Vec<u64> = st["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["branch"].as_u64().unwrap())
+            .collect();
         assert!(b[..2].contains(&1) && b[..2].contains(&2), "{b:?}");
     }
     let svg = std::fs::read_to_string(out.join("sweep.svg")).unwrap();
@@ -131,7 +142,12 @@ fn fig8b_branches_keep_their_symmetry_class_and_match_the_fe_reference() {
     let steps = doc["steps"].as_array().unwrap();
     assert_eq!(steps.len(), 26);
     assert_eq!(steps[10]["values"]["/springs/0/a/x"], json!(0.2));
-    let omegas: Vec<f64> = steps[10]["modes"].as_array().unwrap().iter().map(|m| m["omega"].as_f64().unwrap()).collect();
+    let omegas: Vec<f64> = steps[10]["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["omega"].as_f64().unwrap())
+        .collect();
     for (w, fe) in omegas.iter().zip(FE) {
         assert!((bar(*w) - fe).abs() < 2e-6, "ω̄ = {} against FE {fe}", bar(*w));
     }
@@ -140,7 +156,12 @@ fn fig8b_branches_keep_their_symmetry_class_and_match_the_fe_reference() {
     for st in steps {
         let k = st["step"].as_u64().unwrap();
         let file = read_json(&out.join(format!("steps/{k:05}.json")));
-        for (m, sm) in st["modes"].as_array().unwrap().iter().zip(file["modes"].as_array().unwrap()) {
+        for (m, sm) in st["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(file["modes"].as_array().unwrap())
+        {
             let sym = mirror_symmetry(&sm["shape"]);
             assert!(sym.abs() > 0.99, "step {k}, mode {}: symmetry {sym}", m["mode"]);
             let b = m["branch"].as_u64().unwrap();
@@ -163,11 +184,21 @@ fn fig8b_branches_keep_their_symmetry_class_and_match_the_fe_reference() {
     let crossings: Vec<&Value> = events.iter().filter(|e| e["kind"] == "crossing").collect();
     assert!(!crossings.is_empty());
     for e in crossings {
-        let b: Vec<u64> = e["branches"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+        let b: Vec<u64> = e["branches"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .collect();
         assert_ne!(class[&b[0]], class[&b[1]], "crossing {e}");
     }
     for e in events.iter().filter(|e| e["kind"] == "veering") {
-        let b: Vec<u64> = e["branches"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+        let b: Vec<u64> = e["branches"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .collect();
         assert_eq!(class[&b[0]], class[&b[1]], "veering {e}");
     }
 }
@@ -290,7 +321,9 @@ fn outputs(dir: &Path) -> Vec<Vec<u8>> {
 fn step_files(dir: &Path) -> usize {
     std::fs::read_dir(dir.join("steps")).map_or(0, |d| {
         d.flatten()
-            .filter(|e| e.file_name().to_string_lossy().ends_with(".json") && !e.file_name().to_string_lossy().starts_with('.'))
+            .filter(|e| {
+                e.file_name().to_string_lossy().ends_with(".json") && !e.file_name().to_string_lossy().starts_with('.')
+            })
             .count()
     })
 }
@@ -322,8 +355,15 @@ fn a_killed_run_resumed_and_merged_shards_give_the_bytes_of_one_run() {
     assert!((3..60).contains(&done), "{done} step files when killed");
     assert!(!killed.join("sweep.csv").exists());
     let r = ok(&["sweep", s(&sweep), "--out", s(&killed), "--resume", "--threads", "2"]);
-    assert!(r.contains(&format!("solved {} step(s), {done} already done", 60 - done)), "{r}");
-    assert_eq!(outputs(&killed), outputs(&whole), "resumed run differs from the whole run");
+    assert!(
+        r.contains(&format!("solved {} step(s), {done} already done", 60 - done)),
+        "{r}"
+    );
+    assert_eq!(
+        outputs(&killed),
+        outputs(&whole),
+        "resumed run differs from the whole run"
+    );
     // A resume of a complete run solves nothing and rewrites the same bytes.
     let r = ok(&["sweep", s(&sweep), "--out", s(&killed), "--resume"]);
     assert!(r.contains("solved 0 step(s), 60 already done"), "{r}");
@@ -332,7 +372,16 @@ fn a_killed_run_resumed_and_merged_shards_give_the_bytes_of_one_run() {
     // Three shards, merged.
     let shards: Vec<PathBuf> = (0..3).map(|i| dir.join(format!("shard{i}"))).collect();
     for (i, d) in shards.iter().enumerate() {
-        let r = ok(&["sweep", s(&sweep), "--out", s(d), "--shard", &format!("{i}/3"), "--threads", "1"]);
+        let r = ok(&[
+            "sweep",
+            s(&sweep),
+            "--out",
+            s(d),
+            "--shard",
+            &format!("{i}/3"),
+            "--threads",
+            "1",
+        ]);
         assert!(r.contains("solved 20 step(s)"), "{r}");
         assert!(!d.join("sweep.csv").exists());
     }
@@ -347,7 +396,11 @@ fn a_killed_run_resumed_and_merged_shards_give_the_bytes_of_one_run() {
     args.extend(shards.iter().map(|d| s(d)));
     let r = ok(&args);
     assert!(r.contains("60 steps"), "{r}");
-    assert_eq!(outputs(&merged), outputs(&whole), "merged shards differ from the whole run");
+    assert_eq!(
+        outputs(&merged),
+        outputs(&whole),
+        "merged shards differ from the whole run"
+    );
 
     // Another sweep's folder: refused by --resume and by merge, and left as it was.
     let other = dir.join("other.json");
@@ -379,7 +432,12 @@ fn flight_table_example_runs_with_labels() {
     let out = scratch("sweep_flight");
     ok(&["sweep", "examples/models/booster_flight.sweep.json", "--out", s(&out)]);
     let doc = read_json(&out.join("sweep.json"));
-    let labels: Vec<&str> = doc["steps"].as_array().unwrap().iter().map(|s| s["label"].as_str().unwrap()).collect();
+    let labels: Vec<&str> = doc["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["label"].as_str().unwrap())
+        .collect();
     assert_eq!(labels.first(), Some(&"ignition"));
     assert!(labels.contains(&"booster burnout"));
     let svg = std::fs::read_to_string(out.join("sweep.svg")).unwrap();
@@ -387,7 +445,13 @@ fn flight_table_example_runs_with_labels() {
     assert!(shown.iter().any(|t| t == "booster burnout"), "{shown:?}");
     // Burning propellant raises the first flexible frequency (the vehicle gets lighter).
     let first_flexible = |k: usize| {
-        doc["steps"][k]["modes"].as_array().unwrap().iter().map(|m| m["omega"].as_f64().unwrap()).find(|&w| w > 1.0).unwrap()
+        doc["steps"][k]["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["omega"].as_f64().unwrap())
+            .find(|&w| w > 1.0)
+            .unwrap()
     };
     assert!(first_flexible(labels.len() - 1) > first_flexible(0));
 }
@@ -411,53 +475,137 @@ fn bad_sweeps_exit_2_naming_the_parameter_and_the_step_and_write_nothing() {
                 {"pointer": "/beams/0/segments/0/EI", "values": [1.0, 2.0, -1.0]}]}),
             vec!["step 2", "parameter 2 `/beams/0/segments/0/EI` = -1.0", "EI"],
         ),
-        ("outside_beam", x(json!([0.1, 1.5])), vec!["step 1", "parameter 1 `/springs/0/a/x` = 1.5", "outside beam"]),
-        ("wrong_type", x(json!([0.1, "left"])), vec!["step 1", "parameter 1 `/springs/0/a/x` = \"left\""]),
-        ("empty_values", x(json!([])), vec!["parameter 1 `/springs/0/a/x`", "`values` is empty"]),
+        (
+            "outside_beam",
+            x(json!([0.1, 1.5])),
+            vec!["step 1", "parameter 1 `/springs/0/a/x` = 1.5", "outside beam"],
+        ),
+        (
+            "wrong_type",
+            x(json!([0.1, "left"])),
+            vec!["step 1", "parameter 1 `/springs/0/a/x` = \"left\""],
+        ),
+        (
+            "empty_values",
+            x(json!([])),
+            vec!["parameter 1 `/springs/0/a/x`", "`values` is empty"],
+        ),
         (
             "zip_unequal",
             json!({"model": model, "combine": "zip", "parameters": [
                 {"pointer": "/springs/0/a/x", "values": [0.1, 0.2]},
                 {"pointer": "/springs/0/b/x", "values": [0.1, 0.2, 0.3]}]}),
-            vec!["zip", "parameter 1 `/springs/0/a/x` has 2", "parameter 2 `/springs/0/b/x` has 3"],
+            vec![
+                "zip",
+                "parameter 1 `/springs/0/a/x` has 2",
+                "parameter 2 `/springs/0/b/x` has 3",
+            ],
         ),
         (
             "labels_count",
             json!({"model": model, "labels": ["a"], "parameters": [{"pointer": "/springs/0/a/x", "values": [0.1, 0.2]}]}),
             vec!["`labels` has 1 entries for 2 steps"],
         ),
-        ("no_parameters", json!({"model": model, "parameters": []}), vec!["`parameters` is empty"]),
+        (
+            "no_parameters",
+            json!({"model": model, "parameters": []}),
+            vec!["`parameters` is empty"],
+        ),
         (
             "modes_and_omega",
             json!({"model": model, "modes": 3, "omega_max": 10.0, "parameters": [{"pointer": "/name", "values": ["a"]}]}),
             vec!["not both"],
         ),
-        ("modes_zero", json!({"model": model, "modes": 0, "parameters": []}), vec!["`modes` must be at least 1"]),
-        ("omega_negative", json!({"model": model, "omega_max": -1.0, "parameters": []}), vec!["`omega_max`"]),
-        ("unknown_field", json!({"model": model, "parameters": [], "stpes": 3}), vec!["unknown field `stpes`"]),
-        ("range_zero_steps", x(json!({"from": 0.1, "to": 0.4, "steps": 0})), vec!["parameter 1", "`steps`"]),
-        ("range_log_zero", x(json!({"from": 0.0, "to": 0.4, "steps": 3, "scale": "log"})), vec!["parameter 1", "log range"]),
-        ("range_scale", x(json!({"from": 0.1, "to": 0.4, "steps": 3, "scale": "cubic"})), vec!["parameter 1", "`scale`"]),
-        ("range_field", x(json!({"from": 0.1, "to": 0.4, "n": 3})), vec!["parameter 1", "unknown field `n`"]),
-        ("values_string", x(json!("0.1")), vec!["parameter 1", "`values` must be a list or a range"]),
-        ("combine", json!({"model": model, "combine": "cross", "parameters": []}), vec!["unknown variant `cross`"]),
-        ("points", json!({"model": model, "points": 1, "parameters": [{"pointer": "/name", "values": ["a"]}]}), vec!["`points`"]),
-        ("model_missing", json!({"model": "nowhere.json", "parameters": []}), vec!["nowhere.json"]),
-        ("model_number", json!({"model": 3, "parameters": []}), vec!["`model` must be a path"]),
-        ("model_invalid", json!({"model": {"beams": []}, "parameters": []}), vec!["`model`", "no beams"]),
+        (
+            "modes_zero",
+            json!({"model": model, "modes": 0, "parameters": []}),
+            vec!["`modes` must be at least 1"],
+        ),
+        (
+            "omega_negative",
+            json!({"model": model, "omega_max": -1.0, "parameters": []}),
+            vec!["`omega_max`"],
+        ),
+        (
+            "unknown_field",
+            json!({"model": model, "parameters": [], "stpes": 3}),
+            vec!["unknown field `stpes`"],
+        ),
+        (
+            "range_zero_steps",
+            x(json!({"from": 0.1, "to": 0.4, "steps": 0})),
+            vec!["parameter 1", "`steps`"],
+        ),
+        (
+            "range_log_zero",
+            x(json!({"from": 0.0, "to": 0.4, "steps": 3, "scale": "log"})),
+            vec!["parameter 1", "log range"],
+        ),
+        (
+            "range_scale",
+            x(json!({"from": 0.1, "to": 0.4, "steps": 3, "scale": "cubic"})),
+            vec!["parameter 1", "`scale`"],
+        ),
+        (
+            "range_field",
+            x(json!({"from": 0.1, "to": 0.4, "n": 3})),
+            vec!["parameter 1", "unknown field `n`"],
+        ),
+        (
+            "values_string",
+            x(json!("0.1")),
+            vec!["parameter 1", "`values` must be a list or a range"],
+        ),
+        (
+            "combine",
+            json!({"model": model, "combine": "cross", "parameters": []}),
+            vec!["unknown variant `cross`"],
+        ),
+        (
+            "points",
+            json!({"model": model, "points": 1, "parameters": [{"pointer": "/name", "values": ["a"]}]}),
+            vec!["`points`"],
+        ),
+        (
+            "model_missing",
+            json!({"model": "nowhere.json", "parameters": []}),
+            vec!["nowhere.json"],
+        ),
+        (
+            "model_number",
+            json!({"model": 3, "parameters": []}),
+            vec!["`model` must be a path"],
+        ),
+        (
+            "model_invalid",
+            json!({"model": {"beams": []}, "parameters": []}),
+            vec!["`model`", "no beams"],
+        ),
     ];
     for (name, sweep, needles) in cases {
         let file = dir.join(format!("{name}.json"));
         write(&file, &sweep);
         let out = dir.join(format!("out_{name}"));
         let err = fails(&["sweep", s(&file), "--out", s(&out)], 2, &needles);
-        assert!(!out.exists(), "{name}: wrote {} although it failed: {err}", out.display());
+        assert!(
+            !out.exists(),
+            "{name}: wrote {} although it failed: {err}",
+            out.display()
+        );
     }
     // Not JSON at all, and no file.
     let file = dir.join("garbage.json");
     std::fs::write(&file, "{\"model\": ").unwrap();
-    fails(&["sweep", s(&file), "--out", s(&dir.join("o1"))], 2, &["garbage.json", "EOF"]);
-    fails(&["sweep", s(&dir.join("none.json")), "--out", s(&dir.join("o2"))], 2, &["none.json"]);
+    fails(
+        &["sweep", s(&file), "--out", s(&dir.join("o1"))],
+        2,
+        &["garbage.json", "EOF"],
+    );
+    fails(
+        &["sweep", s(&dir.join("none.json")), "--out", s(&dir.join("o2"))],
+        2,
+        &["none.json"],
+    );
     // Bad arguments.
     let good = dir.join("good.json");
     write(&good, &x(json!([0.1, 0.2])));

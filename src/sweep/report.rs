@@ -105,7 +105,11 @@ pub fn json(r: &SweepResult) -> String {
 /// number and no step is labelled, else the step number.
 fn x_axis(r: &SweepResult) -> (Vec<f64>, String) {
     let labelled = r.steps.iter().any(|s| !s.label.is_empty());
-    let first: Option<Vec<f64>> = r.steps.iter().map(|s| s.values.first().and_then(Value::as_f64)).collect();
+    let first: Option<Vec<f64>> = r
+        .steps
+        .iter()
+        .map(|s| s.values.first().and_then(Value::as_f64))
+        .collect();
     match first {
         Some(x) if !labelled => (x, r.plan.parameters[0].clone()),
         _ => (r.steps.iter().map(|s| s.step as f64).collect(), "step".into()),
@@ -134,7 +138,11 @@ pub fn svg(r: &SweepResult) -> String {
             // is drawn in step order all the same.
             p.dedup();
             Series {
-                name: if named { format!("branch {}", i + 1) } else { String::new() },
+                name: if named {
+                    format!("branch {}", i + 1)
+                } else {
+                    String::new()
+                },
                 color: svg::PALETTE[i % svg::PALETTE.len()].to_string(),
                 points: p,
                 line: true,
@@ -202,8 +210,16 @@ pub fn svg(r: &SweepResult) -> String {
             "{} steps, {} branches (tracked by MAC), {} crossing(s), {} veering(s); x from {} to {}",
             r.steps.len(),
             n,
-            r.tracking.events.iter().filter(|e| e.kind == EventKind::Crossing).count(),
-            r.tracking.events.iter().filter(|e| e.kind == EventKind::Veering).count(),
+            r.tracking
+                .events
+                .iter()
+                .filter(|e| e.kind == EventKind::Crossing)
+                .count(),
+            r.tracking
+                .events
+                .iter()
+                .filter(|e| e.kind == EventKind::Veering)
+                .count(),
             fmt_sig(lo, 5),
             fmt_sig(hi, 5)
         ),

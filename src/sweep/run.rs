@@ -199,9 +199,7 @@ pub fn run(plan: &Plan, dir: &Path, options: &RunOptions) -> Result<RunReport, S
         }
     }
     files::write_atomic(&dir.join("plan.json"), &to_text(plan)).map_err(write_err)?;
-    let mine: Vec<usize> = (0..plan.steps.len())
-        .filter(|&k| in_shard(options.shard, k))
-        .collect();
+    let mine: Vec<usize> = (0..plan.steps.len()).filter(|&k| in_shard(options.shard, k)).collect();
     let todo: Vec<usize> = mine
         .iter()
         .copied()
@@ -223,9 +221,8 @@ pub fn run(plan: &Plan, dir: &Path, options: &RunOptions) -> Result<RunReport, S
     let failures: Mutex<Vec<(usize, SweepError)>> = Mutex::new(Vec::new());
     let work = || {
         todo.par_iter().for_each(|&k| {
-            let r = solve_step(plan, k).and_then(|rec| {
-                files::write_atomic(&step_path(dir, k), &to_text(&rec)).map_err(write_err)
-            });
+            let r = solve_step(plan, k)
+                .and_then(|rec| files::write_atomic(&step_path(dir, k), &to_text(&rec)).map_err(write_err));
             if let Err(e) = r {
                 failures.lock().unwrap_or_else(|p| p.into_inner()).push((k, e));
             }

@@ -173,7 +173,10 @@ impl Sweep {
         let model = match file.model {
             Value::String(p) => {
                 let path = dir.join(&p);
-                let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Io { path: path.clone(), source })?;
+                let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Io {
+                    path: path.clone(),
+                    source,
+                })?;
                 let v: Value = serde_json::from_str(&text).map_err(|e| SweepError::File {
                     path: path.clone(),
                     message: format!("the model is not JSON: {e}"),
@@ -189,7 +192,11 @@ impl Sweep {
                 Model::from_json(&v.to_string()).map_err(|e| bad(format!("`model`: {e}")))?;
                 v
             }
-            _ => return Err(bad("`model` must be a path (string) or the model itself (object)".into())),
+            _ => {
+                return Err(bad(
+                    "`model` must be a path (string) or the model itself (object)".into()
+                ))
+            }
         };
         let target = match (file.modes, file.omega_max) {
             (Some(_), Some(_)) => return Err(bad("give `modes` or `omega_max`, not both".into())),
@@ -290,9 +297,13 @@ impl Sweep {
                 (0..lens[0]).map(|k| vec![k; lens.len()]).collect()
             }
             Combine::Product => {
-                let total = lens.iter().try_fold(1usize, |a, &l| a.checked_mul(l).filter(|&t| t <= MAX_STEPS));
+                let total = lens
+                    .iter()
+                    .try_fold(1usize, |a, &l| a.checked_mul(l).filter(|&t| t <= MAX_STEPS));
                 if total.is_none() {
-                    return Err(bad(format!("the product of the value lists has more than {MAX_STEPS} steps")));
+                    return Err(bad(format!(
+                        "the product of the value lists has more than {MAX_STEPS} steps"
+                    )));
                 }
                 let total = total.unwrap_or(0);
                 (0..total)
@@ -476,11 +487,7 @@ mod tests {
         assert_eq!(v[0], 1.0);
         assert!((v[1] - 10.0).abs() < 1e-12);
         assert_eq!(v[2], 100.0);
-        for (from, to, steps, scale) in [
-            (0.0, 1.0, 3, "log"),
-            (1.0, 2.0, 0, "linear"),
-            (1.0, 2.0, 3, "cubic"),
-        ] {
+        for (from, to, steps, scale) in [(0.0, 1.0, 3, "log"), (1.0, 2.0, 0, "linear"), (1.0, 2.0, 3, "cubic")] {
             let r = RangeFile {
                 from,
                 to,

@@ -575,13 +575,18 @@ mod tests {
     #[test]
     fn two_weakly_coupled_modes_veer() {
         // Gap² = (a − b)² + 4c² in λ: smallest at b = a = 1 (step 10).
-        let steps: Vec<StepRecord> = (0..21).map(|k| two_by_two(k, 1.0, 0.8 + 0.02 * k as f64, 0.01)).collect();
+        let steps: Vec<StepRecord> = (0..21)
+            .map(|k| two_by_two(k, 1.0, 0.8 + 0.02 * k as f64, 0.01))
+            .collect();
         let t = track(&steps);
         assert_eq!(t.branches, 2);
         assert!(t.modes.iter().all(|r| r[0].branch == 1 && r[1].branch == 2));
         assert_eq!(t.events.len(), 1, "{:?}", t.events);
         let e = t.events[0];
-        assert_eq!((e.kind, e.branches, e.step, e.steps), (EventKind::Veering, [1, 2], 10, [0, 20]));
+        assert_eq!(
+            (e.kind, e.branches, e.step, e.steps),
+            (EventKind::Veering, [1, 2], 10, [0, 20])
+        );
         assert!((e.gap - (1.01f64.sqrt() - 0.99f64.sqrt())).abs() < 1e-12, "{}", e.gap);
         assert!(e.exchange.unwrap() > 0.9);
     }
