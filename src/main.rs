@@ -692,6 +692,10 @@ fn sweep(a: &SweepArgs) -> Result<String, Failure> {
         return Err(Failure::Input("--threads: must be at least 1".into()));
     }
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    if let Some(n) = a.threads {
+        // The checks of the plan run on the same number of threads as the steps.
+        let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+    }
     let plan = Sweep::read(path).and_then(|s| s.plan()).map_err(sweep_failure)?;
     let options = RunOptions {
         threads: a.threads,

@@ -41,7 +41,7 @@ pub mod track;
 
 pub use report::{csv, json, svg};
 pub use run::{finalize, merge, run, solve_step, step_path, RunOptions, RunReport};
-pub use spec::{Combine, Parameter, Plan, PlanStep, Sweep, TargetSpec, DEFAULT_POINTS, MAX_STEPS};
+pub use spec::{Combine, Parameter, Plan, PlanStep, Sweep, TargetSpec, DEFAULT_POINTS, MAX_SAMPLES, MAX_STEPS};
 pub use track::{Event, EventKind, Tracked, Tracking};
 
 use crate::files::WriteError;

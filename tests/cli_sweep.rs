@@ -512,6 +512,25 @@ fn bad_sweeps_exit_2_naming_the_parameter_and_the_step_and_write_nothing() {
             vec!["`parameters` is empty"],
         ),
         (
+            "duplicate_pointer",
+            json!({"model": model, "parameters": [
+                {"pointer": "/springs/0/a/x", "values": [0.1]},
+                {"pointer": "/springs/0/a/x", "values": [0.2]}]}),
+            vec!["parameter 2 `/springs/0/a/x`: the same pointer as parameter 1"],
+        ),
+        (
+            "too_many_samples",
+            json!({"model": model, "modes": 100000, "parameters": [{"pointer": "/springs/0/a/x", "values": [0.1]}]}),
+            vec!["shape samples per step"],
+        ),
+        (
+            "pointer_into_replaced",
+            json!({"model": model, "parameters": [
+                {"pointer": "/springs/0/a", "values": [7]},
+                {"pointer": "/springs/0/a/x", "values": [0.1]}]}),
+            vec!["parameter 2 `/springs/0/a/x`", "step 0", "no such location"],
+        ),
+        (
             "modes_and_omega",
             json!({"model": model, "modes": 3, "omega_max": 10.0, "parameters": [{"pointer": "/name", "values": ["a"]}]}),
             vec!["not both"],
@@ -625,4 +644,38 @@ fn bad_sweeps_exit_2_naming_the_parameter_and_the_step_and_write_nothing() {
     assert_eq!(r.code, 2, "{}", r.stderr);
     let r = mstmm(&["sweep", "merge", "--out", s(&dir.join("o4"))]);
     assert_eq!(r.code, 2, "{}", r.stderr);
+}
+
+#[test]
+fn a_failed_solve_exits_1_naming_the_step_and_keeps_the_steps_done() {
+    // The booster with one segment 8,000 km long: far outside a physical range, refused by the
+    // solver (tests/cli_exit_codes.rs); step 0 is the model as it is.
+    let dir = scratch("sweep_solve_fails");
+    let sweep = dir.join("sweep.json");
+    let booster = root().join("examples/models/triple_beam_booster.json");
+    write(
+        &sweep,
+        &json!({"model": s(&booster), "modes": 3, "labels": ["as built", "absurd"],
+            "parameters": [{"pointer": "/beams/2/segments/0/length", "values": [8, 8.0e6]}]}),
+    );
+    let out = dir.join("out");
+    fails(
+        &["sweep", s(&sweep), "--out", s(&out)],
+        1,
+        &["step 1 (absurd)", "part 1"],
+    );
+    assert!(out.join("steps/00000.json").exists());
+    assert!(!out.join("steps/00001.json").exists() && !out.join("sweep.csv").exists());
+    // A corrupt plan.json is refused by --resume and by merge (exit 2).
+    std::fs::write(out.join("plan.json"), "{\"name\": 1}").unwrap();
+    fails(
+        &["sweep", s(&sweep), "--out", s(&out), "--resume"],
+        2,
+        &["plan.json", "not a sweep plan"],
+    );
+    fails(
+        &["sweep", "merge", "--out", s(&dir.join("m")), s(&out)],
+        2,
+        &["plan.json", "not a sweep plan"],
+    );
 }

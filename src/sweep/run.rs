@@ -82,6 +82,18 @@ pub fn solve_step(plan: &Plan, k: usize) -> Result<StepRecord, SweepError> {
     };
     let spectrum = solver.solve(plan.target.target()).map_err(solve_err)?;
     let g = plan.points;
+    let samples = spectrum.modes.len() * solver.analysis.model.beams.len() * g;
+    if samples > super::spec::MAX_SAMPLES {
+        return Err(SweepError::File {
+            path: PathBuf::from("sweep"),
+            message: format!(
+                "step {k}: {} modes up to `omega_max` × {} beams × `points` {g} = {samples} shape samples, more than {}; lower `omega_max` or `points`",
+                spectrum.modes.len(),
+                solver.analysis.model.beams.len(),
+                super::spec::MAX_SAMPLES
+            ),
+        });
+    }
     let mut modes = Vec::with_capacity(spectrum.modes.len());
     for m in &spectrum.modes {
         let shape = if m.stability == Stability::Stable {
@@ -147,10 +159,17 @@ fn read_step(dir: &Path, plan: &Plan, k: usize) -> Option<StepRecord> {
 fn read_plan(dir: &Path) -> Result<Option<Plan>, SweepError> {
     let path = dir.join("plan.json");
     match std::fs::read_to_string(&path) {
-        Ok(text) => serde_json::from_str(&text).map(Some).map_err(|e| SweepError::Folder {
-            path,
-            message: format!("not a sweep plan: {e}"),
-        }),
+        Ok(text) => {
+            let plan: Plan = serde_json::from_str(&text).map_err(|e| SweepError::Folder {
+                path: path.clone(),
+                message: format!("not a sweep plan: {e}"),
+            })?;
+            plan.check_form().map_err(|e| SweepError::Folder {
+                path,
+                message: format!("not a sweep plan: {e}"),
+            })?;
+            Ok(Some(plan))
+        }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
         Err(source) => Err(SweepError::Io { path, source }),
     }
@@ -190,10 +209,11 @@ pub fn run(plan: &Plan, dir: &Path, options: &RunOptions) -> Result<RunReport, S
             source,
         })
     })?;
-    if !options.resume {
-        // A fresh run: step files of an earlier run are not this one's.
-        if let Ok(entries) = std::fs::read_dir(&steps_dir) {
-            for e in entries.flatten() {
+    // A fresh run: step files of an earlier run are not this one's. Either way, the temporary
+    // files of steps that a killed run was writing go.
+    if let Ok(entries) = std::fs::read_dir(&steps_dir) {
+        for e in entries.flatten() {
+            if !options.resume || e.file_name().to_string_lossy().starts_with(files::STAGING_PREFIX) {
                 let _ = std::fs::remove_file(e.path());
             }
         }

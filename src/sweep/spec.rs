@@ -10,6 +10,9 @@ use std::path::{Path, PathBuf};
 /// Largest number of steps of one sweep (the product of long lists grows fast).
 pub const MAX_STEPS: usize = 1_000_000;
 
+/// Largest number of shape samples (modes × beams × points) of one step.
+pub const MAX_SAMPLES: usize = 2_000_000;
+
 /// Default shape samples per beam of the tracking grid.
 pub const DEFAULT_POINTS: usize = 101;
 
@@ -267,6 +270,14 @@ impl Sweep {
             return Err(bad(format!("`points` must be from 2 to 10001, got {}", self.points)));
         }
         for (i, p) in self.parameters.iter().enumerate() {
+            if let Some(j) = self.parameters[..i].iter().position(|q| q.pointer == p.pointer) {
+                return Err(bad(format!(
+                    "parameter {} `{}`: the same pointer as parameter {}",
+                    i + 1,
+                    p.pointer,
+                    j + 1
+                )));
+            }
             if p.values.is_empty() {
                 return Err(bad(format!("parameter {} `{}`: `values` is empty", i + 1, p.pointer)));
             }
@@ -277,6 +288,16 @@ impl Sweep {
                     pointer: p.pointer.clone(),
                     step: 0,
                 });
+            }
+        }
+        if let TargetSpec::Modes(n) = self.target {
+            let beams = self.model.get("beams").and_then(Value::as_array).map_or(1, Vec::len);
+            let samples = n.saturating_mul(beams).saturating_mul(self.points);
+            if samples > MAX_SAMPLES {
+                return Err(bad(format!(
+                    "`modes` {n} × {beams} beams × `points` {}: {samples} shape samples per step, more than {MAX_SAMPLES}; ask for fewer modes or points",
+                    self.points
+                )));
             }
         }
         let lens: Vec<usize> = self.parameters.iter().map(|p| p.values.len()).collect();
@@ -415,6 +436,30 @@ impl Plan {
                 pointer: self.parameters[i].clone(),
                 step: k,
             })
+    }
+
+    /// Checks that a plan read back from a file is one that [`Sweep::plan`] could have made:
+    /// at least one parameter, steps numbered `0, 1, …` with one value per parameter, `points`
+    /// in range.
+    ///
+    /// # Errors
+    /// A message saying what is wrong.
+    pub fn check_form(&self) -> Result<(), String> {
+        if self.parameters.is_empty() {
+            return Err("no parameters".into());
+        }
+        if !(2..=10_001).contains(&self.points) {
+            return Err(format!("`points` {} out of range", self.points));
+        }
+        if self.steps.is_empty() || self.steps.len() > MAX_STEPS {
+            return Err(format!("{} steps", self.steps.len()));
+        }
+        for (k, s) in self.steps.iter().enumerate() {
+            if s.step != k || s.values.len() != self.parameters.len() {
+                return Err(format!("step {k} is malformed"));
+            }
+        }
+        Ok(())
     }
 
     /// Checks every step's model: valid, and analysed without error.
