@@ -124,8 +124,12 @@ def run_dask(
         )
         client = Client(cluster)
     try:
-        # The workers import this file (its functions are then pickled by reference).
-        client.upload_file(os.path.abspath(__file__))
+        # This file's functions travel by value, so that the workers need not import it (as
+        # they need not when it runs as a script).
+        if __name__ != "__main__":
+            import cloudpickle
+
+            cloudpickle.register_pickle_by_value(sys.modules[__name__])
         base_f = client.scatter(base, broadcast=True)
         chunks = [samples[i : i + batch] for i in range(0, len(samples), batch)]
         t0 = time.perf_counter()

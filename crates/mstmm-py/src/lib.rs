@@ -748,9 +748,7 @@ fn run_sweep<'py>(
 /// outputs (as `mstmm sweep merge`). Returns the `sweep.json` document.
 #[pyfunction]
 fn merge_sweep<'py>(py: Python<'py>, out: PathBuf, shards: Vec<PathBuf>) -> PyResult<Bound<'py, PyAny>> {
-    let report = py
-        .allow_threads(|| rsweep::merge(&out, &shards))
-        .map_err(sweep_error)?;
+    let report = py.allow_threads(|| rsweep::merge(&out, &shards)).map_err(sweep_error)?;
     match report.result {
         Some((r, _)) => loads(py, &rsweep::json(&r)),
         None => Ok(py.None().into_bound(py)),
