@@ -137,7 +137,8 @@ struct EquationsArgs {
 
 #[derive(Debug, Args)]
 struct TargetArgs {
-    /// The lowest N natural frequencies, rigid-body modes included (default 10).
+    /// The lowest N natural frequencies, rigid-body modes included (default 10; at most 500
+    /// per part).
     #[arg(long, value_name = "N", conflicts_with = "omega_max")]
     modes: Option<usize>,
     /// Every natural frequency up to W rad/s.
@@ -239,7 +240,10 @@ impl From<mstmm::Error> for Failure {
 fn solve_failure(path: &Path, e: SolveError) -> Failure {
     let msg = format!("{}: {e}", path.display());
     match e {
-        SolveError::Topology(_) | SolveError::Compile(_) | SolveError::InvalidOption { .. } => Failure::Input(msg),
+        SolveError::Topology(_)
+        | SolveError::Compile(_)
+        | SolveError::InvalidOption { .. }
+        | SolveError::TooManyRoots { .. } => Failure::Input(msg),
         _ => Failure::Run(msg),
     }
 }

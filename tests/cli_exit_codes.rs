@@ -204,8 +204,10 @@ fn solve_failure_exits_1_with_nothing_written() {
             "--out",
             fig.to_str().unwrap(),
         ],
-        1,
-        &["part 1"],
+        2,
+        // An 8,000 km beam has half a million natural frequencies below 30 rad/s (Weyl's
+        // law): more than the solver searches, a refusal of the range asked (exit 2).
+        &["part 1", "Weyl's estimate", "limit of 500"],
     );
     assert!(!fig.exists(), "nothing written on failure");
     // The topology and the equations of that model are fine.
@@ -452,5 +454,24 @@ fn an_interrupted_modes_run_leaves_no_partial_file() {
     println!(
         "interrupted runs: {} left nothing, {} the whole set",
         outcomes.0, outcomes.1
+    );
+}
+
+/// Searches past the solver's limit of 500 natural frequencies per part (issue 18, class 3:
+/// `--modes 1000` once claimed that only 967 existed below 3.27e10 rad/s) exit 2 at once with
+/// the limit as the reason.
+#[test]
+fn searches_past_the_root_limit_exit_2_with_the_reason() {
+    let booster = model("triple_beam_booster");
+    fails(
+        &["solve", &booster, "--modes", "1000"],
+        2,
+        &["invalid option `modes`", "1000 asked", "limit of 500"],
+    );
+    let two = model("two_beam_three_springs");
+    fails(
+        &["solve", &two, "--omega-max", "1e9", "--json"],
+        2,
+        &["Weyl's estimate", "limit of 500", "omega_max"],
     );
 }

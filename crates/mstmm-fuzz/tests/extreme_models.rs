@@ -657,27 +657,25 @@ fn two_beam_model_up_to_a_million_rad_per_s() {
 /// change of the double-double reference determinant across its error bar; a pair closer than
 /// its error bars has no sign change across both, so its bracket must show the same sign on
 /// both sides (two roots, not one, inside).
-#[test]
-fn booster_lowest_two_hundred() {
+/// The booster solved for `target`, complete by its count, and each of its flexible roots a
+/// sign change of the double-double reference (close pairs: no sign change across the pair).
+fn booster_checked(label: &str, target: Target) -> mstmm_solver::Spectrum {
     let m = model(include_str!("../../../examples/models/triple_beam_booster.json"));
     let mut solver = Solver::new(m.clone(), &AnalysisOptions::default()).unwrap();
     let t = std::time::Instant::now();
-    let sp = solver
-        .solve(Target::Lowest(200))
-        .unwrap_or_else(|e| panic!("refused: {e}"));
+    let sp = solver.solve(target).unwrap_or_else(|e| panic!("{label}: refused: {e}"));
+    let top = sp.modes.last().map_or(0.0, |m| m.omega);
     println!(
-        "booster, lowest 200: {:.1} s, ω₂₀₀ = {}",
+        "booster, {label}: {:.1} s, {} modes up to {top}",
         t.elapsed().as_secs_f64(),
-        sp.modes[199].omega
+        sp.modes.len()
     );
-    assert_eq!(sp.modes.len(), 200);
     for c in &sp.checks {
         assert_eq!(c.counted as usize, c.found, "{c:?}");
     }
     assert!(sp.modes.windows(2).all(|w| w[0].omega <= w[1].omega));
     assert_eq!(sp.modes.iter().filter(|m| m.rigid_body).count(), 2);
     assert!(sp.modes.iter().all(|m| matches!(m.stability, Stability::Stable)));
-    let top = sp.modes[199].omega;
     let mut r = mstmm_fuzz::reference::Reference::new(&m, 1.05 * top);
     let flexible: Vec<_> = sp.modes.iter().filter(|m| !m.rigid_body).collect();
     let tol = |k: usize| 3.0 * flexible[k].error + 1e-9 * flexible[k].omega;
@@ -697,7 +695,7 @@ fn booster_lowest_two_hundred() {
             assert_eq!(
                 sa,
                 sb,
-                "modes {} and {} at {w}: an odd number of reference roots",
+                "{label}: modes {} and {} at {w}: an odd number of reference roots",
                 flexible[k].index,
                 flexible[k + 1].index
             );
@@ -706,7 +704,7 @@ fn booster_lowest_two_hundred() {
         } else {
             assert!(
                 sa != sb || sa == 0.0,
-                "mode {} at {w} ± {:e}: no sign change of the reference",
+                "{label}: mode {} at {w} ± {:e}: no sign change of the reference",
                 flexible[k].index,
                 tol(k)
             );
@@ -714,5 +712,53 @@ fn booster_lowest_two_hundred() {
             k += 1;
         }
     }
-    println!("booster, lowest 200: {isolated} isolated roots, {pairs} close pairs checked against the reference");
+    println!("booster, {label}: {isolated} isolated roots, {pairs} close pairs checked against the reference");
+    sp
+}
+
+/// Issue 18, class 3: the booster's lowest 200 (once 175 s and a false count).
+#[test]
+fn booster_lowest_two_hundred() {
+    let sp = booster_checked("lowest 200", Target::Lowest(200));
+    assert_eq!(sp.modes.len(), 200);
+}
+
+/// Issue 18, class 3: every root of the booster below 90,000 rad/s (once "counts 19 root(s) in
+/// ω ∈ [0, 306.7] but the search found 2": one count box, as tall as the provable region at
+/// 90,000 rad/s, over the roots near 0; and a close pair taken for a root of multiplicity 5).
+/// Weyl's estimate for its three beams, `Σ l·(m/EI)^¼·√ω/π`, bounds the count as the two-beam
+/// test does: within a few roots per beam and spring.
+#[test]
+fn booster_up_to_ninety_thousand_rad_per_s() {
+    let w = 9e4;
+    let sp = booster_checked("up to 9e4 rad/s", Target::UpTo(w));
+    let m = model(include_str!("../../../examples/models/triple_beam_booster.json"));
+    let length: f64 = m
+        .beams
+        .iter()
+        .flat_map(|b| b.segments.iter())
+        .map(|s| s.length() * (s.mass_per_length() / s.ei()).powf(0.25))
+        .sum();
+    let weyl = length * w.sqrt() / std::f64::consts::PI;
+    let n = sp.modes.len() as f64;
+    println!("booster up to {w}: {n} roots, Weyl's estimate {weyl:.1}");
+    assert!(
+        (n - weyl).abs() <= 3.0 * (m.beams.len() + m.springs.len()) as f64,
+        "{n} roots, Weyl {weyl}"
+    );
+}
+
+/// Searches past the solver's limit of roots per part are refused at once, with the reason.
+#[test]
+fn searches_past_the_solvers_limit_are_refused() {
+    let m = model(include_str!("../../../examples/models/triple_beam_booster.json"));
+    let mut solver = Solver::new(m, &AnalysisOptions::default()).unwrap();
+    let e = solver.solve(Target::Lowest(1000)).unwrap_err();
+    assert!(matches!(e, SolveError::InvalidOption { option: "modes", .. }), "{e}");
+    assert!(e.to_string().contains("limit of 500"), "{e}");
+    let m = model(include_str!("../../../examples/models/two_beam_three_springs.json"));
+    let mut solver = Solver::new(m, &AnalysisOptions::default()).unwrap();
+    let e = solver.solve(Target::UpTo(1e9)).unwrap_err();
+    assert!(matches!(e, SolveError::TooManyRoots { part: 1, .. }), "{e}");
+    assert!(e.to_string().contains("Weyl"), "{e}");
 }

@@ -107,4 +107,18 @@ pub enum SolveError {
         /// The search limit.
         omega_limit: f64,
     },
+    /// The search range holds more roots than one solve handles.
+    #[error(
+        "part {part}: about {expected:.0} natural frequencies lie below ω = {omega:.6e} rad/s (Weyl's estimate), \
+         more than the solver's limit of {limit:.0} per part: ask for a lower omega_max",
+        limit = crate::part::MAX_EXPECTED_ROOTS
+    )]
+    TooManyRoots {
+        /// 1-based part.
+        part: usize,
+        /// Weyl's estimate of the roots below `omega`.
+        expected: f64,
+        /// The top of the search range (rad/s).
+        omega: f64,
+    },
 }

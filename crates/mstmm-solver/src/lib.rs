@@ -45,7 +45,7 @@ pub use brent::{brent_min, brent_root};
 pub use det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
 pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
-pub use part::{CompletenessCheck, PartSolver, Root, NULLITY_TOLERANCE};
+pub use part::{CompletenessCheck, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE};
 // `Stability` is defined below.
 
 use mstmm_compiler::compile;

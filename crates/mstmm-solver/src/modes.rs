@@ -202,7 +202,8 @@ fn residual_of(solver: &mut PartSolver, omega: f64, x: &DVector<f64>) -> f64 {
 /// `None` (the caller falls back to [`mode_shapes`]) if a member's Rayleigh quotient is
 /// farther than [`RITZ_CONSISTENCY`] from its root (the forms are not accurate enough), `M` is
 /// not positive definite, the fixed point does not contract (`Σ_m|E_lm| ≥ ½|μ_k − μ_l|`: roots
-/// about to meet), or a Ritz value is farther from its root than from any other member.
+/// about to meet), a Ritz value is farther from its root than from any other member, or a Ritz
+/// vector's residual exceeds [`RITZ_CONSISTENCY`].
 fn cluster_shapes(
     model: &ValidModel,
     solver: &mut PartSolver,
@@ -324,6 +325,12 @@ fn cluster_shapes(
             v += vj * c[(j, k)];
         }
         let residual = residual_of(solver, w, &v);
+        if residual.is_nan() || residual > RITZ_CONSISTENCY {
+            // The forms' error rotated this Ritz vector off its root by more than the budget
+            // (a cluster wide enough for the null vectors' own mass cross-products, about
+            // their residual over the gap, to be small).
+            return None;
+        }
         out[block[k]].push(shape_from(model, solver, w, w, &v, points, residual).0);
     }
     Some(out)

@@ -78,15 +78,46 @@ fn too_few_roots_below_the_limit() {
     }
 }
 
+/// A search far beyond the useful range is refused before it starts, with Weyl's estimate as
+/// the reason. (It once ran into `NotFinite`: the stacked matrix splits the beam into at most
+/// `MAX_SUB_PIECES` sub-pieces; at ω = 4e10 rad/s, the first point of a scan up to 1e13, each
+/// spans βl ≈ √ω/160 > 710 and cosh overflows. Overflow needs βL above 710 times the
+/// sub-pieces, hence more than 500 roots below: the limit comes first. `NotFinite` remains for
+/// absurd magnitudes, `absurd_magnitudes_are_refused_promptly`.) A pinned–pinned beam of
+/// `EI = m = L = 1` has `ω_n = (nπ)²`: about `√ω/π` roots below `ω`, 1.0e6 below 1e13.
 #[test]
-fn non_finite_determinant_far_beyond_the_useful_range() {
-    // The stacked matrix splits the beam into at most MAX_SUB_PIECES sub-pieces; at
-    // ω = 4e10 rad/s (the first point of a scan up to 1e13) each spans βl ≈ √ω/160 > 710 and
-    // cosh overflows.
+fn a_search_far_beyond_the_useful_range_is_refused_with_weyls_estimate() {
     let mut s = beam("pinned", "pinned", 0.0);
     let e = s.solve(Target::UpTo(1e13)).unwrap_err();
-    assert!(matches!(e, SolveError::NotFinite { part: 1, .. }), "{e:?}");
-    assert!(e.to_string().contains("not finite"));
+    match e {
+        SolveError::TooManyRoots {
+            part: 1,
+            expected,
+            omega,
+        } => {
+            let exact = 1e13_f64.sqrt() / std::f64::consts::PI;
+            assert!((expected - exact).abs() <= 1e-9 * exact, "{expected} against {exact}");
+            assert_eq!(omega, 1e13);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(e.to_string().contains("Weyl"));
+    // Just inside the limit: ω_500 = (500π)² ≈ 2.47e6 rad/s; up to 2.4e6 every root is found.
+    let w = 2.4e6;
+    let sp = s.solve(Target::UpTo(w)).unwrap();
+    let exact = (1..)
+        .take_while(|&n| (n as f64 * std::f64::consts::PI).powi(2) <= w)
+        .count();
+    assert_eq!(sp.modes.len(), exact);
+    for (k, m) in sp.modes.iter().enumerate() {
+        let reference = ((k + 1) as f64 * std::f64::consts::PI).powi(2);
+        assert!(
+            (m.omega - reference).abs() <= 1e-9 * reference,
+            "mode {}: {} against {reference}",
+            k + 1,
+            m.omega
+        );
+    }
 }
 
 #[test]

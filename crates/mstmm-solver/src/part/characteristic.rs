@@ -186,8 +186,56 @@ impl PartSolver {
 }
 
 /// The null-space dimension of descending singular values: those below [`NULLITY_TOLERANCE`]
-/// × the largest.
+/// × the largest, cut at the widest gap among them. (Far above the part's frequency scale the
+/// equilibrated stacked matrix has singular values far below the largest that are not null:
+/// `[…, 3e-8, 1e-10, 2.5e-11, 2.5e-11, 0, 0]` relative at a double root, whose null space is
+/// the two zeros; the count checks what this says.) Values below [`ROUNDING_NULL`] × the
+/// largest are null in any case.
+/// Relative singular value below which a value is null whatever the gaps: about 500 ulps.
+const ROUNDING_NULL: f64 = 1e-13;
+
 pub(super) fn nullity_of(s: &[f64]) -> usize {
     let max = s.first().copied().unwrap_or(0.0);
-    s.iter().filter(|&&v| v <= NULLITY_TOLERANCE * max).count()
+    let below = s.iter().filter(|&&v| v <= NULLITY_TOLERANCE * max).count();
+    // Values at rounding level are null whatever the gaps among them (the rigid-body pair of
+    // a free structure at ω = 0 can sit at 1e-14 and 1e-30).
+    let null = s.iter().filter(|&&v| v <= ROUNDING_NULL * max).count();
+    if below <= null {
+        return below;
+    }
+    let tiny = max * 1e-300;
+    let first = s.len() - below;
+    let last = s.len() - null;
+    // The ratio across the cut before index `k` (`k = first` is the tolerance's own cut).
+    let ratio = |k: usize| {
+        let upper = if k == 0 { max } else { s[k - 1] };
+        upper.max(tiny) / s[k].max(tiny)
+    };
+    let cut = (first..=last.min(s.len() - 1))
+        .max_by(|&a, &b| ratio(a).total_cmp(&ratio(b)).then(b.cmp(&a)))
+        .unwrap_or(first);
+    s.len() - cut
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nullity_of;
+
+    #[test]
+    fn nullity_is_cut_at_the_widest_gap_below_the_tolerance() {
+        // Nothing below the tolerance, one value, two values far apart.
+        assert_eq!(nullity_of(&[1.0, 0.5, 1e-3]), 0);
+        assert_eq!(nullity_of(&[1.0, 0.5, 1e-14]), 1);
+        assert_eq!(nullity_of(&[1.0, 1e-10, 1e-11]), 2);
+        // A double root far above the frequency scale (the booster at 8.55e4 rad/s): small
+        // singular values that are not null, then the null space.
+        let s = [1.0, 0.3, 3.2e-8, 1e-10, 2.5e-11, 2.5e-11, 0.0, 0.0];
+        assert_eq!(nullity_of(&s), 2);
+        // Values of one size below the tolerance: all null.
+        assert_eq!(nullity_of(&[1.0, 0.2, 3e-15, 2e-15, 1e-15]), 3);
+        // The rigid-body pair of a free structure at ω = 0: rounding-level values, both null.
+        assert_eq!(nullity_of(&[1.0, 0.1, 1e-14, 1e-30]), 2);
+        assert_eq!(nullity_of(&[]), 0);
+        assert_eq!(nullity_of(&[0.0, 0.0]), 2);
+    }
 }

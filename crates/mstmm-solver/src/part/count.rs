@@ -74,69 +74,119 @@ impl PartSolver {
     /// `m·π/2` within a few `near` of the axis, which uniform first steps of `h/64` could alias
     /// by whole turns; on `[y, 4y]` it turns by at most `m·0.64` rad.
     pub fn count_boxes_near(&mut self, xs: &[f64], h: f64, near: &[f64]) -> Result<Vec<f64>, SolveError> {
-        Ok(self.count_strip_and_cap(xs, h, h, near)?.0)
+        let strips = vec![h; xs.len().saturating_sub(1)];
+        Ok(self.count_staircase(xs, &strips, &[], near)?.0)
     }
 
-    /// The counts of the strip boxes `[x_i, x_{i+1}] × [−h, h]` (as
-    /// [`count_boxes_near`](Self::count_boxes_near)) and, where `cap > h`, the zeros in the
-    /// two caps `[x_0, x_n] × ±[h, cap]` together: `(1/π)·Δarg` along the upper cap's boundary,
-    /// whose bottom is the strip boxes' tops traversed back and whose sides are the outer
-    /// vertical lines continued up to `cap` (the lower cap holds the conjugates). The union is
-    /// the box of height `cap`, at the cost of its two outer sides and its top: the vertical
-    /// sides between the strip boxes stay short where the phase turns fast, near the roots.
-    pub(super) fn count_strip_and_cap(
+    /// The counts of the strip boxes `[x_i, x_{i+1}] × [−s_i, s_i]` (each of its own height
+    /// `strips[i]`, the phase tracked as in [`count_boxes_near`](Self::count_boxes_near)) and
+    /// the zeros in the caps above them, together: each cap `(a, b, c)` is the region over the
+    /// strip boxes `a..=b` from their tops up to `c` (at least their tallest `s_i`), and its
+    /// mirror image below. `(1/π)·Δarg` along an upper cap's boundary — up its right side, back
+    /// along its top, down its left side, and along the strip boxes' tops and the steps between
+    /// them — counts the zeros of both (the lower cap holds the conjugates). Caps of heights
+    /// growing to the right make a staircase that follows a provable region whose height grows
+    /// with `Re λ` (`bounds`): where the roots lie close together near `λ = 0` no side is taller
+    /// than the region there needs.
+    pub(super) fn count_staircase(
         &mut self,
         xs: &[f64],
-        h: f64,
-        cap: f64,
+        strips: &[f64],
+        caps: &[(usize, usize, f64)],
         near: &[f64],
     ) -> Result<(Vec<f64>, f64), SolveError> {
+        let n = xs.len().saturating_sub(1);
+        if n == 0 {
+            return Ok((Vec::new(), 0.0));
+        }
+        let tallest = caps
+            .iter()
+            .map(|c| c.2)
+            .chain(strips.iter().copied())
+            .fold(0.0_f64, f64::max);
         let reach = xs.iter().map(|x| x.abs()).fold(0.0_f64, f64::max);
-        self.design_for(Complex::new(reach, cap.max(h)).norm().sqrt());
+        self.design_for(Complex::new(reach, tallest).norm().sqrt());
         let c = |re: f64, im: f64| Complex::new(re, im);
-        let width = xs.last().copied().unwrap_or(0.0) - xs.first().copied().unwrap_or(0.0);
-        let step = (0.5 * h).min(width / (16.0 * xs.len() as f64));
-        // The vertical sides need no more than 64 first samples (the tracking refines where the
-        // phase moves): a box much narrower than it is tall would otherwise sample them at the
-        // top's density (10⁵ points each).
-        let step_up = step.max(h / 64.0);
-        let mut up = Vec::with_capacity(xs.len());
-        for (i, &x) in xs.iter().enumerate() {
-            let d = near.get(i).copied().unwrap_or(f64::INFINITY);
-            if 2.0 * d >= h {
-                up.push(self.track(c(x, 0.0), c(x, h), step_up)?);
-                continue;
-            }
+        let width = xs[n] - xs[0];
+        // The heights each vertical side is needed to: its two strip boxes' and the caps it
+        // bounds or steps under.
+        let mut marks: Vec<Vec<f64>> = vec![Vec::new(); n + 1];
+        for i in 0..n {
+            marks[i].push(strips[i]);
+            marks[i + 1].push(strips[i]);
+        }
+        for &(a, b, h) in caps {
+            marks[a].push(h);
+            marks[b + 1].push(h);
+        }
+        // The phase change up each side from the real axis to each of its marks.
+        let mut up: Vec<Vec<(f64, f64)>> = Vec::with_capacity(n + 1);
+        for (j, &x) in xs.iter().enumerate() {
+            let mut ys = std::mem::take(&mut marks[j]);
+            ys.sort_by(f64::total_cmp);
+            ys.dedup();
+            let first = ys[0];
+            let local = if j < n { strips[j] } else { strips[n - 1] };
+            let neighbour = if j > 0 { strips[j - 1] } else { local };
+            let step = (0.5 * local.min(neighbour)).min(width / (16.0 * xs.len() as f64));
+            let d = near.get(j).copied().unwrap_or(f64::INFINITY);
             let mut total = 0.0;
-            let (mut y0, mut y1) = (0.0, 0.5 * d);
-            while y0 < h {
-                let y = y1.min(h);
-                total += self.track(c(x, y0), c(x, y), (y - y0) / 4.0)?;
-                y0 = y;
-                y1 = 4.0 * y;
+            if 2.0 * d >= first {
+                // The vertical sides need no more than 64 first samples (the tracking refines
+                // where the phase moves).
+                total += self.track(c(x, 0.0), c(x, first), step.max(first / 64.0))?;
+            } else {
+                let (mut y0, mut y1) = (0.0, 0.5 * d);
+                while y0 < first {
+                    let y = y1.min(first);
+                    total += self.track(c(x, y0), c(x, y), (y - y0) / 4.0)?;
+                    y0 = y;
+                    y1 = 4.0 * y;
+                }
             }
-            up.push(total);
+            let mut at = vec![(first, total)];
+            for w in ys.windows(2) {
+                total += self.track(c(x, w[0]), c(x, w[1]), ((w[1] - w[0]) / 64.0).max(step))?;
+                at.push((w[1], total));
+            }
+            up.push(at);
         }
-        let mut counts = Vec::with_capacity(xs.len().saturating_sub(1));
-        let mut tops = 0.0;
-        for i in 0..xs.len() - 1 {
-            // A sub-box far wider than the box is tall (a negative part reaching the provable
-            // floor) starts from 256 samples on its top, not from the density of the others.
+        let up_to = |j: usize, y: f64| -> f64 {
+            up[j]
+                .iter()
+                .find(|(h, _)| *h == y)
+                .map(|p| p.1)
+                .expect("every height a side is needed to is tracked")
+        };
+        let mut counts = Vec::with_capacity(n);
+        let mut tops = Vec::with_capacity(n);
+        for i in 0..n {
+            // A sub-box far wider than it is tall (a negative part reaching the provable floor)
+            // starts from 256 samples on its top, not from the density of the others.
             let w = xs[i + 1] - xs[i];
-            let top = self.track(c(xs[i + 1], h), c(xs[i], h), step.max(w / 256.0))?;
-            tops += top;
-            counts.push((up[i + 1] + top - up[i]) / PI);
+            let step = (0.5 * strips[i]).min(width / (16.0 * xs.len() as f64));
+            let top = self.track(c(xs[i + 1], strips[i]), c(xs[i], strips[i]), step.max(w / 256.0))?;
+            tops.push(top);
+            counts.push((up_to(i + 1, strips[i]) + top - up_to(i, strips[i])) / PI);
         }
-        let mut caps = 0.0;
-        if cap > h && xs.len() >= 2 {
-            let (x0, xn) = (xs[0], xs[xs.len() - 1]);
-            let first = ((cap - h) / 64.0).max((xn - x0) / 256.0);
-            let right = self.track(c(xn, h), c(xn, cap), first)?;
-            let top = self.track(c(xn, cap), c(x0, cap), ((xn - x0) / 64.0).max(first))?;
-            let left = self.track(c(x0, cap), c(x0, h), first)?;
-            caps = (right + top + left - tops) / PI;
+        let mut in_caps = 0.0;
+        for &(a, b, h) in caps {
+            let (x0, x1) = (xs[a], xs[b + 1]);
+            let first = ((h - strips[b]) / 64.0).max((x1 - x0) / 256.0);
+            let right = up_to(b + 1, h) - up_to(b + 1, strips[b]);
+            let top = self.track(c(x1, h), c(x0, h), ((x1 - x0) / 64.0).max(first))?;
+            let left = up_to(a, strips[a]) - up_to(a, h);
+            // Along the strip tops left to right, with the steps between them.
+            let mut bottom = 0.0;
+            for i in a..=b {
+                bottom -= tops[i];
+                if i < b {
+                    bottom += up_to(i + 1, strips[i + 1]) - up_to(i + 1, strips[i]);
+                }
+            }
+            in_caps += (right + top + left + bottom) / PI;
         }
-        Ok((counts, caps))
+        Ok((counts, in_caps))
     }
 }
 

@@ -97,6 +97,10 @@ pub struct PartSolver {
     stacked_sign: f64,
     /// Growth of the condensed transfer products, per path from a tip to the root.
     growth: Vec<PathGrowth>,
+    /// `Σ l·(m/EI)^¼` over every beam segment of the part: Weyl's leading term of the number of
+    /// roots below `ω` is this `·√ω/π` (a free beam's `n`-th root is near `(n + ½)π` in
+    /// `βL = L·(m·ω²/EI)^¼`), so scans are sized to the roots they can expect.
+    weyl_length: f64,
     /// A provable lower bound of `Re λ` over the part's spectrum (`0` without compression or
     /// follower loads; see `bounds`).
     lambda_floor: f64,
@@ -203,6 +207,21 @@ impl PartSolver {
                 g
             })
             .collect();
+        let weyl_length = compiled
+            .part
+            .components
+            .iter()
+            .filter_map(|c| match &c.kind {
+                ComponentKind::Piece { segments, .. } => Some(
+                    segments
+                        .iter()
+                        .map(|s| s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt())
+                        .sum::<f64>(),
+                ),
+                _ => None,
+            })
+            .filter(|w| w.is_finite())
+            .sum();
         // Frequency scale: the first free–free bending frequency 22.37·√(EI/(m̄L⁴)) of each
         // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
         // smallest over beams.
@@ -235,6 +254,7 @@ impl PartSolver {
             sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
             growth,
+            weyl_length,
             lambda_floor: 1.05 * bounds.floor(),
             bounds,
             roots: Vec::new(),
@@ -275,32 +295,21 @@ impl PartSolver {
         let lo = hi / (4.0 * base as f64);
         // First scan; for Lowest(n) extend until n + 1 roots (rigid included) are known, or up
         // to the limit, which then becomes the right edge of the counting box.
-        self.scan(lo, hi, base, &mut roots)?;
-        let mut edge_at_limit = false;
+        let grid = self.scan_points(lo, hi, base, true)?;
+        self.scan_on(&grid, &mut roots)?;
+        let mut target = target;
         if let Some(n) = wanted {
-            while rigid + total(&roots) < n + 1 {
-                if hi >= limit {
-                    if rigid + total(&roots) < n {
-                        return Err(SolveError::TooFewRoots {
-                            part: self.index,
-                            found: rigid + total(&roots),
-                            wanted: n,
-                            omega_limit: limit,
-                        });
-                    }
-                    edge_at_limit = true;
-                    break;
-                }
-                let next = (2.0 * hi).min(limit);
-                self.scan(hi, next, base, &mut roots)?;
-                hi = next;
+            if n as f64 > MAX_EXPECTED_ROOTS {
+                return Err(SolveError::InvalidOption {
+                    option: "modes",
+                    reason: format!(
+                        "{n} asked, more than the solver's limit of {MAX_EXPECTED_ROOTS:.0} natural frequencies per part"
+                    ),
+                });
             }
+            hi = self.extend_scan(hi, n, rigid, limit, base, &mut roots, true)?;
+            target = self.at_limit(target, hi, n, rigid, limit, &roots)?;
         }
-        let target = if edge_at_limit {
-            crate::Target::UpTo(limit)
-        } else {
-            target
-        };
         // The divergence roots of a self-adjoint part: a scan of the negative axis.
         let floor = self.lambda_floor;
         self.scan_negative(floor, &mut roots);
@@ -359,14 +368,59 @@ impl PartSolver {
             xs.sort_by(f64::total_cmp);
             xs.dedup();
             let boxes = xs.len() - 1;
-            let top = members.iter().map(|r| r.lambda.im.abs()).fold(0.0, f64::max);
-            // (The height scales with the span of the roots, not with the provable floor, which
-            // can lie far below them.) The sub-boxes are counted on a strip of the height the
-            // roots need and the rest of the provable region up to `height` as two caps over
-            // the whole width (`count_strip_and_cap`), unless a cap once held zeros.
-            let strip = (0.1 * (z_right - z_roots) / (boxes as f64 + 1.0)).max(1.25 * top);
-            let height = strip.max(self.height_bound(z_right));
-            let strip = if full_height { height } else { strip };
+            // Each sub-box is counted on a strip of the height its roots need (a tenth of the
+            // widest of it and its neighbours, above its complex roots; a tenth of the mean
+            // width of the sub-boxes, unless that is more than a tenth of `|λ|` at the sub-box's
+            // right end: a strip as tall as the spectrum's top needs over the roots near
+            // `λ = 0` passes where `Δ` has lost the precision to count them), and the rest of the
+            // provable region as caps over runs of sub-boxes whose strips are lower than it
+            // (`count_staircase`), each run as high as the region at its right end
+            // (`height_bound` grows with `Re λ`), the next run once that height doubles; where
+            // a cap once held zeros, every sub-box is
+            // counted at the region's full height at its right end.
+            let widths: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+            let mean_strip = 0.1 * (z_right - z_roots) / (boxes as f64 + 1.0);
+            let mut strips: Vec<f64> = (0..boxes)
+                .map(|i| {
+                    let local = widths[i]
+                        .max(if i > 0 { widths[i - 1] } else { 0.0 })
+                        .max(widths.get(i + 1).copied().unwrap_or(0.0));
+                    let top = members
+                        .iter()
+                        .filter(|r| in_box_of(&xs, i, r))
+                        .map(|r| r.lambda.im.abs())
+                        .fold(0.0, f64::max);
+                    (0.1 * local).max(1.25 * top).max(mean_strip.min(0.1 * xs[i + 1].abs()))
+                })
+                .collect();
+            let bound: Vec<f64> = xs[1..].iter().map(|&x| self.height_bound(x)).collect();
+            let mut caps: Vec<(usize, usize, f64)> = Vec::new();
+            if full_height {
+                for (s, &b) in strips.iter_mut().zip(&bound) {
+                    *s = s.max(b);
+                }
+            } else {
+                // Runs of sub-boxes whose strips are below the region's height, each ending
+                // where that height doubles.
+                let mut a = 0;
+                while a < boxes {
+                    if strips[a] >= bound[a] {
+                        a += 1;
+                        continue;
+                    }
+                    let mut b = a;
+                    while b + 1 < boxes && strips[b + 1] < bound[b + 1] && bound[b + 1] <= 2.0 * bound[a] {
+                        b += 1;
+                    }
+                    caps.push((a, b, bound[b]));
+                    a = b + 1;
+                }
+            }
+            let height = caps
+                .iter()
+                .map(|c| c.2)
+                .chain(strips.iter().copied())
+                .fold(0.0, f64::max);
             // The count's cost grows with the region against the features it must resolve.
             let range = z_right.abs().max(lowest.abs()).max(self.omega_scale * self.omega_scale);
             let bound_height = self.height_bound(z_right);
@@ -388,7 +442,7 @@ impl PartSolver {
                         .fold(f64::INFINITY, f64::min)
                 })
                 .collect();
-            let (counts, caps) = self.count_strip_and_cap(&xs, strip, height, &near)?;
+            let (counts, caps) = self.count_staircase(&xs, &strips, &caps, &near)?;
             let evaluations = self.complex_evaluations - before;
             if caps.round() != 0.0 || (caps - caps.round()).abs() >= 0.25 {
                 // Zeros off the strip (flutter roots the search has not seen): the sub-boxes
@@ -419,6 +473,25 @@ impl PartSolver {
                     worst_rounding: worst,
                     evaluations,
                 };
+                if let Some(n) = wanted {
+                    if rigid + total(&inc) < n {
+                        if matches!(target, crate::Target::UpTo(_)) {
+                            // Counted up to the limit: there are no more.
+                            return Err(SolveError::TooFewRoots {
+                                part: self.index,
+                                found: rigid + total(&inc),
+                                wanted: n,
+                                omega_limit: limit,
+                            });
+                        }
+                        // The scan stopped where Weyl's estimate expects the roots asked, but
+                        // clusters it could not split left it short: one step further.
+                        hi = self.extend_scan(hi, n, rigid, limit, base, &mut roots, false)?;
+                        target = self.at_limit(target, hi, n, rigid, limit, &roots)?;
+                        refinement = 1;
+                        continue;
+                    }
+                }
                 let mut out = Vec::new();
                 if rigid > 0 {
                     out.push(Root {
@@ -450,11 +523,12 @@ impl PartSolver {
                 let hi_w = xs[i + 1].max(0.0).sqrt();
                 let hint = if c > e as i64 {
                     format!(
-                        " (the contour search found no more in Re ω² ∈ [{:.6e}, {:.6e}], |Im ω²| ≤ {height:.3e}: \
+                        " (the contour search found no more in Re ω² ∈ [{:.6e}, {:.6e}], |Im ω²| ≤ {:.3e}: \
                          roots closer than the precision of Δ, or Δ without precision there — a model far outside \
                          a physical range?)",
                         xs[i],
-                        xs[i + 1]
+                        xs[i + 1],
+                        strips[i].max(bound[i])
                     )
                 } else {
                     " (the count is below the roots found: Δ without precision here?)".to_string()
@@ -482,7 +556,8 @@ impl PartSolver {
                     .map(|r| r.lambda)
                     .collect();
                 let outside: Vec<f64> = members.iter().filter(|r| !in_box(i, r)).map(|r| r.lambda.re).collect();
-                let Some(found) = self.contour_roots(xs[i], xs[i + 1], strip, c as usize, rigid_here, &known, &outside)
+                let Some(found) =
+                    self.contour_roots(xs[i], xs[i + 1], strips[i], c as usize, rigid_here, &known, &outside)
                 else {
                     // A negative part far wider than its right end: split it geometrically.
                     let right = xs[i + 1].abs().max(1e-300);
@@ -618,6 +693,120 @@ fn in_box_of(xs: &[f64], i: usize, r: &Root) -> bool {
 /// `n + 1` equally spaced points from `lo` to `hi`.
 fn uniform(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect()
+}
+
+/// The most roots of one part a solve searches (asked for, or expected by Weyl's estimate
+/// below the search limit). The booster's lowest 300 take about 25 s, its lowest 1000 (up to
+/// 180 kHz, far past where a beam model holds) minutes, and past a few hundred the count's
+/// sub-boxes grow so tall that `Δ` loses the precision it needs; a larger search is refused
+/// with this reason rather than run for minutes to an uncertain end.
+pub const MAX_EXPECTED_ROOTS: f64 = 500.0;
+
+impl PartSolver {
+    /// Weyl's estimate of the number of roots with `ω` in `[lo, hi]` (`weyl_length`).
+    fn weyl_roots(&self, lo: f64, hi: f64) -> f64 {
+        self.weyl_length * (hi.max(0.0).sqrt() - lo.max(0.0).sqrt()) / PI
+    }
+
+    /// The search for the lowest `n` roots when its scan has reached `hi`: unchanged below the
+    /// limit; at it, refused if the scan found fewer than `n` (rigid ones included), else every
+    /// root up to the limit (the right edge of the counting box).
+    fn at_limit(
+        &self,
+        target: crate::Target,
+        hi: f64,
+        n: usize,
+        rigid: usize,
+        limit: f64,
+        roots: &[Root],
+    ) -> Result<crate::Target, SolveError> {
+        let found = rigid + total(roots);
+        if found > n || hi < limit {
+            return Ok(target);
+        }
+        if found < n {
+            return Err(SolveError::TooFewRoots {
+                part: self.index,
+                found,
+                wanted: n,
+                omega_limit: limit,
+            });
+        }
+        Ok(crate::Target::UpTo(limit))
+    }
+
+    /// Extends the scan for the lowest `n` roots from `hi` (returned: the new top) until
+    /// `n + 1` roots (the `rigid` ones included) are known or `limit` is reached; if
+    /// `until_weyl`, also stops where Weyl's estimate expects 5 % more than `n + 1`
+    /// (and eight) — the scan misses the members of clusters, which the count then finds, so
+    /// going on until it sees them all would search a range far above the roots asked — and
+    /// otherwise after one step. Each step doubles `hi` where Weyl's estimate expects at most
+    /// `base / 4` roots in that step, and otherwise reaches where it expects the missing roots
+    /// and two more, at least 5 % further.
+    fn extend_scan(
+        &mut self,
+        mut hi: f64,
+        n: usize,
+        rigid: usize,
+        limit: f64,
+        base: usize,
+        roots: &mut Vec<Root>,
+        until_weyl: bool,
+    ) -> Result<f64, SolveError> {
+        while rigid + total(roots) < n + 1 && hi < limit {
+            if until_weyl && self.weyl_roots(0.0, hi) >= 1.05 * (n + 1) as f64 + 8.0 {
+                break;
+            }
+            let missing = (n + 1 - rigid - total(roots)) as f64;
+            let weyl = self.weyl_roots(0.0, hi) + missing + 2.0;
+            let predicted = (PI * weyl / self.weyl_length.max(f64::MIN_POSITIVE)).powi(2);
+            // (Doubling where that adds few roots: the scan's grid for the low modes.)
+            let next = if self.weyl_roots(hi, 2.0 * hi) <= (base / 4) as f64 {
+                2.0 * hi
+            } else {
+                predicted.clamp(1.05 * hi, 2.0 * hi)
+            }
+            .min(limit);
+            let grid = self.scan_points(hi, next, base, false)?;
+            self.scan_on(&grid, roots)?;
+            hi = next;
+            if !until_weyl {
+                break;
+            }
+        }
+        Ok(hi)
+    }
+
+    /// The grid of a scan of `[lo, hi]`: `base` uniform intervals, or, where Weyl's estimate
+    /// expects more than `base / 4` roots there, four per expected root, uniform in `√ω` as the
+    /// roots are (so that the sign changes of neighbouring roots are not lost to one interval
+    /// holding two), then from `ω = 0` if `first` (the first point `hi/n²`); an error where
+    /// the estimate passes [`MAX_EXPECTED_ROOTS`].
+    fn scan_points(&self, lo: f64, hi: f64, base: usize, first: bool) -> Result<Vec<f64>, SolveError> {
+        let expected = self.weyl_roots(0.0, hi);
+        if expected > MAX_EXPECTED_ROOTS {
+            return Err(SolveError::TooManyRoots {
+                part: self.index,
+                expected,
+                omega: hi,
+            });
+        }
+        let n = (4.0 * self.weyl_roots(lo, hi)).ceil() as usize;
+        if n <= base {
+            return Ok(uniform(lo, hi, base));
+        }
+        let (a, b) = (if first { 0.0 } else { lo.sqrt() }, hi.sqrt());
+        Ok((usize::from(first)..=n)
+            .map(|i| {
+                let r = a + (b - a) * i as f64 / n as f64;
+                if i == n {
+                    hi
+                } else {
+                    r * r
+                }
+            })
+            .collect())
+    }
 }
 
 /// `n + 1` geometrically spaced points from `lo` to `hi` (both positive).

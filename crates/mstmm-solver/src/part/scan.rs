@@ -8,11 +8,11 @@ use crate::error::SolveError;
 use mstmm_elements::Complex;
 
 impl PartSolver {
-    /// Roots with a sign change of `Δ` on a uniform grid of `n` intervals over `[lo, hi]`
-    /// (`lo > 0`), refined by Brent to a relative `1e-13`.
-    /// Then zooms into the dips of `|Δ|` on that grid ([`dips`](Self::dips)).
-    pub(super) fn scan(&mut self, lo: f64, hi: f64, n: usize, roots: &mut Vec<Root>) -> Result<(), SolveError> {
-        let samples = self.scan_grid(&uniform(lo, hi, n), roots)?;
+    /// Roots with a sign change of `Δ` between the points of `grid` (ascending, positive),
+    /// refined by Brent to a relative `1e-13`; then zooms into the dips of `|Δ|` on that grid
+    /// ([`dips`](Self::dips)).
+    pub(super) fn scan_on(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<(), SolveError> {
+        let samples = self.scan_grid(grid, roots)?;
         self.dips(&samples, roots)
     }
 
