@@ -375,9 +375,9 @@ impl PartSolver {
             // `λ = 0` passes where `Δ` has lost the precision to count them), and the rest of the
             // provable region as caps over runs of sub-boxes whose strips are lower than it
             // (`count_staircase`), each run as high as the region at its right end
-            // (`height_bound` grows with `Re λ`), the next run once that height doubles; where
-            // a cap once held zeros, every sub-box is
-            // counted at the region's full height at its right end.
+            // (`height_bound` grows with `Re λ`), the next run once that height has grown
+            // 16-fold (each run costs two sides and a top); where a cap once held zeros, every
+            // sub-box is counted at the region's full height at its right end.
             let widths: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
             let mean_strip = 0.1 * (z_right - z_roots) / (boxes as f64 + 1.0);
             let mut strips: Vec<f64> = (0..boxes)
@@ -401,7 +401,7 @@ impl PartSolver {
                 }
             } else {
                 // Runs of sub-boxes whose strips are below the region's height, each ending
-                // where that height doubles.
+                // where that height has grown 16-fold.
                 let mut a = 0;
                 while a < boxes {
                     if strips[a] >= bound[a] {
@@ -409,7 +409,7 @@ impl PartSolver {
                         continue;
                     }
                     let mut b = a;
-                    while b + 1 < boxes && strips[b + 1] < bound[b + 1] && bound[b + 1] <= 2.0 * bound[a] {
+                    while b + 1 < boxes && strips[b + 1] < bound[b + 1] && bound[b + 1] <= 16.0 * bound[a] {
                         b += 1;
                     }
                     caps.push((a, b, bound[b]));
