@@ -7,8 +7,8 @@
 //! evaluation allocates nothing.
 
 use crate::symbolic::{PartEquations, RowKind, Selector};
-use mstmm_elements::{BeamSegment, Direction, FollowerForce, Scalar};
-use mstmm_topology::{BoundaryKind, ComponentKind, Part, Upstream, CUT_C};
+use mstmm_elements::{BeamSegment, Direction, FollowerForce, Scalar, CUT_C};
+use mstmm_topology::{BoundaryKind, ComponentKind, Part, Upstream};
 use nalgebra::{DMatrix, Matrix4};
 
 /// Which stage of `U_all` to assemble.

@@ -12,7 +12,8 @@
 //!   rotational spring to ground, lumped mass with rotary inertia; [`FollowerForce`]: a thrust
 //!   along the beam's tangent (`V⁺ = V⁻ + T·Θ`).
 //! - [`DummyBody`]: the massless junction with its transfer `U_{j,Ik}`, geometric `H_{j,Ik}` and
-//!   supplementary `E_{j,Ik}` blocks.
+//!   supplementary `E_{j,Ik}` blocks; [`CUT_C`]: the relation `Z_body = C·Z_spring` across a
+//!   virtual cut between a body and a spring (Eq. 11).
 //!
 //! States are `[Y, Θ, M, Q]` at a beam point and `[Y, Q]` at a spring end, in the global frame
 //! of the beam, with `M = EI·Y''` and `Q = EI·Y'''` (positive-face convention). The sign
@@ -45,6 +46,7 @@
 
 mod beam;
 mod body;
+mod cut;
 mod error;
 mod scalar;
 mod spring;
@@ -53,6 +55,7 @@ mod thrust;
 
 pub use beam::{beam_transfer, system_matrix, to_v_state, BeamSegment, ShearEntry};
 pub use body::{Block, DummyBody, GeometricEquation, Port, Side, SupplementaryEquation};
+pub use cut::CUT_C;
 pub use error::{compact, ElementError};
 pub use scalar::Scalar;
 pub use spring::{FollowerForce, PointElement, TranslationalSpring};

@@ -39,7 +39,7 @@ mod seed;
 
 pub use analysis::{
     analyse, fmt_x, Analysis, AnalysisOptions, Boundary, BoundaryKind, Component, ComponentKey, ComponentKind, Cut,
-    Downstream, Follower, InputOrder, Numbering, Part, PortRef, Upstream, CUT_C,
+    Downstream, Follower, InputOrder, Numbering, Part, PortRef, Upstream,
 };
 pub use dump::{PartSummary, TopologySummary};
 pub use error::TopologyError;
