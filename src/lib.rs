@@ -13,7 +13,8 @@
 //! | [`topology`] | `mstmm-topology` | model files, component graph, root, loops, virtual cuts |
 //! | [`compiler`] | `mstmm-compiler` | the symbolic `T`, `G`, `S` rows of `U_all` and a fast evaluator |
 //! | [`solver`] | `mstmm-solver` | scaled determinant, certified root search, mode shapes |
-//! | [`output`], [`svg`], [`shapes`] | this crate | tables, CSV, JSON, SVG figures, symmetry of a mode shape |
+//! | [`report`] ([`output`], [`svg`]) | this crate | tables, CSV, JSON, SVG figures |
+//! | [`shapes`], [`mac`] | this crate | interpolation and symmetry of a mode shape, MAC between mode sets |
 //! | [`sweep`] | this crate | parameter sweeps and flight tables, modes tracked by MAC (crossings, veerings) |
 //!
 //! ## Tutorial: the seed's two beams and three springs
@@ -70,10 +71,25 @@ pub use mstmm_topology as topology;
 
 pub mod files;
 pub mod mac;
-pub mod output;
+pub mod report;
 pub mod shapes;
-pub mod svg;
 pub mod sweep;
+
+/// Text, CSV and JSON renderings of a spectrum and of mode shapes: [`report::text`],
+/// [`report::csv`] and [`report::records`] under one path.
+pub mod output {
+    pub use crate::report::csv::*;
+    pub use crate::report::records::*;
+    pub use crate::report::text::*;
+}
+
+/// The SVG figures: the writer ([`report::svg`]), the chart ([`report::chart`]) and the
+/// mode-shape figure ([`report::mode_figure`]) under one path.
+pub mod svg {
+    pub use crate::report::chart::*;
+    pub use crate::report::mode_figure::*;
+    pub use crate::report::svg::*;
+}
 
 /// The Rust snippets of `README.md`, compiled and run as doc tests.
 #[cfg(doctest)]

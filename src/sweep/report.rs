@@ -2,8 +2,10 @@
 
 use super::track::EventKind;
 use super::SweepResult;
-use crate::output::{csv_field, fmt_sig};
-use crate::svg::{self, Chart, Legend, Marker, Series, VLine};
+use crate::report::chart::{Chart, Legend, Marker, Series, VLine};
+use crate::report::csv::csv_field;
+use crate::report::svg::PALETTE;
+use crate::report::text::fmt_sig;
 use serde_json::{json, Value};
 use std::fmt::Write;
 
@@ -143,7 +145,7 @@ pub fn svg(r: &SweepResult) -> String {
                 } else {
                     String::new()
                 },
-                color: svg::PALETTE[i % svg::PALETTE.len()].to_string(),
+                color: PALETTE[i % PALETTE.len()].to_string(),
                 points: p,
                 line: true,
                 marker: Marker::Circle,

@@ -1,0 +1,72 @@
+//! CSV renderings: the spectrum (`mstmm solve --csv`, `modes.csv`) and one mode shape
+//! (`mode_NN.csv`).
+
+use mstmm_solver::{ModeShape, Spectrum};
+use std::fmt::Write;
+
+/// `mstmm solve --csv`: a header
+/// `index,omega,hz,rigid_body,part,multiplicity,omega_error,stability,omega_sq_re,omega_sq_im`
+/// and one line per mode (ω and its estimated error in rad/s, `ω²` in rad²/s²).
+pub fn spectrum_csv(spectrum: &Spectrum) -> String {
+    let mut s =
+        String::from("index,omega,hz,rigid_body,part,multiplicity,omega_error,stability,omega_sq_re,omega_sq_im\n");
+    for m in &spectrum.modes {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{}",
+            m.index,
+            m.omega,
+            m.hz(),
+            m.rigid_body,
+            m.part,
+            m.multiplicity,
+            m.error,
+            m.stability.name(),
+            m.omega_sq_re,
+            m.omega_sq_im
+        );
+    }
+    s
+}
+
+/// One mode shape as CSV: `beam,x,Y,Theta,M,Q`, every beam in model order, `x` from the beam's
+/// start in metres (a point where `M` or `Q` jumps appears twice).
+pub fn mode_csv(shape: &ModeShape) -> String {
+    let mut s = String::from("beam,x,Y,Theta,M,Q\n");
+    for b in &shape.beams {
+        for i in 0..b.x.len() {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{}",
+                csv_field(&b.beam),
+                b.x[i],
+                b.y[i],
+                b.theta[i],
+                b.m[i],
+                b.q[i]
+            );
+        }
+    }
+    s
+}
+
+/// Quotes a CSV field when it contains a comma, a quote or a line break.
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_fields_are_quoted_when_needed() {
+        assert_eq!(csv_field("core"), "core");
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+    }
+}
