@@ -3,8 +3,8 @@
 //! relations of Eq. (11), the sizes 16×32 → 16×28 → 16×16 of Eqs. (10) and (12), and the
 //! block layout of U_all in Eqs. (10) and (12).
 //!
-//! Every expected line below was transcribed by hand from the seed's text
-//! (`seed/000_480e30af3f07ec4f.txt`, Sect. 2.4) into the dump's plain-text notation (`U_4`,
+//! Every expected line below was transcribed by hand from the seed (the MSTMM
+//! virtual-cutting analysis of a core with strap-on boosters, Sect. 2.4) into the dump's plain-text notation (`U_4`,
 //! `U_{5,I1}`, `H_{2,I1}`, `E_{11,I2}`; products separated by spaces). Where the seed's print
 //! has a slip the line follows the mechanics and a comment cites the slip (docs/theory.md §7
 //! lists them with their reasons). The test also checks the converse: every block the dump
