@@ -28,6 +28,9 @@
 //!   `½(MAC(a_lo, b_hi) + MAC(b_lo, a_hi))` exceeds the self MAC
 //!   `½(MAC(a_lo, a_hi) + MAC(b_lo, b_hi))`. A veering narrower than one step looks like a
 //!   crossing with a low `mac_prev`: refine the steps there.
+//!
+//! (Over 600 lines with its unit tests, which build small two-mode sweeps by hand; the code is
+//! under 500.)
 
 use super::StepRecord;
 use serde::Serialize;

@@ -28,18 +28,17 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod dump;
 mod error;
 mod eval;
 mod stacked;
 mod symbolic;
 
+pub use dump::{dump_part, latex_text, state_lines, Flavour};
 pub use error::CompileError;
 pub use eval::{Evaluator, Stage};
 pub use stacked::{PieceNode, StackedEvaluator, SUB_PIECE_GROWTH};
-pub use symbolic::{
-    compile_rows, dump_part, latex_text, sizes, state_lines, BlockRow, Factor, Flavour, PartEquations, RowKind,
-    Selector, Sizes, Term,
-};
+pub use symbolic::{compile_rows, sizes, BlockRow, Factor, PartEquations, RowKind, Selector, Sizes, Term};
 
 use mstmm_elements::Scalar;
 use mstmm_topology::{Analysis, Part};
