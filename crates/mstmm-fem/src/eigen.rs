@@ -1,23 +1,33 @@
-//! The generalised non-symmetric eigenproblem `K φ = λ M φ` by shift-invert.
+//! The generalised eigenproblem `K φ = λ M φ` by shift-invert, on faer's sparse
+//! factorisations and dense eigensolvers.
 //!
 //! With a shift `σ < 0` below the spectrum of interest the operator `T = (K − σM)⁻¹ M` has
 //! eigenvalues `μ = 1/(λ − σ)`; the eigenvalues `λ` nearest `σ` (the lowest modes) are the
-//! `μ` of largest modulus. `T` is applied through a banded LU factorisation after a reverse
-//! Cuthill–McKee ordering.
+//! `μ` of largest modulus. `K − σM` is factorised once: by faer's sparse Cholesky
+//! factorisation when `K` is symmetric and `K − σM` positive definite, by its sparse LU
+//! otherwise. `σ < 0` keeps the factorisation away from the rigid-body modes of free–free
+//! structures (`λ = 0`).
 //!
-//! - All eigenvalues: `T` is formed densely and reduced by Hessenberg QR.
-//! - The `k` nearest `σ`: subspace iteration on a block of `p ≥ 2k` vectors with an
-//!   `M`-Galerkin Rayleigh–Ritz step (`XᵀM T X z = μ XᵀM X z`) every iteration. A block
-//!   method finds multiple eigenvalues (the double rigid-body zero of a free–free beam, the
-//!   repeated modes of identical uncoupled beams) that a single Krylov sequence would miss.
-//!   Eigenvalue `i` converges like `|μ_{p+1}/μ_i|` per iteration.
+//! - All eigenvalues: `T` is formed densely and its eigenvalues are faer's (dense
+//!   non-symmetric eigensolver).
+//! - The `k` nearest `σ`: a shift-invert Krylov method with full reorthogonalisation in the
+//!   `M` inner product. When `K` is symmetric, `T` is `M`-self-adjoint and this is Lanczos:
+//!   the projected matrix `QᵀM T Q` is symmetric (tridiagonal within one Krylov sequence) and
+//!   its eigenpairs are faer's self-adjoint ones. Otherwise (the axial models `seed` and
+//!   `inertial` with axial forces make `K` non-symmetric) it is Arnoldi with faer's dense
+//!   non-symmetric eigensolver on the projected matrix. One Krylov sequence holds only one
+//!   vector of each eigenspace, so after the wanted Ritz pairs converge the basis is extended
+//!   by a new Krylov sequence from a further deterministic start vector (`M`-orthogonalised
+//!   against the basis), as long as the first: multiple eigenvalues (the double rigid-body
+//!   zero, identical uncoupled beams) show up as new Ritz values, and the restarts go on until
+//!   one leaves the wanted Ritz values unchanged.
 
-use nalgebra::{Complex, DMatrix};
+use faer::{Col, ColRef, Mat, MatRef, Side};
+use nalgebra::Complex;
 
-use crate::dense;
 use crate::error::FeError;
 use crate::mesh::FeSystem;
-use crate::sparse::{rcm, BandCholesky, BandLu, Csr};
+use crate::sparse::{solves, Csr, Factor, Symbolic};
 
 /// An eigenvalue `λ = ω²` with estimates of its absolute errors, not including
 /// discretisation error.
@@ -47,29 +57,25 @@ pub(crate) struct RawSpectrum {
     pub lambda_max: f64,
 }
 
-const MAX_ITERATIONS: usize = 400;
-
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
+/// A deterministic pseudo-random vector in `[−1, 1]ⁿ` (SplitMix64 of `seed` and the index):
+/// the start vectors of the Krylov sequences and of the inverse iterations.
+fn start_vector(n: usize, seed: u64) -> Vec<f64> {
+    (0..n as u64)
+        .map(|i| {
+            let mut z = seed
+                .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                .wrapping_add(i.wrapping_mul(0xbf58_476d_1ce4_e5b9))
+                .wrapping_add(0x94d0_49bb_1331_11eb);
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^= z >> 31;
+            (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        })
+        .collect()
 }
 
-fn mul_block(a: &Csr, x: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut y = DMatrix::zeros(x.nrows(), x.ncols());
-    for c in 0..x.ncols() {
-        let xc = x.column(c);
-        let mut yc = y.column_mut(c);
-        for i in 0..a.n {
-            yc[i] = a.row(i).map(|(j, v)| v * xc[j]).sum();
-        }
-    }
-    y
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// Solves the eigenproblem of `sys` with shift `−tau` (`tau > 0`): all eigenvalues when
@@ -77,63 +83,69 @@ fn mul_block(a: &Csr, x: &DMatrix<f64>) -> DMatrix<f64> {
 /// cut is completed).
 ///
 /// Every eigenvalue comes with its rounding level; where no eigenvector is computed (complex
-/// eigenvalues of the dense path) it is the global `0.1·ε·λ_max`.
+/// eigenvalues) it is the global `0.1·ε·λ_max`.
 pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<RawSpectrum, FeError> {
     let n = sys.len();
-    let new = rcm(&sys.k);
-    let kp = sys.k.permuted(&new);
-    let mp = sys.m.permuted(&new);
+    let symmetric = sys.k.is_symmetric(1e-15);
+    let k = if symmetric { sys.k.symmetrised() } else { sys.k.clone() };
+    let m = &sys.m;
 
-    let chol = BandCholesky::new(&mp).map_err(|row| {
-        let old = new.iter().position(|&r| r == row).unwrap_or(0);
-        let d = sys.dofs()[old];
-        let name = String::new();
-        FeError::SingularMass {
-            beam: d.beam,
-            name,
-            x: d.x,
-            dof: d.kind,
-        }
-    })?;
-
-    let lambda_max = estimate_lambda_max(&kp, &mp, &chol);
+    let chol = Symbolic::default().cholesky(m).ok_or_else(|| singular_mass(sys))?;
+    let lambda_max = estimate_lambda_max(&k, m, &chol);
     let floor = 0.1 * f64::EPSILON * lambda_max;
 
     // Factor K − σM = K + τM, moving the shift if it is (numerically) an eigenvalue.
+    let mut shifted = Symbolic::default();
     let mut tau = tau;
-    let mut lu = None;
+    let mut op = None;
     for _ in 0..8 {
-        let a = kp.add_scaled(tau, &mp);
-        if let Some(f) = BandLu::new(&a) {
-            let (pmin, pmax) = f.pivot_range;
-            if pmin > 1e-15 * pmax {
-                lu = Some(f);
+        let a = k.add_scaled(tau, m);
+        let f = if symmetric { shifted.cholesky(&a) } else { None };
+        if let Some(f) = f.or_else(|| shifted.lu(&a)) {
+            if solves(&a, &f) {
+                op = Some(f);
                 break;
             }
         }
         tau *= 3.7;
     }
-    let lu = lu.ok_or(FeError::SingularShift { sigma: -tau })?;
+    let op = op.ok_or(FeError::SingularShift { sigma: -tau })?;
     let sigma = -tau;
 
     let p = match wanted {
         None => n,
         Some(k) => (2 * k).max(k + 10).min(n),
     };
-    let mut eigen = if wanted.is_none() || n <= 2 * p + 20 {
-        let mut e = dense_shift_invert(&mp, &lu, n, sigma)?;
+    let found: Vec<(RawEigen, Option<Vec<f64>>)> = if wanted.is_none() || n <= 2 * p + 20 {
+        let mut e = dense_shift_invert(m, &op, n, sigma)?;
         if let Some(k) = wanted {
             sort_by_distance(&mut e, sigma);
             e.truncate((k + 1).min(e.len()));
         }
-        e
+        e.into_iter().map(|e| (e, None)).collect()
     } else {
-        subspace(&mp, &lu, n, p, wanted.unwrap_or(n), sigma)?
+        krylov(m, &op, n, wanted.unwrap_or(n), sigma, symmetric)?
     };
-    // Two-sided Rayleigh refinement of every real eigenvalue; the others keep the global level.
-    let kt = kp.transpose();
-    for ev in eigen.iter_mut() {
-        match refine(&kp, &kt, &mp, ev.lambda, tau) {
+    // Rayleigh refinement of every real eigenvalue; the others keep the global level. When K
+    // is symmetric the left and right eigenvectors coincide: a Ritz vector, improved by one
+    // step of inverse iteration with the operator, serves as both; otherwise both come from
+    // inverse iteration at the eigenvalue.
+    let kt = if symmetric { None } else { Some(k.transpose()) };
+    let mut near = Symbolic::default();
+    let mut near_t = Symbolic::default();
+    let mut eigen = Vec::with_capacity(found.len());
+    for (mut ev, vector) in found {
+        let refined = match (&kt, vector) {
+            (None, Some(mut x)) => {
+                let mut mx = vec![0.0; n];
+                m.mul_vec(&x, &mut mx);
+                op.solve_in_place(&mut mx);
+                x.copy_from_slice(&mx);
+                rayleigh(&k, m, &x, &x)
+            }
+            _ => refine(&k, kt.as_ref(), m, ev.lambda, tau, &mut near, &mut near_t),
+        };
+        match refined {
             Some((lambda, rounding)) => {
                 ev.lambda = Complex::new(lambda, 0.0);
                 ev.rounding = rounding;
@@ -141,15 +153,11 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
             }
             None => ev.rounding = ev.rounding.max(floor),
         }
+        eigen.push(ev);
     }
     if let Some(k) = wanted {
         // Nearest the shift first; keep k (plus a split conjugate).
-        eigen.sort_by(|a, b| {
-            (a.lambda - sigma)
-                .norm()
-                .partial_cmp(&(b.lambda - sigma).norm())
-                .unwrap_or(std::cmp::Ordering::Equal)
-        });
+        sort_by_distance(&mut eigen, sigma);
         let mut keep = k.min(eigen.len());
         if keep > 0 && keep < eigen.len() {
             let last = eigen[keep - 1].lambda;
@@ -161,6 +169,35 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
         eigen.truncate(keep);
     }
     Ok(RawSpectrum { eigen, lambda_max })
+}
+
+/// The error for a mass matrix that is not positive definite, at the degree of freedom with
+/// the smallest diagonal entry relative to its row (zero at the inner nodes of a massless
+/// segment).
+fn singular_mass(sys: &FeSystem) -> FeError {
+    let m = &sys.m;
+    let ratio = |i: usize| {
+        let (mut diag, mut row) = (0.0, 0.0);
+        for (j, v) in m.row(i) {
+            row += v.abs();
+            if j == i {
+                diag = v;
+            }
+        }
+        if row > 0.0 {
+            diag / row
+        } else {
+            0.0
+        }
+    };
+    let worst = (0..m.n).min_by(|&a, &b| ratio(a).total_cmp(&ratio(b))).unwrap_or(0);
+    let d = sys.dofs()[worst];
+    FeError::SingularMass {
+        beam: d.beam,
+        name: String::new(),
+        x: d.x,
+        dof: d.kind,
+    }
 }
 
 fn sort_by_distance(e: &mut [RawEigen], sigma: f64) {
@@ -175,10 +212,9 @@ fn abs_bilinear(a: &Csr, z: &[f64], x: &[f64]) -> f64 {
 }
 
 /// Inverse iteration `x ← (A − sB)⁻¹ B x`, normalised, from a fixed pseudo-random start.
-fn inverse_iteration(lu: &BandLu, b: &Csr, seed: u64) -> Option<Vec<f64>> {
+fn inverse_iteration(lu: &Factor, b: &Csr, seed: u64) -> Option<Vec<f64>> {
     let n = b.n;
-    let mut rng = XorShift(seed);
-    let mut x: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+    let mut x = start_vector(n, seed);
     let mut y = vec![0.0; n];
     for _ in 0..4 {
         b.mul_vec(&x, &mut y);
@@ -194,44 +230,60 @@ fn inverse_iteration(lu: &BandLu, b: &Csr, seed: u64) -> Option<Vec<f64>> {
     Some(x)
 }
 
-/// Refines a real eigenvalue by a two-sided Rayleigh quotient `λ = zᵀKx / zᵀMx`, with the
-/// right and left eigenvectors `x`, `z` from inverse iteration at the eigenvalue, and returns
-/// it with its rounding level `ε·(|z|ᵀ|K||x| + |λ|·|z|ᵀ|M||x|)/|zᵀMx|` (times
-/// [`ROUNDING_FACTOR`]). `None` for a complex eigenvalue or when it fails.
+/// The two-sided Rayleigh quotient `λ = zᵀKx / zᵀMx` and its rounding level
+/// `ε·(|z|ᵀ|K||x| + |λ|·|z|ᵀ|M||x|)/|zᵀMx|` (times [`ROUNDING_FACTOR`]); `None` when
+/// `z ⊥ Mx` (possible inside a multiple eigenvalue), where the quotient is meaningless.
+fn rayleigh(k: &Csr, m: &Csr, x: &[f64], z: &[f64]) -> Option<(f64, f64)> {
+    let n = k.n;
+    let mut kx = vec![0.0; n];
+    let mut mx = vec![0.0; n];
+    k.mul_vec(x, &mut kx);
+    m.mul_vec(x, &mut mx);
+    let num = dot(z, &kx);
+    let den = dot(z, &mx);
+    let mx_norm = dot(&mx, &mx).sqrt();
+    let z_norm = dot(z, z).sqrt();
+    if den.is_nan() || den.abs() <= 1e-8 * mx_norm * z_norm {
+        return None;
+    }
+    let refined = num / den;
+    let level = abs_bilinear(k, z, x) + refined.abs() * abs_bilinear(m, z, x);
+    Some((refined, ROUNDING_FACTOR * f64::EPSILON * level / den.abs()))
+}
+
+/// Refines a real eigenvalue by a two-sided Rayleigh quotient ([`rayleigh`]) with the right
+/// and left eigenvectors `x`, `z` from inverse iteration at the eigenvalue (`kt = None`: `K`
+/// is symmetric and `z = x`). `None` for a complex eigenvalue or when it fails.
 ///
 /// The shift-invert iteration leaves a rounding error in the lowest flexible eigenvalues that
 /// grows like `1/τ` when `K` is non-symmetric (the factorisation error along the rigid-body
 /// directions, which are not `M`-orthogonal to the flexible modes, leaks into them); the
 /// Rayleigh quotient, being second order in the eigenvector errors, removes it.
-fn refine(k: &Csr, kt: &Csr, m: &Csr, lambda: Complex<f64>, tau: f64) -> Option<(f64, f64)> {
+fn refine(
+    k: &Csr,
+    kt: Option<&Csr>,
+    m: &Csr,
+    lambda: Complex<f64>,
+    tau: f64,
+    near: &mut Symbolic,
+    near_t: &mut Symbolic,
+) -> Option<(f64, f64)> {
     if lambda.im.abs() > 1e-8 * lambda.norm() || !lambda.re.is_finite() {
         return None;
     }
     let shift = lambda.re + 1e-10 * (lambda.re.abs() + tau);
-    let x = inverse_iteration(&BandLu::new(&k.add_scaled(-shift, m))?, m, 0x1234_5678_9abc_def1)?;
-    let z = inverse_iteration(&BandLu::new(&kt.add_scaled(-shift, m))?, m, 0x0fed_cba9_8765_4321)?;
-    let n = k.n;
-    let mut kx = vec![0.0; n];
-    let mut mx = vec![0.0; n];
-    k.mul_vec(&x, &mut kx);
-    m.mul_vec(&x, &mut mx);
-    let num: f64 = z.iter().zip(&kx).map(|(a, b)| a * b).sum();
-    let den: f64 = z.iter().zip(&mx).map(|(a, b)| a * b).sum();
-    let mx_norm = mx.iter().map(|v| v * v).sum::<f64>().sqrt();
-    // z ⊥ Mx (possible inside a multiple eigenvalue): the quotient is meaningless.
-    if den.is_nan() || den.abs() <= 1e-8 * mx_norm {
-        return None;
-    }
-    let refined = num / den;
-    let level = abs_bilinear(k, &z, &x) + refined.abs() * abs_bilinear(m, &z, &x);
-    Some((refined, ROUNDING_FACTOR * f64::EPSILON * level / den.abs()))
+    let x = inverse_iteration(&near.lu(&k.add_scaled(-shift, m))?, m, 0x1234_5678_9abc_def1)?;
+    let z = match kt {
+        Some(kt) => inverse_iteration(&near_t.lu(&kt.add_scaled(-shift, m))?, m, 0x0fed_cba9_8765_4321)?,
+        None => x.clone(),
+    };
+    rayleigh(k, m, &x, &z)
 }
 
 /// Power iteration on `M⁻¹K` for the modulus of its largest eigenvalue (within a small factor).
-fn estimate_lambda_max(k: &Csr, m: &Csr, chol: &BandCholesky) -> f64 {
+fn estimate_lambda_max(k: &Csr, m: &Csr, chol: &Factor) -> f64 {
     let n = k.n;
-    let mut rng = XorShift(0x5eed_1234_abcd_9876);
-    let mut x: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+    let mut x = start_vector(n, 0x5eed_1234_abcd_9876);
     let mut y = vec![0.0; n];
     let mut mx = vec![0.0; n];
     let mut est: f64 = 0.0;
@@ -239,9 +291,9 @@ fn estimate_lambda_max(k: &Csr, m: &Csr, chol: &BandCholesky) -> f64 {
         k.mul_vec(&x, &mut y);
         chol.solve_in_place(&mut y);
         m.mul_vec(&x, &mut mx);
-        let xm: f64 = x.iter().zip(&mx).map(|(a, b)| a * b).sum();
+        let xm = dot(&x, &mx);
         m.mul_vec(&y, &mut mx);
-        let ym: f64 = y.iter().zip(&mx).map(|(a, b)| a * b).sum();
+        let ym = dot(&y, &mx);
         let ratio = (ym / xm).sqrt();
         if it >= 30 {
             est = est.max(ratio);
@@ -261,8 +313,12 @@ fn estimate_lambda_max(k: &Csr, m: &Csr, chol: &BandCholesky) -> f64 {
     }
 }
 
-fn dense_shift_invert(m: &Csr, lu: &BandLu, n: usize, sigma: f64) -> Result<Vec<RawEigen>, FeError> {
-    let mut t = DMatrix::zeros(n, n);
+fn to_complex(z: faer::c64) -> Complex<f64> {
+    Complex::new(z.re, z.im)
+}
+
+fn dense_shift_invert(m: &Csr, lu: &Factor, n: usize, sigma: f64) -> Result<Vec<RawEigen>, FeError> {
+    let mut t = Mat::<f64>::zeros(n, n);
     let mut col = vec![0.0; n];
     for j in 0..n {
         col.iter_mut().for_each(|c| *c = 0.0);
@@ -275,12 +331,13 @@ fn dense_shift_invert(m: &Csr, lu: &BandLu, n: usize, sigma: f64) -> Result<Vec<
             t[(i, j)] = col[i];
         }
     }
-    let tnorm = t.norm();
-    let mu = dense::eigenvalues(&t).ok_or(FeError::QrNoConvergence { order: n })?;
+    let tnorm = t.norm_l2();
+    let mu = t.eigenvalues().map_err(|_| FeError::QrNoConvergence { order: n })?;
     let dmu = 8.0 * f64::EPSILON * tnorm;
     Ok(mu
         .into_iter()
         .map(|mu| {
+            let mu = to_complex(mu);
             let a = mu.norm();
             // |μ| within a hundred times its own rounding: λ = σ + 1/μ is not resolved (the
             // top of the spectrum of a mesh with very short elements). Marked infinite.
@@ -301,91 +358,222 @@ fn dense_shift_invert(m: &Csr, lu: &BandLu, n: usize, sigma: f64) -> Result<Vec<
         .collect())
 }
 
-fn orthonormalize(y: DMatrix<f64>) -> DMatrix<f64> {
-    y.qr().q()
+/// An `M`-orthonormal Krylov basis `Q` with `M Q`, `W = T Q` and the projected matrix
+/// `G = (MQ)ᵀ W = QᵀM T Q`, columns stored contiguously.
+struct Basis {
+    n: usize,
+    q: Vec<f64>,
+    mq: Vec<f64>,
+    w: Vec<f64>,
+    /// `G`, row-major over the current size, rebuilt when the basis grows.
+    g: Vec<Vec<f64>>,
 }
 
-fn subspace(m: &Csr, lu: &BandLu, n: usize, p: usize, k: usize, sigma: f64) -> Result<Vec<RawEigen>, FeError> {
-    let mut rng = XorShift(0x0dd5_eed0_f00d_cafe);
-    let mut x = orthonormalize(DMatrix::from_fn(n, p, |_, _| rng.next()));
-    let mut prev: Vec<Complex<f64>> = Vec::new();
-    let mut calm = 0;
-    let mut history: Vec<f64> = Vec::new();
-    let mut worst = f64::INFINITY;
-    let mut col = vec![0.0; n];
-    let not_converged = |it: usize| FeError::NotConverged {
-        iterations: it,
-        change: f64::NAN,
-    };
-    for it in 1..=MAX_ITERATIONS {
-        let mx = mul_block(m, &x);
-        let mut y = mx.clone();
-        for c in 0..p {
-            col.copy_from_slice(y.column(c).as_slice());
-            lu.solve_in_place(&mut col);
-            y.column_mut(c).copy_from_slice(&col);
-        }
-        // M-Galerkin Rayleigh–Ritz: (XᵀMX)⁻¹ (XᵀM Y).
-        let bm = x.transpose() * &mx;
-        let bm = (&bm + bm.transpose()) * 0.5;
-        let bt = mx.transpose() * &y;
-        let chol = bm.cholesky().ok_or_else(|| not_converged(it))?;
-        let l = chol.l();
-        let g1 = l.solve_lower_triangular(&bt).ok_or_else(|| not_converged(it))?;
-        let g = l
-            .solve_lower_triangular(&g1.transpose())
-            .ok_or_else(|| not_converged(it))?
-            .transpose();
-        let mut mu = dense::eigenvalues(&g).ok_or(FeError::QrNoConvergence { order: p })?;
-        mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
-        let kk = (k + 1).min(p);
-        if !prev.is_empty() {
-            // Relative change of each wanted Ritz value; its tolerance is the larger of 1e-10
-            // (the real eigenvalues are refined afterwards, see `refine`) and the noise of the
-            // projected problem, whose Ritz values carry an absolute error of a few ε·|μ_max|.
-            let mu_max = mu[0].norm();
-            let mut ok = true;
-            worst = 0.0;
-            let mut errors = Vec::with_capacity(kk);
-            for &z in &mu[..kk] {
-                let a = z.norm();
-                let change = prev.iter().map(|&w| (z - w).norm()).fold(f64::INFINITY, f64::min) / a;
-                let noise = 64.0 * f64::EPSILON * mu_max / a;
-                let tol = 1e-10f64.max(noise);
-                worst = worst.max(change / tol);
-                // (NaN counts as not converged.)
-                if change.is_nan() || change > tol {
-                    ok = false;
-                }
-                errors.push((change + noise) / a);
-            }
-            history.push(worst);
-            let n_h = history.len();
-            // Stagnation above the tolerance (rounding noise of an ill-conditioned mesh, e.g.
-            // with very short elements): no progress by a factor 2 in 10 iterations while
-            // within 1e5 of it (relative changes ≤ 1e-5, enough for `refine` to start from).
-            // Accepted, with the change as the error.
-            let stagnated = n_h > 11 && worst <= 1e5 && history[n_h - 1] > 0.5 * history[n_h - 11];
-            calm = if ok { calm + 1 } else { 0 };
-            if calm >= 2 || stagnated {
-                return Ok(mu[..kk]
-                    .iter()
-                    .zip(errors)
-                    .map(|(&z, error)| RawEigen {
-                        lambda: Complex::new(sigma, 0.0) + z.inv(),
-                        error,
-                        rounding: 0.0,
-                    })
-                    .collect());
-            }
-        }
-        // All p Ritz values: a wanted value that swaps places with its neighbour across the
-        // cut still finds itself.
-        prev = mu.clone();
-        x = orthonormalize(y);
+impl Basis {
+    fn len(&self) -> usize {
+        self.q.len() / self.n
     }
-    Err(FeError::NotConverged {
-        iterations: MAX_ITERATIONS,
-        change: worst,
-    })
+
+    fn view(data: &[f64], n: usize) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(data, n, data.len() / n)
+    }
+
+    /// `M`-orthogonalises `v` against the basis (classical Gram–Schmidt, twice) and appends
+    /// it with its image `T v`, unless less than `1e-8` of its `M`-norm is left (it lies in
+    /// the span). Returns whether it was appended.
+    fn push(&mut self, mut v: Vec<f64>, m: &Csr, op: &Factor) -> bool {
+        let n = self.n;
+        let mut mv = vec![0.0; n];
+        m.mul_vec(&v, &mut mv);
+        let norm0 = dot(&v, &mv).max(0.0).sqrt();
+        if !(norm0.is_finite() && norm0 > 0.0) {
+            return false;
+        }
+        for _ in 0..2 {
+            if self.len() > 0 {
+                let c: Col<f64> = Basis::view(&self.mq, n).transpose() * ColRef::from_slice(&v);
+                let proj: Col<f64> = Basis::view(&self.q, n) * &c;
+                for (a, b) in v.iter_mut().zip(proj.iter()) {
+                    *a -= b;
+                }
+            }
+            m.mul_vec(&v, &mut mv);
+        }
+        let norm = dot(&v, &mv).max(0.0).sqrt();
+        if !(norm.is_finite() && norm > 1e-8 * norm0) {
+            return false;
+        }
+        v.iter_mut().for_each(|a| *a /= norm);
+        mv.iter_mut().for_each(|a| *a /= norm);
+        let mut tv = mv.clone();
+        op.solve_in_place(&mut tv);
+        let j = self.len();
+        // New row j of G: (Mq_j)ᵀ w_i for the old columns; new column j: (Mq_i)ᵀ w_j.
+        for (i, row) in self.g.iter_mut().enumerate() {
+            row.push(dot(&self.mq[i * n..(i + 1) * n], &tv));
+        }
+        let mut row: Vec<f64> = (0..j).map(|i| dot(&mv, &self.w[i * n..(i + 1) * n])).collect();
+        row.push(dot(&mv, &tv));
+        self.g.push(row);
+        self.q.extend_from_slice(&v);
+        self.mq.extend_from_slice(&mv);
+        self.w.extend_from_slice(&tv);
+        true
+    }
+
+    /// The last image `T q_last`, the next Krylov direction.
+    fn last_image(&self) -> Vec<f64> {
+        let j = self.len() - 1;
+        self.w[j * self.n..(j + 1) * self.n].to_vec()
+    }
+
+    /// The `kk` Ritz pairs of largest `|μ|`: `(μ, relative residual ‖Wy − μQy‖/(|μ|‖Qy‖),
+    /// Ritz vector when μ is real)`.
+    fn ritz(&self, kk: usize, symmetric: bool) -> Result<Vec<Ritz>, FeError> {
+        let (n, mm) = (self.n, self.len());
+        let no = |_| FeError::QrNoConvergence { order: mm };
+        let (mus, ys): (Vec<Complex<f64>>, Mat<faer::c64>) = if symmetric {
+            let g = Mat::<f64>::from_fn(mm, mm, |i, j| 0.5 * (self.g[i][j] + self.g[j][i]));
+            let e = g.self_adjoint_eigen(Side::Lower).map_err(no)?;
+            let mus = (0..mm).map(|i| Complex::new(e.S()[i], 0.0)).collect();
+            let ys = Mat::from_fn(mm, mm, |i, j| faer::c64::new(e.U()[(i, j)], 0.0));
+            (mus, ys)
+        } else {
+            let g = Mat::<f64>::from_fn(mm, mm, |i, j| self.g[i][j]);
+            let e = g.eigen().map_err(no)?;
+            let mus = (0..mm).map(|i| to_complex(e.S()[i])).collect();
+            (mus, e.U().to_owned())
+        };
+        let mut order: Vec<usize> = (0..mm).collect();
+        order.sort_by(|&a, &b| mus[b].norm().total_cmp(&mus[a].norm()));
+        order.truncate(kk.min(mm));
+        let yr = Mat::<f64>::from_fn(mm, order.len(), |i, j| ys[(i, order[j])].re);
+        let yi = Mat::<f64>::from_fn(mm, order.len(), |i, j| ys[(i, order[j])].im);
+        let (q, w) = (Basis::view(&self.q, n), Basis::view(&self.w, n));
+        let (qr, qi, wr, wi): (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>) = (q * &yr, q * &yi, w * &yr, w * &yi);
+        Ok(order
+            .iter()
+            .enumerate()
+            .map(|(c, &o)| {
+                let mu = mus[o];
+                let (mut res, mut size) = (0.0, 0.0);
+                for i in 0..n {
+                    let (xr, xi) = (qr[(i, c)], qi[(i, c)]);
+                    let rr = wr[(i, c)] - (mu.re * xr - mu.im * xi);
+                    let ri = wi[(i, c)] - (mu.re * xi + mu.im * xr);
+                    res += rr * rr + ri * ri;
+                    size += xr * xr + xi * xi;
+                }
+                let residual = (res / size).sqrt() / mu.norm();
+                let vector = (mu.im == 0.0).then(|| (0..n).map(|i| qr[(i, c)]).collect());
+                Ritz { mu, residual, vector }
+            })
+            .collect())
+    }
+}
+
+/// A Ritz pair of [`Basis::ritz`].
+struct Ritz {
+    mu: Complex<f64>,
+    residual: f64,
+    vector: Option<Vec<f64>>,
+}
+
+/// The `k + 1` eigenvalues `λ` nearest `σ` by the shift-invert Krylov method of the module
+/// documentation, with the Ritz vectors of the real ones.
+fn krylov(
+    m: &Csr,
+    op: &Factor,
+    n: usize,
+    k: usize,
+    sigma: f64,
+    symmetric: bool,
+) -> Result<Vec<(RawEigen, Option<Vec<f64>>)>, FeError> {
+    let kk = (k + 1).min(n);
+    // A basis this large without convergence is a failure (the booster's lowest 24 need
+    // about 3·60).
+    let cap = n.min(12 * kk + 200);
+    let mut basis = Basis {
+        n,
+        q: Vec::new(),
+        mq: Vec::new(),
+        w: Vec::new(),
+        g: Vec::new(),
+    };
+    let mut seed = 0x0dd5_eed0_f00d_cafe_u64;
+    let mut candidate = start_vector(n, seed);
+    // Steps of the first Krylov sequence (to convergence), of the current one, and the wanted
+    // Ritz values when the current one started.
+    let mut first: Option<usize> = None;
+    let mut steps = 0;
+    let mut baseline: Vec<Complex<f64>> = Vec::new();
+    let mut next_check = kk + 5;
+    let mut history: Vec<f64> = Vec::new();
+    loop {
+        let appended = basis.push(candidate, m, op);
+        if appended {
+            steps += 1;
+        }
+        let size = basis.len();
+        let exhausted = size >= cap;
+        let run_done = first.is_none_or(|len| steps >= len);
+        if size > 0 && (!appended || exhausted || (size >= next_check && run_done)) {
+            next_check = size + (size / 8).max(4);
+            let ritz = basis.ritz(kk, symmetric)?;
+            let mu_max = ritz.first().map_or(0.0, |r| r.mu.norm());
+            let tol = |r: &Ritz| 1e-10f64.max(64.0 * f64::EPSILON * mu_max / r.mu.norm());
+            let worst = ritz.iter().map(|r| r.residual / tol(r)).fold(0.0, f64::max);
+            history.push(worst);
+            let h = history.len();
+            // Stagnation above the tolerance (the rounding noise of an ill-conditioned mesh):
+            // no progress by a factor 2 in 10 checks while within 1e5 of it.
+            let stagnated = h > 11 && worst <= 1e5 && history[h - 1] > 0.5 * history[h - 11];
+            let converged = ritz.len() == kk && (worst <= 1.0 || stagnated);
+            let full = size == n;
+            if converged || full {
+                let values: Vec<Complex<f64>> = ritz.iter().map(|r| r.mu).collect();
+                let same = first.is_some()
+                    && values.len() == baseline.len()
+                    && values
+                        .iter()
+                        .zip(&baseline)
+                        .all(|(a, b)| (a - b).norm() <= 1e-8 * a.norm());
+                if same || full {
+                    return Ok(ritz
+                        .into_iter()
+                        .map(|r| {
+                            let a = r.mu.norm();
+                            let noise = 64.0 * f64::EPSILON * mu_max / a;
+                            let ev = RawEigen {
+                                lambda: Complex::new(sigma, 0.0) + r.mu.inv(),
+                                error: (r.residual + noise) / a,
+                                rounding: 0.0,
+                            };
+                            (ev, r.vector)
+                        })
+                        .collect());
+                }
+                // Converged: restart with a new Krylov sequence as long as the first.
+                first.get_or_insert(steps);
+                baseline = values;
+                steps = 0;
+                history.clear();
+                seed += 1;
+                candidate = start_vector(n, seed);
+                continue;
+            }
+            if exhausted {
+                return Err(FeError::NotConverged {
+                    iterations: size,
+                    change: worst,
+                });
+            }
+        }
+        candidate = if appended {
+            basis.last_image()
+        } else {
+            seed += 1;
+            start_vector(n, seed)
+        };
+    }
 }

@@ -92,7 +92,6 @@
 //! # Ok::<(), mstmm_fem::FeError>(())
 //! ```
 
-mod dense;
 mod eigen;
 mod error;
 mod mesh;
