@@ -10,17 +10,18 @@
 //!
 //! - All eigenvalues: `T` is formed densely and its eigenvalues are faer's (dense
 //!   non-symmetric eigensolver).
-//! - The `k` nearest `σ`: a shift-invert Krylov method with full reorthogonalisation in the
-//!   `M` inner product. When `K` is symmetric, `T` is `M`-self-adjoint and this is Lanczos:
-//!   the projected matrix `QᵀM T Q` is symmetric (tridiagonal within one Krylov sequence) and
-//!   its eigenpairs are faer's self-adjoint ones. Otherwise (the axial models `seed` and
-//!   `inertial` with axial forces make `K` non-symmetric) it is Arnoldi with faer's dense
-//!   non-symmetric eigensolver on the projected matrix. One Krylov sequence holds only one
-//!   vector of each eigenspace, so after the wanted Ritz pairs converge the basis is extended
-//!   by a new Krylov sequence from a further deterministic start vector (`M`-orthogonalised
-//!   against the basis), as long as the first: multiple eigenvalues (the double rigid-body
-//!   zero, identical uncoupled beams) show up as new Ritz values, and the restarts go on until
-//!   one leaves the wanted Ritz values unchanged.
+//! - The `k` nearest `σ`: a shift-invert block Krylov method with full reorthogonalisation
+//!   in the `M` inner product (classical Gram–Schmidt, twice), from a deterministic start
+//!   block. When `K` is symmetric, `T` is `M`-self-adjoint and this is block Lanczos: the
+//!   projected matrix `QᵀM T Q` is symmetric (block tridiagonal) and its eigenpairs are
+//!   faer's self-adjoint ones. Otherwise (the axial models `seed` and `inertial` with axial
+//!   forces make `K` non-symmetric) it is block Arnoldi with faer's dense non-symmetric
+//!   eigensolver on the projected matrix. A Krylov sequence from `b` start vectors holds at
+//!   most `b` vectors of an eigenspace, so the block has `k + 1` vectors: an eigenvalue of any
+//!   multiplicity up to the number wanted is found whole (the double rigid-body zero, the
+//!   `N − 1` copies of a booster mode with `N` identical boosters), one of higher
+//!   multiplicity fills the wanted set anyway. A Ritz pair has converged when its residual
+//!   `‖T y − μ y‖/(|μ|‖y‖)` is below `10⁻¹⁰` (or the rounding level of the projection).
 
 use faer::{Col, ColRef, Mat, MatRef, Side};
 use nalgebra::Complex;
@@ -421,9 +422,8 @@ impl Basis {
         true
     }
 
-    /// The last image `T q_last`, the next Krylov direction.
-    fn last_image(&self) -> Vec<f64> {
-        let j = self.len() - 1;
+    /// The image `T q_j`.
+    fn image(&self, j: usize) -> Vec<f64> {
         self.w[j * self.n..(j + 1) * self.n].to_vec()
     }
 
@@ -479,8 +479,8 @@ struct Ritz {
     vector: Option<Vec<f64>>,
 }
 
-/// The `k + 1` eigenvalues `λ` nearest `σ` by the shift-invert Krylov method of the module
-/// documentation, with the Ritz vectors of the real ones.
+/// The `k + 1` eigenvalues `λ` nearest `σ` by the shift-invert block Krylov method of the
+/// module documentation, with the Ritz vectors of the real ones.
 fn krylov(
     m: &Csr,
     op: &Factor,
@@ -490,9 +490,11 @@ fn krylov(
     symmetric: bool,
 ) -> Result<Vec<(RawEigen, Option<Vec<f64>>)>, FeError> {
     let kk = (k + 1).min(n);
-    // A basis this large without convergence is a failure (the booster's lowest 24 need
-    // about 3·60).
-    let cap = n.min(12 * kk + 200);
+    // The block size: an eigenvalue of multiplicity up to `kk` is seen whole, and one of
+    // higher multiplicity fills the wanted set anyway.
+    let b = kk;
+    // A basis this large without convergence is a failure.
+    let cap = n.min(30 * b + 100);
     let mut basis = Basis {
         n,
         q: Vec::new(),
@@ -501,24 +503,20 @@ fn krylov(
         g: Vec::new(),
     };
     let mut seed = 0x0dd5_eed0_f00d_cafe_u64;
-    let mut candidate = start_vector(n, seed);
-    // Steps of the first Krylov sequence (to convergence), of the current one, and the wanted
-    // Ritz values when the current one started.
-    let mut first: Option<usize> = None;
-    let mut steps = 0;
-    let mut baseline: Vec<Complex<f64>> = Vec::new();
-    let mut next_check = kk + 5;
+    for _ in 0..b {
+        basis.push(start_vector(n, seed), m, op);
+        seed += 1;
+    }
+    // The next image `T q_j` to extend the basis with (sequential block Krylov: the image of
+    // the column one block back).
+    let mut cursor = 0;
+    let mut next_check = 2 * b;
     let mut history: Vec<f64> = Vec::new();
     loop {
-        let appended = basis.push(candidate, m, op);
-        if appended {
-            steps += 1;
-        }
         let size = basis.len();
-        let exhausted = size >= cap;
-        let run_done = first.is_none_or(|len| steps >= len);
-        if size > 0 && (!appended || exhausted || (size >= next_check && run_done)) {
-            next_check = size + (size / 8).max(4);
+        let full = size >= n;
+        if size >= next_check || full || size >= cap {
+            next_check = size + b;
             let ritz = basis.ritz(kk, symmetric)?;
             let mu_max = ritz.first().map_or(0.0, |r| r.mu.norm());
             let tol = |r: &Ritz| 1e-10f64.max(64.0 * f64::EPSILON * mu_max / r.mu.norm());
@@ -528,52 +526,37 @@ fn krylov(
             // Stagnation above the tolerance (the rounding noise of an ill-conditioned mesh):
             // no progress by a factor 2 in 10 checks while within 1e5 of it.
             let stagnated = h > 11 && worst <= 1e5 && history[h - 1] > 0.5 * history[h - 11];
-            let converged = ritz.len() == kk && (worst <= 1.0 || stagnated);
-            let full = size == n;
-            if converged || full {
-                let values: Vec<Complex<f64>> = ritz.iter().map(|r| r.mu).collect();
-                let same = first.is_some()
-                    && values.len() == baseline.len()
-                    && values
-                        .iter()
-                        .zip(&baseline)
-                        .all(|(a, b)| (a - b).norm() <= 1e-8 * a.norm());
-                if same || full {
-                    return Ok(ritz
-                        .into_iter()
-                        .map(|r| {
-                            let a = r.mu.norm();
-                            let noise = 64.0 * f64::EPSILON * mu_max / a;
-                            let ev = RawEigen {
-                                lambda: Complex::new(sigma, 0.0) + r.mu.inv(),
-                                error: (r.residual + noise) / a,
-                                rounding: 0.0,
-                            };
-                            (ev, r.vector)
-                        })
-                        .collect());
-                }
-                // Converged: restart with a new Krylov sequence as long as the first.
-                first.get_or_insert(steps);
-                baseline = values;
-                steps = 0;
-                history.clear();
-                seed += 1;
-                candidate = start_vector(n, seed);
-                continue;
+            if (ritz.len() == kk && (worst <= 1.0 || stagnated)) || full {
+                return Ok(ritz
+                    .into_iter()
+                    .map(|r| {
+                        let a = r.mu.norm();
+                        let noise = 64.0 * f64::EPSILON * mu_max / a;
+                        let ev = RawEigen {
+                            lambda: Complex::new(sigma, 0.0) + r.mu.inv(),
+                            error: (r.residual + noise) / a,
+                            rounding: 0.0,
+                        };
+                        (ev, r.vector)
+                    })
+                    .collect());
             }
-            if exhausted {
+            if size >= cap {
                 return Err(FeError::NotConverged {
                     iterations: size,
                     change: worst,
                 });
             }
         }
-        candidate = if appended {
-            basis.last_image()
+        // Extend by the next image; where every image lies in the span (an invariant
+        // subspace), by a new start vector.
+        let candidate = if cursor < size {
+            cursor += 1;
+            basis.image(cursor - 1)
         } else {
             seed += 1;
             start_vector(n, seed)
         };
+        basis.push(candidate, m, op);
     }
 }

@@ -146,22 +146,24 @@ pub enum FeError {
         /// The last shift tried.
         sigma: f64,
     },
-    /// The QR iteration of the small (or dense) eigenproblem did not converge.
-    #[error("the Hessenberg QR iteration did not converge (matrix of order {order})")]
+    /// faer's dense eigensolver (of the formed shift-invert operator, or of the projected
+    /// matrix of the Krylov method) did not converge.
+    #[error("the dense eigensolver did not converge (matrix of order {order})")]
     QrNoConvergence {
         /// Order of the matrix.
         order: usize,
     },
-    /// The subspace iteration did not converge within its iteration budget.
+    /// The shift-invert Krylov method (Lanczos or Arnoldi) did not converge within its basis
+    /// budget.
     #[error(
-        "subspace iteration did not converge in {iterations} iterations \
-         (worst change of a wanted eigenvalue: {change:e} times its tolerance)"
+        "the shift-invert Krylov method did not converge with {iterations} basis vectors \
+         (worst residual of a wanted Ritz pair: {change:e} times its tolerance)"
     )]
     NotConverged {
-        /// Iterations performed.
+        /// Krylov basis vectors built.
         iterations: usize,
-        /// Worst ratio, in the last iteration, of a wanted Ritz value's relative change to
-        /// its tolerance.
+        /// Worst ratio, at the last check, of a wanted Ritz pair's relative residual to its
+        /// tolerance.
         change: f64,
     },
     /// The two meshes of [`frequencies_with_error`](crate::frequencies_with_error) disagree on

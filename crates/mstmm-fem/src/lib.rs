@@ -45,13 +45,18 @@
 //! lies on every segment boundary and attachment point ([`Mesh`]). `ω²` converges like `h⁴`.
 //!
 //! `K φ = ω² M φ` is solved by shift-invert with the negative shift
-//! `σ = −100·min EI/(m̄L⁴)`: the operator `(K − σM)⁻¹M` is applied through a banded LU
-//! factorisation (reverse Cuthill–McKee ordering, symmetric diagonal scaling, partial
-//! pivoting), and either formed densely and reduced by Hessenberg QR ([`Modes::All`]) or
-//! iterated on a block of `max(2k, k+10)` vectors with a Rayleigh–Ritz step ([`Modes::Lowest`],
-//! which finds multiple eigenvalues such as the double rigid-body zero). Every real eigenvalue
+//! `σ = −100·min EI/(m̄L⁴)`, on the linear algebra of the [`faer`](https://docs.rs/faer)
+//! crate: `K − σM` is factorised once by faer's sparse Cholesky factorisation (when `K` is
+//! symmetric and `K − σM` positive definite) or its sparse LU, and the operator
+//! `(K − σM)⁻¹M` is either formed densely and handed to faer's dense non-symmetric
+//! eigensolver ([`Modes::All`]) or projected on a Krylov basis built with full
+//! reorthogonalisation in the `M` inner product ([`Modes::Lowest`]): block Lanczos when `K`
+//! is symmetric (the [`FeAxialModel::Dead`] model, or no axial force), block Arnoldi when it
+//! is not, from a deterministic start block of `k + 1` vectors, so that multiple eigenvalues
+//! (the double rigid-body zero, identical boosters) are found whole. Every real eigenvalue
 //! is then refined by a two-sided Rayleigh quotient `zᵀKx/zᵀMx` with right and left
-//! eigenvectors from inverse iteration. `M` must be positive definite (checked by a Cholesky
+//! eigenvectors from inverse iteration (the symmetric case: `z = x`, the Ritz vector after one
+//! more application of the operator). `M` must be positive definite (checked by a Cholesky
 //! factorisation; a massless segment gives [`FeError::SingularMass`]). Complex or clearly
 //! negative `λ = ω²` are returned in [`FeSpectrum::non_real`], not dropped.
 //!

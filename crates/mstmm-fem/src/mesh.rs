@@ -504,7 +504,7 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
         push_combos(&mut mt, &[t], &[t], &[[m.rotary_inertia]]);
     }
     // Keep the patterns of K and M identical (zeros included), so that K − σM has no
-    // entries outside the bandwidth of either.
+    // entries outside the pattern of either and one symbolic factorisation serves every shift.
     let pattern: Vec<(usize, usize, f64)> = kt.iter().map(|&(i, j, _)| (i, j, 0.0)).collect();
     mt.extend(pattern);
     let mpattern: Vec<(usize, usize, f64)> = mt.iter().map(|&(i, j, _)| (i, j, 0.0)).collect();

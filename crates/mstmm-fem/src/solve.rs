@@ -15,7 +15,8 @@ pub enum Modes {
     All,
     /// The `k` eigenvalues `λ = ω²` nearest a negative shift `σ`, i.e. the lowest modes
     /// (rigid-body modes included; real non-negative `λ` come in ascending order whatever
-    /// `σ`). Subspace iteration, `O(n·k²)` per iteration.
+    /// `σ`). Shift-invert Lanczos (symmetric `K`) or Arnoldi, `O(n·m)` per Krylov step with
+    /// a basis of `m` vectors.
     Lowest(usize),
 }
 
