@@ -17,37 +17,12 @@ use mstmm::compiler::{compile, Stage};
 use mstmm::elements::Complex;
 use mstmm::solver::{Solver, Target};
 use mstmm::svg::{Chart, Legend, Marker, Series};
-use mstmm::topology::{analyse, AnalysisOptions, AxialModel, BoundaryCondition, Model, ValidModel};
-use mstmm_fem::{frequencies_with_error, FeAxialModel, FeBeam, FeBoundary, FeModel, FeOptions, FePoint, FeSegment};
+use mstmm::topology::{analyse, AnalysisOptions, Model, ValidModel};
+use mstmm_fem::{frequencies_with_error, FeOptions};
+use mstmm_testkit::fe::fe_model;
+use mstmm_testkit::roots::sign_changes;
+use mstmm_testkit::spectra::beal_determinant;
 use std::path::PathBuf;
-
-/// Sign changes of `f` on a uniform grid in `(lo, hi)`, refined by bisection.
-fn sign_changes(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64, steps: usize, count: usize) -> Vec<f64> {
-    let mut out = Vec::new();
-    let (mut a, mut fa) = (lo, f(lo));
-    for i in 1..=steps {
-        let b = lo + (hi - lo) * i as f64 / steps as f64;
-        let fb = f(b);
-        if fa.signum() != fb.signum() {
-            let (mut x0, mut x1, mut f0) = (a, b, fa);
-            for _ in 0..60 {
-                let m = 0.5 * (x0 + x1);
-                let fm = f(m);
-                if fm.signum() == f0.signum() {
-                    (x0, f0) = (m, fm);
-                } else {
-                    x1 = m;
-                }
-            }
-            out.push(0.5 * (x0 + x1));
-            if out.len() == count {
-                break;
-            }
-        }
-        (a, fa) = (b, fb);
-    }
-    out
-}
 
 /// The MSTMM frequencies of a single-part model below `omega_max` (sign changes of the reduced
 /// determinant), and its roots at `ω² ∈ (−z_max, 0)` (the determinant on the negative axis).
@@ -80,41 +55,6 @@ fn mstmm_roots(model: &ValidModel, omega_max: f64, steps: usize, z_max: f64) -> 
     (positive, negative)
 }
 
-/// The FE model of `m` (the same physical data, the axial model passed through).
-fn fe_model(m: &ValidModel) -> FeModel {
-    let bc = |c: BoundaryCondition| match c {
-        BoundaryCondition::Free => FeBoundary::Free,
-        BoundaryCondition::Pinned => FeBoundary::Pinned,
-        BoundaryCondition::Clamped => FeBoundary::Clamped,
-        BoundaryCondition::Sliding => FeBoundary::Sliding,
-    };
-    let mut fe = FeModel::new();
-    for b in &m.beams {
-        let segs = b
-            .segments
-            .iter()
-            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
-            .collect();
-        let axial = match b.axial_model {
-            AxialModel::Seed => FeAxialModel::Seed,
-            AxialModel::Dead => FeAxialModel::Dead,
-            AxialModel::Inertial => FeAxialModel::Inertial,
-        };
-        fe.add_beam(
-            FeBeam::new(b.name.clone(), bc(b.start), bc(b.end), segs)
-                .with_axial_model(axial, b.follower_thrust().unwrap_or(0.0)),
-        );
-    }
-    for s in &m.springs {
-        fe.add_spring(
-            FePoint::new(s.a.beam, s.a.x),
-            FePoint::new(s.b.beam, s.b.x),
-            s.element.stiffness(),
-        );
-    }
-    fe
-}
-
 /// The free–free Beal beam: `n` equal segments, thrust `p`.
 fn beal(p: f64, n: usize, axial_model: &str) -> ValidModel {
     let seg = format!(r#"{{"length": {}, "EI": 1.0, "mass_per_length": 1.0}}"#, 1.0 / n as f64);
@@ -124,30 +64,6 @@ fn beal(p: f64, n: usize, axial_model: &str) -> ValidModel {
             "thrust": {p}, "segments": [{segs}]}}]}}"#
     ))
     .expect("valid model")
-}
-
-/// The boundary determinant of the continuous Beal beam (power series, see
-/// `crates/mstmm-solver/tests/beal_follower.rs`).
-fn continuous_det(omega: f64, p: f64) -> f64 {
-    let w2 = omega * omega;
-    let mut cols = [(0.0, 0.0); 2];
-    for (c, init) in [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]].iter().enumerate() {
-        let mut a: Vec<f64> = init.to_vec();
-        for k in 0..400usize {
-            let kf = k as f64;
-            let next = (w2 * a[k] + p * (kf + 1.0).powi(2) * a[k + 1] - p * (kf + 1.0) * (kf + 2.0) * a[k + 2])
-                / ((kf + 1.0) * (kf + 2.0) * (kf + 3.0) * (kf + 4.0));
-            a.push(next);
-        }
-        let (mut y2, mut y3) = (0.0, 0.0);
-        for (k, &ak) in a.iter().enumerate() {
-            let kf = k as f64;
-            y2 += kf * (kf - 1.0) * ak;
-            y3 += kf * (kf - 1.0) * (kf - 2.0) * ak;
-        }
-        cols[c] = (y2, y3);
-    }
-    cols[0].0 * cols[1].1 - cols[0].1 * cols[1].0
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -246,7 +162,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut cont = Vec::new();
     for i in 0..=10 {
         let p = 10.0 * i as f64;
-        for w in sign_changes(&mut |w| continuous_det(w, p), 1.0, 80.0, 1600, 2) {
+        for w in sign_changes(&mut |w| beal_determinant(w, p), 1.0, 80.0, 1600, 2) {
             cont.push((p, w));
         }
     }

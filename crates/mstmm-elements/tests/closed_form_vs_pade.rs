@@ -15,7 +15,7 @@
 //! [λ⁴,0,a,0]]`, which equals `D⁻¹·exp(A·l)·D` exactly (exp commutes with similarity); applied
 //! to the raw, badly scaled `A·l`, scaling-and-squaring loses up to ~5·10⁻⁷ in the scaled norm
 //! and would be the least accurate party. Both are arbitrated by a double-double Taylor/squaring exponential
-//! (`common::dd::expm`): the Padé result is the less accurate of the two (≈ 6·10⁻¹⁴ against the
+//! (`mstmm_testkit::dd::expm`): the Padé result is the less accurate of the two (≈ 6·10⁻¹⁴ against the
 //! closed form's ≈ 7·10⁻¹⁵ at `λ ≈ 28`).
 //!
 //! The worst cases are printed (`cargo test --test closed_form_vs_pade -- --nocapture`).

@@ -87,12 +87,12 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// eigenvalues) it is the global `0.1·ε·λ_max`.
 pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<RawSpectrum, FeError> {
     let n = sys.len();
-    let symmetric = sys.k.is_symmetric(1e-15);
-    let k = if symmetric { sys.k.symmetrised() } else { sys.k.clone() };
+    let symmetric = sys.k.is_symmetric();
+    let k = &sys.k;
     let m = &sys.m;
 
     let chol = Symbolic::default().cholesky(m).ok_or_else(|| singular_mass(sys))?;
-    let lambda_max = estimate_lambda_max(&k, m, &chol);
+    let lambda_max = estimate_lambda_max(k, m, &chol);
     let floor = 0.1 * f64::EPSILON * lambda_max;
 
     // Factor K − σM = K + τM, moving the shift if it is (numerically) an eigenvalue.
@@ -142,9 +142,9 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
                 m.mul_vec(&x, &mut mx);
                 op.solve_in_place(&mut mx);
                 x.copy_from_slice(&mx);
-                rayleigh(&k, m, &x, &x)
+                rayleigh(k, m, &x, &x)
             }
-            _ => refine(&k, kt.as_ref(), m, ev.lambda, tau, &mut near, &mut near_t),
+            _ => refine(k, kt.as_ref(), m, ev.lambda, tau, &mut near, &mut near_t),
         };
         match refined {
             Some((lambda, rounding)) => {

@@ -87,40 +87,28 @@ impl Csr {
         d
     }
 
-    /// Whether `A = Aᵀ` to within `tol` times the largest entry.
-    pub fn is_symmetric(&self, tol: f64) -> bool {
+    /// Whether `A = Aᵀ` exactly. (Entrywise within a tolerance would not do: a follower
+    /// force of a few newtons is below `1e-15` of the `EI/h³` entries of a short element, and
+    /// dropping half of it moves the lowest modes. The assembly writes mirrored entries of the
+    /// symmetric terms bit for bit.)
+    pub fn is_symmetric(&self) -> bool {
         let t = self.transpose();
-        let scale = self.val.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        self.row_start == t.row_start
-            && self.col == t.col
-            && self.val.iter().zip(&t.val).all(|(a, b)| (a - b).abs() <= tol * scale)
-    }
-
-    /// `(A + Aᵀ)/2`.
-    pub fn symmetrised(&self) -> Csr {
-        let mut t = Vec::with_capacity(2 * self.val.len());
-        for i in 0..self.n {
-            for (j, v) in self.row(i) {
-                t.push((i, j, 0.5 * v));
-                t.push((j, i, 0.5 * v));
-            }
-        }
-        Csr::from_triplets(self.n, t)
-    }
-
-    /// The same matrix as a faer compressed-column matrix.
-    pub fn to_faer(&self) -> SparseColMat<usize, f64> {
-        let mut t = Vec::with_capacity(self.val.len());
-        for i in 0..self.n {
-            t.extend(self.row(i).map(|(j, v)| Triplet::new(i, j, v)));
-        }
-        SparseColMat::try_new_from_triplets(self.n, self.n, &t).expect("indices within the matrix")
+        self.row_start == t.row_start && self.col == t.col && self.val == t.val
     }
 }
 
-/// A sparse factorisation that solves `A x = b` in place.
+/// A sparse factorisation of `D A D` that solves `A x = b` in place: `D` is the symmetric
+/// diagonal scaling `D_ii = |A_ii|^{-1/2}`. Without it a mesh with very short elements (where
+/// `EI/h³` and `EI/h` entries meet entries of longer elements), or one whose lowest mode is
+/// ill-conditioned, loses most of its digits in the pivoting.
 #[derive(Debug, Clone)]
-pub(crate) enum Factor {
+pub(crate) struct Factor {
+    kind: FactorKind,
+    scale: Vec<f64>,
+}
+
+#[derive(Debug, Clone)]
+enum FactorKind {
     /// `LLᵀ` of a symmetric positive definite matrix.
     Cholesky(Llt<usize, f64>),
     /// `PAQ = LU` of a general matrix.
@@ -131,12 +119,38 @@ impl Factor {
     /// Solves `A x = b` in place (`b` overwritten by `x`).
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let n = b.len();
+        b.iter_mut().zip(&self.scale).for_each(|(v, d)| *v *= d);
         let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
-        match self {
-            Factor::Cholesky(f) => f.solve_in_place(rhs),
-            Factor::Lu(f) => f.solve_in_place(rhs),
+        match &self.kind {
+            FactorKind::Cholesky(f) => f.solve_in_place(rhs),
+            FactorKind::Lu(f) => f.solve_in_place(rhs),
         }
+        b.iter_mut().zip(&self.scale).for_each(|(v, d)| *v *= d);
     }
+}
+
+/// `D A D` with `D_ii = |A_ii|^{-1/2}` (1 where `A_ii` is zero), and `D`.
+fn scaled(a: &Csr) -> (SparseColMat<usize, f64>, Vec<f64>) {
+    let mut diag = vec![0.0f64; a.n];
+    for (i, d) in diag.iter_mut().enumerate() {
+        *d = a.row(i).filter(|&(j, _)| j == i).map(|(_, v)| v).sum();
+    }
+    let scale: Vec<f64> = diag
+        .iter()
+        .map(|&d| {
+            if d != 0.0 && d.is_finite() {
+                1.0 / d.abs().sqrt()
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let mut t = Vec::with_capacity(a.val.len());
+    for i in 0..a.n {
+        t.extend(a.row(i).map(|(j, v)| Triplet::new(i, j, scale[i] * v * scale[j])));
+    }
+    let m = SparseColMat::try_new_from_triplets(a.n, a.n, &t).expect("indices within the matrix");
+    (m, scale)
 }
 
 /// The symbolic analyses of one pattern, computed on first use and reused for every value.
@@ -149,23 +163,29 @@ pub(crate) struct Symbolic {
 impl Symbolic {
     /// Sparse LU of `a`; `None` when it is structurally singular.
     pub fn lu(&mut self, a: &Csr) -> Option<Factor> {
-        let f = a.to_faer();
+        let (f, scale) = scaled(a);
         if self.lu.is_none() {
             self.lu = Some(SymbolicLu::try_new(f.symbolic()).ok()?);
         }
         let lu = Lu::try_new_with_symbolic(self.lu.clone()?, f.as_ref()).ok()?;
-        Some(Factor::Lu(lu))
+        Some(Factor {
+            kind: FactorKind::Lu(lu),
+            scale,
+        })
     }
 
     /// Sparse Cholesky factorisation of the symmetric `a` (lower triangle read); `None` when
     /// `a` is not (numerically) positive definite.
     pub fn cholesky(&mut self, a: &Csr) -> Option<Factor> {
-        let f = a.to_faer();
+        let (f, scale) = scaled(a);
         if self.llt.is_none() {
             self.llt = Some(SymbolicLlt::try_new(f.symbolic(), Side::Lower).ok()?);
         }
         let llt = Llt::try_new_with_symbolic(self.llt.clone()?, f.as_ref(), Side::Lower).ok()?;
-        Some(Factor::Cholesky(llt))
+        Some(Factor {
+            kind: FactorKind::Cholesky(llt),
+            scale,
+        })
     }
 }
 

@@ -3,6 +3,7 @@
 //! spring ends, unique names, thrust only on beams with mass), but the values span many
 //! decades, and loads run past buckling and flutter, so that a solver may legitimately refuse.
 
+use mstmm_testkit::random::log_uniform;
 use mstmm_topology::model::{
     AnalysisSpec, Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec,
 };
@@ -10,12 +11,6 @@ use mstmm_topology::{
     Analysis, AnalysisOptions, BeamEnd, BoundaryCondition, ComponentKind, CutRef, EndRef, InputOrder, Model, SpringEnd,
 };
 use std::f64::consts::PI;
-
-/// `10^u` with `u` uniform in `[log10 lo, log10 hi]`.
-pub fn log_uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
-    let (a, b) = (lo.log10(), hi.log10());
-    10f64.powf(a + (b - a) * rng.f64())
-}
 
 /// One of the four end conditions.
 pub fn condition(rng: &mut fastrand::Rng) -> BoundaryCondition {

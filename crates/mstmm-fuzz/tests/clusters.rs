@@ -5,7 +5,7 @@
 //! length × (1 + i·ε) for ε = 1e-3, 1e-6, 1e-9, 1e-12 (N = 4 and 8). `Lowest(24)` must complete
 //! (counted = found in every part), and:
 //!
-//! - **Frequencies against the FE oracle** (mstmm-fem through `mstmm_fuzz::fe`), rank by rank,
+//! - **Frequencies against the FE oracle** (mstmm-fem through `mstmm_testkit::fe`), rank by rank,
 //!   by the robustness tests' rule `|ω − ω_fe| ≤ 3·(e + e_fe) + 1e-9·ω` and in any case within
 //!   1e-8·ω. The FE values are Richardson extrapolations on 0.25 m elements and their halves;
 //!   their error `e_fe` is the difference to the extrapolation on 0.5 m elements and their halves
@@ -76,8 +76,8 @@ use common::boosters::{booster_on_ground_springs, core_with_boosters};
 use common::shapes::{centre_of_mass, peak, MassQuadrature};
 use common::{fe_reference, model, solved};
 use mstmm_fem::Mesh;
-use mstmm_fuzz::fe::within;
 use mstmm_solver::{Mode, ModeShape, Solver, Spectrum, Target};
+use mstmm_testkit::fe::within;
 use mstmm_topology::{AnalysisOptions, ValidModel};
 use std::time::Instant;
 

@@ -17,22 +17,9 @@ mod common;
 use common::{agrees_with_fe, model, reference_sign_changes, roots_of_reference, solve, solved};
 use mstmm_fem::Mesh;
 use mstmm_solver::{SearchOptions, SolveError, Solver, Stability, Target};
+use mstmm_testkit::spectra::free_free_lambda;
 use mstmm_topology::AnalysisOptions;
 use std::f64::consts::PI;
-
-/// Roots of `cos x · cosh x = 1` as `cos x = sech x`, Newton from `(n + ½)π`.
-fn free_free_lambda(n: usize) -> f64 {
-    let mut x = (n as f64 + 0.5) * PI;
-    for _ in 0..50 {
-        let sech = 1.0 / x.cosh();
-        let dx = (x.cos() - sech) / (-x.sin() - sech * x.tanh());
-        x -= dx;
-        if dx.abs() < 1e-16 * x {
-            break;
-        }
-    }
-    x
-}
 
 fn two_beams(k: f64) -> String {
     format!(
@@ -676,7 +663,7 @@ fn booster_checked(label: &str, target: Target) -> mstmm_solver::Spectrum {
     assert!(sp.modes.windows(2).all(|w| w[0].omega <= w[1].omega));
     assert_eq!(sp.modes.iter().filter(|m| m.rigid_body).count(), 2);
     assert!(sp.modes.iter().all(|m| matches!(m.stability, Stability::Stable)));
-    let mut r = mstmm_fuzz::reference::Reference::new(&m, 1.05 * top);
+    let mut r = mstmm_testkit::reference::Reference::new(&m, 1.05 * top);
     let flexible: Vec<_> = sp.modes.iter().filter(|m| !m.rigid_body).collect();
     let tol = |k: usize| 3.0 * flexible[k].error + 1e-9 * flexible[k].omega;
     let (mut isolated, mut pairs) = (0, 0);

@@ -1,6 +1,6 @@
 //! How far up the spectrum the booster's (examples/models/triple_beam_booster.json) natural
 //! frequencies keep their precision in double precision. The reference is the same boundary
-//! value problem in double-double (`mstmm_fuzz::reference`: every element's transfer equation,
+//! value problem in double-double (`mstmm_testkit::reference`: every element's transfer equation,
 //! short sub-pieces `κh ≤ ½` by a Taylor series, banded LU with partial pivoting), bracketed
 //! from the FE oracle's frequencies — so neither the brackets nor the reference come from the
 //! code under test. For each of the lowest 50 modes it measures the root of the solver's
@@ -19,9 +19,10 @@
 //! third solves the lowest 40 and 50 modes with the completeness check.
 
 use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
-use mstmm_fuzz::fe::fe_model;
-use mstmm_fuzz::reference::Reference;
 use mstmm_solver::{DetWorkspace, PartSolver, Solver, Target};
+use mstmm_testkit::fe::fe_model;
+use mstmm_testkit::reference::Reference;
+use mstmm_testkit::roots::illinois;
 use mstmm_topology::{AnalysisOptions, ComponentKind, Model, ValidModel};
 use std::time::Instant;
 
@@ -30,51 +31,6 @@ const MODES: usize = 50;
 
 fn booster() -> ValidModel {
     Model::from_json(include_str!("../../../examples/models/triple_beam_booster.json")).unwrap()
-}
-
-/// Illinois regula falsi on the values of `f` in `[a, b]`, to adjacent floats or 60
-/// evaluations; `None` without a sign change. On a noisy function it converges to one of the
-/// sign changes in the bracket.
-fn illinois(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<f64> {
-    let (mut a, mut b) = (a, b);
-    let (mut fa, mut fb) = (f(a), f(b));
-    if fa == 0.0 || fb == 0.0 || fa.signum() == fb.signum() {
-        return None;
-    }
-    let mut side = 0;
-    for i in 0..60 {
-        let mut c = if i % 6 == 5 {
-            0.5 * (a + b)
-        } else {
-            a - fa * (b - a) / (fb - fa)
-        };
-        if !(c > a && c < b) {
-            c = 0.5 * (a + b);
-        }
-        if c <= a || c >= b {
-            break;
-        }
-        let fc = f(c);
-        if fc == 0.0 {
-            return Some(c);
-        }
-        if fc.signum() == fb.signum() {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    Some(0.5 * (a + b))
 }
 
 /// The sign change of `f` nearest `w`: brackets `w(1 ± δ)` widened tenfold from `1e-9` up to

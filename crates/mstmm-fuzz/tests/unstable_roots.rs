@@ -47,8 +47,8 @@ mod common;
 
 use common::model;
 use mstmm_fem::{frequencies, Complex, FeOptions, Mesh, Modes};
-use mstmm_fuzz::fe::fe_model;
 use mstmm_solver::{Mode, Solver, Spectrum, Stability, Target};
+use mstmm_testkit::fe::fe_model;
 use mstmm_topology::{AnalysisOptions, ValidModel};
 use std::f64::consts::PI;
 

@@ -4,46 +4,12 @@
 //!
 //! Run: `cargo bench -p mstmm-solver --bench booster` (release profile).
 
-use mstmm_fem::{frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions, FePoint, FeSegment};
+use mstmm_fem::{frequencies_with_error, FeOptions};
 use mstmm_solver::{Solver, Target};
-use mstmm_topology::{AnalysisOptions, Model, ValidModel};
-use std::time::{Duration, Instant};
-
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
-}
-
-fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> (Duration, T) {
-    let mut times = Vec::new();
-    let mut out = None;
-    for _ in 0..reps {
-        let t = Instant::now();
-        out = Some(f());
-        times.push(t.elapsed());
-    }
-    (median(times), out.expect("at least one repetition"))
-}
-
-fn fe_model(m: &ValidModel) -> FeModel {
-    let mut fe = FeModel::new();
-    for b in &m.beams {
-        let segs = b
-            .segments
-            .iter()
-            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
-            .collect();
-        fe.add_beam(FeBeam::new(b.name.clone(), FeBoundary::Free, FeBoundary::Free, segs));
-    }
-    for s in &m.springs {
-        fe.add_spring(
-            FePoint::new(s.a.beam, s.a.x),
-            FePoint::new(s.b.beam, s.b.x),
-            s.element.stiffness(),
-        );
-    }
-    fe
-}
+use mstmm_testkit::bench::time;
+use mstmm_testkit::fe::fe_model;
+use mstmm_topology::{AnalysisOptions, Model};
+use std::time::Duration;
 
 fn main() {
     let text = std::fs::read_to_string(concat!(
@@ -54,7 +20,8 @@ fn main() {
     let model = Model::from_json(&text).expect("valid booster");
     let reps = 20;
 
-    let (t_solve, (spectrum, real_evals, complex_evals)) = time(reps, || {
+    let once = Duration::ZERO;
+    let (t_solve, _, (spectrum, real_evals, complex_evals)) = time(reps, once, || {
         let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).expect("compiles");
         let sp = solver.solve(Target::Lowest(20)).expect("solves");
         let (r, c) = (sp.real_evaluations, sp.complex_evaluations);
@@ -64,7 +31,7 @@ fn main() {
 
     let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).expect("compiles");
     let n_eval = 2000;
-    let (t_eval, _) = time(5, || {
+    let (t_eval, _, _) = time(5, once, || {
         let mut acc = 0.0;
         for i in 0..n_eval {
             acc += solver.parts[0].det(1.0 + i as f64 * 0.17).log_abs;
@@ -73,7 +40,7 @@ fn main() {
     });
 
     let fe = fe_model(&model);
-    let (t_fe, est) = time(3, || {
+    let (t_fe, _, est) = time(3, once, || {
         frequencies_with_error(&fe, &FeOptions::lowest(22, 16)).expect("FE solves")
     });
     let worst_fe_vs_tmm = spectrum
@@ -87,7 +54,7 @@ fn main() {
     println!("booster, lowest 20 modes (2 rigid-body + {flexible} flexible), median of {reps} runs");
     println!(
         "  MSTMM solve (analysis + compile + search + completeness check): {:>10.3} ms",
-        t_solve.as_secs_f64() * 1e3
+        t_solve * 1e3
     );
     println!(
         "  Δ evaluations: {real_evals} real ({:.1} per flexible root) + {complex_evals} complex (argument-principle count)",
@@ -95,17 +62,14 @@ fn main() {
     );
     println!(
         "  one real Δ(ω) evaluation, hybrid `det` over ω = 1 … 341 rad/s (condensed 16x16 below about 68 rad/s, stacked above; see the delta_scaling bench for each alone): {:>10.3} µs",
-        t_eval.as_secs_f64() * 1e6 / n_eval as f64
+        t_eval * 1e6 / n_eval as f64
     );
     println!(
         "  FE baseline (16 elements per piece and its halving, Richardson; {} and {} DOFs): {:>10.3} ms",
         est.coarse.dofs,
         est.fine.dofs,
-        t_fe.as_secs_f64() * 1e3
+        t_fe * 1e3
     );
     println!("  worst relative difference FE vs MSTMM over the 18 flexible modes: {worst_fe_vs_tmm:.2e}");
-    println!(
-        "  speed ratio FE : MSTMM = {:.1}",
-        t_fe.as_secs_f64() / t_solve.as_secs_f64()
-    );
+    println!("  speed ratio FE : MSTMM = {:.1}", t_fe / t_solve);
 }

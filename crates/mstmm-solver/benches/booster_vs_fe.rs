@@ -7,58 +7,15 @@
 //!
 //! Run (release profile): `cargo bench -p mstmm-solver --bench booster_vs_fe`.
 
-use mstmm_fem::{
-    frequencies, frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions, FePoint, FeSegment, Mesh, Modes,
-};
+use mstmm_fem::{frequencies, frequencies_with_error, FeModel, FeOptions, Mesh, Modes};
 use mstmm_solver::{Solver, Spectrum, Target};
-use mstmm_topology::{AnalysisOptions, Model, ValidModel};
+use mstmm_testkit::bench::{median, time};
+use mstmm_testkit::fe::fe_model;
+use mstmm_topology::{AnalysisOptions, Model};
 use std::time::{Duration, Instant};
 
 const MODES: usize = 20;
 const GOAL: f64 = 1e-8;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// Median wall time (s) of `f` over repetitions: at least `min_reps`, more while the total stays
-/// under `budget`; returns the last result too.
-fn time<T>(min_reps: usize, budget: Duration, mut f: impl FnMut() -> T) -> (f64, usize, T) {
-    let mut times = Vec::new();
-    let start = Instant::now();
-    let mut out;
-    loop {
-        let t = Instant::now();
-        out = f();
-        times.push(t.elapsed().as_secs_f64());
-        if times.len() >= min_reps && (start.elapsed() > budget || times.len() >= 51) {
-            break;
-        }
-    }
-    let n = times.len();
-    (median(times), n, out)
-}
-
-fn fe_model(m: &ValidModel) -> FeModel {
-    let mut fe = FeModel::new();
-    for b in &m.beams {
-        let segs = b
-            .segments
-            .iter()
-            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
-            .collect();
-        fe.add_beam(FeBeam::new(b.name.clone(), FeBoundary::Free, FeBoundary::Free, segs));
-    }
-    for s in &m.springs {
-        fe.add_spring(
-            FePoint::new(s.a.beam, s.a.x),
-            FePoint::new(s.b.beam, s.b.x),
-            s.element.stiffness(),
-        );
-    }
-    fe
-}
 
 /// Worst relative difference of the flexible modes, and whether the rigid-body count agrees.
 fn worst(reference: &Spectrum, omegas: &[f64], zero_modes: usize) -> (f64, bool) {
@@ -184,7 +141,40 @@ fn main() {
     );
 
     // --- FE oracle --------------------------------------------------------------------------
-    let fe = fe_model(&model);
+    let rows = fe_sweep(&fe_model(&model), &spectrum);
+    report(
+        "FE oracle on the same booster (K non-symmetric: block Arnoldi)",
+        &rows,
+        t_mstmm,
+    );
+
+    // --- The symmetric case: the booster without thrust (block Lanczos) ---------------------
+    let mut json: serde_json::Value = serde_json::from_str(&text).expect("booster JSON");
+    for beam in json["beams"].as_array_mut().expect("beams") {
+        beam.as_object_mut().expect("beam").remove("thrust");
+    }
+    let unloaded = Model::from_json(&json.to_string()).expect("valid booster without thrust");
+    let (t_unloaded, _, spectrum) = time(5, Duration::from_secs(1), || {
+        let mut solver = Solver::new(unloaded.clone(), &AnalysisOptions::default()).expect("compiles");
+        solver.solve(Target::Lowest(MODES)).expect("solves")
+    });
+    println!();
+    println!(
+        "booster without thrust (K symmetric), lowest {MODES} modes by MSTMM: {:.3} ms (analysis, compile, solve)",
+        t_unloaded * 1e3
+    );
+    let rows = fe_sweep(&fe_model(&unloaded), &spectrum);
+    report(
+        "FE oracle on the booster without thrust (K symmetric: block Lanczos)",
+        &rows,
+        t_unloaded,
+    );
+}
+
+/// The FE mesh sweep on `fe` against the MSTMM `spectrum`: for the single mesh and the
+/// Richardson pair, `h` halved until the agreement stops improving (rounding) or the goal is
+/// met twice in a row.
+fn fe_sweep(fe: &FeModel, spectrum: &Spectrum) -> Vec<FeRow> {
     let mut rows: Vec<FeRow> = Vec::new();
     // Single mesh: h halved until the agreement stops improving (rounding) or the goal is met
     // twice in a row.
@@ -200,8 +190,8 @@ fn main() {
                 modes: Modes::Lowest(MODES),
             };
             let row = if richardson {
-                let (t, n, est) = time(3, budget, || frequencies_with_error(&fe, &opts).expect("FE solves"));
-                let (w, _) = worst(&spectrum, &est.omegas(), est.zero_modes);
+                let (t, n, est) = time(3, budget, || frequencies_with_error(fe, &opts).expect("FE solves"));
+                let (w, _) = worst(spectrum, &est.omegas(), est.zero_modes);
                 let own = est
                     .modes
                     .iter()
@@ -218,8 +208,8 @@ fn main() {
                     own_error: own,
                 }
             } else {
-                let (t, n, sp) = time(3, budget, || frequencies(&fe, &opts).expect("FE solves"));
-                let (w, _) = worst(&spectrum, &sp.omegas, sp.zero_modes);
+                let (t, n, sp) = time(3, budget, || frequencies(fe, &opts).expect("FE solves"));
+                let (w, _) = worst(spectrum, &sp.omegas, sp.zero_modes);
                 let own = sp
                     .omegas
                     .iter()
@@ -261,11 +251,16 @@ fn main() {
         }
     }
 
+    rows
+}
+
+/// The sweep's table and, per method, the cheapest mesh within the goal.
+fn report(title: &str, rows: &[FeRow], t_mstmm: f64) {
     println!();
-    println!("FE oracle on the same booster, lowest {MODES} modes (`Mesh::MaxElementLength(h)`, `Modes::Lowest(20)`)");
+    println!("{title}, lowest {MODES} modes (`Mesh::MaxElementLength(h)`, `Modes::Lowest(20)`)");
     println!("| method | h (m) | DOFs (finest mesh) | time (median) | reps | worst rel. diff. vs MSTMM (18 flexible) | FE's own rounding / error estimate (rel.) | t_FE / t_MSTMM |");
     println!("|---|---|---|---|---|---|---|---|");
-    for r in &rows {
+    for r in rows {
         println!(
             "| {} | {} | {} | {:.3} ms | {} | {:.2e} | {:.1e} | {:.1} |",
             r.method,

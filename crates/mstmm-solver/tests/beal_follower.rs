@@ -3,7 +3,8 @@
 //! that the compressive force falls linearly from `P` at the tail to 0 at the nose (Beal,
 //! AIAA J. 3(3), 1965).
 //!
-//! The reference is written here, from the continuous equation only, and shares nothing with
+//! The reference (`mstmm_testkit::spectra::beal_determinant`) is written from the continuous
+//! equation only, and shares nothing with
 //! the project's elements: `(EI·Y'')'' + (N(x)·Y')' = m̄·ω²·Y` with `N = P·(1 − x)`, i.e.
 //! `Y'''' = ω²·Y + P·Y' − P·(1 − x)·Y''`, tail (`x = 0`): `M = 0` and `EI·Y''' = 0` (the
 //! follower end), nose: `M = 0` and `V = EI·Y''' + N·Y' = EI·Y''' = 0`. The coefficients are
@@ -28,6 +29,8 @@ use mstmm_compiler::{compile, Stage};
 use mstmm_elements::Complex;
 use mstmm_fem::{frequencies_with_error, FeAxialModel, FeBeam, FeBoundary, FeModel, FeOptions, FeSegment};
 use mstmm_solver::{Solver, Stability, Target};
+use mstmm_testkit::roots::sign_changes;
+use mstmm_testkit::spectra::beal_determinant;
 use mstmm_topology::{analyse, AnalysisOptions, Model};
 
 const SEGMENTS: [usize; 6] = [10, 25, 50, 100, 200, 400];
@@ -46,67 +49,9 @@ fn beal_json(p: f64, n: usize, axial_model: &str) -> String {
 // ---------------------------------------------------------------------------------------------
 // The independent reference: power series of the continuous equation.
 
-/// The boundary determinant of the continuous problem at `ω`.
-fn reference_det(omega: f64, p: f64) -> f64 {
-    let w2 = omega * omega;
-    let mut cols = [(0.0, 0.0); 2];
-    for (c, init) in [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]].iter().enumerate() {
-        let mut a: Vec<f64> = init.to_vec();
-        for k in 0..400usize {
-            let kf = k as f64;
-            let next = (w2 * a[k] + p * (kf + 1.0).powi(2) * a[k + 1] - p * (kf + 1.0) * (kf + 2.0) * a[k + 2])
-                / ((kf + 1.0) * (kf + 2.0) * (kf + 3.0) * (kf + 4.0));
-            a.push(next);
-        }
-        let (mut y2, mut y3) = (0.0, 0.0);
-        for (k, &ak) in a.iter().enumerate() {
-            let kf = k as f64;
-            y2 += kf * (kf - 1.0) * ak;
-            y3 += kf * (kf - 1.0) * (kf - 2.0) * ak;
-        }
-        cols[c] = (y2, y3);
-    }
-    cols[0].0 * cols[1].1 - cols[0].1 * cols[1].0
-}
-
-/// The first `count` sign changes of `f` in `(lo, hi)` on a grid of `steps`, refined by
-/// bisection to adjacent floats.
-fn roots_in(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64, steps: usize, count: usize) -> Vec<f64> {
-    let mut out = Vec::new();
-    let mut a = lo;
-    let mut fa = f(a);
-    for i in 1..=steps {
-        let b = lo + (hi - lo) * i as f64 / steps as f64;
-        let fb = f(b);
-        if fa.signum() != fb.signum() {
-            let (mut x0, mut x1, mut f0) = (a, b, fa);
-            for _ in 0..80 {
-                let m = 0.5 * (x0 + x1);
-                if m <= x0 || m >= x1 {
-                    break;
-                }
-                let fm = f(m);
-                if fm.signum() == f0.signum() {
-                    x0 = m;
-                    f0 = fm;
-                } else {
-                    x1 = m;
-                }
-            }
-            out.push(0.5 * (x0 + x1));
-            if out.len() == count {
-                break;
-            }
-        }
-        a = b;
-        fa = fb;
-    }
-    out
-}
-
 /// The two lowest flexible frequencies of the continuous beam.
 fn reference(p: f64) -> [f64; 2] {
-    let r = roots_in(&mut |w| reference_det(w, p), 1.0, 80.0, 4000, 2);
+    let r = sign_changes(&mut |w| beal_determinant(w, p), 1.0, 80.0, 4000, 2);
     assert_eq!(r.len(), 2, "reference at P = {p}: {r:?}");
     [r[0], r[1]]
 }
@@ -125,7 +70,7 @@ fn mstmm(p: f64, n: usize, axial_model: &str, guess: [f64; 2]) -> [f64; 2] {
     let mut out = [0.0; 2];
     for (i, g) in guess.iter().enumerate() {
         let lo = if i == 0 { 0.5 * g } else { (0.5 * g).max(1.05 * out[0]) };
-        let r = roots_in(&mut det, lo, 1.3 * g, 400, 1);
+        let r = sign_changes(&mut det, lo, 1.3 * g, 400, 1);
         assert_eq!(r.len(), 1, "{axial_model}, P = {p}, n = {n}: mode {} near {g}", i + 1);
         out[i] = r[0];
     }
@@ -229,7 +174,7 @@ fn seed_convention_is_nine_percent_low_at_p_50() {
 fn spurious_divergence_shrinks_like_h_squared() {
     let p = 50.0;
     // The reference determinant is even in ω near 0 and behaves like ω⁴: no root at ω² < 0.
-    let d = |w2: f64| reference_det(w2.sqrt(), p);
+    let d = |w2: f64| beal_determinant(w2.sqrt(), p);
     assert!(d(1e-4) > 0.0 && (d(1e-2) / d(1e-3) - 100.0).abs() < 1.0, "ω⁴ near 0");
     let mut prev: Option<(usize, f64)> = None;
     println!("P = {p}: the spurious root ω² = −ε of the inertial model on n segments");
@@ -243,7 +188,7 @@ fn spurious_divergence_shrinks_like_h_squared() {
             let z = Complex::new(-(t.exp()), 0.0);
             ev.evaluate(z, Stage::Reduced).clone().determinant().re
         };
-        let r = roots_in(&mut det, (1e-9_f64).ln(), (1e2_f64).ln(), 400, 2);
+        let r = sign_changes(&mut det, (1e-9_f64).ln(), (1e2_f64).ln(), 400, 2);
         assert_eq!(r.len(), 1, "n = {n}: one root at ω² < 0, got {r:?}");
         let eps = r[0].exp();
         // The FE oracle on the same discrete model.
@@ -351,7 +296,7 @@ fn mode_shapes_cross_the_follower_force() {
 /// changes of the reference determinant below 75 rad/s (the third mode stays above 95 rad/s
 /// for `P ≤ 120`); past the flutter load the pair has left the real axis.
 fn reference_pair_is_real(p: f64) -> bool {
-    roots_in(&mut |w| reference_det(w, p), 1.0, 75.0, 6000, 3).len() == 2
+    sign_changes(&mut |w| beal_determinant(w, p), 1.0, 75.0, 6000, 3).len() == 2
 }
 
 /// The lowest flexible pair `(λ₁, λ₂)` of the 200-segment inertial model at `p` from the solver:

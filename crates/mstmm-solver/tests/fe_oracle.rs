@@ -9,132 +9,10 @@
 
 use mstmm_fem::{frequencies_with_error, FeOptions};
 use mstmm_solver::{Solver, Target};
-use mstmm_topology::model::{Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec};
-use mstmm_topology::{AnalysisOptions, BoundaryCondition, Model, ValidModel};
+use mstmm_topology::{AnalysisOptions, Model, ValidModel};
 
-mod common;
-use common::fe_model;
-
-fn random_model(rng: &mut fastrand::Rng, axial_model: &str) -> Model {
-    let bcs = [
-        BoundaryCondition::Free,
-        BoundaryCondition::Pinned,
-        BoundaryCondition::Clamped,
-        BoundaryCondition::Sliding,
-    ];
-    let n_beams = 1 + rng.usize(0..3);
-    let mut beams = Vec::new();
-    for b in 0..n_beams {
-        let n_seg = 1 + rng.usize(0..4);
-        let mut segments = Vec::new();
-        for _ in 0..n_seg {
-            segments.push(SegmentSpec {
-                length: 0.5 + 2.5 * rng.f64(),
-                ei: 10f64.powf(3.0 + 2.0 * rng.f64()),
-                mass_per_length: 1.0 + 20.0 * rng.f64(),
-                axial_force: None,
-            });
-        }
-        let length: f64 = segments.iter().map(|s| s.length).sum();
-        let ei_min = segments.iter().map(|s| s.ei).fold(f64::INFINITY, f64::min);
-        // Axial load well below buckling and flutter: |S| ≤ 0.3·π²·EI_min/L².
-        let s_max = 0.3 * std::f64::consts::PI.powi(2) * ei_min / (length * length);
-        let mut thrust = None;
-        match rng.usize(0..3) {
-            0 => {}
-            1 => {
-                let s = s_max * (2.0 * rng.f64() - 1.0);
-                for seg in segments.iter_mut() {
-                    seg.axial_force = Some(s);
-                }
-            }
-            _ => thrust = Some(s_max * rng.f64()),
-        }
-        beams.push(BeamSpec {
-            name: format!("beam{b}"),
-            start: bcs[rng.usize(0..4)],
-            end: bcs[rng.usize(0..4)],
-            segments,
-            thrust,
-            axial_model: None,
-        });
-    }
-    let lengths: Vec<f64> = beams
-        .iter()
-        .map(|b| b.segments.iter().map(|s| s.length).sum())
-        .collect();
-    let point = |rng: &mut fastrand::Rng, b: usize| {
-        // Sometimes at an end, sometimes at a segment boundary, mostly anywhere.
-        let x = match rng.usize(0..6) {
-            0 => 0.0,
-            1 => lengths[b],
-            _ => lengths[b] * rng.f64(),
-        };
-        Attachment {
-            beam: format!("beam{b}"),
-            x,
-        }
-    };
-    let mut springs = Vec::new();
-    for i in 0..rng.usize(0..5) {
-        let a = rng.usize(0..n_beams);
-        let b = rng.usize(0..n_beams);
-        let (pa, pb) = (point(rng, a), point(rng, b));
-        if a == b && (pa.x - pb.x).abs() < 1e-3 * lengths[a] {
-            continue;
-        }
-        springs.push(SpringSpec {
-            name: Some(format!("k{i}")),
-            stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
-            a: pa,
-            b: Some(pb),
-        });
-    }
-    for i in 0..rng.usize(0..3) {
-        let b = rng.usize(0..n_beams);
-        springs.push(SpringSpec {
-            name: Some(format!("g{i}")),
-            stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
-            a: point(rng, b),
-            b: None,
-        });
-    }
-    let masses = (0..rng.usize(0..3))
-        .map(|i| {
-            let b = rng.usize(0..n_beams);
-            let p = point(rng, b);
-            MassSpec {
-                name: Some(format!("m{i}")),
-                beam: p.beam,
-                x: p.x,
-                mass: 5.0 + 20.0 * rng.f64(),
-                rotary_inertia: if rng.bool() { 2.0 * rng.f64() } else { 0.0 },
-            }
-        })
-        .collect();
-    let rotational_springs = (0..rng.usize(0..2))
-        .map(|i| {
-            let b = rng.usize(0..n_beams);
-            let p = point(rng, b);
-            RotationalSpringSpec {
-                name: Some(format!("r{i}")),
-                beam: p.beam,
-                x: p.x,
-                stiffness: 10f64.powf(2.0 + 2.0 * rng.f64()),
-            }
-        })
-        .collect();
-    Model {
-        name: "random".into(),
-        beams,
-        springs,
-        masses,
-        rotational_springs,
-        analysis: None,
-        axial_model: Some(axial_model.to_string()),
-        stations: Vec::new(),
-    }
-}
+use mstmm_testkit::fe::{allowance, fe_model};
+use mstmm_testkit::models::{model_strategy, random_model, Options};
 
 /// What a comparison found.
 enum Outcome {
@@ -227,8 +105,9 @@ fn compare(model: &ValidModel, n: usize, label: &str, refusal_allowed: bool) -> 
         let diff = (t.omega - f.omega).abs();
         // Within the two methods' own error estimates: the FE's (two meshes, Richardson) and
         // MSTMM's (rounding noise of Δ at the root, which grows like ε·cosh Σβl), three times
-        // their sum, plus a floor of 1e-9 relative.
-        let tol = 3.0 * (f.error + t.error) + 1e-9 * f.omega;
+        // their sum, plus a floor of 1e-9 relative, capped at 1e-6 relative (the test kit's
+        // rule).
+        let tol = allowance(t.error, f.error, f.omega);
         assert!(
             diff <= tol,
             "{label}: mode {}: MSTMM {} ± {} vs FE {} ± {} (difference {diff:e})\n{:?}",
@@ -261,7 +140,7 @@ fn random_models_agree_with_fe(axial_model: &str, seed: u64, refusal_allowed: bo
     let mut median_pool = Vec::new();
     let (mut n_models, mut skipped, mut refused, mut missed, mut index) = (0, 0, 0, 0, 0);
     while n_models + refused < 200 {
-        let spec = random_model(&mut rng, axial_model);
+        let spec = random_model(&mut rng, &Options::oracle(axial_model));
         let Ok(model) = spec.validate() else { continue };
         let label = format!("{axial_model}: random model {index}");
         let outcome = compare(&model, 10, &label, refusal_allowed);
@@ -318,6 +197,19 @@ fn two_hundred_random_models_agree_with_fe_inertial() {
 fn two_hundred_random_models_agree_with_fe_dead() {
     let (compared, refused) = random_models_agree_with_fe("dead", 2028, true);
     assert!(compared >= 100, "dead: only {compared} compared ({refused} refused)");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config { cases: 24, ..Default::default() })]
+
+    /// The same comparison on models from the test kit's strategy: a disagreement shrinks to
+    /// a small model (fewer beams, segments and springs) before it is reported.
+    #[test]
+    fn shrinkable_random_models_agree_with_fe(spec in model_strategy(Options::oracle("seed"))) {
+        if let Ok(model) = spec.validate() {
+            let _ = compare(&model, 10, "strategy model", false);
+        }
+    }
 }
 
 #[test]

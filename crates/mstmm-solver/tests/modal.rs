@@ -12,12 +12,12 @@
 //! `generalized_stiffness = ω²·generalized_mass` (the weak form tested with the mode itself)
 //! holds there, and that is what is tested under every model.
 
-mod common;
-use common::fe_model;
 use mstmm_fem::{assemble, DofKind, Mesh};
 use mstmm_solver::modal::{self, ModalAnalysis, Reference};
 use mstmm_solver::{Solver, Target};
-use mstmm_topology::model::{Attachment, BeamSpec, MassSpec, SegmentSpec, SpringSpec, StationSpec};
+use mstmm_testkit::fe::fe_model;
+use mstmm_testkit::models::{random_model, Options};
+use mstmm_topology::model::{BeamSpec, SegmentSpec, StationSpec};
 use mstmm_topology::{AnalysisOptions, BoundaryCondition, Model, ValidModel};
 use nalgebra::{DMatrix, DVector};
 use serde_json::{json, Value};
@@ -657,120 +657,12 @@ fn clamped_booster_matches_the_fe_oracle_and_its_sums_converge() {
     assert!((all_r - 1.0).abs() < 1e-6);
 }
 
-/// A seeded random model of moderate numbers (as in `fe_oracle.rs`): 1 to 3 beams of 1 to 4
-/// segments, any end conditions, springs between beams (also on one beam) and to ground,
-/// lumped masses with rotary inertia, rotational springs; under the dead model with a uniform
-/// tension or compression well below buckling, or none (self-adjoint).
-fn random_model(rng: &mut fastrand::Rng) -> Model {
-    let bcs = [
-        BoundaryCondition::Free,
-        BoundaryCondition::Pinned,
-        BoundaryCondition::Clamped,
-        BoundaryCondition::Sliding,
-    ];
-    let n_beams = 1 + rng.usize(0..3);
-    let mut beams = Vec::new();
-    for b in 0..n_beams {
-        let mut segments: Vec<SegmentSpec> = (0..1 + rng.usize(0..4))
-            .map(|_| SegmentSpec {
-                length: 0.5 + 2.5 * rng.f64(),
-                ei: 10f64.powf(3.0 + 2.0 * rng.f64()),
-                mass_per_length: 1.0 + 20.0 * rng.f64(),
-                axial_force: None,
-            })
-            .collect();
-        let length: f64 = segments.iter().map(|s| s.length).sum();
-        let ei_min = segments.iter().map(|s| s.ei).fold(f64::INFINITY, f64::min);
-        if rng.bool() {
-            let s = 0.3 * PI * PI * ei_min / (length * length) * (2.0 * rng.f64() - 1.0);
-            segments.iter_mut().for_each(|seg| seg.axial_force = Some(s));
-        }
-        beams.push(BeamSpec {
-            name: format!("beam{b}"),
-            start: bcs[rng.usize(0..4)],
-            end: bcs[rng.usize(0..4)],
-            segments,
-            thrust: None,
-            axial_model: None,
-        });
-    }
-    let lengths: Vec<f64> = beams
-        .iter()
-        .map(|b| b.segments.iter().map(|s| s.length).sum())
-        .collect();
-    let point = |rng: &mut fastrand::Rng, b: usize| Attachment {
-        beam: format!("beam{b}"),
-        x: match rng.usize(0..6) {
-            0 => 0.0,
-            1 => lengths[b],
-            _ => lengths[b] * rng.f64(),
-        },
-    };
-    let mut springs = Vec::new();
-    for i in 0..rng.usize(0..5) {
-        let (a, b) = (rng.usize(0..n_beams), rng.usize(0..n_beams));
-        let (pa, pb) = (point(rng, a), point(rng, b));
-        if a == b && (pa.x - pb.x).abs() < 1e-3 * lengths[a] {
-            continue;
-        }
-        springs.push(SpringSpec {
-            name: Some(format!("k{i}")),
-            stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
-            a: pa,
-            b: Some(pb),
-        });
-    }
-    for i in 0..rng.usize(0..3) {
-        let b = rng.usize(0..n_beams);
-        springs.push(SpringSpec {
-            name: Some(format!("g{i}")),
-            stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
-            a: point(rng, b),
-            b: None,
-        });
-    }
-    let masses = (0..rng.usize(0..3))
-        .map(|i| {
-            let b = rng.usize(0..n_beams);
-            let p = point(rng, b);
-            MassSpec {
-                name: Some(format!("m{i}")),
-                beam: p.beam,
-                x: p.x,
-                mass: 5.0 + 20.0 * rng.f64(),
-                rotary_inertia: if rng.bool() { 2.0 * rng.f64() } else { 0.0 },
-            }
-        })
-        .collect();
-    let stations = (0..2)
-        .map(|i| {
-            let b = rng.usize(0..n_beams);
-            let p = point(rng, b);
-            StationSpec {
-                name: format!("s{i}"),
-                beam: p.beam,
-                x: p.x,
-            }
-        })
-        .collect();
-    Model {
-        name: "random".into(),
-        beams,
-        springs,
-        masses,
-        rotational_springs: vec![],
-        analysis: None,
-        axial_model: Some("dead".into()),
-        stations,
-    }
-}
-
 #[test]
 fn seeded_random_models_match_the_fe_oracle() {
     let mut rng = fastrand::Rng::with_seed(20_261_216);
     let (mut compared, mut worst) = (0, [0.0_f64; 4]);
     for case in 0..16 {
-        let model = random_model(&mut rng).validate().unwrap();
+        let model = random_model(&mut rng, &Options::modal()).validate().unwrap();
         if std::env::var("MODAL_DEBUG").is_ok() {
             println!("{}", serde_json::to_string(&model.spec).unwrap());
         }

@@ -17,6 +17,8 @@ use mstmm_topology::{
 };
 use nalgebra::DMatrix;
 
+pub use mstmm_testkit::random::{log_uniform, uniform};
+
 /// `examples/models/<name>.json`.
 pub fn model_path(name: &str) -> String {
     format!("{}/../../examples/models/{name}.json", env!("CARGO_MANIFEST_DIR"))
@@ -74,16 +76,6 @@ pub fn three_boosters() -> ValidModel {
 
 // ---------------------------------------------------------------------------------------------
 // Random models.
-
-/// Uniform sample in `[lo, hi]`.
-pub fn uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
-    lo + rng.f64() * (hi - lo)
-}
-
-/// Log-uniform sample in `[lo, hi]`.
-pub fn log_uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
-    (lo.ln() + rng.f64() * (hi.ln() - lo.ln())).exp()
-}
 
 fn condition(rng: &mut fastrand::Rng) -> BoundaryCondition {
     [

@@ -3,7 +3,9 @@
 
 #![allow(dead_code)]
 
-pub mod dd;
+#[allow(unused_imports)]
+pub use mstmm_testkit::dd;
+pub use mstmm_testkit::random::{log_uniform, uniform};
 
 use nalgebra::Matrix4;
 
@@ -36,16 +38,6 @@ pub fn nondim_system_matrix(l: f64, ei: f64, m: f64, s: f64, omega_sq: f64) -> M
 /// Norm-wise (Frobenius) relative error of `a` with respect to the reference `b`.
 pub fn rel_err(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
     (a - b).norm() / b.norm()
-}
-
-/// Log-uniform sample in `[lo, hi]`.
-pub fn log_uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
-    (lo.ln() + rng.f64() * (hi.ln() - lo.ln())).exp()
-}
-
-/// Uniform sample in `[lo, hi]`.
-pub fn uniform(rng: &mut fastrand::Rng, lo: f64, hi: f64) -> f64 {
-    lo + rng.f64() * (hi - lo)
 }
 
 /// A beam segment and a frequency: `l`, `EI`, `m̄`, `S`, `ω²`.

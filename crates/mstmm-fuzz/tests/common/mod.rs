@@ -8,9 +8,9 @@ pub mod boosters;
 pub mod shapes;
 
 use mstmm_fem::{frequencies_with_error, FeEstimate, FeOptions, Mesh, Modes};
-use mstmm_fuzz::fe::{fe_model, within};
-use mstmm_fuzz::reference::Reference;
 use mstmm_solver::{SolveError, Solver, Spectrum, Target};
+use mstmm_testkit::fe::{fe_model, within};
+use mstmm_testkit::reference::Reference;
 use mstmm_topology::{AnalysisOptions, Model, ValidModel};
 use std::time::Instant;
 

@@ -265,3 +265,55 @@ mod tests {
         assert_eq!(Dd::new(3.0).mul_pow2(-900).mul_pow2(1900).mul_pow2(-1000), Dd::new(3.0));
     }
 }
+
+/// `exp(a)` of a real 4×4 matrix, evaluated in double-double and rounded to `f64`: the Taylor
+/// series of `exp(a/2ˢ)` with `‖a/2ˢ‖₁ ≤ 1/4` (30 terms, truncation below 10⁻⁴⁰), then `s`
+/// squarings. The scaling by a power of two is exact. The arbiter when two double-precision
+/// transfer matrices (closed form, Padé) disagree.
+///
+/// ```
+/// use mstmm_testkit::dd::expm;
+/// let a = nalgebra::Matrix4::from_fn(|i, j| if j == i + 1 { 1.0 } else { 0.0 });
+/// // A nilpotent shift: exp(a) = I + a + a²/2 + a³/6 exactly.
+/// let e = expm(&a);
+/// assert_eq!(e[(0, 3)], 1.0 / 6.0);
+/// assert_eq!(e[(0, 2)], 0.5);
+/// ```
+pub fn expm(a: &nalgebra::Matrix4<f64>) -> nalgebra::Matrix4<f64> {
+    type DdMat = [[Dd; 4]; 4];
+    fn mat_mul(a: &DdMat, b: &DdMat) -> DdMat {
+        let mut c = [[Dd::ZERO; 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                let mut s = Dd::ZERO;
+                for k in 0..4 {
+                    s += a[i][k] * b[k][j];
+                }
+                c[i][j] = s;
+            }
+        }
+        c
+    }
+    let norm = (0..4).map(|j| a.column(j).abs().sum()).fold(0.0, f64::max);
+    let mut s = 0;
+    while norm * 0.5f64.powi(s) > 0.25 {
+        s += 1;
+    }
+    let scale = 0.5f64.powi(s);
+    let x: DdMat = std::array::from_fn(|i| std::array::from_fn(|j| Dd::new(a[(i, j)] * scale)));
+    let mut sum: DdMat = std::array::from_fn(|i| std::array::from_fn(|j| if i == j { Dd::ONE } else { Dd::ZERO }));
+    let mut term = sum;
+    for n in 1..=30 {
+        term = mat_mul(&term, &x);
+        for i in 0..4 {
+            for j in 0..4 {
+                term[i][j] = term[i][j].div_f64(n as f64);
+                sum[i][j] += term[i][j];
+            }
+        }
+    }
+    for _ in 0..s {
+        sum = mat_mul(&sum, &sum);
+    }
+    nalgebra::Matrix4::from_fn(|i, j| sum[i][j].to_f64())
+}

@@ -1,4 +1,4 @@
-//! The double-double reference (`mstmm_fuzz::reference`) against closed-form spectra, up to
+//! The double-double reference (`mstmm_testkit::reference`) against closed-form spectra, up to
 //! high modes where the transfer products of a whole beam would hold `cosh(βL) ≈ 10⁴⁰`: a
 //! pinned–pinned beam under tension split into unequal segments (modes 1 to 40 of
 //! `ω_n = (nπ/L)²√(EI/m̄)√(1 + S L²/(n²π²EI))`), a uniform free–free beam (modes 1 to 30 of
@@ -8,7 +8,8 @@
 //! centre (a node of those modes). Every root must agree with the formula to a few ulps
 //! (`4e-15` relative: the formulas themselves are evaluated in `f64`).
 
-use mstmm_fuzz::reference::Reference;
+use mstmm_testkit::reference::Reference;
+use mstmm_testkit::spectra::free_free_lambda;
 use mstmm_topology::Model;
 use std::f64::consts::PI;
 
@@ -43,23 +44,6 @@ fn pinned_pinned_under_tension_forty_modes() {
         r.bandwidths(),
         r.evaluations
     );
-}
-
-/// Roots of `cos x · cosh x = 1` as `cos x = sech x` (no overflow), by Newton from
-/// `(n + ½)π`.
-fn free_free_lambda(n: usize) -> f64 {
-    let mut x = (n as f64 + 0.5) * PI;
-    for _ in 0..50 {
-        let sech = 1.0 / x.cosh();
-        let g = x.cos() - sech;
-        let dg = -x.sin() - sech * x.tanh();
-        let dx = g / dg;
-        x -= dx;
-        if dx.abs() < 1e-16 * x {
-            break;
-        }
-    }
-    x
 }
 
 #[test]

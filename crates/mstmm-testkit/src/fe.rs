@@ -1,6 +1,6 @@
 //! The FE oracle's model of a validated MSTMM model, built from the same physical data only
-//! (beams with their resolved axial forces, springs, point elements), and the comparison rule
-//! the robustness tests use.
+//! (beams with their end conditions, resolved axial forces and axial-load model, springs,
+//! point elements), and the one agreement rule of the tests that compare against it.
 
 use mstmm_elements::PointElement;
 use mstmm_fem::{FeAxialModel, FeBeam, FeBoundary, FeModel, FePoint, FeSegment};
@@ -56,8 +56,27 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
     fe
 }
 
-/// The agreement rule of the robustness tests: `|ω_tmm − ω_ref| ≤ 3·(e_ref + e_tmm) + 1e-9·ω`,
-/// with the two methods' own error estimates.
+/// The largest allowance of [`within`], relative to the reference frequency: whatever the two
+/// error estimates say, two frequencies further apart than this do not agree.
+pub const CAP: f64 = 1e-6;
+
+/// The allowance of the agreement rule for `omega_ref` with the error estimates `error_tmm`
+/// and `error_ref`: `3·(e_ref + e_tmm) + 1e-9·ω`, capped at [`CAP`]`·ω` — an estimate that
+/// grows (a code that reports a large error) cannot widen it past the cap.
+pub fn allowance(error_tmm: f64, error_ref: f64, omega_ref: f64) -> f64 {
+    let w = omega_ref.abs();
+    (3.0 * (error_ref + error_tmm) + 1e-9 * w).min(CAP * w)
+}
+
+/// The agreement rule: `|ω_tmm − ω_ref| ≤ `[`allowance`]`(e_tmm, e_ref, ω_ref)`, with the two
+/// methods' own error estimates and the absolute cap [`CAP`].
+///
+/// ```
+/// use mstmm_testkit::fe::within;
+/// assert!(within(100.0 + 1e-8, 1e-9, 100.0, 1e-9));
+/// // Large error estimates do not widen the allowance past 1e-6 relative.
+/// assert!(!within(100.0 + 2e-4, 1.0, 100.0, 1.0));
+/// ```
 pub fn within(omega_tmm: f64, error_tmm: f64, omega_ref: f64, error_ref: f64) -> bool {
-    (omega_tmm - omega_ref).abs() <= 3.0 * (error_ref + error_tmm) + 1e-9 * omega_ref.abs()
+    (omega_tmm - omega_ref).abs() <= allowance(error_tmm, error_ref, omega_ref)
 }

@@ -1,0 +1,60 @@
+//! Closed-form spectra of uniform Euler–Bernoulli beams: the roots `λL` of the frequency
+//! equations, with `ω = (λL)²·√(EI/(m̄L⁴))`.
+
+use std::f64::consts::PI;
+
+/// The `n`-th (from 1) root of the free–free equation `cos x · cosh x = 1`, solved as
+/// `cos x = sech x` (no overflow) by Newton from `(n + ½)π`: 4.730041, 7.853205, …
+///
+/// ```
+/// let x = mstmm_testkit::spectra::free_free_lambda(1);
+/// assert!((x - 4.730_040_744_862_704).abs() < 1e-14);
+/// ```
+pub fn free_free_lambda(n: usize) -> f64 {
+    let mut x = (n as f64 + 0.5) * PI;
+    for _ in 0..50 {
+        let sech = 1.0 / x.cosh();
+        let g = x.cos() - sech;
+        let dg = -x.sin() - sech * x.tanh();
+        let dx = g / dg;
+        x -= dx;
+        if dx.abs() < 1e-16 * x {
+            break;
+        }
+    }
+    x
+}
+
+/// `ω = (λL)²·√(EI/(m̄L⁴))` for the root `lambda_l` of a frequency equation.
+pub fn omega(lambda_l: f64, length: f64, ei: f64, mass_per_length: f64) -> f64 {
+    lambda_l * lambda_l * (ei / (mass_per_length * length.powi(4))).sqrt()
+}
+
+/// The boundary determinant of Beal's beam at `ω` (AIAA J. 3(3), 1965): the free–free beam
+/// `EI = m̄ = L = 1` under a follower thrust `p` at its tail, the compressive force
+/// `N = p·(1 − x)`, `(EI·Y'')'' + (N·Y')' = m̄·ω²·Y`. The coefficients are polynomials: the two
+/// solutions that satisfy the tail conditions are power series (400 terms of the recurrence
+/// `(k+1)(k+2)(k+3)(k+4)·a_{k+4} = ω²·a_k + p·(k+1)²·a_{k+1} − p·(k+1)(k+2)·a_{k+2}` from
+/// `a_0 = 1` or `a_1 = 1`), and the natural frequencies are the roots of the 2×2 determinant
+/// of `(Y''(1), Y'''(1))`.
+pub fn beal_determinant(omega: f64, p: f64) -> f64 {
+    let w2 = omega * omega;
+    let mut cols = [(0.0, 0.0); 2];
+    for (c, init) in [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]].iter().enumerate() {
+        let mut a: Vec<f64> = init.to_vec();
+        for k in 0..400usize {
+            let kf = k as f64;
+            let next = (w2 * a[k] + p * (kf + 1.0).powi(2) * a[k + 1] - p * (kf + 1.0) * (kf + 2.0) * a[k + 2])
+                / ((kf + 1.0) * (kf + 2.0) * (kf + 3.0) * (kf + 4.0));
+            a.push(next);
+        }
+        let (mut y2, mut y3) = (0.0, 0.0);
+        for (k, &ak) in a.iter().enumerate() {
+            let kf = k as f64;
+            y2 += kf * (kf - 1.0) * ak;
+            y3 += kf * (kf - 1.0) * (kf - 2.0) * ak;
+        }
+        cols[c] = (y2, y3);
+    }
+    cols[0].0 * cols[1].1 - cols[0].1 * cols[1].0
+}
