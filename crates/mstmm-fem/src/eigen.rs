@@ -117,7 +117,7 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
         None => n,
         Some(k) => (2 * k).max(k + 10).min(n),
     };
-    let found: Vec<(RawEigen, Option<Vec<f64>>)> = if wanted.is_none() || n <= 2 * p + 20 {
+    let found: Vec<EigenPair> = if wanted.is_none() || n <= 2 * p + 20 {
         let mut e = dense_shift_invert(m, &op, n, sigma)?;
         if let Some(k) = wanted {
             sort_by_distance(&mut e, sigma);
@@ -359,6 +359,9 @@ fn dense_shift_invert(m: &Csr, lu: &Factor, n: usize, sigma: f64) -> Result<Vec<
         .collect())
 }
 
+/// An eigenvalue with its (right) eigenvector, where one was computed.
+type EigenPair = (RawEigen, Option<Vec<f64>>);
+
 /// An `M`-orthonormal Krylov basis `Q` with `M Q`, `W = T Q` and the projected matrix
 /// `G = (MQ)ᵀ W = QᵀM T Q`, columns stored contiguously.
 struct Basis {
@@ -481,14 +484,7 @@ struct Ritz {
 
 /// The `k + 1` eigenvalues `λ` nearest `σ` by the shift-invert block Krylov method of the
 /// module documentation, with the Ritz vectors of the real ones.
-fn krylov(
-    m: &Csr,
-    op: &Factor,
-    n: usize,
-    k: usize,
-    sigma: f64,
-    symmetric: bool,
-) -> Result<Vec<(RawEigen, Option<Vec<f64>>)>, FeError> {
+fn krylov(m: &Csr, op: &Factor, n: usize, k: usize, sigma: f64, symmetric: bool) -> Result<Vec<EigenPair>, FeError> {
     let kk = (k + 1).min(n);
     // The block size: an eigenvalue of multiplicity up to `kk` is seen whole, and one of
     // higher multiplicity fills the wanted set anyway.

@@ -111,8 +111,8 @@ pub(crate) struct Factor {
 enum FactorKind {
     /// `LLᵀ` of a symmetric positive definite matrix.
     Cholesky(Llt<usize, f64>),
-    /// `PAQ = LU` of a general matrix.
-    Lu(Lu<usize, f64>),
+    /// `PAQ = LU` of a general matrix (boxed: much larger than the `LLᵀ`).
+    Lu(Box<Lu<usize, f64>>),
 }
 
 impl Factor {
@@ -169,7 +169,7 @@ impl Symbolic {
         }
         let lu = Lu::try_new_with_symbolic(self.lu.clone()?, f.as_ref()).ok()?;
         Some(Factor {
-            kind: FactorKind::Lu(lu),
+            kind: FactorKind::Lu(Box::new(lu)),
             scale,
         })
     }

@@ -3,24 +3,13 @@
 //! spring ends, unique names, thrust only on beams with mass), but the values span many
 //! decades, and loads run past buckling and flutter, so that a solver may legitimately refuse.
 
+pub use mstmm_testkit::models::condition;
 use mstmm_testkit::random::log_uniform;
 use mstmm_topology::model::{
     AnalysisSpec, Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec,
 };
-use mstmm_topology::{
-    Analysis, AnalysisOptions, BeamEnd, BoundaryCondition, ComponentKind, CutRef, EndRef, InputOrder, Model, SpringEnd,
-};
+use mstmm_topology::{Analysis, AnalysisOptions, BeamEnd, ComponentKind, CutRef, EndRef, InputOrder, Model, SpringEnd};
 use std::f64::consts::PI;
-
-/// One of the four end conditions.
-pub fn condition(rng: &mut fastrand::Rng) -> BoundaryCondition {
-    [
-        BoundaryCondition::Free,
-        BoundaryCondition::Pinned,
-        BoundaryCondition::Clamped,
-        BoundaryCondition::Sliding,
-    ][rng.usize(0..4)]
-}
 
 /// A random structurally valid model: 1 to 4 beams of 1 to 6 segments (lengths over five
 /// decades within a beam, `EI` over 12 decades between beams, sometimes a massless segment),

@@ -8,16 +8,13 @@ use mstmm_fem::{frequencies_with_error, FeOptions};
 use mstmm_solver::{Solver, Target};
 use mstmm_testkit::bench::time;
 use mstmm_testkit::fe::fe_model;
+use mstmm_testkit::models::BOOSTER_JSON;
 use mstmm_topology::{AnalysisOptions, Model};
 use std::time::Duration;
 
 fn main() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/models/triple_beam_booster.json"
-    ))
-    .expect("booster model");
-    let model = Model::from_json(&text).expect("valid booster");
+    let text = BOOSTER_JSON;
+    let model = Model::from_json(text).expect("valid booster");
     let reps = 20;
 
     let once = Duration::ZERO;

@@ -11,6 +11,7 @@ use mstmm_fem::{frequencies, frequencies_with_error, FeModel, FeOptions, Mesh, M
 use mstmm_solver::{Solver, Spectrum, Target};
 use mstmm_testkit::bench::{median, time};
 use mstmm_testkit::fe::fe_model;
+use mstmm_testkit::models::BOOSTER_JSON;
 use mstmm_topology::{AnalysisOptions, Model};
 use std::time::{Duration, Instant};
 
@@ -42,12 +43,8 @@ struct FeRow {
 }
 
 fn main() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/models/triple_beam_booster.json"
-    ))
-    .expect("booster model");
-    let model = Model::from_json(&text).expect("valid booster");
+    let text = BOOSTER_JSON;
+    let model = Model::from_json(text).expect("valid booster");
 
     // --- MSTMM -----------------------------------------------------------------------------
     let (t_build, _, _) = time(20, Duration::from_millis(500), || {
@@ -149,7 +146,7 @@ fn main() {
     );
 
     // --- The symmetric case: the booster without thrust (block Lanczos) ---------------------
-    let mut json: serde_json::Value = serde_json::from_str(&text).expect("booster JSON");
+    let mut json: serde_json::Value = serde_json::from_str(text).expect("booster JSON");
     for beam in json["beams"].as_array_mut().expect("beams") {
         beam.as_object_mut().expect("beam").remove("thrust");
     }

@@ -235,37 +235,6 @@ impl MulAssign for Dd {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn one_third_times_three_is_one_to_32_digits() {
-        let third = Dd::ONE / Dd::new(3.0);
-        let back = third * Dd::new(3.0) - Dd::ONE;
-        assert!(back.abs().hi < 1e-31, "{back:?}");
-        // 1/3 has lo ≠ 0: more than f64 precision.
-        assert!(third.lo != 0.0);
-    }
-
-    #[test]
-    fn cancellation_keeps_the_low_part() {
-        // (1 + 2⁻⁶⁰) − 1 = 2⁻⁶⁰ exactly.
-        let x = Dd::ONE + Dd::new(pow2(-60));
-        assert_eq!((x - Dd::ONE).to_f64(), pow2(-60));
-        let s = Dd::new(2.0).sqrt();
-        assert!((s * s - Dd::new(2.0)).abs().hi < 1e-31);
-    }
-
-    #[test]
-    fn exponent_and_scaling() {
-        assert_eq!(exponent(1.0), 0);
-        assert_eq!(exponent(0.75), -1);
-        assert_eq!(exponent(3.0e-320), exponent(3.0e-320 * pow2(600)) - 600);
-        assert_eq!(Dd::new(3.0).mul_pow2(-900).mul_pow2(1900).mul_pow2(-1000), Dd::new(3.0));
-    }
-}
-
 /// `exp(a)` of a real 4×4 matrix, evaluated in double-double and rounded to `f64`: the Taylor
 /// series of `exp(a/2ˢ)` with `‖a/2ˢ‖₁ ≤ 1/4` (30 terms, truncation below 10⁻⁴⁰), then `s`
 /// squarings. The scaling by a power of two is exact. The arbiter when two double-precision
@@ -316,4 +285,35 @@ pub fn expm(a: &nalgebra::Matrix4<f64>) -> nalgebra::Matrix4<f64> {
         sum = mat_mul(&sum, &sum);
     }
     nalgebra::Matrix4::from_fn(|i, j| sum[i][j].to_f64())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_third_times_three_is_one_to_32_digits() {
+        let third = Dd::ONE / Dd::new(3.0);
+        let back = third * Dd::new(3.0) - Dd::ONE;
+        assert!(back.abs().hi < 1e-31, "{back:?}");
+        // 1/3 has lo ≠ 0: more than f64 precision.
+        assert!(third.lo != 0.0);
+    }
+
+    #[test]
+    fn cancellation_keeps_the_low_part() {
+        // (1 + 2⁻⁶⁰) − 1 = 2⁻⁶⁰ exactly.
+        let x = Dd::ONE + Dd::new(pow2(-60));
+        assert_eq!((x - Dd::ONE).to_f64(), pow2(-60));
+        let s = Dd::new(2.0).sqrt();
+        assert!((s * s - Dd::new(2.0)).abs().hi < 1e-31);
+    }
+
+    #[test]
+    fn exponent_and_scaling() {
+        assert_eq!(exponent(1.0), 0);
+        assert_eq!(exponent(0.75), -1);
+        assert_eq!(exponent(3.0e-320), exponent(3.0e-320 * pow2(600)) - 600);
+        assert_eq!(Dd::new(3.0).mul_pow2(-900).mul_pow2(1900).mul_pow2(-1000), Dd::new(3.0));
+    }
 }

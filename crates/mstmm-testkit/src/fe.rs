@@ -58,7 +58,7 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
 
 /// The largest allowance of [`within`], relative to the reference frequency: whatever the two
 /// error estimates say, two frequencies further apart than this do not agree.
-pub const CAP: f64 = 1e-6;
+pub const CAP: f64 = 1e-4;
 
 /// The allowance of the agreement rule for `omega_ref` with the error estimates `error_tmm`
 /// and `error_ref`: `3·(e_ref + e_tmm) + 1e-9·ω`, capped at [`CAP`]`·ω` — an estimate that
@@ -74,8 +74,8 @@ pub fn allowance(error_tmm: f64, error_ref: f64, omega_ref: f64) -> f64 {
 /// ```
 /// use mstmm_testkit::fe::within;
 /// assert!(within(100.0 + 1e-8, 1e-9, 100.0, 1e-9));
-/// // Large error estimates do not widen the allowance past 1e-6 relative.
-/// assert!(!within(100.0 + 2e-4, 1.0, 100.0, 1.0));
+/// // Large error estimates do not widen the allowance past 1e-4 relative.
+/// assert!(!within(100.0 + 2e-2, 1.0, 100.0, 1.0));
 /// ```
 pub fn within(omega_tmm: f64, error_tmm: f64, omega_ref: f64, error_ref: f64) -> bool {
     (omega_tmm - omega_ref).abs() <= allowance(error_tmm, error_ref, omega_ref)

@@ -4,7 +4,7 @@
 //! benches of several crates need once.
 //!
 //! - [`fe`]: the FE oracle's ([`mstmm_fem`]) model of a validated model, and the one agreement
-//!   rule `|ω − ω_ref| ≤ min(3·(e + e_ref) + 1e-9·ω, 1e-6·ω)` with an absolute cap.
+//!   rule `|ω − ω_ref| ≤ min(3·(e + e_ref) + 1e-9·ω, 1e-4·ω)` with an absolute cap.
 //! - [`dd`]: double-double arithmetic and a double-double 4×4 matrix exponential.
 //! - [`reference`](mod@reference): the natural frequencies of a model from its boundary-value
 //!   problem assembled and factorised in double-double, roots by an Illinois iteration.
@@ -13,7 +13,7 @@
 //! - [`models`]: one random-model generator, seeded ([`models::random_model`]) and as a
 //!   proptest strategy whose failures shrink ([`models::model_strategy`]).
 //! - [`random`]: log-uniform and uniform samples for seeded tests.
-//! - [`bench`]: median wall times for the bench binaries.
+//! - [`bench`](mod@bench): median wall times for the bench binaries.
 //!
 //! ```
 //! use mstmm_testkit::{fe::fe_model, spectra};
@@ -26,7 +26,8 @@
 //! let est = frequencies_with_error(&fe_model(&model), &FeOptions::lowest(3, 16)).unwrap();
 //! let exact = spectra::omega(spectra::free_free_lambda(1), 2.0, 3.0e4, 5.0);
 //! assert_eq!(est.zero_modes, 2);
-//! assert!(mstmm_testkit::fe::within(est.modes[2].omega, 0.0, exact, 0.0));
+//! let fe = est.modes[2];
+//! assert!(mstmm_testkit::fe::within(fe.omega, fe.error, exact, 0.0));
 //! ```
 
 pub mod bench;

@@ -71,6 +71,14 @@ const BCS: [BoundaryCondition; 4] = [
     BoundaryCondition::Sliding,
 ];
 
+/// One of the four end conditions, uniformly.
+pub fn condition(rng: &mut fastrand::Rng) -> BoundaryCondition {
+    BCS[rng.usize(0..4)]
+}
+
+/// The text of the booster model, `examples/models/triple_beam_booster.json`.
+pub const BOOSTER_JSON: &str = include_str!("../../../examples/models/triple_beam_booster.json");
+
 /// A point on beam `b` of length `len`: kind 0 the start, 1 the end, else `len·frac`.
 fn attachment(b: usize, len: f64, kind: usize, frac: f64) -> Attachment {
     Attachment {
@@ -155,8 +163,8 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
         }
         beams.push(BeamSpec {
             name: format!("beam{b}"),
-            start: BCS[rng.usize(0..4)],
-            end: BCS[rng.usize(0..4)],
+            start: condition(rng),
+            end: condition(rng),
             segments,
             thrust,
             axial_model: None,

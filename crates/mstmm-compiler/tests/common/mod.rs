@@ -17,6 +17,7 @@ use mstmm_topology::{
 };
 use nalgebra::DMatrix;
 
+pub use mstmm_testkit::models::condition;
 pub use mstmm_testkit::random::{log_uniform, uniform};
 
 /// `examples/models/<name>.json`.
@@ -76,15 +77,6 @@ pub fn three_boosters() -> ValidModel {
 
 // ---------------------------------------------------------------------------------------------
 // Random models.
-
-fn condition(rng: &mut fastrand::Rng) -> BoundaryCondition {
-    [
-        BoundaryCondition::Free,
-        BoundaryCondition::Pinned,
-        BoundaryCondition::Clamped,
-        BoundaryCondition::Sliding,
-    ][rng.usize(0..4)]
-}
 
 /// A seeded random model: 1–4 beams of 1–3 segments with random end conditions and axial
 /// forces (none, per segment, or from a thrust), 0–5 springs between random points (also on
