@@ -36,6 +36,19 @@
 //! ordered by `x` over all beams and rows by the first column they touch, which keeps the
 //! matrix banded for models whose springs join nearby points (the booster's join equal `x`);
 //! rows and columns are scaled by powers of two (exact) chosen once per root.
+//!
+//! ```
+//! use mstmm_testkit::reference::Reference;
+//! use mstmm_topology::Model;
+//!
+//! // Pinned–pinned beam: ω₁ = (π/L)²·√(EI/m̄) = π² for L = EI = m̄ = 1.
+//! let model = Model::from_json(r#"{"beams": [{"name": "b", "start": "pinned", "end": "pinned",
+//!     "segments": [{"length": 1.0, "EI": 1.0, "mass_per_length": 1.0}]}]}"#).unwrap();
+//! let pi2 = std::f64::consts::PI.powi(2);
+//! let mut r = Reference::new(&model, 2.0 * pi2);
+//! let w = r.root_in(0.9 * pi2, 1.1 * pi2).expect("a sign change");
+//! assert!((w / pi2 - 1.0).abs() < 4e-16);
+//! ```
 
 use crate::dd::{exponent, Dd};
 use mstmm_elements::{PointElement, ShearEntry};
