@@ -144,7 +144,16 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
                 x.copy_from_slice(&mx);
                 rayleigh(k, m, &x, &x)
             }
-            _ => refine(k, kt.as_ref(), m, ev.lambda, tau, &mut near, &mut near_t),
+            (_, vector) => refine(
+                k,
+                kt.as_ref(),
+                m,
+                ev.lambda,
+                vector.as_deref(),
+                tau,
+                &mut near,
+                &mut near_t,
+            ),
         };
         match refined {
             Some((lambda, rounding)) => {
@@ -212,10 +221,11 @@ fn abs_bilinear(a: &Csr, z: &[f64], x: &[f64]) -> f64 {
         .sum()
 }
 
-/// Inverse iteration `x ← (A − sB)⁻¹ B x`, normalised, from a fixed pseudo-random start.
-fn inverse_iteration(lu: &Factor, b: &Csr, seed: u64) -> Option<Vec<f64>> {
+/// Inverse iteration `x ← (A − sB)⁻¹ B x`, normalised, from `start` or else a fixed
+/// pseudo-random vector.
+fn inverse_iteration(lu: &Factor, b: &Csr, start: Option<&[f64]>, seed: u64) -> Option<Vec<f64>> {
     let n = b.n;
-    let mut x = start_vector(n, seed);
+    let mut x = start.map_or_else(|| start_vector(n, seed), <[f64]>::to_vec);
     let mut y = vec![0.0; n];
     for _ in 0..4 {
         b.mul_vec(&x, &mut y);
@@ -254,7 +264,10 @@ fn rayleigh(k: &Csr, m: &Csr, x: &[f64], z: &[f64]) -> Option<(f64, f64)> {
 
 /// Refines a real eigenvalue by a two-sided Rayleigh quotient ([`rayleigh`]) with the right
 /// and left eigenvectors `x`, `z` from inverse iteration at the eigenvalue (`kt = None`: `K`
-/// is symmetric and `z = x`). `None` for a complex eigenvalue or when it fails.
+/// is symmetric and `z = x`), both started from the Ritz vector where there is one: inside a
+/// tight cluster, independent random starts can give an `x` and a `z` of different members,
+/// nearly `M`-orthogonal, and a quotient off by the cluster's width. `None` for a complex
+/// eigenvalue or when it fails.
 ///
 /// The shift-invert iteration leaves a rounding error in the lowest flexible eigenvalues that
 /// grows like `1/τ` when `K` is non-symmetric (the factorisation error along the rigid-body
@@ -265,6 +278,7 @@ fn refine(
     kt: Option<&Csr>,
     m: &Csr,
     lambda: Complex<f64>,
+    start: Option<&[f64]>,
     tau: f64,
     near: &mut Symbolic,
     near_t: &mut Symbolic,
@@ -273,9 +287,9 @@ fn refine(
         return None;
     }
     let shift = lambda.re + 1e-10 * (lambda.re.abs() + tau);
-    let x = inverse_iteration(&near.lu(&k.add_scaled(-shift, m))?, m, 0x1234_5678_9abc_def1)?;
+    let x = inverse_iteration(&near.lu(&k.add_scaled(-shift, m))?, m, start, 0x1234_5678_9abc_def1)?;
     let z = match kt {
-        Some(kt) => inverse_iteration(&near_t.lu(&kt.add_scaled(-shift, m))?, m, 0x0fed_cba9_8765_4321)?,
+        Some(kt) => inverse_iteration(&near_t.lu(&kt.add_scaled(-shift, m))?, m, start, 0x0fed_cba9_8765_4321)?,
         None => x.clone(),
     };
     rayleigh(k, m, &x, &z)
