@@ -21,7 +21,7 @@ use crate::det::{DetWorkspace, SparseDetWorkspace};
 use crate::error::SolveError;
 use characteristic::nullity_of;
 use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
-use mstmm_elements::{Complex, PointElement};
+use mstmm_elements::{BeamSegment, Complex, PointElement};
 use mstmm_topology::ComponentKind;
 use std::f64::consts::PI;
 
@@ -176,7 +176,7 @@ impl PartSolver {
                     match &compiled.part.components[f.component].kind {
                         ComponentKind::Piece { segments, .. } => {
                             for s in segments {
-                                g.wave += s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt();
+                                g.wave += wave_length(s);
                                 g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
                             }
                         }
@@ -212,12 +212,7 @@ impl PartSolver {
             .components
             .iter()
             .filter_map(|c| match &c.kind {
-                ComponentKind::Piece { segments, .. } => Some(
-                    segments
-                        .iter()
-                        .map(|s| s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt())
-                        .sum::<f64>(),
-                ),
+                ComponentKind::Piece { segments, .. } => Some(segments.iter().map(wave_length).sum::<f64>()),
                 _ => None,
             })
             .filter(|w| w.is_finite())
@@ -703,6 +698,12 @@ fn uniform(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 pub const MAX_EXPECTED_ROOTS: f64 = 500.0;
 
 impl PartSolver {
+    /// The `ω` below which Weyl's estimate expects `count` roots (the inverse of
+    /// [`weyl_roots`](Self::weyl_roots) from 0).
+    fn weyl_omega(&self, count: f64) -> f64 {
+        (PI * count / self.weyl_length.max(f64::MIN_POSITIVE)).powi(2)
+    }
+
     /// Weyl's estimate of the number of roots with `ω` in `[lo, hi]` (`weyl_length`).
     fn weyl_roots(&self, lo: f64, hi: f64) -> f64 {
         self.weyl_length * (hi.max(0.0).sqrt() - lo.max(0.0).sqrt()) / PI
@@ -759,7 +760,7 @@ impl PartSolver {
             }
             let missing = (n + 1 - rigid - total(roots)) as f64;
             let weyl = self.weyl_roots(0.0, hi) + missing + 2.0;
-            let predicted = (PI * weyl / self.weyl_length.max(f64::MIN_POSITIVE)).powi(2);
+            let predicted = self.weyl_omega(weyl);
             // (Doubling where that adds few roots: the scan's grid for the low modes.)
             let next = if self.weyl_roots(hi, 2.0 * hi) <= (base / 4) as f64 {
                 2.0 * hi
@@ -807,6 +808,12 @@ impl PartSolver {
             })
             .collect())
     }
+}
+
+/// `l·(m̄/EI)^¼` of a beam segment: its bending wavenumber's length factor, `βl = this·√ω`
+/// (the growth of its transfer matrix, and Weyl's count of its roots, `this·√ω/π`).
+fn wave_length(s: &BeamSegment) -> f64 {
+    s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt()
 }
 
 /// `n + 1` geometrically spaced points from `lo` to `hi` (both positive).
