@@ -6,6 +6,10 @@ use crate::error::SolveError;
 use mstmm_elements::Complex;
 use std::f64::consts::PI;
 
+/// How many times its first step an accepted step of the phase tracking may grow to where the
+/// phase is smooth (see [`PartSolver::track`]).
+const STEP_GROWTH: f64 = 16.0;
+
 impl PartSolver {
     pub(super) fn phase(&mut self, z: Complex<f64>) -> Result<f64, SolveError> {
         let d = self.det_complex(z);
@@ -20,21 +24,31 @@ impl PartSolver {
         }
     }
 
-    /// Phase change of `Δ` along the segment `z0 → z1`, sampled at most `step` apart and
-    /// refined until every accepted step changes the phase by at most π/4 *and* its midpoint
-    /// confirms it (both halves at most π/4 and adding up), which guards against a full turn
-    /// hidden between two samples.
+    /// Phase change of `Δ` along the segment `z0 → z1`, sampled at most `step` apart where the
+    /// phase moves and refined until every accepted step changes the phase by at most π/4 *and*
+    /// its midpoint confirms it (both halves at most π/4 and adding up), which guards against a
+    /// full turn hidden between two samples. Where the phase is smooth (an accepted step that
+    /// needed no refinement, each half turning by less than π/32) the next step is twice as long, up
+    /// to [`STEP_GROWTH`] × `step` and a quarter of the segment; a refined step halves it
+    /// again. (A straight step subtends less than π from each zero of `Δ`, so a hidden full
+    /// turn needs several zeros crowding one step, which the midpoint then shows.)
     pub(super) fn track(&mut self, z0: Complex<f64>, z1: Complex<f64>, step: f64) -> Result<f64, SolveError> {
         let len = (z1 - z0).norm();
         let n0 = ((len / step).ceil() as usize).clamp(4, 100_000);
+        let first = 1.0 / n0 as f64;
+        let longest = (STEP_GROWTH * first).min(0.25).max(first);
         let point = |t: f64| z0 + (z1 - z0) * t;
         let mut total = 0.0;
         let mut ta = 0.0;
+        let mut dt = first;
         let mut pa = self.phase(point(0.0))?;
-        for i in 1..=n0 {
-            let tb = i as f64 / n0 as f64;
+        while ta < 1.0 {
+            // The last step reaches the end (no sliver shorter than a quarter step).
+            let tb = if ta + 1.25 * dt >= 1.0 { 1.0 } else { ta + dt };
             let pb = self.phase(point(tb))?;
             let mut stack = vec![(ta, pa, tb, pb, 0u32)];
+            let mut refined = false;
+            let mut turned = 0.0_f64;
             while let Some((a, p_a, b, p_b, depth)) = stack.pop() {
                 let d = wrap(p_b - p_a);
                 let m = 0.5 * (a + b);
@@ -42,6 +56,7 @@ impl PartSolver {
                 let (d1, d2) = (wrap(p_m - p_a), wrap(p_b - p_m));
                 if d.abs() <= PI / 4.0 && d1.abs() <= PI / 4.0 && d2.abs() <= PI / 4.0 && (d1 + d2 - d).abs() < 1e-9 {
                     total += d;
+                    turned = turned.max(d1.abs()).max(d2.abs());
                     continue;
                 }
                 if depth >= 48 {
@@ -50,9 +65,17 @@ impl PartSolver {
                         at: point(m).re,
                     });
                 }
+                refined = true;
                 stack.push((m, p_m, b, p_b, depth + 1));
                 stack.push((a, p_a, m, p_m, depth + 1));
             }
+            dt = if refined {
+                (0.5 * dt).max(first)
+            } else if turned < PI / 32.0 {
+                (2.0 * dt).min(longest)
+            } else {
+                dt
+            };
             ta = tb;
             pa = pb;
         }
