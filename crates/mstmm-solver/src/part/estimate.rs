@@ -5,7 +5,7 @@ use crate::det::ScaledDet;
 
 impl PartSolver {
     /// Estimated error of a root at `omega` from the rounding noise of `Δ`: the spread of
-    /// `Δ_scaled` over seven points `1e-9·ω` apart about the root, around the parabola of slope
+    /// `Δ_scaled` over five points `1e-9·ω` apart about the root, around the parabola of slope
     /// `Δ'` and curvature `½Δ''` (taken from `ω ± 1e-5·ω`), divided by that slope (for a multiple
     /// root, the square root of the spread over the curvature). Its floor is `4ε·ω`.
     pub fn root_error(&mut self, omega: f64, multiplicity: usize) -> f64 {
@@ -24,8 +24,12 @@ impl PartSolver {
         let (fp, f0, fm) = (value(dp), value(d0), value(dm));
         let slope = (fp - fm) / (2.0 * h);
         let curvature = (fp + fm - 2.0 * f0) / (2.0 * h * h);
-        let pts: Vec<(f64, f64)> = (-3..=3)
+        // The noise: five points 1e-9·ω apart (the middle one is `Δ(ω)` itself).
+        let pts: Vec<(f64, f64)> = (-2..=2)
             .map(|k| {
+                if k == 0 {
+                    return (0.0, f0);
+                }
                 let w = omega * (1.0 + k as f64 * 1e-9);
                 (w - omega, value(self.det(w)))
             })

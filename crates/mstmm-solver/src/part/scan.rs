@@ -1,7 +1,7 @@
 //! The scan of the positive axis: sign changes of `Δ(ω)` bracketed and refined by Brent, dips
 //! of `|Δ|` zoomed into (close pairs, roots of even multiplicity).
 
-use super::{push_root, uniform, PartSolver, Root};
+use super::{push_root, uniform, PartSolver, Root, COARSE_GROWTH, STACKED_GROWTH};
 use crate::brent::{brent_min, brent_root};
 use crate::det::ScaledDet;
 use crate::error::SolveError;
@@ -42,7 +42,7 @@ impl PartSolver {
             } else if da.phase != db.phase && db.log_abs != f64::NEG_INFINITY {
                 // Refine with the precise Δ; a sign change the precise Δ does not confirm was
                 // rounding noise of the coarse one near a root (the count catches the rest).
-                let (pa, pb) = (self.det(xa), self.det(xb));
+                let (pa, pb) = (self.precise(xa, da), self.precise(xb, db));
                 if pa.phase == pb.phase {
                     xa = xb;
                     da = db;
@@ -59,6 +59,18 @@ impl PartSolver {
             da = db;
         }
         Ok(samples)
+    }
+
+    /// The precise `Δ` at `omega` given its coarse value `coarse`: the same where both come
+    /// from one matrix (growth up to [`STACKED_GROWTH`] or above [`COARSE_GROWTH`]), evaluated
+    /// again from the stacked matrix in between.
+    fn precise(&mut self, omega: f64, coarse: ScaledDet<f64>) -> ScaledDet<f64> {
+        let g = self.growth_at(omega.abs());
+        if g <= STACKED_GROWTH || g > COARSE_GROWTH {
+            coarse
+        } else {
+            self.det(omega)
+        }
     }
 
     /// Zooms into the dips of `|Δ|` among `samples` (ascending grid points with their coarse
