@@ -30,7 +30,7 @@ impl PartSolver {
     }
 
     /// The stacked evaluator (for mode shapes).
-    pub fn stacked(&self) -> &StackedEvaluator<f64> {
+    pub(crate) fn stacked(&self) -> &StackedEvaluator<f64> {
         &self.stacked_real
     }
 
@@ -100,13 +100,8 @@ impl PartSolver {
 
     /// Number of connection unknowns of the stacked matrix (they come first; the boundary
     /// unknowns follow in the reduced column order).
-    pub fn stacked_connections(&self) -> usize {
+    pub(crate) fn stacked_connections(&self) -> usize {
         self.stacked_real.connections()
-    }
-
-    /// `Δ_scaled(ω) ∈ [−1, 1]`.
-    pub fn f(&mut self, omega: f64) -> f64 {
-        self.det(omega).value()
     }
 
     /// The coarse `Δ` of the scan grid, with an error where it is not a number (overflow of
@@ -146,13 +141,13 @@ impl PartSolver {
     }
 
     /// The condensed real evaluator (its reduced column map gives the boundary unknowns' order).
-    pub fn evaluator(&mut self) -> &mut Evaluator<f64> {
+    pub(crate) fn evaluator(&mut self) -> &mut Evaluator<f64> {
         &mut self.real
     }
 
     /// Singular values (descending) of the equilibrated `Ū(ω)` (of the stacked matrix where
     /// [`uses_stacked`](Self::uses_stacked)); the null-space dimensions agree.
-    pub fn singular_values(&mut self, omega: f64) -> Vec<f64> {
+    pub(crate) fn singular_values(&mut self, omega: f64) -> Vec<f64> {
         self.real_evaluations += 1;
         let mut eq = if self.uses_stacked(omega.abs()) {
             self.stacked_real.evaluate(omega * omega).clone()
@@ -180,7 +175,7 @@ impl PartSolver {
     }
 
     /// Null-space dimension of `Ū(ω)`: singular values below [`NULLITY_TOLERANCE`] × the largest.
-    pub fn nullity(&mut self, omega: f64) -> usize {
+    pub(crate) fn nullity(&mut self, omega: f64) -> usize {
         nullity_of(&self.singular_values(omega))
     }
 }

@@ -96,7 +96,7 @@ impl PartSolver {
     /// to `h` (four first samples each): next to a root of multiplicity `m` the phase turns by
     /// `m·π/2` within a few `near` of the axis, which uniform first steps of `h/64` could alias
     /// by whole turns; on `[y, 4y]` it turns by at most `m·0.64` rad.
-    pub fn count_boxes_near(&mut self, xs: &[f64], h: f64, near: &[f64]) -> Result<Vec<f64>, SolveError> {
+    pub(crate) fn count_boxes_near(&mut self, xs: &[f64], h: f64, near: &[f64]) -> Result<Vec<f64>, SolveError> {
         let strips = vec![h; xs.len().saturating_sub(1)];
         Ok(self.count_staircase(xs, &strips, &[], near)?.0)
     }

@@ -15,7 +15,7 @@ impl PartSolver {
     /// [`root_error`](Self::root_error) for a root whose nearest other root is `gap` away: the
     /// slope is taken from `ω ± min(1e-5·ω, gap/4)`, so that it does not straddle the neighbour
     /// of a close pair (which made the estimate 10⁴ times too large there).
-    pub fn root_error_with_gap(&mut self, omega: f64, multiplicity: usize, gap: f64) -> f64 {
+    pub(crate) fn root_error_with_gap(&mut self, omega: f64, multiplicity: usize, gap: f64) -> f64 {
         let h = (1e-5 * omega).min(0.25 * gap);
         let (dp, d0, dm) = (self.det(omega + h), self.det(omega), self.det(omega - h));
         // Values rescaled by the larger of the ±h ends, so that nothing underflows.

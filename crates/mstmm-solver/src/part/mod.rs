@@ -11,8 +11,11 @@ mod characteristic;
 mod contour_search;
 mod count;
 mod estimate;
+mod layout;
 mod root;
+mod scales;
 mod scan;
+mod weyl;
 
 pub use root::{CompletenessCheck, Root};
 
@@ -20,10 +23,11 @@ use crate::bounds::SpectrumBounds;
 use crate::det::{DetWorkspace, SparseDetWorkspace};
 use crate::error::SolveError;
 use characteristic::nullity_of;
+use layout::Layout;
 use mstmm_compiler::{CompiledPart, Evaluator, StackedEvaluator, Stage};
-use mstmm_elements::{BeamSegment, Complex, PointElement};
-use mstmm_topology::ComponentKind;
-use std::f64::consts::PI;
+use mstmm_elements::Complex;
+use scales::{PathGrowth, Scales};
+pub use weyl::MAX_EXPECTED_ROOTS;
 
 /// Growth of a condensed transfer product (a path's `wave·√ω + static + Σ ln(1 + mass·ω²)`,
 /// see `PathGrowth`) above which `Δ` is taken from the stacked matrix.
@@ -43,46 +47,16 @@ pub const CLUSTER_GAP: f64 = 1e-4;
 /// Relative singular-value threshold for the null-space dimension of the equilibrated `Ū`.
 pub const NULLITY_TOLERANCE: f64 = 1e-9;
 
-/// The growth of one path's condensed transfer product at `|ω|`: `ln` of how far its entries
-/// can exceed the result they cancel to, `wave·√ω + static + Σ ln(1 + mass·ω²)`.
-///
-/// The beams give `Σβl` (`βl = l·(m̄ω²/EI)^{1/4}`, the `cosh βl` of their exponentials) and
-/// `Σ l·√(|S|/EI)` (the axial force); each point element and spring gives `ln(1 + κ)` with its
-/// dimensionless stiffness against the beam's bending stiffness `EI/L³` (a stiff ground spring
-/// or a heavy mass puts `κ·Y` into `Q`, which the next beam turns back into `κ·Y`; a soft
-/// spring between beams puts `Q/K` into `Y`).
-#[derive(Debug, Clone, Default)]
-struct PathGrowth {
-    wave: f64,
-    static_: f64,
-    /// `m·L³/EI + J·L/EI` of the lumped masses on the path.
-    masses: Vec<f64>,
-}
-
-impl PathGrowth {
-    fn at(&self, omega_abs: f64) -> f64 {
-        let w2 = omega_abs * omega_abs;
-        self.wave * omega_abs.sqrt() + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
-    }
-}
-
-/// What the growth estimate and the frequency scale need of one beam of a part.
-#[derive(Debug, Clone, Copy)]
-struct BeamScales {
-    /// Length, m.
-    length: f64,
-    /// Softest `EI` of its segments.
-    ei: f64,
-    /// Heaviest `m̄` of its segments.
-    mass: f64,
-    /// Smallest axial force of its segments (tension positive).
-    axial: f64,
-}
-
-/// Search state of one part.
+/// One connected part's characteristic function and search state. The search itself is run
+/// by [`Solver::solve`](crate::Solver::solve); what is public here probes the characteristic
+/// function as the search sees it: `Δ` at real `ω` ([`det`](Self::det), from the matrix the
+/// search would use, or [`det_condensed`](Self::det_condensed) /
+/// [`det_stacked`](Self::det_stacked)) and at complex `ω²` ([`det_complex`](Self::det_complex)),
+/// the argument-principle count on boxes ([`count_boxes`](Self::count_boxes)), a root's error
+/// estimate ([`root_error`](Self::root_error)) and the evaluation counters.
 pub struct PartSolver {
     /// 1-based index of the part.
-    pub index: usize,
+    pub(crate) index: usize,
     /// The compiled part.
     pub compiled: CompiledPart,
     real: Evaluator<f64>,
@@ -119,7 +93,7 @@ pub struct PartSolver {
     pub complex_evaluations: usize,
     /// A frequency scale of the part (rad/s): the first free–free frequency of its softest
     /// beam (with the string term of a beam in tension), used only to size the first scan.
-    pub omega_scale: f64,
+    pub(crate) omega_scale: f64,
 }
 
 impl std::fmt::Debug for PartSolver {
@@ -132,7 +106,7 @@ impl std::fmt::Debug for PartSolver {
 
 impl PartSolver {
     /// Prepares the search of `compiled` (part `index`, 1-based).
-    pub fn new(index: usize, compiled: CompiledPart) -> Self {
+    pub(crate) fn new(index: usize, compiled: CompiledPart) -> Self {
         let real = compiled.evaluator::<f64>();
         let complex = compiled.evaluator::<Complex<f64>>();
         let n = real.columns(Stage::Reduced);
@@ -140,97 +114,11 @@ impl PartSolver {
         let stacked_complex = compiled.stacked_evaluator::<Complex<f64>>(0.0);
         let n_stacked = stacked_real.size();
         let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
-        // Per beam of the part: its length, softest EI, heaviest m̄ and smallest axial force
-        // (tension positive).
-        let mut beams: std::collections::BTreeMap<usize, BeamScales> = Default::default();
-        for c in &compiled.part.components {
-            if let ComponentKind::Piece { beam, x1, segments, .. } = &c.kind {
-                let b = beams.entry(*beam).or_insert(BeamScales {
-                    length: 0.0,
-                    ei: f64::INFINITY,
-                    mass: 0.0,
-                    axial: f64::INFINITY,
-                });
-                b.length = b.length.max(*x1);
-                for s in segments {
-                    b.ei = b.ei.min(s.ei());
-                    b.mass = b.mass.max(s.mass_per_length());
-                    b.axial = b.axial.min(s.axial_force());
-                }
-            }
-        }
-        // The largest bending scale EI/L³ over the beams of the part, each beam with its softest
-        // EI (for springs between beams).
-        let beam_stiffness = beams
-            .values()
-            .filter(|b| b.length > 0.0)
-            .map(|b| b.ei / b.length.powi(3))
-            .fold(0.0_f64, f64::max);
-        let growth = compiled
-            .equations
-            .paths
-            .iter()
-            .map(|path| {
-                let mut g = PathGrowth::default();
-                for f in path {
-                    match &compiled.part.components[f.component].kind {
-                        ComponentKind::Piece { segments, .. } => {
-                            for s in segments {
-                                g.wave += wave_length(s);
-                                g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
-                            }
-                        }
-                        ComponentKind::Point { beam, element, .. } => {
-                            // A point element adds f·Y to Q and c·Θ to M; against the bending
-                            // stiffness of its beam, κ = |f|·L³/EI + |c|·L/EI.
-                            let (l, ei) = beams.get(beam).map_or((1.0, 1.0), |b| (b.length, b.ei));
-                            let term = match *element {
-                                PointElement::GroundSpring { stiffness } => (stiffness * l.powi(3) / ei, 0.0),
-                                PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
-                                PointElement::LumpedMass { mass, rotary_inertia } => {
-                                    (0.0, mass * l.powi(3) / ei + rotary_inertia * l / ei)
-                                }
-                            };
-                            if term.1 > 0.0 {
-                                g.masses.push(term.1);
-                            } else {
-                                g.static_ += term.0.ln_1p();
-                            }
-                        }
-                        ComponentKind::Spring { element, .. } => {
-                            // A spring on the path adds Q/K to Y: κ = (EI/L³)/K.
-                            g.static_ += (beam_stiffness / element.stiffness()).ln_1p();
-                        }
-                        ComponentKind::Body { .. } => {}
-                    }
-                }
-                g
-            })
-            .collect();
-        let weyl_length = compiled
-            .part
-            .components
-            .iter()
-            .filter_map(|c| match &c.kind {
-                ComponentKind::Piece { segments, .. } => Some(segments.iter().map(wave_length).sum::<f64>()),
-                _ => None,
-            })
-            .filter(|w| w.is_finite())
-            .sum();
-        // Frequency scale: the first free–free bending frequency 22.37·√(EI/(m̄L⁴)) of each
-        // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
-        // smallest over beams.
-        let mut scale = f64::INFINITY;
-        for b in beams.values() {
-            let (l, m) = (b.length, b.mass);
-            if l > 0.0 && m > 0.0 {
-                let bending = 22.37_f64.powi(2) * b.ei / (m * l.powi(4));
-                scale = scale.min((bending + PI * PI * b.axial.max(0.0) / (m * l * l)).sqrt());
-            }
-        }
-        if !scale.is_finite() {
-            scale = 1.0;
-        }
+        let Scales {
+            growth,
+            weyl_length,
+            omega_scale: scale,
+        } = Scales::of(&compiled);
         let bounds = SpectrumBounds::new(
             &compiled.part.components,
             &compiled.part.boundaries,
@@ -265,7 +153,7 @@ impl PartSolver {
     /// roots included), with the argument-principle check.
     /// `omega_limit` bounds the search for [`Target::Lowest`](crate::Target::Lowest)
     /// (default `10⁸` × the part's frequency scale).
-    pub fn solve(
+    pub(crate) fn solve(
         &mut self,
         target: crate::Target,
         omega_limit: Option<f64>,
@@ -344,78 +232,13 @@ impl PartSolver {
             // spectrum (see `bounds`).
             let z_roots = -0.25 * first_positive + 1.25 * lowest;
             let z_left = z_roots.min(self.lambda_floor);
-            // Sub-boxes between the roots; roots closer than `CLUSTER_GAP` (relative) share one
-            // (a cluster is counted as a whole: a side between its members would pass closer
-            // to them than the phase of Δ can be tracked).
-            let mut xs = vec![z_left];
-            for w in members.windows(2) {
-                let (a, b) = (w[0].lambda.re, w[1].lambda.re);
-                if b - a > CLUSTER_GAP * a.abs().max(b.abs()) {
-                    xs.push(0.5 * (a + b));
-                }
-            }
-            xs.push(z_right);
-            for &x in &extra {
-                if x > z_left && x < z_right && !members.iter().any(|r| (r.lambda.re - x).abs() <= 1e-6 * x.abs()) {
-                    xs.push(x);
-                }
-            }
-            xs.sort_by(f64::total_cmp);
-            xs.dedup();
-            let boxes = xs.len() - 1;
-            // Each sub-box is counted on a strip of the height its roots need (a tenth of the
-            // widest of it and its neighbours, above its complex roots; a tenth of the mean
-            // width of the sub-boxes, unless that is more than a tenth of `|λ|` at the sub-box's
-            // right end: a strip as tall as the spectrum's top needs over the roots near
-            // `λ = 0` passes where `Δ` has lost the precision to count them), and the rest of the
-            // provable region as caps over runs of sub-boxes whose strips are lower than it
-            // (`count_staircase`), each run as high as the region at its right end
-            // (`height_bound` grows with `Re λ`), the next run once that height has grown
-            // 16-fold (each run costs two sides and a top); where a cap once held zeros, every
-            // sub-box is counted at the region's full height at its right end.
-            let widths: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
-            let mean_strip = 0.1 * (z_right - z_roots) / (boxes as f64 + 1.0);
-            let mut strips: Vec<f64> = (0..boxes)
-                .map(|i| {
-                    let local = widths[i]
-                        .max(if i > 0 { widths[i - 1] } else { 0.0 })
-                        .max(widths.get(i + 1).copied().unwrap_or(0.0));
-                    let top = members
-                        .iter()
-                        .filter(|r| in_box_of(&xs, i, r))
-                        .map(|r| r.lambda.im.abs())
-                        .fold(0.0, f64::max);
-                    (0.1 * local).max(1.25 * top).max(mean_strip.min(0.1 * xs[i + 1].abs()))
-                })
-                .collect();
-            let bound: Vec<f64> = xs[1..].iter().map(|&x| self.height_bound(x)).collect();
-            let mut caps: Vec<(usize, usize, f64)> = Vec::new();
-            if full_height {
-                for (s, &b) in strips.iter_mut().zip(&bound) {
-                    *s = s.max(b);
-                }
-            } else {
-                // Runs of sub-boxes whose strips are below the region's height, each ending
-                // where that height has grown 16-fold.
-                let mut a = 0;
-                while a < boxes {
-                    if strips[a] >= bound[a] {
-                        a += 1;
-                        continue;
-                    }
-                    let mut b = a;
-                    while b + 1 < boxes && strips[b + 1] < bound[b + 1] && bound[b + 1] <= 16.0 * bound[a] {
-                        b += 1;
-                    }
-                    caps.push((a, b, bound[b]));
-                    a = b + 1;
-                }
-            }
-            let height = caps
-                .iter()
-                .map(|c| c.2)
-                .chain(strips.iter().copied())
-                .fold(0.0, f64::max);
+            let Layout {
+                xs,
+                strips,
+                caps,
+                bound,
+                height,
+            } = self.layout(&members, z_left, z_roots, z_right, &extra, full_height);
             // The count's cost grows with the region against the features it must resolve.
             let range = z_right.abs().max(lowest.abs()).max(self.omega_scale * self.omega_scale);
             let bound_height = self.height_bound(z_right);
@@ -688,132 +511,6 @@ fn in_box_of(xs: &[f64], i: usize, r: &Root) -> bool {
 /// `n + 1` equally spaced points from `lo` to `hi`.
 fn uniform(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect()
-}
-
-/// The most roots of one part a solve searches (asked for, or expected by Weyl's estimate
-/// below the search limit). The booster's lowest 300 take about 25 s, its lowest 1000 (up to
-/// 180 kHz, far past where a beam model holds) minutes, and past a few hundred the count's
-/// sub-boxes grow so tall that `Δ` loses the precision it needs; a larger search is refused
-/// with this reason rather than run for minutes to an uncertain end.
-pub const MAX_EXPECTED_ROOTS: f64 = 500.0;
-
-impl PartSolver {
-    /// The `ω` below which Weyl's estimate expects `count` roots (the inverse of
-    /// [`weyl_roots`](Self::weyl_roots) from 0).
-    fn weyl_omega(&self, count: f64) -> f64 {
-        (PI * count / self.weyl_length.max(f64::MIN_POSITIVE)).powi(2)
-    }
-
-    /// Weyl's estimate of the number of roots with `ω` in `[lo, hi]` (`weyl_length`).
-    fn weyl_roots(&self, lo: f64, hi: f64) -> f64 {
-        self.weyl_length * (hi.max(0.0).sqrt() - lo.max(0.0).sqrt()) / PI
-    }
-
-    /// The search for the lowest `n` roots when its scan has reached `hi`: unchanged below the
-    /// limit; at it, refused if the scan found fewer than `n` (rigid ones included), else every
-    /// root up to the limit (the right edge of the counting box).
-    fn at_limit(
-        &self,
-        target: crate::Target,
-        hi: f64,
-        n: usize,
-        rigid: usize,
-        limit: f64,
-        roots: &[Root],
-    ) -> Result<crate::Target, SolveError> {
-        let found = rigid + total(roots);
-        if found > n || hi < limit {
-            return Ok(target);
-        }
-        if found < n {
-            return Err(SolveError::TooFewRoots {
-                part: self.index,
-                found,
-                wanted: n,
-                omega_limit: limit,
-            });
-        }
-        Ok(crate::Target::UpTo(limit))
-    }
-
-    /// Extends the scan for the lowest `n` roots from `hi` (returned: the new top) until
-    /// `n + 1` roots (the `rigid` ones included) are known or `limit` is reached; if
-    /// `until_weyl`, also stops where Weyl's estimate expects 5 % more than `n + 1`
-    /// (and eight) — the scan misses the members of clusters, which the count then finds, so
-    /// going on until it sees them all would search a range far above the roots asked — and
-    /// otherwise after one step. Each step doubles `hi` where Weyl's estimate expects at most
-    /// `base / 4` roots in that step, and otherwise reaches where it expects the missing roots
-    /// and two more, at least 5 % further.
-    fn extend_scan(
-        &mut self,
-        mut hi: f64,
-        n: usize,
-        rigid: usize,
-        limit: f64,
-        base: usize,
-        roots: &mut Vec<Root>,
-        until_weyl: bool,
-    ) -> Result<f64, SolveError> {
-        while rigid + total(roots) < n + 1 && hi < limit {
-            if until_weyl && self.weyl_roots(0.0, hi) >= 1.05 * (n + 1) as f64 + 8.0 {
-                break;
-            }
-            let missing = (n + 1 - rigid - total(roots)) as f64;
-            let weyl = self.weyl_roots(0.0, hi) + missing + 2.0;
-            let predicted = self.weyl_omega(weyl);
-            // (Doubling where that adds few roots: the scan's grid for the low modes.)
-            let next = if self.weyl_roots(hi, 2.0 * hi) <= (base / 4) as f64 {
-                2.0 * hi
-            } else {
-                predicted.clamp(1.05 * hi, 2.0 * hi)
-            }
-            .min(limit);
-            let grid = self.scan_points(hi, next, base, false)?;
-            self.scan_on(&grid, roots)?;
-            hi = next;
-            if !until_weyl {
-                break;
-            }
-        }
-        Ok(hi)
-    }
-
-    /// The grid of a scan of `[lo, hi]`: `base` uniform intervals, or, where Weyl's estimate
-    /// expects more than `base / 4` roots there, four per expected root, uniform in `√ω` as the
-    /// roots are (so that the sign changes of neighbouring roots are not lost to one interval
-    /// holding two), then from `ω = 0` if `first` (the first point `hi/n²`); an error where
-    /// the estimate passes [`MAX_EXPECTED_ROOTS`].
-    fn scan_points(&self, lo: f64, hi: f64, base: usize, first: bool) -> Result<Vec<f64>, SolveError> {
-        let expected = self.weyl_roots(0.0, hi);
-        if expected > MAX_EXPECTED_ROOTS {
-            return Err(SolveError::TooManyRoots {
-                part: self.index,
-                expected,
-                omega: hi,
-            });
-        }
-        let n = (4.0 * self.weyl_roots(lo, hi)).ceil() as usize;
-        if n <= base {
-            return Ok(uniform(lo, hi, base));
-        }
-        let (a, b) = (if first { 0.0 } else { lo.sqrt() }, hi.sqrt());
-        Ok((usize::from(first)..=n)
-            .map(|i| {
-                let r = a + (b - a) * i as f64 / n as f64;
-                if i == n {
-                    hi
-                } else {
-                    r * r
-                }
-            })
-            .collect())
-    }
-}
-
-/// `l·(m̄/EI)^¼` of a beam segment: its bending wavenumber's length factor, `βl = this·√ω`
-/// (the growth of its transfer matrix, and Weyl's count of its roots, `this·√ω/π`).
-fn wave_length(s: &BeamSegment) -> f64 {
-    s.length() * (s.mass_per_length() / s.ei()).sqrt().sqrt()
 }
 
 /// `n + 1` geometrically spaced points from `lo` to `hi` (both positive).

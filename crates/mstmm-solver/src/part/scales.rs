@@ -1,0 +1,157 @@
+//! What the search needs to know of a part before it evaluates anything: the growth of each
+//! path's condensed transfer product (where `Δ` is taken from the stacked matrix), Weyl's
+//! length (how many roots to expect below `ω`) and a frequency scale (the first scan).
+
+use super::weyl::wave_length;
+use mstmm_compiler::CompiledPart;
+use mstmm_elements::PointElement;
+use mstmm_topology::ComponentKind;
+use std::f64::consts::PI;
+
+/// The growth of one path's condensed transfer product at `|ω|`: `ln` of how far its entries
+/// can exceed the result they cancel to, `wave·√ω + static + Σ ln(1 + mass·ω²)`.
+///
+/// The beams give `Σβl` (`βl = l·(m̄ω²/EI)^{1/4}`, the `cosh βl` of their exponentials) and
+/// `Σ l·√(|S|/EI)` (the axial force); each point element and spring gives `ln(1 + κ)` with its
+/// dimensionless stiffness against the beam's bending stiffness `EI/L³` (a stiff ground spring
+/// or a heavy mass puts `κ·Y` into `Q`, which the next beam turns back into `κ·Y`; a soft
+/// spring between beams puts `Q/K` into `Y`).
+#[derive(Debug, Clone, Default)]
+pub(super) struct PathGrowth {
+    wave: f64,
+    static_: f64,
+    /// `m·L³/EI + J·L/EI` of the lumped masses on the path.
+    masses: Vec<f64>,
+}
+
+impl PathGrowth {
+    pub(super) fn at(&self, omega_abs: f64) -> f64 {
+        let w2 = omega_abs * omega_abs;
+        self.wave * omega_abs.sqrt() + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
+    }
+}
+
+/// What the growth estimate and the frequency scale need of one beam of a part.
+#[derive(Debug, Clone, Copy)]
+struct BeamScales {
+    /// Length, m.
+    length: f64,
+    /// Softest `EI` of its segments.
+    ei: f64,
+    /// Heaviest `m̄` of its segments.
+    mass: f64,
+    /// Smallest axial force of its segments (tension positive).
+    axial: f64,
+}
+
+/// The scales of one part.
+pub(super) struct Scales {
+    /// Growth of the condensed transfer products, per path from a tip to the root.
+    pub growth: Vec<PathGrowth>,
+    /// `Σ l·(m/EI)^¼` over every beam segment (Weyl's estimate: this `·√ω/π` roots below `ω`).
+    pub weyl_length: f64,
+    /// The first free–free frequency of the softest beam (rad/s).
+    pub omega_scale: f64,
+}
+
+impl Scales {
+    /// The scales of `compiled`.
+    pub fn of(compiled: &CompiledPart) -> Self {
+        // Per beam of the part: its length, softest EI, heaviest m̄ and smallest axial force
+        // (tension positive).
+        let mut beams: std::collections::BTreeMap<usize, BeamScales> = Default::default();
+        for c in &compiled.part.components {
+            if let ComponentKind::Piece { beam, x1, segments, .. } = &c.kind {
+                let b = beams.entry(*beam).or_insert(BeamScales {
+                    length: 0.0,
+                    ei: f64::INFINITY,
+                    mass: 0.0,
+                    axial: f64::INFINITY,
+                });
+                b.length = b.length.max(*x1);
+                for s in segments {
+                    b.ei = b.ei.min(s.ei());
+                    b.mass = b.mass.max(s.mass_per_length());
+                    b.axial = b.axial.min(s.axial_force());
+                }
+            }
+        }
+        // The largest bending scale EI/L³ over the beams of the part, each beam with its softest
+        // EI (for springs between beams).
+        let beam_stiffness = beams
+            .values()
+            .filter(|b| b.length > 0.0)
+            .map(|b| b.ei / b.length.powi(3))
+            .fold(0.0_f64, f64::max);
+        let growth = compiled
+            .equations
+            .paths
+            .iter()
+            .map(|path| {
+                let mut g = PathGrowth::default();
+                for f in path {
+                    match &compiled.part.components[f.component].kind {
+                        ComponentKind::Piece { segments, .. } => {
+                            for s in segments {
+                                g.wave += wave_length(s);
+                                g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                            }
+                        }
+                        ComponentKind::Point { beam, element, .. } => {
+                            // A point element adds f·Y to Q and c·Θ to M; against the bending
+                            // stiffness of its beam, κ = |f|·L³/EI + |c|·L/EI.
+                            let (l, ei) = beams.get(beam).map_or((1.0, 1.0), |b| (b.length, b.ei));
+                            let term = match *element {
+                                PointElement::GroundSpring { stiffness } => (stiffness * l.powi(3) / ei, 0.0),
+                                PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
+                                PointElement::LumpedMass { mass, rotary_inertia } => {
+                                    (0.0, mass * l.powi(3) / ei + rotary_inertia * l / ei)
+                                }
+                            };
+                            if term.1 > 0.0 {
+                                g.masses.push(term.1);
+                            } else {
+                                g.static_ += term.0.ln_1p();
+                            }
+                        }
+                        ComponentKind::Spring { element, .. } => {
+                            // A spring on the path adds Q/K to Y: κ = (EI/L³)/K.
+                            g.static_ += (beam_stiffness / element.stiffness()).ln_1p();
+                        }
+                        ComponentKind::Body { .. } => {}
+                    }
+                }
+                g
+            })
+            .collect();
+        let weyl_length = compiled
+            .part
+            .components
+            .iter()
+            .filter_map(|c| match &c.kind {
+                ComponentKind::Piece { segments, .. } => Some(segments.iter().map(wave_length).sum::<f64>()),
+                _ => None,
+            })
+            .filter(|w| w.is_finite())
+            .sum();
+        // Frequency scale: the first free–free bending frequency 22.37·√(EI/(m̄L⁴)) of each
+        // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
+        // smallest over beams.
+        let mut scale = f64::INFINITY;
+        for b in beams.values() {
+            let (l, m) = (b.length, b.mass);
+            if l > 0.0 && m > 0.0 {
+                let bending = 22.37_f64.powi(2) * b.ei / (m * l.powi(4));
+                scale = scale.min((bending + PI * PI * b.axial.max(0.0) / (m * l * l)).sqrt());
+            }
+        }
+        if !scale.is_finite() {
+            scale = 1.0;
+        }
+        Scales {
+            growth,
+            weyl_length,
+            omega_scale: scale,
+        }
+    }
+}
