@@ -40,6 +40,14 @@ impl PartSolver {
             if da.log_abs == f64::NEG_INFINITY {
                 push_root(roots, Root::real(xa, 1));
             } else if da.phase != db.phase && db.log_abs != f64::NEG_INFINITY {
+                // Where the coarse Δ is not the precise one, it first narrows the bracket (the
+                // condensed matrix costs a fraction of the stacked one).
+                if let Some(r) = self.narrowed_root(xa, da, xb, db)? {
+                    push_root(roots, Root::real(r, 1));
+                    xa = xb;
+                    da = db;
+                    continue;
+                }
                 // Refine with the precise Δ; a sign change the precise Δ does not confirm was
                 // rounding noise of the coarse one near a root (the count catches the rest).
                 let (pa, pb) = (self.precise(xa, da), self.precise(xb, db));
@@ -59,6 +67,53 @@ impl PartSolver {
             da = db;
         }
         Ok(samples)
+    }
+
+    /// A root of the precise `Δ` in `[xa, xb]` (a sign change of the coarse `Δ`, values `da`,
+    /// `db`) where the two differ (growth between [`STACKED_GROWTH`] and [`COARSE_GROWTH`]):
+    /// Brent on the coarse `Δ` to `10⁻⁹·xb`, then on the precise one in a bracket about that
+    /// root as wide as the coarse one's noise allows (`10⁻¹³·e^g` relative, within `10⁻⁹` and
+    /// `10⁻⁴`), if the precise `Δ` changes sign across it; `None` where it does not (or where
+    /// both are the same `Δ`): the caller then brackets with the whole interval.
+    fn narrowed_root(
+        &mut self,
+        xa: f64,
+        da: ScaledDet<f64>,
+        xb: f64,
+        db: ScaledDet<f64>,
+    ) -> Result<Option<f64>, SolveError> {
+        let g = self.growth_at(xb.abs());
+        if g <= STACKED_GROWTH || g > COARSE_GROWTH {
+            return Ok(None);
+        }
+        let reference = da.log_abs.max(db.log_abs);
+        let value = |d: ScaledDet<f64>, reference: f64| d.phase * (d.log_abs - reference).exp();
+        let Ok((r0, _)) = brent_root(
+            |w| value(self.det_coarse(w), reference),
+            xa,
+            xb,
+            value(da, reference),
+            value(db, reference),
+            1e-9 * xb,
+        ) else {
+            return Ok(None);
+        };
+        let delta = (1e-13 * g.exp()).clamp(1e-9, 1e-4) * r0;
+        let (a, b) = ((r0 - delta).max(xa), (r0 + delta).min(xb));
+        let (pa, pb) = (self.det(a), self.det(b));
+        if pa.phase == pb.phase || pa.log_abs == f64::NEG_INFINITY || pb.log_abs == f64::NEG_INFINITY {
+            return Ok(None);
+        }
+        let reference = pa.log_abs.max(pb.log_abs);
+        let (r, _) = brent_root(
+            |w| value(self.det(w), reference),
+            a,
+            b,
+            value(pa, reference),
+            value(pb, reference),
+            1e-13 * xb,
+        )?;
+        Ok(Some(r))
     }
 
     /// The precise `Δ` at `omega` given its coarse value `coarse`: the same where both come
