@@ -102,6 +102,39 @@ fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) -> (Vec<DVect
     (out, residual)
 }
 
+/// The null vector of the stacked matrix at a simple root `omega` that no other root comes
+/// within [`RITZ_GAP`] of, by inverse iteration with the sparse LU (two solves from a fixed
+/// start: at a root the matrix is singular to rounding, so each solve leaves about
+/// `σ_min/σ_{n−1}` of the other directions), and its relative residual as [`null_vectors`]
+/// measures it, with the largest column norm of the equilibrated matrix (at most its largest
+/// singular value) for `‖Ū‖`, so that the residual is not understated. `None` where the LU is
+/// exactly singular. (Inside a cluster the other members' directions have singular values
+/// near the rounding too, and inverse iteration mixes them: there the SVD serves.)
+fn isolated_null_vector(solver: &mut PartSolver, omega: f64) -> Option<(DVector<f64>, f64)> {
+    solver.design_for(omega);
+    let n = solver.stacked().size();
+    let mut x = DMatrix::from_fn(n, 1, |i, _| 1.0 + ((i * 7919 + 13) % 97) as f64 / 97.0);
+    for _ in 0..2 {
+        x = solver.stacked_solve(omega, &x)?;
+        let norm = x.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        x /= norm;
+    }
+    let x = DVector::from_iterator(n, x.iter().copied());
+    let mut a = solver.stacked_matrix(omega);
+    let col_scale = balance(&mut a);
+    let y = DVector::from_iterator(n, (0..n).map(|j| x[j] * col_scale[j]));
+    let largest_column = a.column_iter().map(|c| c.norm()).fold(0.0_f64, f64::max);
+    let residual = (&a * &y).norm() / (largest_column.max(1e-300) * y.norm().max(1e-300));
+    Some((x, residual))
+}
+
+/// Relative residual above which [`isolated_null_vector`]'s vector is not used (the SVD's
+/// is then computed instead).
+const INVERSE_ITERATION_RESIDUAL: f64 = 1e-12;
+
 /// Relative gap in `λ = ω²` below which neighbouring roots form a cluster whose shapes are
 /// computed together ([`cluster_shapes`]). A null vector of `T` at a root `g` (relative) away
 /// from the next carries about `u·κ/g` of that root's shape (`u` the unit roundoff, `κ` how much
@@ -124,6 +157,13 @@ pub(crate) fn root_shapes(
     points: usize,
 ) -> Vec<ModeShape> {
     let group = cluster_of(solver, omega);
+    if group.len() == 1 && multiplicity == 1 {
+        if let Some((v, residual)) = isolated_null_vector(solver, omega) {
+            if residual <= INVERSE_ITERATION_RESIDUAL {
+                return vec![shape_from(model, solver, omega, omega, &v, points, residual).0];
+            }
+        }
+    }
     if group.len() < 2 {
         return mode_shapes(model, solver, omega, multiplicity, points);
     }

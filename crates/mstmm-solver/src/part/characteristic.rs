@@ -93,6 +93,14 @@ impl PartSolver {
         d
     }
 
+    /// `x` with `S(ω)·x = b` for the stacked matrix `S` (sparse LU); `None` where the LU is
+    /// exactly singular.
+    pub(crate) fn stacked_solve(&mut self, omega: f64, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+        let n = self.stacked_real.size();
+        let t = self.stacked_real.evaluate_triplets(omega * omega);
+        self.sparse_real.solve(n, t, b)
+    }
+
     /// The stacked matrix at real `ω` (a copy).
     pub fn stacked_matrix(&mut self, omega: f64) -> DMatrix<f64> {
         self.stacked_real.evaluate(omega * omega).clone()
