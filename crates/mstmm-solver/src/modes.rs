@@ -165,7 +165,20 @@ pub(crate) fn root_shapes(
         }
     }
     if group.len() < 2 {
-        return mode_shapes(model, solver, omega, multiplicity, points);
+        if multiplicity < 2 {
+            return mode_shapes(model, solver, omega, multiplicity, points);
+        }
+        // A repeated root (the rigid pair at ω = 0): its basis is computed once for all its
+        // copies.
+        let key = vec![omega];
+        if let Some((kk, pts, shapes)) = &solver.cluster_shapes {
+            if *kk == key && *pts == points {
+                return shapes[0].clone();
+            }
+        }
+        let shapes = mode_shapes(model, solver, omega, multiplicity, points);
+        solver.cluster_shapes = Some((key, points, vec![shapes.clone()]));
+        return shapes;
     }
     let key: Vec<f64> = group.iter().map(|g| g.0).collect();
     let Some(k) = key.iter().position(|&w| w == omega) else {
