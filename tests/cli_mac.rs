@@ -8,6 +8,7 @@ use common::{fails, mstmm, ok, scratch};
 use mstmm_fem::{assemble, DofKind, FeBeam, FeBoundary, FeModel, FePoint, FeSegment, Mesh};
 use nalgebra::DVector;
 use serde_json::{json, Value};
+use std::path::PathBuf;
 
 /// The booster without thrust, its core clamped, with stations every 2 m on every beam (FE
 /// nodes of a 0.25 m mesh: every piece has an integer length).
@@ -97,14 +98,21 @@ fn fe_document(v: &Value, stations: &[(String, usize, f64)], n: usize) -> Value 
     json!({"modes": modes})
 }
 
-#[test]
-fn mac_against_itself_and_against_the_fe_oracle() {
-    let dir = scratch("mac");
+/// The model and its stations written to `dir/booster.json`, its lowest `modes` solved into
+/// `dir/a.json` (`mstmm solve --json`): the model, the stations and the two paths.
+fn solved_model(dir: &std::path::Path, modes: &str) -> (Value, Vec<(String, usize, f64)>, PathBuf, PathBuf) {
     let (v, stations) = model();
     let path = dir.join("booster.json");
     std::fs::write(&path, v.to_string()).unwrap();
     let a = dir.join("a.json");
-    std::fs::write(&a, ok(&["solve", path.to_str().unwrap(), "--modes", "10", "--json"])).unwrap();
+    std::fs::write(&a, ok(&["solve", path.to_str().unwrap(), "--modes", modes, "--json"])).unwrap();
+    (v, stations, path, a)
+}
+
+#[test]
+fn mac_against_itself_and_against_the_fe_oracle() {
+    let dir = scratch("mac");
+    let (v, stations, _, a) = solved_model(&dir, "10");
     let b = dir.join("fe.json");
     std::fs::write(&b, fe_document(&v, &stations, 10).to_string()).unwrap();
     let parse = |csv: &str| -> Vec<Vec<f64>> {
@@ -148,11 +156,7 @@ fn mac_against_itself_and_against_the_fe_oracle() {
 #[test]
 fn mac_refuses_what_it_cannot_compare() {
     let dir = scratch("mac_refusals");
-    let (v, _) = model();
-    let path = dir.join("booster.json");
-    std::fs::write(&path, v.to_string()).unwrap();
-    let a = dir.join("a.json");
-    std::fs::write(&a, ok(&["solve", path.to_str().unwrap(), "--modes", "3", "--json"])).unwrap();
+    let (_, _, path, a) = solved_model(&dir, "3");
     let out = dir.join("modes");
     ok(&[
         "modes",

@@ -5,6 +5,7 @@
 mod common;
 
 use common::{fails, ok, scratch};
+use mstmm_testkit::spectra::{cantilever_beta as beta, cantilever_sigma as sigma};
 use serde_json::Value;
 
 const L: f64 = 2.0;
@@ -25,26 +26,6 @@ fn cantilever(test: &str) -> String {
     let path = dir.join("cantilever.json");
     std::fs::write(&path, text).unwrap();
     path.to_str().unwrap().to_string()
-}
-
-/// `βL` of cantilever mode `n`: the root of `cos β + 1/cosh β = 0` near `(2n − 1)π/2`.
-fn beta(n: usize) -> f64 {
-    let f = |b: f64| b.cos() + 1.0 / b.cosh();
-    let c = (2 * n - 1) as f64 * std::f64::consts::FRAC_PI_2;
-    let (mut lo, mut hi) = (if n == 1 { 1.0 } else { c - 0.6 }, c + 0.6);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(lo) * f(mid) <= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-fn sigma(b: f64) -> f64 {
-    (1.0 + b.cos() / b.cosh()) / (b.tanh() + b.sin() / b.cosh())
 }
 
 #[test]
@@ -120,26 +101,18 @@ fn summary_prints_effective_masses_cumulative_percentages_and_station_slopes() {
 #[test]
 fn a_bad_reference_is_refused_naming_it() {
     let p = cantilever("reference");
-    fails(
-        &["solve", &p, "--json", "--reference", "b"],
-        2,
-        &["--reference", "BEAM:X"],
-    );
-    fails(
-        &["solve", &p, "--json", "--reference", "b:far"],
-        2,
-        &["--reference", "`far`"],
-    );
-    fails(
-        &["solve", &p, "--summary", "--reference", "c:0"],
-        2,
-        &["--reference", "unknown beam `c`"],
-    );
-    fails(
-        &["solve", &p, "--summary", "--reference", "b:3"],
-        2,
-        &["--reference", "outside beam `b`"],
-    );
+    for (output, reference, says) in [
+        ("--json", "b", "BEAM:X"),
+        ("--json", "b:far", "`far`"),
+        ("--summary", "c:0", "unknown beam `c`"),
+        ("--summary", "b:3", "outside beam `b`"),
+    ] {
+        fails(
+            &["solve", &p, output, "--reference", reference],
+            2,
+            &["--reference", says],
+        );
+    }
     fails(&["solve", &p, "--summary", "--json"], 2, &["--json"]);
 }
 

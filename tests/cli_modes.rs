@@ -8,20 +8,18 @@ use common::{close, library_spectrum, model, ok, scratch, svg_count, svg_texts, 
 use mstmm::output::fmt_sig;
 use mstmm::solver::Target;
 
+/// `mstmm modes <example model> --out <dir> <rest>`: its standard output.
+fn modes(name: &str, dir: &std::path::Path, rest: &[&str]) -> String {
+    let (model, dir) = (model(name), dir.to_str().unwrap());
+    let args: Vec<&str> = ["modes", &model, "--out", dir].iter().chain(rest).copied().collect();
+    ok(&args)
+}
+
 #[test]
 fn csv_and_svg_for_both_models() {
     for name in MODELS {
         let dir = scratch(&format!("modes_{name}"));
-        let out = ok(&[
-            "modes",
-            &model(name),
-            "--out",
-            dir.to_str().unwrap(),
-            "--modes",
-            "5",
-            "--points",
-            "41",
-        ]);
+        let out = modes(name, &dir, &["--modes", "5", "--points", "41"]);
         let (mut solver, lib) = library_spectrum(name, Target::Lowest(5));
         assert!(out.contains("modes.svg"), "{out}");
         for m in &lib.modes {
@@ -81,14 +79,7 @@ fn csv_and_svg_for_both_models() {
 #[test]
 fn booster_figure_has_twelve_panels() {
     let dir = scratch("modes_booster_12");
-    ok(&[
-        "modes",
-        &model("triple_beam_booster"),
-        "--out",
-        dir.to_str().unwrap(),
-        "--modes",
-        "12",
-    ]);
+    modes("triple_beam_booster", &dir, &["--modes", "12"]);
     let svg = std::fs::read_to_string(dir.join("modes.svg")).unwrap();
     let titles = svg_texts(&svg, "panel-title");
     assert_eq!(titles.len(), 12);
@@ -100,17 +91,7 @@ fn booster_figure_has_twelve_panels() {
 fn json_holds_the_same_shapes_as_the_csv_files() {
     let name = "two_beam_three_springs";
     let dir = scratch("modes_json");
-    let out = ok(&[
-        "modes",
-        &model(name),
-        "--out",
-        dir.to_str().unwrap(),
-        "--modes",
-        "3",
-        "--points",
-        "21",
-        "--json",
-    ]);
+    let out = modes(name, &dir, &["--modes", "3", "--points", "21", "--json"]);
     assert!(out.contains("modes.json"), "{out}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("modes.json")).unwrap()).unwrap();
     let (_, lib) = library_spectrum(name, Target::Lowest(3));

@@ -182,23 +182,17 @@ fn fig8b_branches_keep_their_symmetry_class_and_match_the_fe_reference() {
     // between a symmetric and an antisymmetric branch, and there are some.
     let events = doc["events"].as_array().unwrap();
     let crossings: Vec<&Value> = events.iter().filter(|e| e["kind"] == "crossing").collect();
+    let branches = |e: &Value| -> Vec<u64> {
+        let b = e["branches"].as_array().unwrap();
+        b.iter().map(|x| x.as_u64().unwrap()).collect()
+    };
     assert!(!crossings.is_empty());
     for e in crossings {
-        let b: Vec<u64> = e["branches"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_u64().unwrap())
-            .collect();
+        let b = branches(e);
         assert_ne!(class[&b[0]], class[&b[1]], "crossing {e}");
     }
     for e in events.iter().filter(|e| e["kind"] == "veering") {
-        let b: Vec<u64> = e["branches"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_u64().unwrap())
-            .collect();
+        let b = branches(e);
         assert_eq!(class[&b[0]], class[&b[1]], "veering {e}");
     }
 }

@@ -7,7 +7,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use mstmm_fuzz::generate::structurally_valid;
+use mstmm_fuzz::generate::{search_limit, structurally_valid};
 use mstmm_solver::{SearchOptions, Solver, Target};
 use mstmm_topology::AnalysisOptions;
 
@@ -21,20 +21,11 @@ fuzz_target!(|data: &[u8]| {
     let Ok(model) = structurally_valid(&mut rng).validate() else {
         return;
     };
-    let mut scale = 1.0_f64;
-    for b in &model.beams {
-        let mass: f64 = b.segments.iter().map(|s| s.mass_per_length() * s.length()).sum();
-        let ei = b.segments.iter().map(|s| s.ei()).fold(0.0, f64::max);
-        if mass > 0.0 {
-            scale = scale.max(22.4 * (ei / (mass / b.length * b.length.powi(4))).sqrt());
-        }
-    }
+    let omega_limit = Some(search_limit(&model));
     let Ok(mut solver) = Solver::new(model, &AnalysisOptions::default()) else {
         return;
     };
-    let options = SearchOptions {
-        omega_limit: Some(1e4 * scale),
-    };
+    let options = SearchOptions { omega_limit };
     if let Ok(sp) = solver.solve_with(Target::Lowest(n), &options) {
         assert_eq!(sp.modes.len(), n);
         for c in &sp.checks {

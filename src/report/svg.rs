@@ -78,11 +78,7 @@ impl Svg {
             return;
         }
         let pts: Vec<String> = points.iter().map(|(x, y)| format!("{},{}", c(*x), c(*y))).collect();
-        let style = if style.is_empty() {
-            String::new()
-        } else {
-            format!(r#" style="{}""#, escape(style))
-        };
+        let style = style_attribute(style);
         let _ = writeln!(
             self.body,
             r#"<polyline class="{class}"{style} points="{}"/>"#,
@@ -104,11 +100,7 @@ impl Svg {
 
     /// A circle.
     pub fn circle(&mut self, x: f64, y: f64, r: f64, class: &str, style: &str) {
-        let style = if style.is_empty() {
-            String::new()
-        } else {
-            format!(r#" style="{}""#, escape(style))
-        };
+        let style = style_attribute(style);
         let _ = writeln!(
             self.body,
             r#"<circle class="{class}"{style} cx="{}" cy="{}" r="{}"/>"#,
@@ -120,11 +112,7 @@ impl Svg {
 
     /// A path with data `d`.
     pub fn path(&mut self, d: &str, class: &str, style: &str) {
-        let style = if style.is_empty() {
-            String::new()
-        } else {
-            format!(r#" style="{}""#, escape(style))
-        };
+        let style = style_attribute(style);
         let _ = writeln!(self.body, r#"<path class="{class}"{style} d="{}"/>"#, escape(d));
     }
 
@@ -208,6 +196,15 @@ text { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; font-size: 12px
 pub const PALETTE: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
 ];
+
+/// ` style="…"` for a non-empty `style` (escaped), nothing for an empty one.
+fn style_attribute(style: &str) -> String {
+    if style.is_empty() {
+        String::new()
+    } else {
+        format!(r#" style="{}""#, escape(style))
+    }
+}
 
 /// About `target` "nice" tick positions (steps 1, 2, 5 × 10ᵏ) covering `[lo, hi]`.
 pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {

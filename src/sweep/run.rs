@@ -41,6 +41,17 @@ fn write_err(e: WriteError) -> SweepError {
     SweepError::Write(e)
 }
 
+/// Creates `dir` and its parents.
+fn create_dir(dir: &Path) -> Result<(), SweepError> {
+    std::fs::create_dir_all(dir).map_err(|source| {
+        write_err(WriteError {
+            path: dir.to_path_buf(),
+            creating: true,
+            source,
+        })
+    })
+}
+
 /// The file of step `k` in `dir`: `dir/steps/NNNNN.json`.
 pub fn step_path(dir: &Path, k: usize) -> PathBuf {
     dir.join("steps").join(format!("{k:05}.json"))
@@ -202,13 +213,7 @@ pub fn run(plan: &Plan, dir: &Path, options: &RunOptions) -> Result<RunReport, S
             }
         }
     }
-    std::fs::create_dir_all(&steps_dir).map_err(|source| {
-        write_err(WriteError {
-            path: steps_dir.clone(),
-            creating: true,
-            source,
-        })
-    })?;
+    create_dir(&steps_dir)?;
     // A fresh run: step files of an earlier run are not this one's. Either way, the temporary
     // files of steps that a killed run was writing go.
     if let Ok(entries) = std::fs::read_dir(&steps_dir) {
@@ -382,13 +387,7 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<RunReport, SweepError> {
         });
     }
     let steps_dir = out.join("steps");
-    std::fs::create_dir_all(&steps_dir).map_err(|source| {
-        write_err(WriteError {
-            path: steps_dir.clone(),
-            creating: true,
-            source,
-        })
-    })?;
+    create_dir(&steps_dir)?;
     files::write_atomic(&out.join("plan.json"), &to_text(&plan)).map_err(write_err)?;
     for (k, f) in found.iter().enumerate() {
         if let Some((_, text)) = f {

@@ -29,7 +29,6 @@ use mstmm_topology::{
     Analysis, BeamEnd, Boundary, BoundaryCondition, BoundaryKind, Component, ComponentKey, ComponentKind, Downstream,
     Part, PortRef, Upstream,
 };
-use nalgebra::DMatrix;
 
 /// Rows of a part counted from its bodies' ports.
 fn rows_by_ports(part: &Part) -> usize {
@@ -333,28 +332,6 @@ fn every_body_the_element_library_accepts_balances() {
         let fast = p.evaluator::<f64>().evaluate(7.0e3, Stage::Full).clone();
         assert!(worst_row_error(&p.equations, &fast, &naive) <= 1e-12, "{o:?} ← {ins:?}");
     }
-}
-
-/// Smallest singular value over the largest of the reduced matrix, rows and columns
-/// equilibrated.
-fn singularity(p: &mstmm_compiler::CompiledPart, omega_sq: f64) -> f64 {
-    let mut u: DMatrix<f64> = p.evaluator::<f64>().evaluate(omega_sq, Stage::Reduced).clone();
-    for _ in 0..3 {
-        for mut c in u.column_iter_mut() {
-            let n = c.norm();
-            if n > 0.0 {
-                c /= n;
-            }
-        }
-        for mut r in u.row_iter_mut() {
-            let n = r.norm();
-            if n > 0.0 {
-                r /= n;
-            }
-        }
-    }
-    let s = u.singular_values();
-    s.min() / s.max()
 }
 
 #[test]

@@ -103,32 +103,6 @@ fn residual(p: &CompiledPart, omega_sq: f64, z: &DVector<f64>) -> f64 {
     worst
 }
 
-/// `σ_min/σ_max` of the reduced matrix with equilibrated rows and columns.
-fn singularity(p: &CompiledPart, omega_sq: f64) -> f64 {
-    let mut eval = p.evaluator::<f64>();
-    let mut u: DMatrix<f64> = eval.evaluate(omega_sq, Stage::Reduced).clone();
-    assert_eq!(u.nrows(), u.ncols(), "the reduced matrix is square");
-    // Equilibrate rows and columns (diagonal scalings do not change singularity); a zero row
-    // (e.g. a moment balance at ω = 0 of a free–free system, whose unknowns are only Y and Θ)
-    // stays zero.
-    for _ in 0..3 {
-        for mut c in u.column_iter_mut() {
-            let n = c.norm();
-            if n > 0.0 {
-                c /= n;
-            }
-        }
-        for mut r in u.row_iter_mut() {
-            let n = r.norm();
-            if n > 0.0 {
-                r /= n;
-            }
-        }
-    }
-    let s = u.singular_values();
-    s.min() / s.max()
-}
-
 // ---------------------------------------------------------------------------------------------
 // (a) Rigid-body motions at ω = 0.
 

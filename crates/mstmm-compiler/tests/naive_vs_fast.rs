@@ -82,35 +82,40 @@ fn check_analysis(a: &Analysis, rng: &mut fastrand::Rng, n: usize, what: &str) -
     worst
 }
 
+/// [`check_analysis`] with its random points seeded with `seed`; prints the worst difference.
+fn seeded_check(a: &Analysis, seed: u64, n: usize, what: &str) {
+    let w = check_analysis(a, &mut fastrand::Rng::with_seed(seed), n, what);
+    eprintln!("{what}: worst {w:e}");
+}
+
 #[test]
 fn booster_in_seed_numbering() {
-    let mut rng = fastrand::Rng::with_seed(1);
-    let w = check_analysis(&booster_seed(), &mut rng, 8, "booster (seed)");
-    eprintln!("booster (seed numbering): worst {w:e}");
+    seeded_check(&booster_seed(), 1, 8, "booster (seed)");
 }
 
 #[test]
 fn booster_with_default_choices() {
-    let mut rng = fastrand::Rng::with_seed(2);
-    let a = analyse_default(example("triple_beam_booster"));
-    let w = check_analysis(&a, &mut rng, 8, "booster (default)");
-    eprintln!("booster (default): worst {w:e}");
+    seeded_check(
+        &analyse_default(example("triple_beam_booster")),
+        2,
+        8,
+        "booster (default)",
+    );
 }
 
 #[test]
 fn two_beam_example() {
-    let mut rng = fastrand::Rng::with_seed(3);
-    let a = analyse_default(example("two_beam_three_springs"));
-    let w = check_analysis(&a, &mut rng, 8, "two-beam example");
-    eprintln!("two-beam example: worst {w:e}");
+    seeded_check(
+        &analyse_default(example("two_beam_three_springs")),
+        3,
+        8,
+        "two-beam example",
+    );
 }
 
 #[test]
 fn three_boosters() {
-    let mut rng = fastrand::Rng::with_seed(4);
-    let a = analyse_default(common::three_boosters());
-    let w = check_analysis(&a, &mut rng, 4, "three boosters");
-    eprintln!("three boosters: worst {w:e}");
+    seeded_check(&analyse_default(common::three_boosters()), 4, 4, "three boosters");
 }
 
 #[test]

@@ -26,6 +26,15 @@ fn has_line(dump: &str, line: &str) {
     );
 }
 
+/// The seed-numbered booster's dump has every one of `lines`.
+#[track_caller]
+fn has_lines(lines: &[&str]) {
+    let dump = seed_dump();
+    for line in lines {
+        has_line(&dump, line);
+    }
+}
+
 /// The lines of the dump section that starts with the line `header`, up to the next blank line.
 fn section<'a>(dump: &'a str, header: &str) -> Vec<&'a str> {
     dump.lines()
@@ -138,34 +147,22 @@ fn sizes_of_eqs_10_and_12() {
 
 #[test]
 fn transfer_blocks_of_eq_7() {
-    let dump = seed_dump();
-    for line in EQ7 {
-        has_line(&dump, line);
-    }
+    has_lines(EQ7);
 }
 
 #[test]
 fn geometric_blocks_of_eqs_8a_to_8g() {
-    let dump = seed_dump();
-    for line in EQ8 {
-        has_line(&dump, line);
-    }
+    has_lines(EQ8);
 }
 
 #[test]
 fn supplementary_blocks_of_eqs_9a_9b() {
-    let dump = seed_dump();
-    for line in EQ9 {
-        has_line(&dump, line);
-    }
+    has_lines(EQ9);
 }
 
 #[test]
 fn sums_of_eqs_7_to_9() {
-    let dump = seed_dump();
-    for line in SUMS {
-        has_line(&dump, line);
-    }
+    has_lines(SUMS);
 }
 
 #[test]

@@ -11,6 +11,7 @@ mod common;
 
 use common::*;
 use mstmm_compiler::{compile, Flavour};
+use mstmm_testkit::fixtures::TWO_BEAMS_ONE_SPRING;
 use mstmm_topology::Analysis;
 
 /// Snapshots both flavours and returns the text dump.
@@ -74,17 +75,7 @@ fn chain() {
 
 #[test]
 fn tree() {
-    let a = analyse_default(from_json(
-        r#"{
-          "name": "two beams, one spring",
-          "beams": [
-            {"name": "left", "start": "pinned", "end": "free",
-             "segments": [{"length": 2.0, "EI": 1.0e4, "mass_per_length": 2.0}]},
-            {"name": "right", "start": "free", "end": "clamped",
-             "segments": [{"length": 3.0, "EI": 2.0e4, "mass_per_length": 3.0}]}],
-          "springs": [{"name": "k", "stiffness": 1.0e3, "a": {"beam": "left", "x": 1.2}, "b": {"beam": "right", "x": 0.7}}]
-        }"#,
-    ));
+    let a = analyse_default(from_json(TWO_BEAMS_ONE_SPRING));
     let text = snapshot("tree", &a);
     // 4 beam ends, no cut: 16 columns; body left@1.2: one Y row; body right@0.7 (spring output):
     // Y and Θ rows and a moment balance; 4 + 1 + 2 + 1 = 8 rows = 4·2 unknowns.

@@ -113,145 +113,50 @@ fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
     let mut seen = BTreeSet::new();
     let beam = "beam segment";
 
-    // BeamSegment::new(length, EI, mass_per_length, axial_force).
-    check_parameter(
-        |v| BeamSegment::new(v, 1.0, 1.0, 0.0),
-        beam,
-        "length",
-        &[0.0, -0.0, -2.5],
-        "NonPositive",
-        &mut seen,
-    );
-    check_parameter(
-        |v| BeamSegment::new(1.0, v, 1.0, 0.0),
-        beam,
-        "EI",
-        &[0.0, -1e6],
-        "NonPositive",
-        &mut seen,
-    );
-    check_parameter(
-        |v| BeamSegment::new(1.0, 1.0, v, 0.0),
-        beam,
-        "mass_per_length",
-        &[-1e-300, -3.0],
-        "Negative",
-        &mut seen,
-    );
-    check_parameter(
-        |v| BeamSegment::new(1.0, 1.0, 1.0, v),
-        beam,
-        "axial_force",
-        &[],
-        "NonFinite",
-        &mut seen,
-    );
+    let (lumped, ok) = ("lumped mass", BeamSegment::new(1.0, 1.0, 1.0, 0.0).unwrap());
+    type Build<'a> = &'a dyn Fn(f64) -> Result<(), ElementError>;
+    // Per parameter: how it is built from the value, the element and parameter named, the
+    // values besides the non-finite ones that are refused, and how.
+    #[rustfmt::skip]
+    let parameters: [(Build, &str, &str, &[f64], &str); 13] = [
+        // BeamSegment::new(length, EI, mass_per_length, axial_force), and its `with_` copies.
+        (&|v| BeamSegment::new(v, 1.0, 1.0, 0.0).map(drop), beam, "length", &[0.0, -0.0, -2.5], "NonPositive"),
+        (&|v| BeamSegment::new(1.0, v, 1.0, 0.0).map(drop), beam, "EI", &[0.0, -1e6], "NonPositive"),
+        (&|v| BeamSegment::new(1.0, 1.0, v, 0.0).map(drop), beam, "mass_per_length", &[-1e-300, -3.0], "Negative"),
+        (&|v| BeamSegment::new(1.0, 1.0, 1.0, v).map(drop), beam, "axial_force", &[], "NonFinite"),
+        (&|v| ok.with_length(v).map(drop), beam, "length", &[0.0, -1.0], "NonPositive"),
+        (&|v| ok.with_axial_force(v).map(drop), beam, "axial_force", &[], "NonFinite"),
+        // Point elements.
+        (&|v| PointElement::ground_spring(v).map(drop), "ground spring", "stiffness", &[0.0, -1.0], "NonPositive"),
+        (&|v| PointElement::rotational_ground_spring(v).map(drop), "rotational spring", "stiffness", &[0.0, -1.0], "NonPositive"),
+        (&|v| PointElement::lumped_mass(v, 0.0).map(drop), lumped, "mass", &[-1.0], "Negative"),
+        (&|v| PointElement::lumped_mass(1.0, v).map(drop), lumped, "rotary_inertia", &[-1.0], "Negative"),
+        // Thrust (Eq. 6): the thrust, each segment's length and mass (a massless beam below).
+        (&|v| thrust_axial_forces(&[(1.0, 1.0)], v).map(drop), "thrust", "thrust", &[], "NonFinite"),
+        (&|v| thrust_axial_forces(&[(1.0, 1.0), (v, 1.0)], 10.0).map(drop), beam, "length", &[0.0, -1.0], "NonPositive"),
+        (&|v| thrust_axial_forces(&[(1.0, 1.0), (1.0, v)], 10.0).map(drop), beam, "mass_per_length", &[-1.0], "Negative"),
+    ];
+    for (build, element, parameter, bad, variant_for_bad) in parameters {
+        check_parameter(build, element, parameter, bad, variant_for_bad, &mut seen);
+    }
     assert!(
         BeamSegment::new(1.0, 1.0, 0.0, -5.0).is_ok(),
         "massless, compressed segment is valid"
     );
-    let ok = BeamSegment::new(1.0, 1.0, 1.0, 0.0).unwrap();
-    check_parameter(
-        |v| ok.with_length(v),
-        beam,
-        "length",
-        &[0.0, -1.0],
-        "NonPositive",
-        &mut seen,
-    );
-    check_parameter(
-        |v| ok.with_axial_force(v),
-        beam,
-        "axial_force",
-        &[],
-        "NonFinite",
-        &mut seen,
-    );
+    assert!(PointElement::lumped_mass(0.0, 0.0).is_ok());
 
     // TranslationalSpring::new(K): +∞ is a rigid link, −∞ and NaN are not finite.
-    for v in [f64::NAN, f64::NEG_INFINITY] {
-        check_parameter_error(
-            TranslationalSpring::new(v),
-            "NonFinite",
-            "spring",
-            "stiffness",
-            v,
-            &mut seen,
-        );
-    }
-    for v in [0.0, -10.0] {
-        check_parameter_error(
-            TranslationalSpring::new(v),
-            "NonPositive",
-            "spring",
-            "stiffness",
-            v,
-            &mut seen,
-        );
+    for (v, want) in [
+        (f64::NAN, "NonFinite"),
+        (f64::NEG_INFINITY, "NonFinite"),
+        (0.0, "NonPositive"),
+        (-10.0, "NonPositive"),
+    ] {
+        check_parameter_error(TranslationalSpring::new(v), want, "spring", "stiffness", v, &mut seen);
     }
     assert!(TranslationalSpring::new(f64::INFINITY).is_ok());
 
-    // Point elements.
-    check_parameter(
-        PointElement::ground_spring,
-        "ground spring",
-        "stiffness",
-        &[0.0, -1.0],
-        "NonPositive",
-        &mut seen,
-    );
-    check_parameter(
-        PointElement::rotational_ground_spring,
-        "rotational spring",
-        "stiffness",
-        &[0.0, -1.0],
-        "NonPositive",
-        &mut seen,
-    );
-    let lumped = "lumped mass";
-    check_parameter(
-        |v| PointElement::lumped_mass(v, 0.0),
-        lumped,
-        "mass",
-        &[-1.0],
-        "Negative",
-        &mut seen,
-    );
-    check_parameter(
-        |v| PointElement::lumped_mass(1.0, v),
-        lumped,
-        "rotary_inertia",
-        &[-1.0],
-        "Negative",
-        &mut seen,
-    );
-    assert!(PointElement::lumped_mass(0.0, 0.0).is_ok());
-
-    // Thrust (Eq. 6): the thrust, each segment's length and mass, and a massless beam.
-    check_parameter(
-        |v| thrust_axial_forces(&[(1.0, 1.0)], v),
-        "thrust",
-        "thrust",
-        &[],
-        "NonFinite",
-        &mut seen,
-    );
-    check_parameter(
-        |v| thrust_axial_forces(&[(1.0, 1.0), (v, 1.0)], 10.0),
-        beam,
-        "length",
-        &[0.0, -1.0],
-        "NonPositive",
-        &mut seen,
-    );
-    check_parameter(
-        |v| thrust_axial_forces(&[(1.0, 1.0), (1.0, v)], 10.0),
-        beam,
-        "mass_per_length",
-        &[-1.0],
-        "Negative",
-        &mut seen,
-    );
+    // A massless beam under thrust.
     check_parameter_error(
         thrust_axial_forces(&[(1.0, 0.0), (2.0, 0.0)], 10.0),
         "NonPositive",

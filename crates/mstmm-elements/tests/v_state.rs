@@ -45,23 +45,12 @@ fn v_state_transfer_is_the_exponential_of_the_v_state_system_matrix() {
         let s = common::uniform(&mut rng, -0.9, 50.0) * std::f64::consts::PI.powi(2) * ei / (l * l);
         let seg = v_segment(l, ei, m, s);
         // A_V written out: Y' = Θ, Θ' = M/EI, M' = V + S·Θ, V' = m̄ω²·Y.
+        let (flex, inertia) = (1.0 / ei, m * w2);
         let a_v = Matrix4::new(
-            0.0,
-            1.0,
-            0.0,
-            0.0, //
-            0.0,
-            0.0,
-            1.0 / ei,
-            0.0, //
-            0.0,
-            s,
-            0.0,
-            1.0, //
-            m * w2,
-            0.0,
-            0.0,
-            0.0,
+            0.0, 1.0, 0.0, 0.0, //
+            0.0, 0.0, flex, 0.0, //
+            0.0, s, 0.0, 1.0, //
+            inertia, 0.0, 0.0, 0.0,
         );
         assert_eq!(seg.system_matrix(w2), a_v);
         let u = seg.transfer(w2);

@@ -3,8 +3,9 @@
 
 mod common;
 
+use common::one_beam;
 use common::{assert_rel, lambda_l};
-use mstmm_fem::{frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions};
+use mstmm_fem::{frequencies_with_error, FeBoundary, FeOptions};
 
 const LAMBDA_L: [f64; 3] = [1.875_104_069, 4.694_091_133, 7.854_757_438];
 
@@ -22,8 +23,7 @@ fn cantilever_matches_classical_values() {
             (FeBoundary::Clamped, FeBoundary::Free),
             (FeBoundary::Free, FeBoundary::Clamped),
         ] {
-            let mut model = FeModel::new();
-            model.add_beam(FeBeam::uniform("cf", start, end, l, ei, m, 0.0));
+            let model = one_beam("cf", start, end, [l, ei, m, 0.0]);
             let est = frequencies_with_error(&model, &FeOptions::lowest(3, 24)).expect("solves");
             assert_eq!(est.zero_modes, 0);
             for (i, want) in LAMBDA_L.iter().enumerate() {

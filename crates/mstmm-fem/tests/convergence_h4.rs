@@ -6,6 +6,7 @@ mod common;
 
 use std::f64::consts::PI;
 
+use common::one_beam;
 use mstmm_fem::{frequencies, frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions, FeSegment, Mesh, Modes};
 
 fn stepped_cantilever() -> FeModel {
@@ -57,16 +58,7 @@ fn error_estimate_is_consistent_with_the_actual_error() {
     // Pinned–pinned in tension: exact ω_n known.
     let (l, ei, m, s): (f64, f64, f64, f64) = (1.5, 200.0, 1.1, 400.0);
     let exact = |n: f64| (n * PI / l).powi(2) * (ei / m).sqrt() * (1.0 + s * l * l / (n * n * PI * PI * ei)).sqrt();
-    let mut model = FeModel::new();
-    model.add_beam(FeBeam::uniform(
-        "pp",
-        FeBoundary::Pinned,
-        FeBoundary::Pinned,
-        l,
-        ei,
-        m,
-        s,
-    ));
+    let model = one_beam("pp", FeBoundary::Pinned, FeBoundary::Pinned, [l, ei, m, s]);
     for per_piece in [6, 12] {
         let est = frequencies_with_error(
             &model,

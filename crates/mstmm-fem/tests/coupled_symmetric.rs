@@ -40,15 +40,12 @@ fn in_phase_modes_equal_the_single_beam() {
             mesh: Mesh::PerPiece(6),
             modes: Modes::Lowest(14),
         };
+        let single_options = FeOptions {
+            modes: Modes::Lowest(6),
+            ..options
+        };
         let pair_s = frequencies(&pair, &options).expect("pair solves");
-        let single_s = frequencies(
-            &single,
-            &FeOptions {
-                modes: Modes::Lowest(6),
-                ..options
-            },
-        )
-        .expect("single solves");
+        let single_s = frequencies(&single, &single_options).expect("single solves");
         assert_eq!(single_s.zero_modes, 2);
         assert_eq!(
             pair_s.zero_modes, 2,
@@ -73,14 +70,7 @@ fn in_phase_modes_equal_the_single_beam() {
         }
         // The same holds for the extrapolated values.
         let pair_e = frequencies_with_error(&pair, &options).expect("pair solves");
-        let single_e = frequencies_with_error(
-            &single,
-            &FeOptions {
-                modes: Modes::Lowest(6),
-                ..options
-            },
-        )
-        .expect("solves");
+        let single_e = frequencies_with_error(&single, &single_options).expect("solves");
         for m in &single_e.modes[2..] {
             let nearest = pair_e
                 .modes

@@ -4,8 +4,9 @@
 
 mod common;
 
+use common::one_beam;
 use common::{assert_rel, lambda_l};
-use mstmm_fem::{frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions};
+use mstmm_fem::{frequencies_with_error, FeBoundary, FeOptions};
 
 const LAMBDA_L: [f64; 4] = [4.730_040_745, 7.853_204_624, 10.995_607_838, 14.137_165_491];
 
@@ -23,8 +24,7 @@ fn free_free_beam_matches_classical_values() {
                 0.1 + 100.0 * rng.f64(),
             )
         };
-        let mut model = FeModel::new();
-        model.add_beam(FeBeam::uniform("ff", FeBoundary::Free, FeBoundary::Free, l, ei, m, 0.0));
+        let model = one_beam("ff", FeBoundary::Free, FeBoundary::Free, [l, ei, m, 0.0]);
         let est = frequencies_with_error(&model, &FeOptions::lowest(6, 40)).expect("solves");
         assert_eq!(est.zero_modes, 2, "case {case}: two rigid-body modes");
         assert_eq!(est.modes[0].omega, 0.0);

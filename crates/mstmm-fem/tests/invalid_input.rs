@@ -1,5 +1,8 @@
 //! Invalid input gives a typed error naming the offending item, never a panic.
 
+mod common;
+
+use common::one_beam;
 use mstmm_fem::{
     assemble, frequencies, frequencies_with_error, DofKind, FeBeam, FeBoundary, FeError, FeModel, FeOptions, FeSegment,
     Item, Mesh, Modes,
@@ -170,16 +173,7 @@ fn bad_options() {
 
 #[test]
 fn fully_constrained_and_massless() {
-    let mut m = FeModel::new();
-    m.add_beam(FeBeam::uniform(
-        "cc",
-        FeBoundary::Clamped,
-        FeBoundary::Clamped,
-        1.0,
-        1.0,
-        1.0,
-        0.0,
-    ));
+    let m = one_beam("cc", FeBoundary::Clamped, FeBoundary::Clamped, [1.0, 1.0, 1.0, 0.0]);
     let e = frequencies(
         &m,
         &FeOptions {

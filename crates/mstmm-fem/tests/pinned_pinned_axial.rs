@@ -7,7 +7,8 @@ mod common;
 use std::f64::consts::PI;
 
 use common::assert_rel;
-use mstmm_fem::{frequencies_with_error, FeBeam, FeBoundary, FeModel, FeOptions};
+use common::one_beam;
+use mstmm_fem::{frequencies_with_error, FeBoundary, FeOptions};
 
 fn exact(n: usize, l: f64, ei: f64, m: f64, s: f64) -> f64 {
     let nn = n as f64;
@@ -31,16 +32,7 @@ fn pinned_pinned_beam_in_tension_and_compression() {
         } else {
             20.0 * euler * rng.f64()
         };
-        let mut model = FeModel::new();
-        model.add_beam(FeBeam::uniform(
-            "pp",
-            FeBoundary::Pinned,
-            FeBoundary::Pinned,
-            l,
-            ei,
-            m,
-            s,
-        ));
+        let model = one_beam("pp", FeBoundary::Pinned, FeBoundary::Pinned, [l, ei, m, s]);
         let est = frequencies_with_error(&model, &FeOptions::lowest(4, 40)).expect("solves");
         assert_eq!(est.zero_modes, 0);
         assert!(est.non_real.is_empty(), "{:?}", est.non_real);
@@ -63,16 +55,7 @@ fn compression_beyond_euler_load_is_reported_as_divergence() {
     // S = −1.5·π²EI/L²: the first mode has λ = ω² < 0; it must not be silently dropped.
     let (l, ei, m) = (1.0, 100.0, 1.0);
     let s = -1.5 * PI * PI * ei / (l * l);
-    let mut model = FeModel::new();
-    model.add_beam(FeBeam::uniform(
-        "pp",
-        FeBoundary::Pinned,
-        FeBoundary::Pinned,
-        l,
-        ei,
-        m,
-        s,
-    ));
+    let model = one_beam("pp", FeBoundary::Pinned, FeBoundary::Pinned, [l, ei, m, s]);
     let est = frequencies_with_error(&model, &FeOptions::lowest(3, 16)).expect("solves");
     assert_eq!(est.non_real.len(), 1, "{:?}", est.non_real);
     let lam = est.non_real[0];

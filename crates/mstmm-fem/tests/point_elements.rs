@@ -7,19 +7,10 @@
 mod common;
 
 use common::assert_rel;
-use mstmm_fem::{frequencies, FeBeam, FeBoundary, FeModel, FeOptions, Mesh, Modes};
+use common::{eig2, one_beam};
+use mstmm_fem::{frequencies, FeBoundary, FeOptions, Mesh, Modes};
 
 const EI: f64 = 1e7;
-
-/// Eigenvalues of the 2×2 pencil `(K, M)`, ascending.
-fn eig2(k: [[f64; 2]; 2], m: [[f64; 2]; 2]) -> [f64; 2] {
-    // det(K − λM) = a λ² + b λ + c
-    let a = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    let b = -(k[0][0] * m[1][1] + k[1][1] * m[0][0] - k[0][1] * m[1][0] - k[1][0] * m[0][1]);
-    let c = k[0][0] * k[1][1] - k[0][1] * k[1][0];
-    let d = (b * b - 4.0 * a * c).sqrt();
-    [(-b - d) / (2.0 * a), (-b + d) / (2.0 * a)]
-}
 
 fn options() -> FeOptions {
     FeOptions {
@@ -34,16 +25,7 @@ fn rigid_beam_on_two_ground_springs_with_an_offset_mass() {
     for _ in 0..4 {
         let (l, mbar, k) = (0.5 + rng.f64(), 0.5 + rng.f64(), 5.0 + 20.0 * rng.f64());
         let (m, j, xm) = (2.0 * rng.f64(), 0.3 * rng.f64(), l * rng.f64());
-        let mut model = FeModel::new();
-        model.add_beam(FeBeam::uniform(
-            "rigid",
-            FeBoundary::Free,
-            FeBoundary::Free,
-            l,
-            EI,
-            mbar,
-            0.0,
-        ));
+        let mut model = one_beam("rigid", FeBoundary::Free, FeBoundary::Free, [l, EI, mbar, 0.0]);
         model
             .add_ground_spring((0, 0.0), k)
             .add_ground_spring((0, l), k)
@@ -63,16 +45,7 @@ fn rigid_beam_on_two_ground_springs_with_an_offset_mass() {
 #[test]
 fn pinned_rigid_beam_with_tip_mass_inertia_and_springs() {
     let (l, mbar, m, j, k, kr) = (1.2, 0.8, 2.0, 0.5, 30.0, 7.0);
-    let mut model = FeModel::new();
-    model.add_beam(FeBeam::uniform(
-        "arm",
-        FeBoundary::Pinned,
-        FeBoundary::Free,
-        l,
-        EI,
-        mbar,
-        0.0,
-    ));
+    let mut model = one_beam("arm", FeBoundary::Pinned, FeBoundary::Free, [l, EI, mbar, 0.0]);
     model
         .add_ground_spring((0, l), k)
         .add_rotational_ground_spring((0, 0.0), kr)
@@ -87,19 +60,7 @@ fn pinned_rigid_beam_with_tip_mass_inertia_and_springs() {
 fn springs_on_constrained_points_do_nothing() {
     // A ground spring on a pinned end and a rotational spring on a clamped end act on removed
     // degrees of freedom.
-    let base = || {
-        let mut m = FeModel::new();
-        m.add_beam(FeBeam::uniform(
-            "cp",
-            FeBoundary::Clamped,
-            FeBoundary::Pinned,
-            1.0,
-            10.0,
-            1.0,
-            0.0,
-        ));
-        m
-    };
+    let base = || one_beam("cp", FeBoundary::Clamped, FeBoundary::Pinned, [1.0, 10.0, 1.0, 0.0]);
     let mut with = base();
     with.add_ground_spring((0, 1.0), 1e3)
         .add_rotational_ground_spring((0, 0.0), 1e3)

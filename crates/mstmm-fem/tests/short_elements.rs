@@ -8,6 +8,7 @@
 mod common;
 
 use common::assert_rel;
+use common::{eig2, one_beam};
 use mstmm_fem::{
     assemble, frequencies, frequencies_with_error, DofKind, FeBeam, FeBoundary, FeModel, FeOptions, FeSegment, Mesh,
     Modes,
@@ -51,15 +52,6 @@ fn model_23_matches_the_double_double_reference() {
     assert!(e.modes[2].omega > 60.0, "third mode {}", e.modes[2].omega);
 }
 
-/// Eigenvalues of the 2×2 pencil `(K, M)`, ascending.
-fn eig2(k: [[f64; 2]; 2], m: [[f64; 2]; 2]) -> [f64; 2] {
-    let a = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    let b = -(k[0][0] * m[1][1] + k[1][1] * m[0][0] - k[0][1] * m[1][0] - k[1][0] * m[0][1]);
-    let c = k[0][0] * k[1][1] - k[0][1] * k[1][0];
-    let d = (b * b - 4.0 * a * c).sqrt();
-    [(-b - d) / (2.0 * a), (-b + d) / (2.0 * a)]
-}
-
 /// A free–free beam so stiff that it moves as a rigid body, on three ground springs, two of
 /// them `δ` apart, meshed with many elements per piece (the short piece too): the two low
 /// frequencies are those of the rigid system, `K = Σ kᵢ (1, xᵢ)ᵀ(1, xᵢ)`, `M` of the uniform
@@ -74,16 +66,7 @@ fn rigid_beam_on_springs_a_tiny_distance_apart() {
     for (xa, delta) in [(0.3, 1e-5), (0.3, 1e-7), (0.15, 3e-6), (0.7, 1e-3)] {
         let xb = xa + delta;
         let xc = 1.1;
-        let mut model = FeModel::new();
-        model.add_beam(FeBeam::uniform(
-            "rigid",
-            FeBoundary::Free,
-            FeBoundary::Free,
-            l,
-            ei,
-            mbar,
-            0.0,
-        ));
+        let mut model = one_beam("rigid", FeBoundary::Free, FeBoundary::Free, [l, ei, mbar, 0.0]);
         model
             .add_ground_spring((0, xa), ka)
             .add_ground_spring((0, xb), kb)
@@ -120,16 +103,7 @@ fn rigid_beam_on_springs_a_tiny_distance_apart() {
 /// stiffness, and its physical DOFs are still found by `dof_index` at the run's anchor.
 #[test]
 fn relative_dofs_keep_the_rigid_modes_of_a_free_beam() {
-    let mut model = FeModel::new();
-    model.add_beam(FeBeam::uniform(
-        "b",
-        FeBoundary::Free,
-        FeBoundary::Free,
-        2.0,
-        1e4,
-        3.0,
-        0.0,
-    ));
+    let mut model = one_beam("b", FeBoundary::Free, FeBoundary::Free, [2.0, 1e4, 3.0, 0.0]);
     model.add_mass((0, 0.7), 1.0, 0.0).add_mass((0, 0.7 + 1e-5), 1.0, 0.1);
     let sys = assemble(&model, Mesh::PerPiece(4)).expect("assembles");
     let relative = sys.dofs().iter().filter(|d| d.relative).count();

@@ -4,11 +4,12 @@
 //! decades, and loads run past buckling and flutter, so that a solver may legitimately refuse.
 
 pub use mstmm_testkit::models::condition;
+use mstmm_testkit::models::{model_of, random_root};
 use mstmm_testkit::random::log_uniform;
-use mstmm_topology::model::{
-    AnalysisSpec, Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec,
+use mstmm_topology::model::{Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec};
+use mstmm_topology::{
+    Analysis, AnalysisOptions, BeamEnd, ComponentKind, CutRef, EndRef, InputOrder, Model, SpringEnd, ValidModel,
 };
-use mstmm_topology::{Analysis, AnalysisOptions, BeamEnd, ComponentKind, CutRef, EndRef, InputOrder, Model, SpringEnd};
 use std::f64::consts::PI;
 
 /// A random structurally valid model: 1 to 4 beams of 1 to 6 segments (lengths over five
@@ -143,27 +144,8 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
             stiffness: log_uniform(rng, 1e-6, 1e12) * ei / l,
         });
     }
-    let analysis = if rng.usize(0..8) == 0 {
-        Some(AnalysisSpec {
-            root: Some(EndRef {
-                beam: format!("b{}", rng.usize(0..n_beams)),
-                end: if rng.bool() { BeamEnd::Start } else { BeamEnd::End },
-            }),
-            cuts: None,
-        })
-    } else {
-        None
-    };
-    Model {
-        name: "generated".into(),
-        beams,
-        springs,
-        masses,
-        rotational_springs,
-        analysis,
-        axial_model: None,
-        stations: Vec::new(),
-    }
+    let analysis = (rng.usize(0..8) == 0).then(|| random_root(rng, n_beams));
+    model_of("generated", beams, springs, masses, rotational_springs, analysis)
 }
 
 /// Other analysis options for an analysed model, each valid by construction: a random root,
@@ -216,4 +198,18 @@ pub fn perturbed_options(rng: &mut fastrand::Rng, analysis: &Analysis) -> Analys
         });
     }
     options
+}
+
+/// A search limit from the model's own scales: 10⁴ × the largest `22.4·√(EI/(m̄L⁴))` over
+/// its beams (mean `m̄`).
+pub fn search_limit(m: &ValidModel) -> f64 {
+    let mut scale = 1.0_f64;
+    for b in &m.beams {
+        let mass: f64 = b.segments.iter().map(|s| s.mass_per_length() * s.length()).sum();
+        let ei = b.segments.iter().map(|s| s.ei()).fold(0.0, f64::max);
+        if mass > 0.0 {
+            scale = scale.max(22.4 * (ei / (mass / b.length * b.length.powi(4))).sqrt());
+        }
+    }
+    1e4 * scale
 }

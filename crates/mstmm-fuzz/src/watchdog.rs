@@ -18,6 +18,28 @@ pub struct Budget {
     pub per_case: Duration,
 }
 
+impl Budget {
+    /// At most `max_cases` cases, none started after `total_s` seconds, a case running longer
+    /// than `per_case_s` seconds a hang.
+    pub fn new(total_s: u64, max_cases: usize, per_case_s: u64) -> Self {
+        Budget {
+            total: Duration::from_secs(total_s),
+            max_cases,
+            per_case: Duration::from_secs(per_case_s),
+        }
+    }
+}
+
+/// The outcome category of a typed error: the name of its variant (the first word of its
+/// `Debug` form).
+pub fn variant<T: std::fmt::Debug>(e: &T) -> String {
+    let s = format!("{e:?}");
+    s.split(|c: char| !c.is_alphanumeric() && c != '_')
+        .next()
+        .unwrap_or("")
+        .to_string()
+}
+
 /// How a fuzz loop ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Failure {

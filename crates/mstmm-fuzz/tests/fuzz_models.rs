@@ -2,7 +2,7 @@
 //! with a search limit — within a fixed budget, on seeded structurally valid models
 //! (`mstmm_fuzz::generate`: numbers over many decades, loads past buckling and flutter, springs
 //! at ends, segment boundaries and shared points, massless segments, root overrides) and on
-//! the small example models (not the boosters) with numbers scaled by up to 10² either way (10³ met the taut-beam bug of tests/extreme_models.rs, 16 s per case). Every case runs under
+//! the small example models (not the boosters) with numbers scaled by up to 10² either way (10³ met the taut-beam bug of tests/extreme_models/main.rs, 16 s per case). Every case runs under
 //! `catch_unwind` on a watched worker thread: no panic, no case longer than 20 s, and either a
 //! typed error with a message or a spectrum that holds its promises — as many modes as asked,
 //! ascending, finite, rigid-body modes at 0, finite non-negative error estimates, and every
@@ -10,34 +10,11 @@
 //! analysis options (another root, cuts at the other spring end, a permuted input order) must
 //! give the same spectrum within the error estimates when both solve.
 
-use mstmm_fuzz::generate::{perturbed_options, structurally_valid};
+use mstmm_fuzz::generate::{perturbed_options, search_limit, structurally_valid};
 use mstmm_fuzz::mutate::{mutated_numbers, seeds};
-use mstmm_fuzz::watchdog::{fuzz, Budget};
+use mstmm_fuzz::watchdog::{fuzz, variant, Budget};
 use mstmm_solver::{SearchOptions, Solver, Spectrum, Target};
 use mstmm_topology::{analyse, AnalysisOptions, Model, ValidModel};
-use std::time::Duration;
-
-fn variant<T: std::fmt::Debug>(e: &T) -> String {
-    let s = format!("{e:?}");
-    s.split(|c: char| !c.is_alphanumeric() && c != '_')
-        .next()
-        .unwrap_or("")
-        .to_string()
-}
-
-/// A search limit from the model's own scales: 10⁴ × the largest `22.4·√(EI/(m̄L⁴))` over
-/// its beams (mean `m̄`).
-fn search_limit(m: &ValidModel) -> f64 {
-    let mut scale = 1.0_f64;
-    for b in &m.beams {
-        let mass: f64 = b.segments.iter().map(|s| s.mass_per_length() * s.length()).sum();
-        let ei = b.segments.iter().map(|s| s.ei()).fold(0.0, f64::max);
-        if mass > 0.0 {
-            scale = scale.max(22.4 * (ei / (mass / b.length * b.length.powi(4))).sqrt());
-        }
-    }
-    1e4 * scale
-}
 
 /// The promises of a returned spectrum.
 fn promises(sp: &Spectrum, n: usize) -> Result<(), String> {
@@ -155,20 +132,16 @@ fn check(c: &Case) -> Result<String, String> {
 fn generated_models_solve_or_refuse() {
     let mut rng = fastrand::Rng::with_seed(0x5eed_0004);
     let stats = fuzz(
-        Budget {
-            // A fixed set of 40 seeded cases (not a time budget: on a loaded machine a budget
-            // ran fewer, and a slow refusal decided how many); the time limit only guards.
-            total: Duration::from_secs(240),
-            max_cases: 40,
-            // (A guard against hangs: one refused case takes 6 s of CPU, 25 s on a loaded
-            // machine; bounded work for every input is issue 18.)
-            per_case: Duration::from_secs(60),
-        },
+        // A fixed set of 40 seeded cases (not a time budget: on a loaded machine a budget ran
+        // fewer, and a slow refusal decided how many); the time limit only guards. 60 s a case
+        // is a guard against hangs: one refused case takes 6 s of CPU, 25 s on a loaded machine
+        // (bounded work for every input is issue 18).
+        Budget::new(240, 40, 60),
         move || {
             let seed = rng.u64(..);
             let mut r = fastrand::Rng::with_seed(seed ^ 0x9e37_79b9_7f4a_7c15);
             // The small examples only: the boosters scaled past their buckling load take up to
-            // 80 s to be refused (tests/extreme_models.rs, far_past_buckling_is_refused_promptly).
+            // 80 s to be refused (tests/extreme_models/main.rs, far_past_buckling_is_refused_promptly).
             let small: Vec<&str> = seeds().into_iter().skip(1).filter(|s| !s.contains("booster")).collect();
             let model = if r.usize(0..4) == 0 {
                 Err(mutated_numbers(&mut r, &small))

@@ -9,17 +9,8 @@
 
 use mstmm_compiler::compile;
 use mstmm_fuzz::mutate;
-use mstmm_fuzz::watchdog::{fuzz, Budget};
+use mstmm_fuzz::watchdog::{fuzz, variant, Budget, Stats};
 use mstmm_topology::{analyse, AnalysisOptions, Model};
-use std::time::Duration;
-
-fn variant<T: std::fmt::Debug>(e: &T) -> String {
-    let s = format!("{e:?}");
-    s.split(|c: char| !c.is_alphanumeric() && c != '_')
-        .next()
-        .unwrap_or("")
-        .to_string()
-}
 
 /// Equal, numbers bit for bit.
 fn close(a: &serde_json::Value, b: &serde_json::Value) -> bool {
@@ -89,40 +80,34 @@ fn check(text: &str) -> Result<String, String> {
     }
 }
 
+/// Reads the texts `next` draws (seeded with `seed`) within `budget`, each checked by
+/// [`check`]: no panic, no hang, no violation, and at least 1,000 cases.
+fn read_many(label: &str, budget: Budget, seed: u64, next: fn(&mut fastrand::Rng) -> String) -> Stats {
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let stats = fuzz(budget, move || next(&mut rng), |t| truncated(t), |t| check(t)).unwrap_or_else(|f| panic!("{f}"));
+    println!("{label}: {stats}");
+    assert!(stats.cases >= 1000, "{stats}");
+    stats
+}
+
 #[test]
 fn arbitrary_text_never_panics() {
-    let mut rng = fastrand::Rng::with_seed(0x5eed_0001);
-    let stats = fuzz(
-        Budget {
-            total: Duration::from_secs(2),
-            max_cases: 20_000,
-            per_case: Duration::from_secs(10),
-        },
-        move || mutate::random_text(&mut rng),
-        |t| truncated(t),
-        |t| check(t),
-    )
-    .unwrap_or_else(|f| panic!("{f}"));
-    println!("arbitrary text: {stats}");
-    assert!(stats.cases >= 1000, "{stats}");
+    read_many(
+        "arbitrary text",
+        Budget::new(2, 20_000, 10),
+        0x5eed_0001,
+        mutate::random_text,
+    );
 }
 
 #[test]
 fn mutated_model_files_never_panic() {
-    let mut rng = fastrand::Rng::with_seed(0x5eed_0002);
-    let stats = fuzz(
-        Budget {
-            total: Duration::from_secs(5),
-            max_cases: 100_000,
-            per_case: Duration::from_secs(10),
-        },
-        move || mutate::mutated(&mut rng),
-        |t| truncated(t),
-        |t| check(t),
-    )
-    .unwrap_or_else(|f| panic!("{f}"));
-    println!("mutated model files: {stats}");
-    assert!(stats.cases >= 1000, "{stats}");
+    let stats = read_many(
+        "mutated model files",
+        Budget::new(5, 100_000, 10),
+        0x5eed_0002,
+        mutate::mutated,
+    );
     // The mutations reach both sides: files rejected for several reasons, and files accepted
     // and compiled.
     let kinds = stats.outcomes.iter().filter(|(k, _)| k.starts_with("rejected")).count();

@@ -18,9 +18,11 @@
 //! the stacked determinant's former noise came from (the order of its equilibration), and a
 //! third solves the lowest 40 and 50 modes with the completeness check.
 
-use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
+mod common;
+
+use mstmm_fem::Mesh;
 use mstmm_solver::{DetWorkspace, PartSolver, Solver, Target};
-use mstmm_testkit::fe::fe_model;
+use mstmm_testkit::mass::{mass_product, segment_masses};
 use mstmm_testkit::reference::Reference;
 use mstmm_testkit::roots::illinois;
 use mstmm_topology::{AnalysisOptions, ComponentKind, Model, ValidModel};
@@ -132,14 +134,7 @@ fn booster_high_modes_against_double_double() {
     let model = booster();
     // FE oracle: 0.25 m elements and their halves, Richardson.
     let t = Instant::now();
-    let fe = frequencies_with_error(
-        &fe_model(&model),
-        &FeOptions {
-            mesh: Mesh::MaxElementLength(0.25),
-            modes: Modes::Lowest(MODES + 2),
-        },
-    )
-    .unwrap();
+    let fe = common::fe_reference("booster", &model, MODES + 2, Mesh::MaxElementLength(0.25)).0;
     let t_fe = t.elapsed().as_secs_f64();
     assert_eq!(fe.zero_modes, 2);
     // Reference roots, bracketed from the FE frequencies.
@@ -401,14 +396,7 @@ fn rows_then_columns(u: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
 #[test]
 fn stacked_noise_comes_from_the_equilibration_order() {
     let model = booster();
-    let fe = frequencies_with_error(
-        &fe_model(&model),
-        &FeOptions {
-            mesh: Mesh::MaxElementLength(0.25),
-            modes: Modes::Lowest(MODES + 2),
-        },
-    )
-    .unwrap();
+    let fe = common::fe_reference("booster", &model, MODES + 2, Mesh::MaxElementLength(0.25)).0;
     let guesses: Vec<f64> = fe.modes.iter().map(|m| m.omega).collect();
     let (reference, _) = reference_roots(&model, &guesses, MODES);
     let mut solver = Solver::new(model, &AnalysisOptions::default()).unwrap();
@@ -461,31 +449,11 @@ fn stacked_noise_comes_from_the_equilibration_order() {
 #[test]
 fn booster_lowest_fifty_modes() {
     let model = booster();
-    let fe = frequencies_with_error(
-        &fe_model(&model),
-        &FeOptions {
-            mesh: Mesh::MaxElementLength(0.25),
-            modes: Modes::Lowest(52),
-        },
-    )
-    .unwrap();
+    let fe = common::fe_reference("booster", &model, 52, Mesh::MaxElementLength(0.25)).0;
     let guesses: Vec<f64> = fe.modes.iter().map(|m| m.omega).collect();
     let (reference, _) = reference_roots(&model, &guesses, 50);
     // m̄(x) of every beam, for the mass integrals of the mode shapes.
-    let mass_per_length: Vec<Vec<(f64, f64, f64)>> = model
-        .beams
-        .iter()
-        .map(|b| {
-            let mut x0 = 0.0;
-            b.segments
-                .iter()
-                .map(|s| {
-                    x0 += s.length();
-                    (x0 - s.length(), x0, s.mass_per_length())
-                })
-                .collect()
-        })
-        .collect();
+    let mass_per_length = segment_masses(&model);
     for (target, n) in [(Target::Lowest(50), 50), (Target::UpTo(1620.0), 40)] {
         let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
         let t = Instant::now();
@@ -515,15 +483,12 @@ fn booster_lowest_fifty_modes() {
             .map(|m| solver.mode_shape(m, 3000).unwrap())
             .collect();
         let inner = |a: &mstmm_solver::ModeShape, b: &mstmm_solver::ModeShape| {
-            let mut sum = 0.0;
-            for ((p, q), segs) in a.beams.iter().zip(&b.beams).zip(&mass_per_length) {
-                for i in 1..p.x.len() {
-                    let xm = 0.5 * (p.x[i] + p.x[i - 1]);
-                    let mbar = segs.iter().find(|s| xm >= s.0 && xm <= s.1).map(|s| s.2).unwrap();
-                    sum += 0.5 * mbar * (p.y[i] * q.y[i] + p.y[i - 1] * q.y[i - 1]) * (p.x[i] - p.x[i - 1]);
-                }
-            }
-            sum
+            let beams = a
+                .beams
+                .iter()
+                .zip(&b.beams)
+                .map(|(p, q)| (&p.x[..], &p.y[..], &q.y[..]));
+            mass_product(&mass_per_length, beams)
         };
         for (i, a) in shapes.iter().enumerate() {
             let index = 41 + i;

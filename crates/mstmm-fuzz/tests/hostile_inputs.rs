@@ -11,7 +11,6 @@ use mstmm_fuzz::watchdog::{fuzz, Budget};
 use mstmm_solver::{SearchOptions, Solver, Target};
 use mstmm_topology::{AnalysisOptions, Model};
 use serde_json::Value;
-use std::time::Duration;
 
 const HUGE: [f64; 10] = [1e300, -1e300, 1e308, 1e-300, 5e-324, 1e15, -1e15, 0.0, -0.0, -1e-300];
 const BAD_NAMES: [&str; 5] = ["", "a\u{1}b", "\u{0}", "line\nbreak", "tab\t"];
@@ -123,12 +122,8 @@ fn check(c: &Case) -> Result<String, String> {
 fn hostile_values_get_an_answer_or_a_clear_error() {
     let mut rng = fastrand::Rng::with_seed(0x5eed_0018);
     let stats = fuzz(
-        Budget {
-            total: Duration::from_secs(240),
-            max_cases: 200,
-            // A guard against hangs (absurd magnitudes once ran for minutes).
-            per_case: Duration::from_secs(60),
-        },
+        // 60 s a case: a guard against hangs (absurd magnitudes once ran for minutes).
+        Budget::new(240, 200, 60),
         move || next(&mut rng),
         |c: &Case| format!("seed {}: {}", c.seed, c.json),
         check,

@@ -22,6 +22,7 @@
 use mstmm_compiler::{CompiledPart, Stage};
 use mstmm_elements::Complex;
 use mstmm_solver::{DetWorkspace, PartSolver, Solver, SparseDetWorkspace};
+use mstmm_testkit::fixtures::example;
 use mstmm_topology::model::SegmentSpec;
 use mstmm_topology::{AnalysisOptions, ComponentKind, Model, ValidModel};
 use std::time::{Duration, Instant};
@@ -31,12 +32,7 @@ use std::time::{Duration, Instant};
 const OMEGAS: [f64; 8] = [7.0, 23.0, 41.0, 66.0, 97.0, 131.0, 178.0, 240.0];
 
 fn booster() -> ValidModel {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/models/triple_beam_booster.json"
-    ))
-    .expect("booster model");
-    Model::from_json(&text).expect("valid booster")
+    example("triple_beam_booster")
 }
 
 /// The booster with every beam's segments split into `n` equal-per-segment sub-segments in

@@ -10,7 +10,7 @@
 //! (docs/theory.md, section 9.2).
 
 use mstmm_solver::{Solver, Target};
-use mstmm_topology::model::{BeamSpec, SegmentSpec};
+use mstmm_testkit::models::uniform_beam;
 use mstmm_topology::{AnalysisOptions, BoundaryCondition, Model};
 use std::f64::consts::PI;
 
@@ -37,30 +37,7 @@ fn beam_roots(sign: f64, count: usize) -> Vec<f64> {
 }
 
 fn beam(start: BoundaryCondition, end: BoundaryCondition, l: f64, ei: f64, m: f64, s: f64, pieces: usize) -> Model {
-    Model {
-        name: "single beam".into(),
-        beams: vec![BeamSpec {
-            name: "b".into(),
-            start,
-            end,
-            segments: (0..pieces)
-                .map(|_| SegmentSpec {
-                    length: l / pieces as f64,
-                    ei,
-                    mass_per_length: m,
-                    axial_force: Some(s),
-                })
-                .collect(),
-            thrust: None,
-            axial_model: None,
-        }],
-        springs: vec![],
-        masses: vec![],
-        rotational_springs: vec![],
-        analysis: None,
-        axial_model: None,
-        stations: Vec::new(),
-    }
+    uniform_beam("single beam", start, end, [l, ei, m], Some(s), pieces)
 }
 
 /// The tolerance of every mode.
@@ -84,6 +61,15 @@ fn solve(model: Model, target: Target) -> (Vec<f64>, Vec<bool>) {
     )
 }
 
+/// A random uniform beam: length 0.5 to 20.5 m, `EI` 10² to 10¹⁰ N·m², `m̄` 1 to 2001 kg/m.
+fn random_beam(rng: &mut fastrand::Rng) -> (f64, f64, f64) {
+    (
+        rng.f64() * 20.0 + 0.5,
+        10f64.powf(rng.f64() * 8.0 + 2.0),
+        rng.f64() * 2000.0 + 1.0,
+    )
+}
+
 #[test]
 fn free_free_uniform_beam() {
     let roots = beam_roots(1.0, 9);
@@ -93,11 +79,7 @@ fn free_free_uniform_beam() {
     }
     let mut rng = fastrand::Rng::with_seed(11);
     for case in 0..12 {
-        let (l, ei, m) = (
-            rng.f64() * 20.0 + 0.5,
-            10f64.powf(rng.f64() * 8.0 + 2.0),
-            rng.f64() * 2000.0 + 1.0,
-        );
+        let (l, ei, m) = random_beam(&mut rng);
         let pieces = 1 + case % 4;
         let (w, rigid) = solve(
             beam(BoundaryCondition::Free, BoundaryCondition::Free, l, ei, m, 0.0, pieces),
@@ -119,11 +101,7 @@ fn clamped_free_uniform_beam() {
     }
     let mut rng = fastrand::Rng::with_seed(12);
     for case in 0..12 {
-        let (l, ei, m) = (
-            rng.f64() * 20.0 + 0.5,
-            10f64.powf(rng.f64() * 8.0 + 2.0),
-            rng.f64() * 2000.0 + 1.0,
-        );
+        let (l, ei, m) = random_beam(&mut rng);
         let (start, end) = if case % 2 == 0 {
             (BoundaryCondition::Clamped, BoundaryCondition::Free)
         } else {
@@ -146,11 +124,7 @@ fn clamped_free_uniform_beam() {
 fn pinned_pinned_beam_in_tension_and_compression() {
     let mut rng = fastrand::Rng::with_seed(13);
     for case in 0..24 {
-        let (l, ei, m) = (
-            rng.f64() * 20.0 + 0.5,
-            10f64.powf(rng.f64() * 8.0 + 2.0),
-            rng.f64() * 2000.0 + 1.0,
-        );
+        let (l, ei, m) = random_beam(&mut rng);
         let euler = PI * PI * ei / (l * l);
         // From 0.9 of the Euler load in compression to 3 times it in tension; S = 0 exactly once.
         let s = if case == 0 {

@@ -5,15 +5,12 @@
 //! carry no force), and flexible shapes that satisfy the free-end conditions M = Q = 0.
 
 use mstmm_solver::{Solver, Target};
-use mstmm_topology::{seed_booster_options, AnalysisOptions, Model, ValidModel};
+use mstmm_testkit::fixtures::example;
+use mstmm_testkit::mass::{mass_product, segment_masses};
+use mstmm_topology::{seed_booster_options, AnalysisOptions, ValidModel};
 
 fn booster() -> ValidModel {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/models/triple_beam_booster.json"
-    ))
-    .expect("example model");
-    Model::from_json(&text).expect("valid")
+    example("triple_beam_booster")
 }
 
 #[test]
@@ -66,34 +63,12 @@ fn seed_numbering_gives_the_same_spectrum() {
 fn mode_shapes() {
     let mut solver = Solver::new(booster(), &AnalysisOptions::default()).unwrap();
     let sp = solver.solve(Target::Lowest(8)).unwrap();
-    let masses: Vec<Vec<(f64, f64, f64)>> = solver
-        .analysis
-        .model
-        .beams
-        .iter()
-        .map(|b| {
-            let mut x0 = 0.0;
-            b.segments
-                .iter()
-                .map(|s| {
-                    x0 += s.length();
-                    (x0 - s.length(), x0, s.mass_per_length())
-                })
-                .collect()
-        })
-        .collect();
+    let masses = segment_masses(&solver.analysis.model);
     for mode in &sp.modes {
         let shape = solver.mode_shape(mode, 400).unwrap();
         assert!(shape.residual < 1e-10, "residual {}", shape.residual);
         // Unit generalised mass, integrated independently (trapezoid on the samples).
-        let mut mass = 0.0;
-        for (b, segs) in shape.beams.iter().zip(&masses) {
-            for i in 1..b.x.len() {
-                let xm = 0.5 * (b.x[i] + b.x[i - 1]);
-                let m = segs.iter().find(|s| xm >= s.0 && xm <= s.1).map(|s| s.2).unwrap();
-                mass += 0.5 * m * (b.y[i] * b.y[i] + b.y[i - 1] * b.y[i - 1]) * (b.x[i] - b.x[i - 1]);
-            }
-        }
+        let mass = mass_product(&masses, shape.beams.iter().map(|b| (&b.x[..], &b.y[..], &b.y[..])));
         assert!(
             (mass - 1.0).abs() < 2e-3,
             "mode {}: generalised mass {mass}",
@@ -101,18 +76,15 @@ fn mode_shapes() {
         );
         // Free ends: M = Q = 0 at both ends of every beam (relative to the largest M and Q of
         // the mode: in some modes the core stands still and the boosters move).
-        let scale_m = shape
-            .beams
-            .iter()
-            .flat_map(|b| &b.m)
-            .fold(0.0_f64, |a, v| a.max(v.abs()))
-            .max(1e-300);
-        let scale_q = shape
-            .beams
-            .iter()
-            .flat_map(|b| &b.q)
-            .fold(0.0_f64, |a, v| a.max(v.abs()))
-            .max(1e-300);
+        let peak = |f: fn(&mstmm_solver::BeamShape) -> &Vec<f64>| {
+            shape
+                .beams
+                .iter()
+                .flat_map(f)
+                .fold(0.0_f64, |a, v| a.max(v.abs()))
+                .max(1e-300)
+        };
+        let (scale_m, scale_q) = (peak(|b| &b.m), peak(|b| &b.q));
         for b in &shape.beams {
             for i in [0, b.x.len() - 1] {
                 if !mode.rigid_body {

@@ -247,6 +247,16 @@ fn make_singular<T: Random>(rng: &mut fastrand::Rng, n: usize, e: &mut Vec<(usiz
     }
 }
 
+/// Every kind of random matrix.
+const KINDS: [Kind; 6] = [
+    Kind::Dense,
+    Kind::Sparse,
+    Kind::ZeroDiagonal,
+    Kind::Permuted,
+    Kind::Ties,
+    Kind::Wide,
+];
+
 const SIZES: [usize; 14] = [1, 2, 3, 4, 5, 7, 10, 16, 25, 40, 64, 100, 150, 200];
 
 fn random_cases<T: Random>(seed: u64, exact_phase: bool) {
@@ -254,14 +264,7 @@ fn random_cases<T: Random>(seed: u64, exact_phase: bool) {
     let mut ws = SparseDetWorkspace::<T>::new(8);
     let (mut total, mut bitwise, mut singular, mut pivoted) = (0, 0, 0, 0);
     for &n in &SIZES {
-        for kind in [
-            Kind::Dense,
-            Kind::Sparse,
-            Kind::ZeroDiagonal,
-            Kind::Permuted,
-            Kind::Ties,
-            Kind::Wide,
-        ] {
+        for kind in KINDS {
             let reps = if kind == Kind::Dense && n > 64 { 1 } else { 4 };
             for rep in 0..reps {
                 for sing in [false, true] {
@@ -402,13 +405,7 @@ fn sparse_solves_have_backward_error_near_rounding() {
     let mut wc = SparseDetWorkspace::<Complex<f64>>::new(8);
     let mut worst = 0.0_f64;
     for &n in &SIZES {
-        for kind in [
-            Kind::Dense,
-            Kind::Sparse,
-            Kind::ZeroDiagonal,
-            Kind::Permuted,
-            Kind::Wide,
-        ] {
+        for kind in KINDS.into_iter().filter(|&k| k != Kind::Ties) {
             let e = entries::<Complex<f64>>(&mut rng, n, kind);
             let t = triplets(&mut rng, n, &e);
             let a = dense(n, &t);

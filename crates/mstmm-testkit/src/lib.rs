@@ -10,6 +10,8 @@
 //!   problem assembled and factorised in double-double, roots by an Illinois iteration.
 //! - [`roots`]: grid sign changes refined by bisection, and an Illinois iteration.
 //! - [`spectra`]: closed-form frequency equations of uniform beams and Beal's beam.
+//! - [`fixtures`]: small hand-written models the tests of several crates share.
+//! - [`mass`]: segment mass tables and the trapezoid mass product of sampled mode shapes.
 //! - [`models`]: one random-model generator, seeded ([`models::random_model`]) and as a
 //!   proptest strategy whose failures shrink ([`models::model_strategy`]).
 //! - [`random`]: log-uniform and uniform samples for seeded tests.
@@ -33,6 +35,8 @@
 pub mod bench;
 pub mod dd;
 pub mod fe;
+pub mod fixtures;
+pub mod mass;
 pub mod models;
 pub mod random;
 pub mod reference;

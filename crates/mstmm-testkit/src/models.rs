@@ -13,9 +13,9 @@
 use std::f64::consts::PI;
 
 use mstmm_topology::model::{
-    Attachment, BeamSpec, MassSpec, Model, RotationalSpringSpec, SegmentSpec, SpringSpec, StationSpec,
+    AnalysisSpec, Attachment, BeamSpec, MassSpec, Model, RotationalSpringSpec, SegmentSpec, SpringSpec, StationSpec,
 };
-use mstmm_topology::BoundaryCondition;
+use mstmm_topology::{BeamEnd, BoundaryCondition, EndRef};
 use proptest::prelude::*;
 
 /// The axial loads a beam may carry.
@@ -107,14 +107,43 @@ fn assemble(
     stations: Vec<StationSpec>,
 ) -> Model {
     Model {
-        name: "random".into(),
+        axial_model: Some(options.axial_model.clone()),
+        stations,
+        ..model_of("random", beams, springs, masses, rotational_springs, None)
+    }
+}
+
+/// A model named `name` of these items, with the analysis options of the file; no axial model
+/// and no stations given.
+pub fn model_of(
+    name: &str,
+    beams: Vec<BeamSpec>,
+    springs: Vec<SpringSpec>,
+    masses: Vec<MassSpec>,
+    rotational_springs: Vec<RotationalSpringSpec>,
+    analysis: Option<AnalysisSpec>,
+) -> Model {
+    Model {
+        name: name.into(),
         beams,
         springs,
         masses,
         rotational_springs,
-        analysis: None,
-        axial_model: Some(options.axial_model.clone()),
-        stations,
+        analysis,
+        axial_model: None,
+        stations: Vec::new(),
+    }
+}
+
+/// A root override in the file: a random end of a random one of `n_beams` beams named `b0`,
+/// `b1`, … (the beam drawn first, then the end); the default cuts.
+pub fn random_root(rng: &mut fastrand::Rng, n_beams: usize) -> AnalysisSpec {
+    AnalysisSpec {
+        root: Some(EndRef {
+            beam: format!("b{}", rng.usize(0..n_beams)),
+            end: if rng.bool() { BeamEnd::Start } else { BeamEnd::End },
+        }),
+        cuts: None,
     }
 }
 
@@ -202,29 +231,37 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
             b: None,
         });
     }
+    // A point anywhere: the beam drawn first, then the point on it.
+    let anywhere = |rng: &mut fastrand::Rng| {
+        let b = rng.usize(0..n_beams);
+        point(rng, b)
+    };
     let masses = (0..rng.usize(0..3))
         .map(|i| {
-            let b = rng.usize(0..n_beams);
-            let p = point(rng, b);
+            let Attachment { beam, x } = anywhere(rng);
+            let mass = 5.0 + 20.0 * rng.f64();
+            let rotary_inertia = if rng.bool() { 2.0 * rng.f64() } else { 0.0 };
+            let name = Some(format!("m{i}"));
             MassSpec {
-                name: Some(format!("m{i}")),
-                beam: p.beam,
-                x: p.x,
-                mass: 5.0 + 20.0 * rng.f64(),
-                rotary_inertia: if rng.bool() { 2.0 * rng.f64() } else { 0.0 },
+                name,
+                beam,
+                x,
+                mass,
+                rotary_inertia,
             }
         })
         .collect();
     let rotational = if options.rotational_springs {
         (0..rng.usize(0..2))
             .map(|i| {
-                let b = rng.usize(0..n_beams);
-                let p = point(rng, b);
+                let Attachment { beam, x } = anywhere(rng);
+                let stiffness = 10f64.powf(2.0 + 2.0 * rng.f64());
+                let name = Some(format!("r{i}"));
                 RotationalSpringSpec {
-                    name: Some(format!("r{i}")),
-                    beam: p.beam,
-                    x: p.x,
-                    stiffness: 10f64.powf(2.0 + 2.0 * rng.f64()),
+                    name,
+                    beam,
+                    x,
+                    stiffness,
                 }
             })
             .collect()
@@ -233,12 +270,11 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
     };
     let stations = (0..options.stations)
         .map(|i| {
-            let b = rng.usize(0..n_beams);
-            let p = point(rng, b);
+            let Attachment { beam, x } = anywhere(rng);
             StationSpec {
                 name: format!("s{i}"),
-                beam: p.beam,
-                x: p.x,
+                beam,
+                x,
             }
         })
         .collect();
@@ -388,4 +424,40 @@ pub fn model_strategy(options: Options) -> impl Strategy<Value = Model> {
                 .collect();
             assemble(&options, beams, all, masses, rotational, stations)
         })
+}
+
+/// A model named `name` of one beam `b` in `pieces` equal segments, with its end conditions,
+/// `[length, EI, m̄]` and the axial force of every segment (`None`: not given); no attachments.
+pub fn uniform_beam(
+    name: &str,
+    start: BoundaryCondition,
+    end: BoundaryCondition,
+    [l, ei, m]: [f64; 3],
+    axial_force: Option<f64>,
+    pieces: usize,
+) -> Model {
+    Model {
+        name: name.into(),
+        beams: vec![BeamSpec {
+            name: "b".into(),
+            start,
+            end,
+            segments: (0..pieces)
+                .map(|_| SegmentSpec {
+                    length: l / pieces as f64,
+                    ei,
+                    mass_per_length: m,
+                    axial_force,
+                })
+                .collect(),
+            thrust: None,
+            axial_model: None,
+        }],
+        springs: vec![],
+        masses: vec![],
+        rotational_springs: vec![],
+        analysis: None,
+        axial_model: None,
+        stations: Vec::new(),
+    }
 }

@@ -25,6 +25,36 @@ pub fn free_free_lambda(n: usize) -> f64 {
     x
 }
 
+/// `βL` of the cantilever's (clamped–free) mode `n` (from 1): the root of
+/// `1 + cos β·cosh β = 0`, solved as `cos β + 1/cosh β = 0` (no overflow) by bisection in
+/// `(2n − 1)π/2 ± 0.6` (from 1 for the first): 1.875104, 4.694091, …
+///
+/// ```
+/// let b = mstmm_testkit::spectra::cantilever_beta(1);
+/// assert!((b - 1.875_104_068_711_961).abs() < 1e-14);
+/// ```
+pub fn cantilever_beta(n: usize) -> f64 {
+    let f = |b: f64| b.cos() + 1.0 / b.cosh();
+    let c = (2 * n - 1) as f64 * PI / 2.0;
+    let (mut lo, mut hi) = (if n == 1 { 1.0 } else { c - 0.6 }, c + 0.6);
+    assert!(f(lo) * f(hi) < 0.0, "no sign change about mode {n}");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// `σ = (cosh β + cos β)/(sinh β + sin β)` of the cantilever's mode
+/// `cosh βx − cos βx − σ·(sinh βx − sin βx)` at the root `β`, without overflow.
+pub fn cantilever_sigma(b: f64) -> f64 {
+    (1.0 + b.cos() / b.cosh()) / (b.tanh() + b.sin() / b.cosh())
+}
+
 /// `ω = (λL)²·√(EI/(m̄L⁴))` for the root `lambda_l` of a frequency equation.
 pub fn omega(lambda_l: f64, length: f64, ei: f64, mass_per_length: f64) -> f64 {
     lambda_l * lambda_l * (ei / (mass_per_length * length.powi(4))).sqrt()

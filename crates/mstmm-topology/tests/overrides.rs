@@ -16,6 +16,13 @@ fn cut(spring: &str, end: SpringEnd) -> CutRef {
     }
 }
 
+fn with_root(beam: &str, end: BeamEnd) -> AnalysisOptions {
+    AnalysisOptions {
+        root: Some(EndRef { beam: beam.into(), end }),
+        ..Default::default()
+    }
+}
+
 fn with_cuts(cuts: Vec<CutRef>) -> AnalysisOptions {
     AnalysisOptions {
         cuts: Some(cuts),
@@ -33,13 +40,7 @@ fn cuts_error(options: &AnalysisOptions) -> String {
 
 #[test]
 fn root_override_moves_the_root_and_the_directions() {
-    let options = AnalysisOptions {
-        root: Some(EndRef {
-            beam: "lower".into(),
-            end: BeamEnd::End,
-        }),
-        ..Default::default()
-    };
+    let options = with_root("lower", BeamEnd::End);
     let a = analyse(example("two_beam_three_springs"), &options).unwrap();
     check_tree(&a);
     let p = &a.parts[0];
@@ -58,13 +59,7 @@ fn root_override_moves_the_root_and_the_directions() {
 
 #[test]
 fn root_override_with_an_unknown_beam() {
-    let options = AnalysisOptions {
-        root: Some(EndRef {
-            beam: "middle".into(),
-            end: BeamEnd::Start,
-        }),
-        ..Default::default()
-    };
+    let options = with_root("middle", BeamEnd::Start);
     let err = analyse(example("two_beam_three_springs"), &options).unwrap_err();
     assert_eq!(
         err,
@@ -81,13 +76,7 @@ fn root_override_applies_to_its_own_part_only() {
     let json = r#"{"beams": [
         {"name": "p", "start": "free", "end": "free", "segments": [{"length": 1, "EI": 1, "mass_per_length": 1}]},
         {"name": "q", "start": "free", "end": "free", "segments": [{"length": 1, "EI": 1, "mass_per_length": 1}]}]}"#;
-    let options = AnalysisOptions {
-        root: Some(EndRef {
-            beam: "q".into(),
-            end: BeamEnd::End,
-        }),
-        ..Default::default()
-    };
+    let options = with_root("q", BeamEnd::End);
     let a = analyse(Model::from_json(json).unwrap(), &options).unwrap();
     check_tree(&a);
     let roots: Vec<&str> = a.parts.iter().map(|p| p.root().label.as_str()).collect();
@@ -310,13 +299,7 @@ fn analysis_section_of_the_model_file() {
 
 #[test]
 fn caller_options_take_precedence_over_the_file() {
-    let options = AnalysisOptions {
-        root: Some(EndRef {
-            beam: "upper".into(),
-            end: BeamEnd::End,
-        }),
-        ..Default::default()
-    };
+    let options = with_root("upper", BeamEnd::End);
     let a = analyse(Model::from_json(WITH_SECTION).unwrap(), &options).unwrap();
     check_tree(&a);
     let p = &a.parts[0];

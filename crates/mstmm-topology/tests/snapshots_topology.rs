@@ -7,6 +7,7 @@
 mod common;
 
 use common::{analyse_json, check_tree, example};
+use mstmm_testkit::fixtures::TWO_BEAMS_ONE_SPRING;
 use mstmm_topology::{analyse, seed_booster_options, Analysis, AnalysisOptions, TopologyError};
 
 fn summary(a: &Analysis) -> String {
@@ -53,17 +54,7 @@ fn beam_on_ground_spring_with_mass() {
 
 #[test]
 fn two_beams_one_spring_tree() {
-    let a = analyse_json(
-        r#"{
-          "name": "two beams, one spring",
-          "beams": [
-            {"name": "left", "start": "pinned", "end": "free",
-             "segments": [{"length": 2.0, "EI": 1.0e4, "mass_per_length": 2.0}]},
-            {"name": "right", "start": "free", "end": "clamped",
-             "segments": [{"length": 3.0, "EI": 2.0e4, "mass_per_length": 3.0}]}],
-          "springs": [{"name": "k", "stiffness": 1.0e3, "a": {"beam": "left", "x": 1.2}, "b": {"beam": "right", "x": 0.7}}]
-        }"#,
-    );
+    let a = analyse_json(TWO_BEAMS_ONE_SPRING);
     check_tree(&a);
     assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 4, 8));
     assert!(a.parts[0].cuts.is_empty());

@@ -8,16 +8,14 @@
 
 use mstmm_compiler::{BlockRow, PartEquations, RowKind, Selector, Term};
 use mstmm_elements::{Block, Direction, Scalar};
-use mstmm_topology::model::{
-    AnalysisSpec, Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec,
-};
+use mstmm_topology::model::{Attachment, BeamSpec, MassSpec, RotationalSpringSpec, SegmentSpec, SpringSpec};
 use mstmm_topology::{
-    analyse, seed_booster_options, Analysis, AnalysisOptions, BeamEnd, BoundaryCondition, BoundaryKind, ComponentKind,
-    Downstream, EndRef, Model, Part, Upstream, ValidModel,
+    analyse, seed_booster_options, Analysis, AnalysisOptions, BoundaryCondition, BoundaryKind, ComponentKind,
+    Downstream, Model, Part, Upstream, ValidModel,
 };
 use nalgebra::DMatrix;
 
-pub use mstmm_testkit::models::condition;
+pub use mstmm_testkit::models::{condition, model_of, random_root};
 pub use mstmm_testkit::random::{log_uniform, uniform};
 
 /// `examples/models/<name>.json`.
@@ -169,25 +167,10 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
             }
         })
         .collect();
-    let analysis = (rng.u8(0..3) == 0).then(|| AnalysisSpec {
-        root: Some(EndRef {
-            beam: format!("b{}", rng.usize(0..n_beams)),
-            end: if rng.bool() { BeamEnd::Start } else { BeamEnd::End },
-        }),
-        cuts: None,
-    });
-    Model {
-        name: "random".into(),
-        beams,
-        springs,
-        masses,
-        rotational_springs,
-        analysis,
-        axial_model: None,
-        stations: Vec::new(),
-    }
-    .validate()
-    .expect("random model is valid")
+    let analysis = (rng.u8(0..3) == 0).then(|| random_root(rng, n_beams));
+    model_of("random", beams, springs, masses, rotational_springs, analysis)
+        .validate()
+        .expect("random model is valid")
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -540,4 +523,30 @@ pub fn check_rows_against_tree(part: &Part, eq: &PartEquations) {
 /// Height of a block row as the row's entries say.
 pub fn height(row: &BlockRow) -> usize {
     row.entries.len()
+}
+
+/// `σ_min/σ_max` of the reduced matrix with equilibrated rows and columns.
+pub fn singularity(p: &mstmm_compiler::CompiledPart, omega_sq: f64) -> f64 {
+    let mut eval = p.evaluator::<f64>();
+    let mut u: DMatrix<f64> = eval.evaluate(omega_sq, mstmm_compiler::Stage::Reduced).clone();
+    assert_eq!(u.nrows(), u.ncols(), "the reduced matrix is square");
+    // Equilibrate rows and columns (diagonal scalings do not change singularity); a zero row
+    // (e.g. a moment balance at ω = 0 of a free–free system, whose unknowns are only Y and Θ)
+    // stays zero.
+    for _ in 0..3 {
+        for mut c in u.column_iter_mut() {
+            let n = c.norm();
+            if n > 0.0 {
+                c /= n;
+            }
+        }
+        for mut r in u.row_iter_mut() {
+            let n = r.norm();
+            if n > 0.0 {
+                r /= n;
+            }
+        }
+    }
+    let s = u.singular_values();
+    s.min() / s.max()
 }

@@ -1,7 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use mstmm_fem::FeSegment;
+use mstmm_fem::{FeBeam, FeBoundary, FeModel, FeSegment};
 use nalgebra::{Matrix2, Matrix4};
 
 /// Asserts `|got/want − 1| ≤ tol`.
@@ -14,6 +14,23 @@ pub fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
     );
 }
 
+/// A model of one uniform beam: its name, end conditions and `[length, EI, m̄, axial force]`.
+pub fn one_beam(name: &str, start: FeBoundary, end: FeBoundary, [l, ei, m, s]: [f64; 4]) -> FeModel {
+    let mut model = FeModel::new();
+    model.add_beam(FeBeam::uniform(name, start, end, l, ei, m, s));
+    model
+}
+
+/// Eigenvalues of the 2×2 pencil `(K, M)`, ascending: the roots of
+/// `det(K − λM) = a λ² + b λ + c`.
+pub fn eig2(k: [[f64; 2]; 2], m: [[f64; 2]; 2]) -> [f64; 2] {
+    let a = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    let b = -(k[0][0] * m[1][1] + k[1][1] * m[0][0] - k[0][1] * m[1][0] - k[1][0] * m[0][1]);
+    let c = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+    let d = (b * b - 4.0 * a * c).sqrt();
+    [(-b - d) / (2.0 * a), (-b + d) / (2.0 * a)]
+}
+
 /// `λL = (m̄ω²L⁴/EI)^{1/4}`.
 pub fn lambda_l(omega: f64, l: f64, ei: f64, m: f64) -> f64 {
     (m * omega * omega * l.powi(4) / ei).powf(0.25)
@@ -22,23 +39,12 @@ pub fn lambda_l(omega: f64, l: f64, ei: f64, m: f64) -> f64 {
 /// Transfer matrix `exp(A l)` of the ODE `Z' = A Z`, `Z = [Y, Θ, M, Q]`, `Q = EI·Y'''`
 /// (Padé matrix exponential from nalgebra, independent of the FE code).
 pub fn transfer(seg: &FeSegment, omega2: f64) -> Matrix4<f64> {
+    let (flex, inertia, load) = (1.0 / seg.ei, seg.mass_per_length * omega2, seg.axial_force / seg.ei);
     let a = Matrix4::new(
-        0.0,
-        1.0,
-        0.0,
-        0.0, //
-        0.0,
-        0.0,
-        1.0 / seg.ei,
-        0.0, //
-        0.0,
-        0.0,
-        0.0,
-        1.0, //
-        seg.mass_per_length * omega2,
-        0.0,
-        seg.axial_force / seg.ei,
-        0.0,
+        0.0, 1.0, 0.0, 0.0, //
+        0.0, 0.0, flex, 0.0, //
+        0.0, 0.0, 0.0, 1.0, //
+        inertia, 0.0, load, 0.0,
     );
     (a * seg.length).exp()
 }

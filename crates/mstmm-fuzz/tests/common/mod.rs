@@ -39,6 +39,18 @@ pub fn solved(label: &str, model: &ValidModel, n: usize) -> (Spectrum, f64) {
     (sp, t)
 }
 
+/// [`solved`], every root a sign change of the reference ([`roots_of_reference`]) and the
+/// spectrum against the FE oracle on `mesh` ([`agrees_with_fe`]); prints the time and the worst
+/// relative difference to FE.
+#[track_caller]
+pub fn checked(label: &str, model: &ValidModel, n: usize, mesh: Mesh) -> Spectrum {
+    let (sp, t) = solved(label, model, n);
+    roots_of_reference(label, model, &sp);
+    let w = agrees_with_fe(label, model, &sp, mesh);
+    println!("{label}: solved in {t:.3} s, worst relative difference to FE {w:.1e}");
+    sp
+}
+
 /// The FE oracle's lowest `n` modes of `model` on `mesh` and its halves (Richardson, with
 /// its error estimates), and the wall time in seconds.
 #[track_caller]

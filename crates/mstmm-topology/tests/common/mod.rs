@@ -69,31 +69,17 @@ fn end_point(m: &ValidModel, beam: usize, end: BeamEnd) -> Point {
 
 /// Where a component's output end is.
 fn out_point(m: &ValidModel, c: &Component) -> Point {
-    match &c.kind {
-        ComponentKind::Piece {
-            beam,
-            x0,
-            x1,
-            direction,
-            ..
-        } => Point {
-            beam: *beam,
-            x: if *direction == Direction::Along { *x1 } else { *x0 },
-        },
-        ComponentKind::Point { beam, x, .. } | ComponentKind::Body { beam, x, .. } => Point { beam: *beam, x: *x },
-        ComponentKind::Spring { spring, input_end, .. } => {
-            let s = &m.springs[*spring];
-            if *input_end == mstmm_topology::SpringEnd::A {
-                s.b
-            } else {
-                s.a
-            }
-        }
-    }
+    port_point(m, c, true)
 }
 
 /// Where input `k` of a component is.
 fn in_point(m: &ValidModel, c: &Component) -> Point {
+    port_point(m, c, false)
+}
+
+/// Where a component's output end (`output`) or its input end is: a piece transferring along x
+/// leaves at `x1`, a spring fed at end A leaves at end B.
+fn port_point(m: &ValidModel, c: &Component, output: bool) -> Point {
     match &c.kind {
         ComponentKind::Piece {
             beam,
@@ -103,15 +89,19 @@ fn in_point(m: &ValidModel, c: &Component) -> Point {
             ..
         } => Point {
             beam: *beam,
-            x: if *direction == Direction::Along { *x0 } else { *x1 },
+            x: if (*direction == Direction::Along) == output {
+                *x1
+            } else {
+                *x0
+            },
         },
         ComponentKind::Point { beam, x, .. } | ComponentKind::Body { beam, x, .. } => Point { beam: *beam, x: *x },
         ComponentKind::Spring { spring, input_end, .. } => {
             let s = &m.springs[*spring];
-            if *input_end == mstmm_topology::SpringEnd::A {
-                s.a
-            } else {
+            if (*input_end == mstmm_topology::SpringEnd::A) == output {
                 s.b
+            } else {
+                s.a
             }
         }
     }

@@ -2,9 +2,12 @@
 //! (line and column), unknown fields, no beams, duplicate names, unknown beams, attachments
 //! outside a beam (and the tolerance that is accepted), empty segments, non-physical numbers
 //! (naming beam and segment, or the spring, mass or rotational spring), thrust together with an
-//! axial force, a spring from a point to itself, and the seed numbering on a non-booster model.
+//! axial force, a spring from a point to itself, the seed numbering on a non-booster model, and
+//! stations ([`stations`]).
 
+#[path = "../common/mod.rs"]
 mod common;
+mod stations;
 
 use mstmm_elements::ElementError;
 use mstmm_topology::{seed_booster_options, Model, TopologyError};
@@ -48,6 +51,88 @@ fn element_error(v: &Value) -> (String, ElementError) {
     match err(v) {
         TopologyError::Element { item, source } => (item, source),
         e => panic!("expected an element error, got {e:?}"),
+    }
+}
+
+/// The item, parameter and value of the non-positive or negative number reading `v` refuses.
+#[track_caller]
+fn bad_number(v: &Value) -> (String, &'static str, f64) {
+    match element_error(v) {
+        (
+            item,
+            ElementError::NonPositive { parameter, value, .. } | ElementError::Negative { parameter, value, .. },
+        ) => (item, parameter, value),
+        (item, e) => panic!("{item}: {e:?}"),
+    }
+}
+
+/// `v` with the values at the JSON pointers set (a missing last key is added).
+#[track_caller]
+fn changed(mut v: Value, edits: &[(&str, Value)]) -> Value {
+    for (at, value) in edits {
+        let (parent, key) = at.rsplit_once('/').unwrap();
+        match v.pointer_mut(parent) {
+            Some(Value::Object(o)) => o.insert(key.into(), value.clone()),
+            Some(Value::Array(a)) => Some(std::mem::replace(&mut a[key.parse::<usize>().unwrap()], value.clone())),
+            _ => panic!("no {parent} in the model"),
+        };
+    }
+    v
+}
+
+/// Errors compared whole, with their messages: a duplicate name (also between beams, and
+/// between stations, which share the one namespace of the model's items), an unknown beam, a
+/// beam without segments, thrust with an axial force, a spring from a point to itself (also
+/// within the tolerance) and a bad axial model.
+#[test]
+fn refusals_are_the_exact_error_and_message() {
+    use TopologyError::*;
+    let no_attachments = [
+        ("/springs", json!([])),
+        ("/masses", json!([])),
+        ("/rotational_springs", json!([])),
+    ];
+    let beam_named_upper = [&no_attachments[..], &[("/beams/1/name", json!("upper"))]].concat();
+    #[rustfmt::skip]
+    let cases = [
+        (changed(base(), &beam_named_upper),
+         DuplicateName { name: "upper".into(), first: "beam", second: "beam" },
+         "duplicate name `upper`: used by a beam and a beam"),
+        (changed(base(), &[("/springs/0/name", json!("lower"))]),
+         DuplicateName { name: "lower".into(), first: "beam", second: "spring" },
+         "duplicate name `lower`: used by a beam and a spring"),
+        (changed(stations::with_stations(), &[("/stations/1/name", json!("gimbal"))]),
+         DuplicateName { name: "gimbal".into(), first: "station", second: "station" },
+         "duplicate name `gimbal`: used by a station and a station"),
+        (changed(stations::with_stations(), &[("/stations/0/name", json!("k1"))]),
+         DuplicateName { name: "k1".into(), first: "spring", second: "station" },
+         "duplicate name `k1`: used by a spring and a station"),
+        (changed(base(), &[("/springs/0/b/beam", json!("middle"))]),
+         UnknownBeam { item: "spring `k1`".into(), beam: "middle".into() },
+         "spring `k1`: unknown beam `middle`"),
+        (changed(stations::with_stations(), &[("/stations/1/beam", json!("nowhere"))]),
+         UnknownBeam { item: "station `imu`".into(), beam: "nowhere".into() },
+         "station `imu`: unknown beam `nowhere`"),
+        (changed(base(), &[("/beams/1/segments", json!([]))]),
+         EmptySegments { beam: "lower".into() },
+         "beam `lower` has no segments"),
+        (changed(base(), &[("/beams/0/thrust", json!(1.0e3)), ("/beams/0/segments/1/axial_force", json!(-5.0))]),
+         ThrustAndAxialForce { beam: "upper".into(), segment: 2 },
+         "beam `upper`: `thrust` and `axial_force` (segment 2) are both given"),
+        (changed(base(), &[("/springs/0/b", json!({"beam": "upper", "x": 0.5}))]),
+         SpringToSamePoint { spring: "k1".into() },
+         "spring `k1` connects a point to itself"),
+        (changed(base(), &[("/springs/0/b", json!({"beam": "upper", "x": 0.5 + 1e-10}))]),
+         SpringToSamePoint { spring: "k1".into() },
+         "spring `k1` connects a point to itself"),
+        (changed(base(), &[("/beams/1/axial_model", json!("follower"))]),
+         InvalidAxialModel { item: "beam `lower`".into(), value: "follower".into() },
+         "beam `lower`: `axial_model` must be `inertial`, `seed` or `dead`, got `follower`"),
+    ];
+    for (v, expected, message) in cases {
+        let e = err(&v);
+        assert_eq!(e, expected, "{v}");
+        assert_eq!(e.to_string(), message);
     }
 }
 
@@ -135,31 +220,7 @@ fn missing_or_empty_beams() {
 
 #[test]
 fn duplicate_names() {
-    let mut v = base();
-    v["beams"][1]["name"] = json!("upper");
-    v["springs"] = json!([]);
-    v["masses"] = json!([]);
-    v["rotational_springs"] = json!([]);
-    assert_eq!(
-        err(&v),
-        TopologyError::DuplicateName {
-            name: "upper".into(),
-            first: "beam",
-            second: "beam"
-        }
-    );
-    let mut v = base();
-    v["springs"][0]["name"] = json!("lower");
-    let e = err(&v);
-    assert_eq!(
-        e,
-        TopologyError::DuplicateName {
-            name: "lower".into(),
-            first: "beam",
-            second: "spring"
-        }
-    );
-    assert!(e.to_string().contains("`lower`"), "{e}");
+    // Two beams, a beam and a spring: in `refusals_are_the_exact_error_and_message`.
     // A default name (`spring<N>`, 1-based) also counts.
     let mut v = base();
     v["springs"][0]["name"] = json!("spring2");
@@ -172,17 +233,7 @@ fn duplicate_names() {
 
 #[test]
 fn unknown_beam() {
-    let mut v = base();
-    v["springs"][0]["b"]["beam"] = json!("middle");
-    let e = err(&v);
-    assert_eq!(
-        e,
-        TopologyError::UnknownBeam {
-            item: "spring `k1`".into(),
-            beam: "middle".into()
-        }
-    );
-    assert_eq!(e.to_string(), "spring `k1`: unknown beam `middle`");
+    // A spring's: in `refusals_are_the_exact_error_and_message`.
     let mut v = base();
     v["masses"][0]["beam"] = json!("nowhere");
     assert!(matches!(err(&v), TopologyError::UnknownBeam { item, beam } if item == "mass `m1`" && beam == "nowhere"));
@@ -225,15 +276,6 @@ fn attachment_outside_the_beam() {
 }
 
 #[test]
-fn empty_segments() {
-    let mut v = base();
-    v["beams"][1]["segments"] = json!([]);
-    let e = err(&v);
-    assert_eq!(e, TopologyError::EmptySegments { beam: "lower".into() });
-    assert!(e.to_string().contains("`lower`"));
-}
-
-#[test]
 fn non_physical_segment_numbers_name_beam_and_segment() {
     for (field, value, parameter) in [
         ("EI", 0.0, "EI"),
@@ -244,19 +286,9 @@ fn non_physical_segment_numbers_name_beam_and_segment() {
     ] {
         let mut v = base();
         v["beams"][0]["segments"][1][field] = json!(value);
-        let (item, source) = element_error(&v);
+        let (item, p, x) = bad_number(&v);
         assert_eq!(item, "beam `upper`, segment 2", "{field} = {value}");
-        match source {
-            ElementError::NonPositive {
-                parameter: p, value: x, ..
-            }
-            | ElementError::Negative {
-                parameter: p, value: x, ..
-            } => {
-                assert_eq!((p, x), (parameter, value))
-            }
-            e => panic!("{field} = {value}: {e:?}"),
-        }
+        assert_eq!((p, x), (parameter, value));
     }
     // Also when the axial force comes from a thrust.
     let mut v = base();
@@ -307,52 +339,30 @@ fn non_physical_point_element_and_spring_numbers() {
     ] {
         let mut v = base();
         v[path.0][path.1][path.2] = json!(value);
-        let (got, source) = element_error(&v);
+        let (got, p, x) = bad_number(&v);
         assert_eq!(got, item);
-        match source {
-            ElementError::NonPositive {
-                parameter: p, value: x, ..
-            }
-            | ElementError::Negative {
-                parameter: p, value: x, ..
-            } => {
-                assert_eq!((p, x), (parameter, value), "{item}")
-            }
-            e => panic!("{item}: {e:?}"),
-        }
+        assert_eq!((p, x), (parameter, value), "{item}");
     }
 }
 
 #[test]
 fn thrust_and_axial_force() {
-    let mut v = base();
-    v["beams"][0]["thrust"] = json!(1.0e3);
-    v["beams"][0]["segments"][1]["axial_force"] = json!(-5.0);
-    let e = err(&v);
-    assert_eq!(
-        e,
-        TopologyError::ThrustAndAxialForce {
-            beam: "upper".into(),
-            segment: 2
-        }
+    // A non-zero axial force: in `refusals_are_the_exact_error_and_message`. An explicit zero
+    // axial force counts as given.
+    let v = changed(
+        base(),
+        &[
+            ("/beams/0/thrust", json!(1.0e3)),
+            ("/beams/0/segments/1/axial_force", json!(0.0)),
+        ],
     );
-    assert!(
-        e.to_string().contains("`upper`") && e.to_string().contains("segment 2"),
-        "{e}"
-    );
-    // An explicit zero axial force counts as given.
-    v["beams"][0]["segments"][1]["axial_force"] = json!(0.0);
     assert!(matches!(err(&v), TopologyError::ThrustAndAxialForce { .. }));
 }
 
 #[test]
 fn spring_from_a_point_to_itself() {
+    // The same point, and one within the tolerance: in `refusals_are_the_exact_error_and_message`.
     let mut v = base();
-    v["springs"][0]["b"] = json!({"beam": "upper", "x": 0.5});
-    assert_eq!(err(&v), TopologyError::SpringToSamePoint { spring: "k1".into() });
-    // Within the tolerance is the same point too.
-    v["springs"][0]["b"] = json!({"beam": "upper", "x": 0.5 + 1e-10});
-    assert_eq!(err(&v), TopologyError::SpringToSamePoint { spring: "k1".into() });
     // The same x on two beams, or two points of one beam, is fine.
     v["springs"][0]["b"] = json!({"beam": "upper", "x": 1.5});
     read(&v).unwrap();
@@ -432,20 +442,7 @@ fn axial_model_values_and_defaults() {
 
 #[test]
 fn bad_axial_model_names_the_field_and_the_item() {
-    let mut v = base();
-    v["beams"][1]["axial_model"] = json!("follower");
-    let e = err(&v);
-    assert_eq!(
-        e,
-        TopologyError::InvalidAxialModel {
-            item: "beam `lower`".into(),
-            value: "follower".into()
-        }
-    );
-    assert_eq!(
-        e.to_string(),
-        "beam `lower`: `axial_model` must be `inertial`, `seed` or `dead`, got `follower`"
-    );
+    // A beam's: in `refusals_are_the_exact_error_and_message`.
     // At the top level, reported before any beam; the names are case-sensitive.
     let mut v = base();
     v["axial_model"] = json!("Inertial");
@@ -566,123 +563,6 @@ fn names_no_output_can_hold_are_refused() {
     let mut v = base();
     v["masses"][0]["name"] = json!("m₁ (Δ, ω)");
     assert!(read(&v).is_ok());
-}
-
-/// The base model with two stations.
-fn with_stations() -> Value {
-    let mut v = base();
-    v["stations"] = json!([
-        {"name": "gimbal", "beam": "upper", "x": 0.0},
-        {"name": "imu", "beam": "lower", "x": 1.25}
-    ]);
-    v
-}
-
-#[test]
-fn stations_are_read_and_leave_the_tree_alone() {
-    let m = read(&with_stations()).unwrap();
-    assert_eq!(m.stations.len(), 2);
-    assert_eq!(
-        (m.stations[1].name.as_str(), m.stations[1].at.beam, m.stations[1].at.x),
-        ("imu", 1, 1.25)
-    );
-    assert_eq!(m.station_index("imu"), Some(1));
-    // A station is no attachment: the analysis (bodies, boundaries, unknowns) is unchanged.
-    let opts = mstmm_topology::AnalysisOptions::default();
-    let a = mstmm_topology::analyse(read(&base()).unwrap(), &opts).unwrap();
-    let b = mstmm_topology::analyse(m, &opts).unwrap();
-    assert_eq!(
-        (a.boundaries(), a.unknowns(), a.loops()),
-        (b.boundaries(), b.unknowns(), b.loops())
-    );
-    assert_eq!(a.parts[0].components.len(), b.parts[0].components.len());
-}
-
-#[test]
-fn station_on_an_unknown_beam_is_named() {
-    let mut v = with_stations();
-    v["stations"][1]["beam"] = json!("nowhere");
-    let e = err(&v);
-    assert_eq!(
-        e,
-        TopologyError::UnknownBeam {
-            item: "station `imu`".into(),
-            beam: "nowhere".into()
-        }
-    );
-    assert_eq!(e.to_string(), "station `imu`: unknown beam `nowhere`");
-}
-
-#[test]
-fn station_outside_its_beam_is_named() {
-    // `lower` is 2 m long.
-    for x in [2.0 * (1.0 + 1e-8), -0.01, f64::NAN] {
-        let mut v = with_stations();
-        v["stations"][1]["x"] = json!(x);
-        let e = err(&v);
-        if x.is_nan() {
-            // JSON has no NaN: serde_json writes null, a type error naming the field.
-            assert!(
-                matches!(&e, TopologyError::Json { message, .. } if message.contains("invalid type")),
-                "{e}"
-            );
-            continue;
-        }
-        let TopologyError::OutsideBeam { item, beam, length, .. } = &e else {
-            panic!("{e:?}")
-        };
-        assert_eq!((item.as_str(), beam.as_str(), *length), ("station `imu`", "lower", 2.0));
-    }
-    // Within the tolerance: accepted and clamped onto the beam.
-    let mut v = with_stations();
-    v["stations"][1]["x"] = json!(2.0 * (1.0 + 0.5e-9));
-    assert_eq!(read(&v).unwrap().stations[1].at.x, 2.0);
-}
-
-#[test]
-fn duplicate_station_names_are_named() {
-    let mut v = with_stations();
-    v["stations"][1]["name"] = json!("gimbal");
-    assert_eq!(
-        err(&v),
-        TopologyError::DuplicateName {
-            name: "gimbal".into(),
-            first: "station",
-            second: "station"
-        }
-    );
-    // Stations share the one namespace of the model's items.
-    let mut v = with_stations();
-    v["stations"][0]["name"] = json!("k1");
-    assert_eq!(
-        err(&v),
-        TopologyError::DuplicateName {
-            name: "k1".into(),
-            first: "spring",
-            second: "station"
-        }
-    );
-}
-
-#[test]
-fn bad_station_items_are_refused() {
-    // An empty name, an unknown field, a missing field, an array for the object.
-    let mut v = with_stations();
-    v["stations"][0]["name"] = json!("");
-    assert!(matches!(err(&v), TopologyError::InvalidName { kind: "station", .. }));
-    let mut v = with_stations();
-    v["stations"][0]["y"] = json!(1.0);
-    assert!(matches!(err(&v), TopologyError::Json { message, .. } if message.contains("unknown field `y`")));
-    let mut v = with_stations();
-    v["stations"][0] = json!({"name": "gimbal", "beam": "upper"});
-    assert!(matches!(err(&v), TopologyError::Json { message, .. } if message.contains("missing field `x`")));
-    let mut v = with_stations();
-    v["stations"][1] = json!(["imu", "lower", 1.0]);
-    assert!(
-        matches!(err(&v), TopologyError::NotAnObject { path, .. } if path == "stations[1]"),
-        "{:?}",
-        err(&v)
-    );
 }
 
 /// Numbers in messages and labels stay short (issue 18, class 8): `1e308` and `1e-300` in
