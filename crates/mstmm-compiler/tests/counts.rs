@@ -25,6 +25,7 @@ mod common;
 use common::*;
 use mstmm_compiler::{compile, CompileError, Stage};
 use mstmm_elements::{BeamSegment, DummyBody, Port, Side, TranslationalSpring};
+use mstmm_testkit::roots::bisect;
 use mstmm_topology::{
     Analysis, BeamEnd, Boundary, BoundaryCondition, BoundaryKind, Component, ComponentKey, ComponentKind, Downstream,
     Part, PortRef, Upstream,
@@ -354,7 +355,7 @@ fn spring_at_a_free_end_without_the_end_boundary_balances() {
     assert_eq!(topo.parts[0].sizes.to_string(), "U_all: 8x16 -> 8x16 -> 8x8");
     // Same structure, same spectrum: at every sign change of the topology version's
     // determinant the hand-built matrix is singular too.
-    let det = |w: f64| {
+    let mut det = |w: f64| {
         topo.parts[0]
             .evaluator::<f64>()
             .evaluate(w * w, Stage::Reduced)
@@ -368,17 +369,7 @@ fn spring_at_a_free_end_without_the_end_boundary_balances() {
         let hi = lo * 1.02;
         let f_hi = det(hi);
         if f_lo.signum() != f_hi.signum() {
-            let (mut a, mut b, mut fa) = (lo, hi, f_lo);
-            for _ in 0..100 {
-                let c = 0.5 * (a + b);
-                let fc = det(c);
-                if fc.signum() == fa.signum() {
-                    (a, fa) = (c, fc);
-                } else {
-                    b = c;
-                }
-            }
-            let w = 0.5 * (a + b);
+            let w = bisect(&mut det, lo, hi, f_lo);
             let s = singularity(&hand.parts[0], w * w);
             assert!(s <= 1e-10, "ω = {w}: hand-built σ_min/σ_max = {s:e}");
             let off = singularity(&hand.parts[0], w * w * 1.1);

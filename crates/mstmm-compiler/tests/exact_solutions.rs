@@ -30,6 +30,7 @@ mod common;
 
 use common::*;
 use mstmm_compiler::{compile, CompiledPart, Stage};
+use mstmm_testkit::roots::bisect;
 use mstmm_topology::{Analysis, BeamEnd, BoundaryKind, ComponentKind, SpringEnd};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -372,7 +373,7 @@ fn anti_phase_mode_of_two_beams_loads_the_cut_spring() {
     // on each beam as a spring of 2K to ground: the single-beam problem above.
     let (len, ei, m, k) = (1.0, 100.0, 1.0, 500.0);
     let xs = [0.3, 0.65];
-    let det = |omega: f64| ground_spring_beam(len, ei, m, 2.0 * k, &xs, omega).0.determinant();
+    let mut det = |omega: f64| ground_spring_beam(len, ei, m, 2.0 * k, &xs, omega).0.determinant();
     // The first two roots: scan for sign changes, then bisect.
     let mut roots = Vec::new();
     let (mut lo, mut f_lo) = (1.0, det(1.0));
@@ -380,17 +381,7 @@ fn anti_phase_mode_of_two_beams_loads_the_cut_spring() {
         let hi = lo * 1.01;
         let f_hi = det(hi);
         if f_lo.signum() != f_hi.signum() {
-            let (mut a, mut b, mut fa) = (lo, hi, f_lo);
-            for _ in 0..200 {
-                let c = 0.5 * (a + b);
-                let fc = det(c);
-                if fc.signum() == fa.signum() {
-                    (a, fa) = (c, fc);
-                } else {
-                    b = c;
-                }
-            }
-            roots.push(0.5 * (a + b));
+            roots.push(bisect(&mut det, lo, hi, f_lo));
         }
         (lo, f_lo) = (hi, f_hi);
     }

@@ -73,11 +73,10 @@
 mod common;
 
 use common::boosters::{booster_on_ground_springs, core_with_boosters};
+use common::matched_fe::{agrees_with_matched_fe, fe_matched};
 use common::shapes::{centre_of_mass, peak, MassQuadrature};
-use common::{fe_reference, model, solved};
-use mstmm_fem::Mesh;
+use common::{model, solved};
 use mstmm_solver::{Mode, ModeShape, Solver, Spectrum, Target};
-use mstmm_testkit::fe::within;
 use mstmm_topology::{AnalysisOptions, ValidModel};
 use std::time::Instant;
 
@@ -92,80 +91,6 @@ const POINTS: usize = 200;
 /// follower thrust makes the problem non-self-adjoint), up to 6.8e-6 measured by FE (see the
 /// header).
 const THRUST_CROSS_1E3: f64 = 3e-5;
-
-/// The FE oracle at matched accuracy: per mode (ascending, zero modes first) its frequency and
-/// error estimate, and how many are zero modes.
-struct FeRef {
-    omega: Vec<f64>,
-    error: Vec<f64>,
-    zero: usize,
-}
-
-/// Richardson on 0.25 m elements (and halves), with the difference to Richardson on 0.5 m
-/// elements (and halves) plus both rounding levels as the error estimate.
-fn fe_matched(label: &str, m: &ValidModel, n: usize) -> (FeRef, f64) {
-    let (coarse, t1) = fe_reference(label, m, n, Mesh::MaxElementLength(0.5));
-    let (fine, t2) = fe_reference(label, m, n, Mesh::MaxElementLength(0.25));
-    assert!(
-        coarse.non_real.is_empty() && fine.non_real.is_empty(),
-        "{label}: FE has complex eigenvalues"
-    );
-    assert_eq!(coarse.zero_modes, fine.zero_modes, "{label}: FE zero modes");
-    assert!(fine.modes.len() >= n && coarse.modes.len() >= n, "{label}: FE modes");
-    // The rounding part of an FE estimate: its error less the Richardson step.
-    let rounding = |f: &mstmm_fem::FrequencyEstimate| (f.error - (f.omega - f.fine).abs()).max(0.0);
-    let mut out = FeRef {
-        omega: vec![],
-        error: vec![],
-        zero: fine.zero_modes,
-    };
-    for (k, (f, c)) in fine.modes.iter().zip(&coarse.modes).take(n).enumerate() {
-        out.omega.push(f.omega);
-        out.error.push(if k < fine.zero_modes {
-            f.error.max(c.error)
-        } else {
-            (f.omega - c.omega).abs() + rounding(f) + rounding(c)
-        });
-    }
-    (out, t1 + t2)
-}
-
-/// Every mode against the FE oracle: the robustness rule and 1e-8 relative. Returns the worst
-/// relative difference, the worst relative FE estimate of the flexible modes, and the modes
-/// whose FE estimate is above 3e-9·ω (where the 1e-8 bound decides, not the estimate).
-#[track_caller]
-fn agrees_with_matched_fe(label: &str, sp: &Spectrum, fe: &FeRef) -> (f64, f64, Vec<usize>) {
-    let (mut worst, mut worst_fe) = (0.0_f64, 0.0_f64);
-    let mut loose = Vec::new();
-    for (k, t) in sp.modes.iter().enumerate() {
-        let (f, e) = (fe.omega[k], fe.error[k]);
-        if k < fe.zero {
-            assert!(
-                t.rigid_body,
-                "{label}: mode {}: FE has a zero mode, MSTMM {}",
-                k + 1,
-                t.omega
-            );
-            continue;
-        }
-        assert!(!t.rigid_body, "{label}: mode {}: rigid in MSTMM, FE {f}", k + 1);
-        let d = (t.omega - f).abs();
-        assert!(
-            within(t.omega, t.error, f, e) && d <= 1e-8 * f,
-            "{label}: mode {}: MSTMM {} ± {:e} vs FE {f} ± {e:e} (relative difference {:.1e})",
-            k + 1,
-            t.omega,
-            t.error,
-            d / f
-        );
-        worst = worst.max(d / f);
-        worst_fe = worst_fe.max(e / f);
-        if e > 3e-9 * f {
-            loose.push(k + 1);
-        }
-    }
-    (worst, worst_fe, loose)
-}
 
 /// The single booster's flexible frequencies on ground springs, checked against the FE oracle.
 fn single_booster(thrust: bool) -> Vec<f64> {
@@ -413,6 +338,16 @@ fn shapes_case(n: usize, thrust: bool, eps: f64) {
     };
     let template = shape(&mut solver, &sp.modes[0]);
     let q = MassQuadrature::new(&m, &template, top);
+    // The shapes of modes, each checked, and their values at the quadrature points.
+    let shapes_and_values = |solver: &mut Solver, modes: &[Mode]| -> (Vec<ModeShape>, Vec<Vec<f64>>) {
+        let shapes: Vec<ModeShape> = modes.iter().map(|mm| shape(solver, mm)).collect();
+        let values = modes
+            .iter()
+            .zip(&shapes)
+            .map(|(mm, s)| single_shape_checks(&label, mm, s, &q, &m))
+            .collect();
+        (shapes, values)
+    };
     let tol = cross_tolerance(thrust, eps);
     let mut worst = 0.0_f64;
 
@@ -426,12 +361,7 @@ fn shapes_case(n: usize, thrust: bool, eps: f64) {
     for (w, _, idx) in &found {
         sizes.push(idx.len());
         let modes: Vec<Mode> = idx.iter().map(|&k| sp.modes[k]).collect();
-        let shapes: Vec<ModeShape> = modes.iter().map(|mm| shape(&mut solver, mm)).collect();
-        let values: Vec<Vec<f64>> = modes
-            .iter()
-            .zip(&shapes)
-            .map(|(mm, s)| single_shape_checks(&label, mm, s, &q, &m))
-            .collect();
+        let (shapes, values) = shapes_and_values(&mut solver, &modes);
         if eps == 0.0 {
             for (mm, s) in modes.iter().zip(&shapes) {
                 let core = s.beams[0].y.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
@@ -458,14 +388,9 @@ fn shapes_case(n: usize, thrust: bool, eps: f64) {
         }
     }
     // The rigid pair.
-    let rigid: Vec<&Mode> = sp.modes.iter().filter(|m| m.rigid_body).collect();
+    let rigid: Vec<Mode> = sp.modes.iter().filter(|m| m.rigid_body).copied().collect();
     assert_eq!(rigid.len(), 2, "{label}: rigid-body modes");
-    let rs: Vec<ModeShape> = rigid.iter().map(|r| shape(&mut solver, r)).collect();
-    let rv: Vec<Vec<f64>> = rigid
-        .iter()
-        .zip(&rs)
-        .map(|(r, s)| single_shape_checks(&label, r, s, &q, &m))
-        .collect();
+    let (rs, rv) = shapes_and_values(&mut solver, &rigid);
     let c = q.product(&rv[0], &rv[1]);
     assert!(c.abs() < 1e-10, "{label}: rigid pair: mass cross-product {c:e}");
     worst = worst.max(c.abs());

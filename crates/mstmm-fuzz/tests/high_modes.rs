@@ -20,6 +20,7 @@
 
 mod common;
 
+use common::assert_within;
 use mstmm_fem::Mesh;
 use mstmm_solver::{DetWorkspace, PartSolver, Solver, Target};
 use mstmm_testkit::mass::{mass_product, segment_masses};
@@ -301,13 +302,7 @@ fn booster_high_modes_against_double_double() {
     }
     for m in sp.modes.iter().filter(|m| !m.rigid_body) {
         let w = reference[m.index - 1];
-        assert!(
-            (m.omega - w).abs() <= 3.0 * m.error + 1e-12 * w,
-            "solve: mode {}: {} ± {} vs reference {w}",
-            m.index,
-            m.omega,
-            m.error
-        );
+        assert_within("solve", m, w, 1e-12);
         assert!(
             (m.omega - w).abs() <= 1e-9 * w,
             "solve: mode {} error above 1e-9",

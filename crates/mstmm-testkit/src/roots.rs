@@ -11,21 +11,7 @@ pub fn sign_changes(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64, steps: usiz
         let b = lo + (hi - lo) * i as f64 / steps as f64;
         let fb = f(b);
         if fa.signum() != fb.signum() {
-            let (mut x0, mut x1, mut f0) = (a, b, fa);
-            for _ in 0..80 {
-                let m = 0.5 * (x0 + x1);
-                if m <= x0 || m >= x1 {
-                    break;
-                }
-                let fm = f(m);
-                if fm.signum() == f0.signum() {
-                    x0 = m;
-                    f0 = fm;
-                } else {
-                    x1 = m;
-                }
-            }
-            out.push(0.5 * (x0 + x1));
+            out.push(bisect(f, a, b, fa));
             if out.len() == count {
                 break;
             }
@@ -34,6 +20,26 @@ pub fn sign_changes(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64, steps: usiz
         fa = fb;
     }
     out
+}
+
+/// The sign change of `f` in `[a, b]` (`fa = f(a)`, `f(b)` of the other sign) refined by
+/// bisection to adjacent floats (at most 80 halvings): their midpoint.
+pub fn bisect(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, fa: f64) -> f64 {
+    let (mut x0, mut x1, mut f0) = (a, b, fa);
+    for _ in 0..80 {
+        let m = 0.5 * (x0 + x1);
+        if m <= x0 || m >= x1 {
+            break;
+        }
+        let fm = f(m);
+        if fm.signum() == f0.signum() {
+            x0 = m;
+            f0 = fm;
+        } else {
+            x1 = m;
+        }
+    }
+    0.5 * (x0 + x1)
 }
 
 /// Illinois regula falsi on the values of `f` in `[a, b]`, to adjacent floats or 60

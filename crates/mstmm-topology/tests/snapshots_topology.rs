@@ -14,6 +14,15 @@ fn summary(a: &Analysis) -> String {
     serde_json::to_string_pretty(&a.summary()).expect("summary serialises")
 }
 
+/// Checks the tree invariants, and snapshots the dump as `<name>_dump` and the summary as
+/// `<name>_summary`.
+#[track_caller]
+fn snapshot(name: &str, a: &Analysis) {
+    check_tree(a);
+    insta::assert_snapshot!(format!("{name}_dump"), format!("{a}"));
+    insta::assert_snapshot!(format!("{name}_summary"), summary(a));
+}
+
 #[test]
 fn chain_clamped_free_three_segments() {
     let a = analyse_json(
@@ -25,11 +34,9 @@ fn chain_clamped_free_three_segments() {
             {"length": 0.5, "EI": 1.0e6, "mass_per_length": 20.0}]}]
         }"#,
     );
-    check_tree(&a);
     assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 2, 4));
     assert_eq!(a.parts[0].components.len(), 1, "one piece of three segments");
-    insta::assert_snapshot!("chain_dump", format!("{a}"));
-    insta::assert_snapshot!("chain_summary", summary(&a));
+    snapshot("chain", &a);
 }
 
 #[test]
@@ -43,45 +50,37 @@ fn beam_on_ground_spring_with_mass() {
           "masses": [{"name": "tip", "beam": "beam", "x": 4.0, "mass": 12.0, "rotary_inertia": 0.3}]
         }"#,
     );
-    check_tree(&a);
     assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 2, 4));
     // Point elements are chain components: two pieces, the ground spring and the mass.
     assert_eq!(a.parts[0].components.len(), 4);
     assert!(a.parts[0].bodies.is_empty(), "no spring between beams, no dummy body");
-    insta::assert_snapshot!("ground_spring_dump", format!("{a}"));
-    insta::assert_snapshot!("ground_spring_summary", summary(&a));
+    snapshot("ground_spring", &a);
 }
 
 #[test]
 fn two_beams_one_spring_tree() {
     let a = analyse_json(TWO_BEAMS_ONE_SPRING);
-    check_tree(&a);
     assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 4, 8));
     assert!(a.parts[0].cuts.is_empty());
-    insta::assert_snapshot!("tree_dump", format!("{a}"));
-    insta::assert_snapshot!("tree_summary", summary(&a));
+    snapshot("tree", &a);
 }
 
 #[test]
 fn two_beam_three_springs_example() {
     let a = analyse(example("two_beam_three_springs"), &AnalysisOptions::default()).unwrap();
-    check_tree(&a);
     assert_eq!(a.loops(), 2);
     assert_eq!(a.parts[0].cuts.len(), 2);
     assert_eq!(a.unknowns(), 12, "the seed's 12×12 reduced matrix");
     assert_eq!(a.boundaries(), 8);
-    insta::assert_snapshot!("two_beam_dump", format!("{a}"));
-    insta::assert_snapshot!("two_beam_summary", summary(&a));
+    snapshot("two_beam", &a);
 }
 
 #[test]
 fn booster_default_rule() {
     let a = analyse(example("triple_beam_booster"), &AnalysisOptions::default()).unwrap();
-    check_tree(&a);
     assert_eq!((a.loops(), a.boundaries(), a.unknowns()), (2, 10, 16));
     assert_eq!(a.parts[0].components.len(), 19, "the seed's 19 components");
-    insta::assert_snapshot!("booster_default_dump", format!("{a}"));
-    insta::assert_snapshot!("booster_default_summary", summary(&a));
+    snapshot("booster_default", &a);
 }
 
 #[test]
@@ -89,7 +88,6 @@ fn booster_seed_numbering() {
     let model = example("triple_beam_booster");
     let options = seed_booster_options(&model).unwrap();
     let a = analyse(model, &options).unwrap();
-    check_tree(&a);
     assert_eq!((a.loops(), a.boundaries(), a.unknowns()), (2, 10, 16));
     // The boundary columns of the seed's Eq. (10), root first.
     let labels: Vec<&str> = a.parts[0].boundaries.iter().map(|b| b.label.as_str()).collect();
@@ -97,8 +95,7 @@ fn booster_seed_numbering() {
         labels,
         ["1,0", "12,0", "8,0", "7,0", "19,0", "15,0", "9,0", "9,3", "2,0", "2,13"]
     );
-    insta::assert_snapshot!("booster_seed_dump", format!("{a}"));
-    insta::assert_snapshot!("booster_seed_summary", summary(&a));
+    snapshot("booster_seed", &a);
 }
 
 #[test]
@@ -110,7 +107,6 @@ fn core_with_three_boosters() {
         Err(TopologyError::NotSeedBooster { .. })
     ));
     let a = analyse(model, &AnalysisOptions::default()).unwrap();
-    check_tree(&a);
     // Component graph: 4 beams × (2 ends + 3 pieces + 2 bodies) + 6 springs = 34 vertices;
     // 4 × 6 chain edges + 6 × 2 spring edges = 36 edges; E − V + 1 = 3.
     let (v, e) = (4 * 7 + 6, 4 * 6 + 6 * 2);
@@ -124,8 +120,7 @@ fn core_with_three_boosters() {
     );
     assert_eq!(a.boundaries(), 1 + 7 + 2 * 3);
     assert_eq!(a.unknowns(), 8 * 2 + 3 * 2);
-    insta::assert_snapshot!("three_boosters_dump", format!("{a}"));
-    insta::assert_snapshot!("three_boosters_summary", summary(&a));
+    snapshot("three_boosters", &a);
 }
 
 #[test]
@@ -146,7 +141,6 @@ fn two_disconnected_parts() {
             {"name": "b2", "stiffness": 10.0, "a": {"beam": "q1", "x": 0.6}, "b": {"beam": "q2", "x": 1.6}}]
         }"#,
     );
-    check_tree(&a);
     assert_eq!(a.parts.len(), 2);
     let names = |p: usize| -> Vec<&str> {
         a.parts[p]
@@ -166,6 +160,5 @@ fn two_disconnected_parts() {
     );
     assert_eq!(a.unknowns(), a.parts[0].unknowns() + a.parts[1].unknowns());
     assert_eq!((a.parts[0].unknowns(), a.parts[1].unknowns()), (12, 10));
-    insta::assert_snapshot!("two_parts_dump", format!("{a}"));
-    insta::assert_snapshot!("two_parts_summary", summary(&a));
+    snapshot("two_parts", &a);
 }

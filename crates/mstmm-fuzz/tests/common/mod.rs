@@ -5,10 +5,11 @@
 #![allow(dead_code)]
 
 pub mod boosters;
+pub mod matched_fe;
 pub mod shapes;
 
 use mstmm_fem::{frequencies_with_error, FeEstimate, FeOptions, Mesh, Modes};
-use mstmm_solver::{SolveError, Solver, Spectrum, Target};
+use mstmm_solver::{Mode, SolveError, Solver, Spectrum, Target};
 use mstmm_testkit::fe::{fe_model, within};
 use mstmm_testkit::reference::Reference;
 use mstmm_topology::{AnalysisOptions, Model, ValidModel};
@@ -37,6 +38,18 @@ pub fn solved(label: &str, model: &ValidModel, n: usize) -> (Spectrum, f64) {
         assert_eq!(c.counted as usize, c.found, "{label}: completeness check");
     }
     (sp, t)
+}
+
+/// `|ω − exact| ≤ 3·e + rel·exact` for a mode with the solver's error estimate `e`.
+#[track_caller]
+pub fn assert_within(label: &str, mode: &Mode, exact: f64, rel: f64) {
+    assert!(
+        (mode.omega - exact).abs() <= 3.0 * mode.error + rel * exact,
+        "{label}: mode {}: {} ± {:e} vs {exact}",
+        mode.index,
+        mode.omega,
+        mode.error
+    );
 }
 
 /// [`solved`], every root a sign change of the reference ([`roots_of_reference`]) and the

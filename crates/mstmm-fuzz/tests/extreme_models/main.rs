@@ -17,7 +17,9 @@
 mod common;
 mod wide_ranges;
 
-use common::{agrees_with_fe, checked, model, reference_sign_changes, roots_of_reference, solve, solved};
+use common::{
+    agrees_with_fe, assert_within, checked, model, reference_sign_changes, roots_of_reference, solve, solved,
+};
 use mstmm_fem::Mesh;
 use mstmm_solver::{SearchOptions, SolveError, Solver, Stability, Target};
 use mstmm_testkit::spectra::free_free_lambda;
@@ -145,17 +147,12 @@ fn compression_close_to_buckling() {
     let (l, ei, m) = (2.0_f64, 5.0e4_f64, 8.0_f64);
     for r in [0.9, 0.95, 0.99, 0.999, 0.9999] {
         let (json, s) = pinned_column(r);
-        let (sp, t) = solved(&format!("{r} of the Euler load"), &model(&json), 4);
+        let label = format!("{r} of the Euler load");
+        let (sp, t) = solved(&label, &model(&json), 4);
         for (k, mode) in sp.modes.iter().enumerate() {
             let n = (k + 1) as f64;
             let exact = (n * PI / l).powi(2) * (ei / m).sqrt() * (1.0 + s * l * l / (n * n * PI * PI * ei)).sqrt();
-            assert!(
-                (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-12 * exact,
-                "{r}: mode {}: {} ± {:e} vs {exact}",
-                k + 1,
-                mode.omega,
-                mode.error
-            );
+            assert_within(&label, mode, exact, 1e-12);
         }
         println!(
             "{r} of the Euler load: solved in {t:.4} s, ω₁ = {:.6e}",
@@ -287,13 +284,7 @@ fn segments_of_very_different_lengths() {
                 (n + 1) as f64 * PI
             };
             let exact = (lambda / total).powi(2) * (ei / mbar).sqrt();
-            assert!(
-                (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-10 * exact,
-                "{label}: mode {}: {} ± {:e} vs {exact}",
-                mode.index,
-                mode.omega,
-                mode.error
-            );
+            assert_within(&label, mode, exact, 1e-10);
         }
         println!("{label}: solved in {t:.3} s, equal to the uniform beam of {total} m");
     }
@@ -345,13 +336,7 @@ fn assert_free_free(label: &str, json: &str, flexible: usize) -> f64 {
     for (n, mode) in sp.modes[2..].iter().enumerate() {
         // The 2 m beam is split into equal pieces 2/n long (rounded); ω from λL.
         let exact = (free_free_lambda(n + 1) / 2.0).powi(2) * (3.0e4_f64 / 5.0).sqrt();
-        assert!(
-            (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-9 * exact,
-            "{label}: mode {}: {} ± {:e} vs {exact}",
-            mode.index,
-            mode.omega,
-            mode.error
-        );
+        assert_within(label, mode, exact, 1e-9);
     }
     t
 }
@@ -375,10 +360,7 @@ fn thousand_equal_segments_pinned_pinned() {
     );
     for (n, mode) in sp.modes.iter().enumerate() {
         let exact = ((n + 1) as f64 * PI / 2.0).powi(2) * (3.0e4_f64 / 5.0).sqrt();
-        assert!(
-            (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-9 * exact,
-            "{mode:?} vs {exact}"
-        );
+        assert_within("1000 segments pinned", mode, exact, 1e-9);
     }
     println!("pinned-pinned beam of 1000 equal segments, lowest 2: {t:.2} s");
 }
@@ -431,10 +413,7 @@ fn taut_beam() {
     for (k, mode) in sp.modes.iter().enumerate() {
         let n = (k + 1) as f64;
         let exact = (n * PI / l).powi(2) * (ei / m).sqrt() * (1.0 + s * l * l / (n * n * PI * PI * ei)).sqrt();
-        assert!(
-            (mode.omega - exact).abs() <= 3.0 * mode.error + 1e-9 * exact,
-            "{mode:?} vs {exact}"
-        );
+        assert_within("taut beam", mode, exact, 1e-9);
     }
 }
 

@@ -198,34 +198,23 @@ fn compare_with_fe(model: &ValidModel, n: usize, reference: &Reference, mesh: Me
         // The stations at FE nodes are the shape there. (The properties of this very shape:
         // a mode's sign may differ between two computations of it, see issue 13.)
         let p = &modal::properties(model, g, &shape);
+        let tpeak = (0..dofs.len())
+            .filter(|&j| dofs[j].kind == DofKind::Rotation)
+            .map(|j| phi[j].abs())
+            .fold(0.0, f64::max);
         for st in &model.stations {
-            if let Some(j) = fe.system.dof_index(st.at.beam, st.at.x, DofKind::Deflection) {
-                let e = (p.stations[&st.name].y - sign * phi[j]).abs() / peak;
-                if std::env::var("MODAL_DEBUG").is_ok() && e > 1e-5 {
-                    println!(
-                        "  station {} Y {} vs FE {}",
-                        st.name,
-                        p.stations[&st.name].y,
-                        sign * phi[j]
-                    );
+            let at = &p.stations[&st.name];
+            for (kind, what, value, peak) in [
+                (DofKind::Deflection, "Y", at.y, peak),
+                (DofKind::Rotation, "Θ", at.theta, tpeak),
+            ] {
+                if let Some(j) = fe.system.dof_index(st.at.beam, st.at.x, kind) {
+                    let e = (value - sign * phi[j]).abs() / peak;
+                    if std::env::var("MODAL_DEBUG").is_ok() && e > 1e-5 {
+                        println!("  station {} {what} {value} vs FE {}", st.name, sign * phi[j]);
+                    }
+                    w_shape = w_shape.max(e);
                 }
-                w_shape = w_shape.max(e);
-            }
-            if let Some(j) = fe.system.dof_index(st.at.beam, st.at.x, DofKind::Rotation) {
-                let tpeak = (0..dofs.len())
-                    .filter(|&j| dofs[j].kind == DofKind::Rotation)
-                    .map(|j| phi[j].abs())
-                    .fold(0.0, f64::max);
-                let e = (p.stations[&st.name].theta - sign * phi[j]).abs() / tpeak;
-                if std::env::var("MODAL_DEBUG").is_ok() && e > 1e-5 {
-                    println!(
-                        "  station {} Θ {} vs FE {}",
-                        st.name,
-                        p.stations[&st.name].theta,
-                        sign * phi[j]
-                    );
-                }
-                w_shape = w_shape.max(e);
             }
         }
     }
