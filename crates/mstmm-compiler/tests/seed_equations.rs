@@ -35,6 +35,12 @@ fn has_lines(lines: &[&str]) {
     }
 }
 
+/// The seed-numbered booster's dump section that starts with the line `header` is `expected`.
+#[track_caller]
+fn section_is(header: &str, expected: &[&str]) {
+    assert_eq!(section(&seed_dump(), header), expected);
+}
+
 /// The lines of the dump section that starts with the line `header`, up to the next blank line.
 fn section<'a>(dump: &'a str, header: &str) -> Vec<&'a str> {
     dump.lines()
@@ -197,7 +203,6 @@ fn cut_relations_of_eq_11() {
 
 #[test]
 fn block_layout_of_eq_10() {
-    let dump = seed_dump();
     let expected = [
         // Z_all of Eq. (10). Slip: the seed prints Z_{2,3} for the ninth column, Z_{2,13}.
         "columns: Z_{12,0} | Z_{8,0} | Z_{7,0} | Z_{19,0} | Z_{15,0} | Z_{9,0} | Z_{9,3} | Z_{2,0} | Z_{2,13} | Z_{1,0}",
@@ -216,15 +221,11 @@ fn block_layout_of_eq_10() {
         "[ S_{12-11} | S_{8-11} | 0 | 0 | 0 | S_{9-11} | 0 | 0 | 0 | 0 ]",
         "[ 0 | 0 | 0 | S_{19-18} | S_{15-18} | 0 | 0 | 0 | S_{13-18} | 0 ]",
     ];
-    assert_eq!(
-        section(&dump, "# block layout of U_all before the cut relations, Eq. (10)"),
-        expected
-    );
+    section_is("# block layout of U_all before the cut relations, Eq. (10)", &expected);
 }
 
 #[test]
 fn block_layout_of_eq_12() {
-    let dump = seed_dump();
     // Slips of the seed's Eq. (12), followed here by the mechanics: the cut matrix C of Eq. (11)
     // is printed as G (`T_{9-1}G + T_{3-1}`, `T_{2-1}G + T_{13-1}`, `G_{9-2}G + G_{3-2}`,
     // `G_{2-2}G`, `G_{9-9}G`, `G_{9-11}G`, `S_{9-11}G`), row 4 prints `G_{9-5G}` for `G_{9-5} C`,
@@ -245,10 +246,7 @@ fn block_layout_of_eq_12() {
         "[ S_{12-11} | S_{8-11} | 0 | 0 | 0 | S_{9-11} C | 0 | 0 ]",
         "[ 0 | 0 | 0 | S_{19-18} | S_{15-18} | 0 | S_{13-18} | 0 ]",
     ];
-    assert_eq!(
-        section(&dump, "# block layout of U_all after the cut relations, Eq. (12)"),
-        expected
-    );
+    section_is("# block layout of U_all after the cut relations, Eq. (12)", &expected);
 }
 
 #[test]

@@ -147,23 +147,28 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
     let masses = (0..rng.usize(0..=2))
         .map(|m| {
             let (b, x) = point(rng);
+            let mass = uniform(rng, 0.0, 10.0);
+            let rotary_inertia = if rng.bool() { uniform(rng, 0.0, 1.0) } else { 0.0 };
+            let (name, beam) = (Some(format!("m{m}")), format!("b{b}"));
             MassSpec {
-                name: Some(format!("m{m}")),
-                beam: format!("b{b}"),
+                name,
+                beam,
                 x,
-                mass: uniform(rng, 0.0, 10.0),
-                rotary_inertia: if rng.bool() { uniform(rng, 0.0, 1.0) } else { 0.0 },
+                mass,
+                rotary_inertia,
             }
         })
         .collect();
     let rotational_springs = (0..rng.usize(0..=1))
         .map(|r| {
             let (b, x) = point(rng);
+            let stiffness = log_uniform(rng, 1.0e1, 1.0e5);
+            let (name, beam) = (Some(format!("r{r}")), format!("b{b}"));
             RotationalSpringSpec {
-                name: Some(format!("r{r}")),
-                beam: format!("b{b}"),
+                name,
+                beam,
                 x,
-                stiffness: log_uniform(rng, 1.0e1, 1.0e5),
+                stiffness,
             }
         })
         .collect();
