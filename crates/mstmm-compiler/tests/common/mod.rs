@@ -147,28 +147,23 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
     let masses = (0..rng.usize(0..=2))
         .map(|m| {
             let (b, x) = point(rng);
-            let mass = uniform(rng, 0.0, 10.0);
-            let rotary_inertia = if rng.bool() { uniform(rng, 0.0, 1.0) } else { 0.0 };
-            let (name, beam) = (Some(format!("m{m}")), format!("b{b}"));
             MassSpec {
-                name,
-                beam,
+                name: Some(format!("m{m}")),
+                beam: format!("b{b}"),
                 x,
-                mass,
-                rotary_inertia,
+                mass: uniform(rng, 0.0, 10.0),
+                rotary_inertia: if rng.bool() { uniform(rng, 0.0, 1.0) } else { 0.0 },
             }
         })
         .collect();
     let rotational_springs = (0..rng.usize(0..=1))
         .map(|r| {
             let (b, x) = point(rng);
-            let stiffness = log_uniform(rng, 1.0e1, 1.0e5);
-            let (name, beam) = (Some(format!("r{r}")), format!("b{b}"));
             RotationalSpringSpec {
-                name,
-                beam,
+                name: Some(format!("r{r}")),
+                beam: format!("b{b}"),
                 x,
-                stiffness,
+                stiffness: log_uniform(rng, 1.0e1, 1.0e5),
             }
         })
         .collect();
