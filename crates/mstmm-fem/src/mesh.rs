@@ -363,23 +363,20 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
             };
             let relative = anchor[i].is_some();
             let mut pair = [None, None];
-            if !bc.is_some_and(|c| c.fixes_deflection()) {
-                pair[0] = Some(dofs.len());
-                dofs.push(Dof {
-                    beam: b,
-                    x,
-                    kind: DofKind::Deflection,
-                    relative,
-                });
-            }
-            if !bc.is_some_and(|c| c.fixes_rotation()) {
-                pair[1] = Some(dofs.len());
-                dofs.push(Dof {
-                    beam: b,
-                    x,
-                    kind: DofKind::Rotation,
-                    relative,
-                });
+            let fixed = [
+                bc.is_some_and(|c| c.fixes_deflection()),
+                bc.is_some_and(|c| c.fixes_rotation()),
+            ];
+            for (k, kind) in [DofKind::Deflection, DofKind::Rotation].into_iter().enumerate() {
+                if !fixed[k] {
+                    pair[k] = Some(dofs.len());
+                    dofs.push(Dof {
+                        beam: b,
+                        x,
+                        kind,
+                        relative,
+                    });
+                }
             }
             nd.push(pair);
         }
