@@ -30,6 +30,7 @@ mod common;
 
 use common::*;
 use mstmm_compiler::{compile, CompiledPart, Stage};
+use mstmm_testkit::roots::bisect;
 use mstmm_topology::{Analysis, BeamEnd, BoundaryKind, ComponentKind, SpringEnd};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -101,32 +102,6 @@ fn residual(p: &CompiledPart, omega_sq: f64, z: &DVector<f64>) -> f64 {
         worst = worst.max((&u * v).norm() / (u.norm() * v.norm()));
     }
     worst
-}
-
-/// `σ_min/σ_max` of the reduced matrix with equilibrated rows and columns.
-fn singularity(p: &CompiledPart, omega_sq: f64) -> f64 {
-    let mut eval = p.evaluator::<f64>();
-    let mut u: DMatrix<f64> = eval.evaluate(omega_sq, Stage::Reduced).clone();
-    assert_eq!(u.nrows(), u.ncols(), "the reduced matrix is square");
-    // Equilibrate rows and columns (diagonal scalings do not change singularity); a zero row
-    // (e.g. a moment balance at ω = 0 of a free–free system, whose unknowns are only Y and Θ)
-    // stays zero.
-    for _ in 0..3 {
-        for mut c in u.column_iter_mut() {
-            let n = c.norm();
-            if n > 0.0 {
-                c /= n;
-            }
-        }
-        for mut r in u.row_iter_mut() {
-            let n = r.norm();
-            if n > 0.0 {
-                r /= n;
-            }
-        }
-    }
-    let s = u.singular_values();
-    s.min() / s.max()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -398,7 +373,7 @@ fn anti_phase_mode_of_two_beams_loads_the_cut_spring() {
     // on each beam as a spring of 2K to ground: the single-beam problem above.
     let (len, ei, m, k) = (1.0, 100.0, 1.0, 500.0);
     let xs = [0.3, 0.65];
-    let det = |omega: f64| ground_spring_beam(len, ei, m, 2.0 * k, &xs, omega).0.determinant();
+    let mut det = |omega: f64| ground_spring_beam(len, ei, m, 2.0 * k, &xs, omega).0.determinant();
     // The first two roots: scan for sign changes, then bisect.
     let mut roots = Vec::new();
     let (mut lo, mut f_lo) = (1.0, det(1.0));
@@ -406,17 +381,7 @@ fn anti_phase_mode_of_two_beams_loads_the_cut_spring() {
         let hi = lo * 1.01;
         let f_hi = det(hi);
         if f_lo.signum() != f_hi.signum() {
-            let (mut a, mut b, mut fa) = (lo, hi, f_lo);
-            for _ in 0..200 {
-                let c = 0.5 * (a + b);
-                let fc = det(c);
-                if fc.signum() == fa.signum() {
-                    (a, fa) = (c, fc);
-                } else {
-                    b = c;
-                }
-            }
-            roots.push(0.5 * (a + b));
+            roots.push(bisect(&mut det, lo, hi, f_lo));
         }
         (lo, f_lo) = (hi, f_hi);
     }

@@ -26,6 +26,21 @@ fn has_line(dump: &str, line: &str) {
     );
 }
 
+/// The seed-numbered booster's dump has every one of `lines`.
+#[track_caller]
+fn has_lines(lines: &[&str]) {
+    let dump = seed_dump();
+    for line in lines {
+        has_line(&dump, line);
+    }
+}
+
+/// The seed-numbered booster's dump section that starts with the line `header` is `expected`.
+#[track_caller]
+fn section_is(header: &str, expected: &[&str]) {
+    assert_eq!(section(&seed_dump(), header), expected);
+}
+
 /// The lines of the dump section that starts with the line `header`, up to the next blank line.
 fn section<'a>(dump: &'a str, header: &str) -> Vec<&'a str> {
     dump.lines()
@@ -138,34 +153,22 @@ fn sizes_of_eqs_10_and_12() {
 
 #[test]
 fn transfer_blocks_of_eq_7() {
-    let dump = seed_dump();
-    for line in EQ7 {
-        has_line(&dump, line);
-    }
+    has_lines(EQ7);
 }
 
 #[test]
 fn geometric_blocks_of_eqs_8a_to_8g() {
-    let dump = seed_dump();
-    for line in EQ8 {
-        has_line(&dump, line);
-    }
+    has_lines(EQ8);
 }
 
 #[test]
 fn supplementary_blocks_of_eqs_9a_9b() {
-    let dump = seed_dump();
-    for line in EQ9 {
-        has_line(&dump, line);
-    }
+    has_lines(EQ9);
 }
 
 #[test]
 fn sums_of_eqs_7_to_9() {
-    let dump = seed_dump();
-    for line in SUMS {
-        has_line(&dump, line);
-    }
+    has_lines(SUMS);
 }
 
 #[test]
@@ -200,7 +203,6 @@ fn cut_relations_of_eq_11() {
 
 #[test]
 fn block_layout_of_eq_10() {
-    let dump = seed_dump();
     let expected = [
         // Z_all of Eq. (10). Slip: the seed prints Z_{2,3} for the ninth column, Z_{2,13}.
         "columns: Z_{12,0} | Z_{8,0} | Z_{7,0} | Z_{19,0} | Z_{15,0} | Z_{9,0} | Z_{9,3} | Z_{2,0} | Z_{2,13} | Z_{1,0}",
@@ -219,15 +221,11 @@ fn block_layout_of_eq_10() {
         "[ S_{12-11} | S_{8-11} | 0 | 0 | 0 | S_{9-11} | 0 | 0 | 0 | 0 ]",
         "[ 0 | 0 | 0 | S_{19-18} | S_{15-18} | 0 | 0 | 0 | S_{13-18} | 0 ]",
     ];
-    assert_eq!(
-        section(&dump, "# block layout of U_all before the cut relations, Eq. (10)"),
-        expected
-    );
+    section_is("# block layout of U_all before the cut relations, Eq. (10)", &expected);
 }
 
 #[test]
 fn block_layout_of_eq_12() {
-    let dump = seed_dump();
     // Slips of the seed's Eq. (12), followed here by the mechanics: the cut matrix C of Eq. (11)
     // is printed as G (`T_{9-1}G + T_{3-1}`, `T_{2-1}G + T_{13-1}`, `G_{9-2}G + G_{3-2}`,
     // `G_{2-2}G`, `G_{9-9}G`, `G_{9-11}G`, `S_{9-11}G`), row 4 prints `G_{9-5G}` for `G_{9-5} C`,
@@ -248,10 +246,7 @@ fn block_layout_of_eq_12() {
         "[ S_{12-11} | S_{8-11} | 0 | 0 | 0 | S_{9-11} C | 0 | 0 ]",
         "[ 0 | 0 | 0 | S_{19-18} | S_{15-18} | 0 | S_{13-18} | 0 ]",
     ];
-    assert_eq!(
-        section(&dump, "# block layout of U_all after the cut relations, Eq. (12)"),
-        expected
-    );
+    section_is("# block layout of U_all after the cut relations, Eq. (12)", &expected);
 }
 
 #[test]
