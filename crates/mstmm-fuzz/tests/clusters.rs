@@ -556,8 +556,10 @@ fn shapes_in_the_v_state() {
                     let c = q.product(&values[i], &values[j]);
                     worst = worst.max(c.abs());
                     // Under `inertial` the exact modes need not be mass-orthogonal: the
-                    // follower thrusts' asymmetry is resolved here (cross-products up to 6e-5,
-                    // not yet checked against the FE oracle's right eigenvectors).
+                    // follower thrusts make the problem non-self-adjoint (cross-products up to
+                    // 6e-5 at this spread, where neither this solver nor the FE oracle resolves
+                    // them: `inertial_cluster_shapes.rs` compares them with the FE's right
+                    // eigenvectors where both do, at a spread of 1e-3).
                     assert!(
                         axial == "inertial" || c.abs() < 1e-10,
                         "{label}: cluster at {}: mass cross-product {c:e}",

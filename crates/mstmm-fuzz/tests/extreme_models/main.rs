@@ -370,7 +370,7 @@ fn thousand_equal_segments_pinned_pinned() {
 /// a wrong third flexible frequency: λL = 10.9653 instead of 10.9956 (0.55 % in ω), the
 /// completeness check passing and an error estimate of 1e-13. Above the hybrid's switch the
 /// stacked matrix is used, and its equilibrated determinant `|Δ_scaled| = e^{log_abs}`
-/// underflows (`log_abs` ≈ −0.8 per unknown, −2070 here): `PartSolver::f` returns ±0.0 at
+/// underflows (`log_abs` ≈ −0.8 per unknown, −2070 here): `Δ_scaled` was ±0.0 at
 /// non-roots, and the scan takes a grid point where `f == 0.0` for a root (its first point past
 /// the switch). The counting box around it holds exactly one true root, so nothing notices.
 /// (Before commit 9b125a1 a beam of 1,000 equal segments showed the same; grouping short
