@@ -28,7 +28,7 @@
 //! self-adjoint problems: no thrust, or the `dead` model.
 
 use crate::error::SolveError;
-use crate::modes::{transfer_along, BeamShape, ModeShape};
+use crate::modes::{transfer_along, BeamShape, ModeShape, GAUSS5};
 use crate::{Mode, Solver, Stability};
 use mstmm_elements::{Direction, FollowerForce, PointElement};
 use mstmm_topology::model::POSITION_TOLERANCE;
@@ -392,16 +392,6 @@ pub fn state_at(model: &ValidModel, shape: &ModeShape, beam: usize, x: f64) -> O
     };
     samples.state_at(x).map(|z| [z[0], z[1], z[2], z[3]])
 }
-
-/// 5-point Gauss–Legendre rule on `[0, 1]`.
-#[allow(clippy::excessive_precision)]
-const GAUSS5: [(f64, f64); 5] = [
-    (0.046_910_077_030_668_0, 0.118_463_442_528_094_5),
-    (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),
-    (0.5, 0.284_444_444_444_444_4),
-    (0.769_234_655_052_841_5, 0.239_314_335_249_683_2),
-    (0.953_089_922_969_332_0, 0.118_463_442_528_094_5),
-];
 
 /// The modal quantities of one mass-normalised shape (cumulative fractions zero: see
 /// [`accumulate`]).
