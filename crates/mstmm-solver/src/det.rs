@@ -491,29 +491,65 @@ const MAX_BALANCING_PASSES: usize = 50;
 /// pass of [`DetWorkspace::equilibrate`] leaves the stacked matrix of the booster with 6 to 16
 /// singular values between `10⁻¹¹` and `10⁻⁹` of the largest that are units only (it mixes
 /// displacements with forces of beams of `EI ~ 10⁹`), which a relative threshold would count as
-/// a null space; balanced, the smallest away from a root is `~10⁻³`.
+/// a null space; balanced, the smallest away from a root is `~10⁻³`. The passes run over the
+/// nonzeros only (a few per row of the stacked matrix).
 pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
-    let mut col_scale = vec![1.0; a.ncols()];
+    let (rows, cols) = a.shape();
+    let mut col_scale = vec![1.0; cols];
+    // The passes touch only the nonzeros (the stacked matrix has a few per row): its
+    // positions, in the column-major order of the storage.
+    let mut at: Vec<(usize, usize)> = Vec::new();
+    for c in 0..cols {
+        for r in 0..rows {
+            if a[(r, c)] != 0.0 {
+                at.push((r, c));
+            }
+        }
+    }
+    let mut v: Vec<f64> = at.iter().map(|&(r, c)| a[(r, c)]).collect();
+    let mut sq_col = vec![0.0_f64; cols];
+    let mut sq_row = vec![0.0_f64; rows];
     for _ in 0..MAX_BALANCING_PASSES {
         let mut worst = 0.0_f64;
-        for (mut col, d) in a.column_iter_mut().zip(col_scale.iter_mut()) {
-            let n = col.norm();
+        sq_col.iter_mut().for_each(|s| *s = 0.0);
+        for (&(_, c), x) in at.iter().zip(&v) {
+            sq_col[c] += x * x;
+        }
+        for (&(_, c), x) in at.iter().zip(v.iter_mut()) {
+            let n = sq_col[c].sqrt();
             if n > 0.0 {
-                col.unscale_mut(n);
+                *x /= n;
+            }
+        }
+        for (c, d) in col_scale.iter_mut().enumerate() {
+            let n = sq_col[c].sqrt();
+            if n > 0.0 {
                 *d *= n;
                 worst = worst.max(n.ln().abs());
             }
         }
-        for mut row in a.row_iter_mut() {
-            let n = row.norm();
+        sq_row.iter_mut().for_each(|s| *s = 0.0);
+        for (&(r, _), x) in at.iter().zip(&v) {
+            sq_row[r] += x * x;
+        }
+        for (&(r, _), x) in at.iter().zip(v.iter_mut()) {
+            let n = sq_row[r].sqrt();
             if n > 0.0 {
-                row.unscale_mut(n);
+                *x /= n;
+            }
+        }
+        for s in &sq_row {
+            let n = s.sqrt();
+            if n > 0.0 {
                 worst = worst.max(n.ln().abs());
             }
         }
         if worst < 0.01 {
             break;
         }
+    }
+    for (&(r, c), x) in at.iter().zip(&v) {
+        a[(r, c)] = *x;
     }
     col_scale
 }

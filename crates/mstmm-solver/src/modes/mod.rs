@@ -125,22 +125,41 @@ pub(crate) fn root_shapes(
         solver.cluster_shapes = Some((key, points, vec![shapes.clone()]));
         return shapes;
     }
-    let key: Vec<f64> = group.iter().map(|g| g.0).collect();
-    let Some(k) = key.iter().position(|&w| w == omega) else {
-        return mode_shapes(model, solver, omega, multiplicity, points);
-    };
-    if let Some((kk, pts, shapes)) = &solver.cluster_shapes {
-        if *kk == key && *pts == points {
-            return shapes[k].clone();
+    let mut group = group;
+    loop {
+        let key: Vec<f64> = group.iter().map(|g| g.0).collect();
+        let Some(k) = key.iter().position(|&w| w == omega) else {
+            return mode_shapes(model, solver, omega, multiplicity, points);
+        };
+        if let Some((kk, pts, shapes)) = &solver.cluster_shapes {
+            if *kk == key && *pts == points {
+                return shapes[k].clone();
+            }
         }
-    }
-    match cluster_shapes(model, solver, &group, points) {
-        Some(all) => {
+        if let Some(all) = cluster_shapes(model, solver, &group, points) {
             let out = all[k].clone();
             solver.cluster_shapes = Some((key, points, all));
-            out
+            return out;
         }
-        None => mode_shapes(model, solver, omega, multiplicity, points),
+        // A chain the Ritz step cannot take whole (a member whose null vector or forms are
+        // less accurate, e.g. a core mode chained to a booster cluster by `RITZ_GAP`): split
+        // it at its widest relative gap in `λ` and try the part that holds `omega`.
+        if group.len() <= 2 {
+            return mode_shapes(model, solver, omega, multiplicity, points);
+        }
+        let gap = |i: usize| {
+            let (a, b) = (group[i - 1].0, group[i].0);
+            (b * b - a * a) / (b * b)
+        };
+        let cut = (1..group.len()).max_by(|&i, &j| gap(i).total_cmp(&gap(j))).unwrap_or(1);
+        group = if k < cut {
+            group[..cut].to_vec()
+        } else {
+            group[cut..].to_vec()
+        };
+        if group.len() < 2 {
+            return mode_shapes(model, solver, omega, multiplicity, points);
+        }
     }
 }
 
