@@ -28,6 +28,15 @@ impl<T: Scalar> ScaledDet<T> {
     }
 }
 
+impl ScaledDet<f64> {
+    /// The value rescaled by `e^{−log_reference}`, `phase · exp(log_abs − log_reference)`: the
+    /// values a bracketing compares do not underflow when rescaled by the larger end's
+    /// `log_abs`.
+    pub(crate) fn relative_to(&self, log_reference: f64) -> f64 {
+        self.phase * (self.log_abs - log_reference).exp()
+    }
+}
+
 /// Workspace for [`DetWorkspace::scaled_det`]; holds the copy the LU factorisation overwrites.
 #[derive(Debug, Clone)]
 pub struct DetWorkspace<T: Scalar> {
@@ -507,39 +516,19 @@ pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
         }
     }
     let mut v: Vec<f64> = at.iter().map(|&(r, c)| a[(r, c)]).collect();
-    let mut sq_col = vec![0.0_f64; cols];
-    let mut sq_row = vec![0.0_f64; rows];
+    let mut col_norms = vec![0.0_f64; cols];
+    let mut row_norms = vec![0.0_f64; rows];
     for _ in 0..MAX_BALANCING_PASSES {
+        divide_by_norms(&at, &mut v, &mut col_norms, |&(_, c)| c);
+        divide_by_norms(&at, &mut v, &mut row_norms, |&(r, _)| r);
         let mut worst = 0.0_f64;
-        sq_col.iter_mut().for_each(|s| *s = 0.0);
-        for (&(_, c), x) in at.iter().zip(&v) {
-            sq_col[c] += x * x;
-        }
-        for (&(_, c), x) in at.iter().zip(v.iter_mut()) {
-            let n = sq_col[c].sqrt();
-            if n > 0.0 {
-                *x /= n;
-            }
-        }
-        for (c, d) in col_scale.iter_mut().enumerate() {
-            let n = sq_col[c].sqrt();
+        for (d, &n) in col_scale.iter_mut().zip(&col_norms) {
             if n > 0.0 {
                 *d *= n;
                 worst = worst.max(n.ln().abs());
             }
         }
-        sq_row.iter_mut().for_each(|s| *s = 0.0);
-        for (&(r, _), x) in at.iter().zip(&v) {
-            sq_row[r] += x * x;
-        }
-        for (&(r, _), x) in at.iter().zip(v.iter_mut()) {
-            let n = sq_row[r].sqrt();
-            if n > 0.0 {
-                *x /= n;
-            }
-        }
-        for s in &sq_row {
-            let n = s.sqrt();
+        for &n in &row_norms {
             if n > 0.0 {
                 worst = worst.max(n.ln().abs());
             }
@@ -552,4 +541,21 @@ pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
         a[(r, c)] = *x;
     }
     col_scale
+}
+
+/// One pass of [`balance`] over the nonzeros `v` at the positions `at`: the 2-norm of each
+/// column (or row: `line` picks which) into `norms`, and every value divided by its line's
+/// norm where that is not zero.
+fn divide_by_norms(at: &[(usize, usize)], v: &mut [f64], norms: &mut [f64], line: impl Fn(&(usize, usize)) -> usize) {
+    norms.iter_mut().for_each(|s| *s = 0.0);
+    for (p, x) in at.iter().zip(v.iter()) {
+        norms[line(p)] += x * x;
+    }
+    norms.iter_mut().for_each(|s| *s = s.sqrt());
+    for (p, x) in at.iter().zip(v.iter_mut()) {
+        let n = norms[line(p)];
+        if n > 0.0 {
+            *x /= n;
+        }
+    }
 }

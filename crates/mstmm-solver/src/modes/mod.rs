@@ -90,10 +90,11 @@ impl ModeShape {
 /// every member per cluster).
 pub(crate) const RITZ_GAP: f64 = 1e-2;
 
-/// The shapes of the root at `omega` of `solver`'s part (as many as `multiplicity`): those of
-/// its cluster ([`cluster_shapes`]) when the last solve put other roots within [`RITZ_GAP`] of
-/// it, else [`mode_shapes`]. The last cluster's shapes are kept, so that asking for every
-/// member costs one computation.
+/// The shapes of the root at `omega` of `solver`'s part (as many as `multiplicity`): a simple
+/// root with no other root within [`RITZ_GAP`] by inverse iteration
+/// ([`isolated_null_vector`]); otherwise those of its chain of close roots
+/// ([`chain_shapes`]), a repeated root (the rigid pair) a chain of its own. The last chain's
+/// shapes are kept, so that asking for every member costs one computation.
 pub(crate) fn root_shapes(
     model: &ValidModel,
     solver: &mut PartSolver,
@@ -101,7 +102,7 @@ pub(crate) fn root_shapes(
     multiplicity: usize,
     points: usize,
 ) -> Vec<ModeShape> {
-    let group = cluster_of(solver, omega);
+    let mut group = cluster_of(solver, omega);
     if group.len() == 1 && multiplicity == 1 {
         if let Some((v, residual)) = isolated_null_vector(solver, omega) {
             if residual <= INVERSE_ITERATION_RESIDUAL {
@@ -109,58 +110,55 @@ pub(crate) fn root_shapes(
             }
         }
     }
-    if group.len() < 2 {
-        if multiplicity < 2 {
-            return mode_shapes(model, solver, omega, multiplicity, points);
-        }
-        // A repeated root (the rigid pair at ω = 0): its basis is computed once for all its
-        // copies.
-        let key = vec![omega];
-        if let Some((kk, pts, shapes)) = &solver.cluster_shapes {
-            if *kk == key && *pts == points {
-                return shapes[0].clone();
-            }
-        }
-        let shapes = mode_shapes(model, solver, omega, multiplicity, points);
-        solver.cluster_shapes = Some((key, points, vec![shapes.clone()]));
-        return shapes;
+    if group.is_empty() {
+        // Not a positive root of the last solve (the rigid pair at ω = 0).
+        group = vec![(omega, multiplicity)];
     }
-    let mut group = group;
-    loop {
-        let key: Vec<f64> = group.iter().map(|g| g.0).collect();
-        let Some(k) = key.iter().position(|&w| w == omega) else {
-            return mode_shapes(model, solver, omega, multiplicity, points);
-        };
-        if let Some((kk, pts, shapes)) = &solver.cluster_shapes {
-            if *kk == key && *pts == points {
-                return shapes[k].clone();
-            }
+    let key: Vec<f64> = group.iter().map(|g| g.0).collect();
+    let k = key.iter().position(|&w| w == omega).expect("the chain holds its root");
+    if let Some((kk, pts, shapes)) = &solver.cluster_shapes {
+        if *kk == key && *pts == points {
+            return shapes[k].clone();
         }
-        if let Some(all) = cluster_shapes(model, solver, &group, points) {
-            let out = all[k].clone();
-            solver.cluster_shapes = Some((key, points, all));
-            return out;
+    }
+    let all = chain_shapes(model, solver, &group, points);
+    let out = all[k].clone();
+    solver.cluster_shapes = Some((key, points, all));
+    out
+}
+
+/// The shapes of every root of a chain `group` (ascending `(ω, multiplicity)`), per root as
+/// many as its multiplicity: by Rayleigh–Ritz over the whole chain ([`cluster_shapes`]); where
+/// that fails, the chain is split at its widest relative gap in `λ` and each part solved the
+/// same way (a member whose null vector or forms are less accurate, such as a core mode
+/// chained to a booster cluster by `RITZ_GAP`, then leaves the others their Ritz shapes); a
+/// part of one root, or a failed pair, from the null vectors one root at a time
+/// ([`mode_shapes`]).
+fn chain_shapes(
+    model: &ValidModel,
+    solver: &mut PartSolver,
+    group: &[(f64, usize)],
+    points: usize,
+) -> Vec<Vec<ModeShape>> {
+    if group.len() >= 2 {
+        if let Some(all) = cluster_shapes(model, solver, group, points) {
+            return all;
         }
-        // A chain the Ritz step cannot take whole (a member whose null vector or forms are
-        // less accurate, e.g. a core mode chained to a booster cluster by `RITZ_GAP`): split
-        // it at its widest relative gap in `λ` and try the part that holds `omega`.
-        if group.len() <= 2 {
-            return mode_shapes(model, solver, omega, multiplicity, points);
-        }
+    }
+    if group.len() > 2 {
         let gap = |i: usize| {
             let (a, b) = (group[i - 1].0, group[i].0);
             (b * b - a * a) / (b * b)
         };
         let cut = (1..group.len()).max_by(|&i, &j| gap(i).total_cmp(&gap(j))).unwrap_or(1);
-        group = if k < cut {
-            group[..cut].to_vec()
-        } else {
-            group[cut..].to_vec()
-        };
-        if group.len() < 2 {
-            return mode_shapes(model, solver, omega, multiplicity, points);
-        }
+        let mut all = chain_shapes(model, solver, &group[..cut], points);
+        all.extend(chain_shapes(model, solver, &group[cut..], points));
+        return all;
     }
+    group
+        .iter()
+        .map(|&(w, m)| mode_shapes(model, solver, w, m, points))
+        .collect()
 }
 
 /// The stable roots `(ω, multiplicity)` of the last solve that are chained to the root at

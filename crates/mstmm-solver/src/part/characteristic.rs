@@ -59,6 +59,14 @@ impl PartSolver {
         self.det_below(omega, COARSE_GROWTH)
     }
 
+    /// Whether the coarse `Δ` at `omega` ([`det_coarse`](Self::det_coarse)) comes from the
+    /// same matrix as the precise one ([`det`](Self::det)): growth up to [`STACKED_GROWTH`]
+    /// (both condensed) or above [`COARSE_GROWTH`] (both stacked).
+    pub(super) fn coarse_is_precise(&self, omega: f64) -> bool {
+        let g = self.growth_at(omega.abs());
+        g <= STACKED_GROWTH || g > COARSE_GROWTH
+    }
+
     /// `Δ` from the condensed matrix while its growth is at most `limit`, else from the stacked
     /// one.
     pub(super) fn det_below(&mut self, omega: f64, limit: f64) -> ScaledDet<f64> {

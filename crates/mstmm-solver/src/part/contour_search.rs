@@ -259,7 +259,7 @@ impl PartSolver {
                 continue;
             }
             let reference = da.log_abs.max(db.log_abs);
-            let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
+            let value = |d: ScaledDet<f64>| d.relative_to(reference);
             let (fa, fb) = (value(da), value(db));
             let tol = 1e-14 * lambda.abs();
             return brent_root(|l| value(sample(l)), a, b, fa, fb, tol).ok().map(|r| r.0);

@@ -20,7 +20,7 @@ impl PartSolver {
         let (dp, d0, dm) = (self.det(omega + h), self.det(omega), self.det(omega - h));
         // Values rescaled by the larger of the ±h ends, so that nothing underflows.
         let reference = dp.log_abs.max(dm.log_abs);
-        let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
+        let value = |d: ScaledDet<f64>| d.relative_to(reference);
         let (fp, f0, fm) = (value(dp), value(d0), value(dm));
         let slope = (fp - fm) / (2.0 * h);
         let curvature = (fp + fm - 2.0 * f0) / (2.0 * h * h);

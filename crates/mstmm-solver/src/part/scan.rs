@@ -1,7 +1,7 @@
 //! The scan of the positive axis: sign changes of `Δ(ω)` bracketed and refined by Brent, dips
 //! of `|Δ|` zoomed into (close pairs, roots of even multiplicity).
 
-use super::{push_root, uniform, PartSolver, Root, COARSE_GROWTH, STACKED_GROWTH};
+use super::{push_root, uniform, PartSolver, Root};
 use crate::brent::{brent_min, brent_root};
 use crate::det::ScaledDet;
 use crate::error::SolveError;
@@ -58,9 +58,15 @@ impl PartSolver {
                 }
                 // Brent on Δ rescaled by its larger end value, so that it does not underflow.
                 let reference = pa.log_abs.max(pb.log_abs);
-                let value = |d: ScaledDet<f64>| d.phase * (d.log_abs - reference).exp();
                 let tol = 1e-13 * xb;
-                let (r, _) = brent_root(|w| value(self.det(w)), xa, xb, value(pa), value(pb), tol)?;
+                let (r, _) = brent_root(
+                    |w| self.det(w).relative_to(reference),
+                    xa,
+                    xb,
+                    pa.relative_to(reference),
+                    pb.relative_to(reference),
+                    tol,
+                )?;
                 push_root(roots, Root::real(r, 1));
             }
             xa = xb;
@@ -70,7 +76,7 @@ impl PartSolver {
     }
 
     /// A root of the precise `Δ` in `[xa, xb]` (a sign change of the coarse `Δ`, values `da`,
-    /// `db`) where the two differ (growth between [`STACKED_GROWTH`] and [`COARSE_GROWTH`]):
+    /// `db`) where the two differ (not [`coarse_is_precise`](Self::coarse_is_precise)):
     /// Brent on the coarse `Δ` to `10⁻⁹·xb`, then on the precise one in a bracket about that
     /// root as wide as the coarse one's noise allows (`10⁻¹³·e^g` relative, within `10⁻⁹` and
     /// `10⁻⁴`), if the precise `Δ` changes sign across it; `None` where it does not (or where
@@ -82,18 +88,17 @@ impl PartSolver {
         xb: f64,
         db: ScaledDet<f64>,
     ) -> Result<Option<f64>, SolveError> {
-        let g = self.growth_at(xb.abs());
-        if g <= STACKED_GROWTH || g > COARSE_GROWTH {
+        if self.coarse_is_precise(xb) {
             return Ok(None);
         }
+        let g = self.growth_at(xb.abs());
         let reference = da.log_abs.max(db.log_abs);
-        let value = |d: ScaledDet<f64>, reference: f64| d.phase * (d.log_abs - reference).exp();
         let Ok((r0, _)) = brent_root(
-            |w| value(self.det_coarse(w), reference),
+            |w| self.det_coarse(w).relative_to(reference),
             xa,
             xb,
-            value(da, reference),
-            value(db, reference),
+            da.relative_to(reference),
+            db.relative_to(reference),
             1e-9 * xb,
         ) else {
             return Ok(None);
@@ -106,22 +111,21 @@ impl PartSolver {
         }
         let reference = pa.log_abs.max(pb.log_abs);
         let (r, _) = brent_root(
-            |w| value(self.det(w), reference),
+            |w| self.det(w).relative_to(reference),
             a,
             b,
-            value(pa, reference),
-            value(pb, reference),
+            pa.relative_to(reference),
+            pb.relative_to(reference),
             1e-13 * xb,
         )?;
         Ok(Some(r))
     }
 
     /// The precise `Δ` at `omega` given its coarse value `coarse`: the same where both come
-    /// from one matrix (growth up to [`STACKED_GROWTH`] or above [`COARSE_GROWTH`]), evaluated
-    /// again from the stacked matrix in between.
+    /// from one matrix ([`coarse_is_precise`](Self::coarse_is_precise)), evaluated again from
+    /// the stacked matrix otherwise.
     fn precise(&mut self, omega: f64, coarse: ScaledDet<f64>) -> ScaledDet<f64> {
-        let g = self.growth_at(omega.abs());
-        if g <= STACKED_GROWTH || g > COARSE_GROWTH {
+        if self.coarse_is_precise(omega) {
             coarse
         } else {
             self.det(omega)
