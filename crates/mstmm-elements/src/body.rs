@@ -120,10 +120,18 @@ pub struct SupplementaryEquation {
 }
 
 /// A massless rigid junction with its output port and ordered input ports (dominant first).
+///
+/// A spring port may sit at an **arm** `a` (m, along the beam's `+x`) from the beam point: the
+/// spring end is then a point of a rigid body mounted at the beam point, with `Y_s = Y + a·Θ`,
+/// and its force `q` on the body acts on the beam as the force `q` and the couple `a·q`
+/// (`docs/theory.md` §4.1). Beam ports have no arm. With every arm zero the blocks are those
+/// of the plain junction exactly.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DummyBody {
     output: Port,
     inputs: Vec<Port>,
+    output_arm: f64,
+    arms: Vec<f64>,
     blocks: Vec<Block>,
 }
 
@@ -135,8 +143,34 @@ impl DummyBody {
     /// are the same beam side, [`ElementError::MissingKinematicEntry`] if the output is a beam
     /// and no input carries a rotation.
     pub fn new(output: Port, inputs: Vec<Port>) -> Result<Self, ElementError> {
+        let arms = vec![0.0; inputs.len()];
+        Self::with_arms(output, 0.0, inputs, arms)
+    }
+
+    /// A body whose spring ports sit at arms: `output_arm` for the output port and `arms[k]`
+    /// for input `k` (m along the beam's `+x` from the beam point; 0 for a beam port).
+    ///
+    /// The blocks generalise those of [`new`](Self::new) (which is `with_arms` with every arm
+    /// zero, bit for bit): `Y` of a spring port is `Y + a·Θ`, a spring force `q` at arm `a`
+    /// adds the couple `a·q` to the moment balance.
+    ///
+    /// # Errors
+    /// Those of [`new`](Self::new); [`ElementError::ArmMismatch`] if `arms` does not have one
+    /// entry per input, an arm is not finite or a beam port has a non-zero arm;
+    /// [`ElementError::MissingKinematicEntry`] if a non-zero arm needs `Θ` and no input
+    /// carries it; [`ElementError::ArmWithoutRotation`] for a `Y` row between two spring inputs
+    /// of different arms when neither carries `Θ` (the dominant input is a spring and the row
+    /// needs `Θ` of a third input).
+    pub fn with_arms(output: Port, output_arm: f64, inputs: Vec<Port>, arms: Vec<f64>) -> Result<Self, ElementError> {
         if inputs.is_empty() {
             return Err(ElementError::BodyWithoutInputs);
+        }
+        if arms.len() != inputs.len()
+            || std::iter::once((&output, &output_arm))
+                .chain(inputs.iter().zip(&arms))
+                .any(|(p, a)| !a.is_finite() || (matches!(p, Port::Beam(_)) && *a != 0.0))
+        {
+            return Err(ElementError::ArmMismatch);
         }
         let mut seen = Vec::new();
         for p in std::iter::once(&output).chain(&inputs) {
@@ -147,25 +181,34 @@ impl DummyBody {
                 seen.push(*side);
             }
         }
+        let theta_input = inputs.iter().position(|p| p.theta().is_some());
         let mut blocks: Vec<Block> = inputs.iter().map(|p| Block::zeros(output.dim(), p.dim())).collect();
-        // Y_O from the dominant input.
+        // Y_O from the dominant input: Y_O = Y_I1 + (a_O − a_1)·Θ.
         blocks[0].data[(Y, Y)] = 1.0;
+        let lever = output_arm - arms[0];
+        if lever != 0.0 {
+            let t = theta_input.ok_or(ElementError::MissingKinematicEntry { entry: "Θ" })?;
+            blocks[t].data[(Y, THETA)] += lever;
+        }
         match output {
             Port::Beam(out_side) => {
-                let k = inputs
-                    .iter()
-                    .position(|p| p.theta().is_some())
-                    .ok_or(ElementError::MissingKinematicEntry { entry: "Θ" })?;
+                let k = theta_input.ok_or(ElementError::MissingKinematicEntry { entry: "Θ" })?;
                 blocks[k].data[(THETA, THETA)] = 1.0;
-                // Q_O = Q_before + Σq (output after) or Q_after − Σq (output before).
+                // Q_O = Q_before + Σq (output after) or Q_after − Σq (output before); the
+                // couples a·q enter M_O with the opposite sign (M_after = M_before − Σ a·q).
                 let spring_sign = if out_side == Side::After { 1.0 } else { -1.0 };
-                for (p, b) in inputs.iter().zip(blocks.iter_mut()) {
+                for ((p, b), &a) in inputs.iter().zip(blocks.iter_mut()).zip(&arms) {
                     match p {
                         Port::Beam(_) => {
                             b.data[(M, M)] = 1.0;
                             b.data[(Q, Q)] = 1.0;
                         }
-                        Port::Spring => b.data[(Q, SPRING_Q)] = spring_sign,
+                        Port::Spring => {
+                            b.data[(Q, SPRING_Q)] = spring_sign;
+                            if a != 0.0 {
+                                b.data[(M, SPRING_Q)] = -spring_sign * a;
+                            }
+                        }
                     }
                 }
             }
@@ -179,7 +222,16 @@ impl DummyBody {
                 }
             }
         }
-        Ok(Self { output, inputs, blocks })
+        let body = Self {
+            output,
+            inputs,
+            output_arm,
+            arms,
+            blocks,
+        };
+        // A Y row between two springs of different arms would need Θ of a third input.
+        body.geometric_equations_checked()?;
+        Ok(body)
     }
 
     /// The output port.
@@ -195,9 +247,29 @@ impl DummyBody {
         &self.blocks[k]
     }
 
+    /// The arm of input `k` (0 for a beam port).
+    pub fn arm(&self, k: usize) -> f64 {
+        self.arms[k]
+    }
+    /// The arm of the output port (0 for a beam port).
+    pub fn output_arm(&self) -> f64 {
+        self.output_arm
+    }
+    /// Whether any port sits at a non-zero arm.
+    pub fn has_arms(&self) -> bool {
+        self.output_arm != 0.0 || self.arms.iter().any(|&a| a != 0.0)
+    }
+
     /// The geometric equations, grouped by (reference input, further input), ordered by the
-    /// further input, then the reference.
+    /// further input, then the reference. A `Y` row of a spring at arm `a` states the beam
+    /// point's `Y_s − a·Θ`: `Y_r − a_r·Θ = Y_a − a_a·Θ`, with `Θ` of whichever of the two
+    /// inputs is a beam port.
     pub fn geometric_equations(&self) -> Vec<GeometricEquation> {
+        self.geometric_equations_checked()
+            .expect("checked when the body was built")
+    }
+
+    fn geometric_equations_checked(&self) -> Result<Vec<GeometricEquation>, ElementError> {
         let mut rows: Vec<(usize, usize, &'static str, usize, usize)> = Vec::new();
         let y_first = 0;
         for (r, _) in self.inputs.iter().enumerate().skip(1) {
@@ -230,8 +302,20 @@ impl DummyBody {
             g.h_reference.rows += 1;
             g.h_input.data[(row, ir)] = 1.0;
             g.h_input.rows += 1;
+            // −(Y_a + (a_r − a_a)·Θ) + Y_r = 0 with Θ of the reference, or
+            // −Y_a + Y_r + (a_a − a_r)·Θ = 0 with Θ of the further input.
+            let lever = self.arms[r] - self.arms[a];
+            if name == "Y" && lever != 0.0 {
+                if self.inputs[a].theta().is_some() {
+                    g.h_reference.data[(row, THETA)] = lever;
+                } else if self.inputs[r].theta().is_some() {
+                    g.h_input.data[(row, THETA)] = -lever;
+                } else {
+                    return Err(ElementError::ArmWithoutRotation { reference: a, input: r });
+                }
+            }
         }
-        out
+        Ok(out)
     }
 
     /// The supplementary equations: the moment balance `M_before = M_after` when the output is
@@ -248,11 +332,41 @@ impl DummyBody {
         }
         let mut e = Block::zeros(1, 4);
         e.data[(0, M)] = 1.0;
-        let terms = if beams.len() == 1 {
+        let mut terms = if beams.len() == 1 {
             vec![(beams[0], 1.0, e)]
         } else {
             vec![(beams[0], -1.0, e), (beams[1], 1.0, e)]
         };
+        if self.has_arms() {
+            // The moment balance about the beam point, with the couples of the spring forces:
+            // R = M_after − M_before + Σ_in (a_s − a_O)·q_s − a_O·(Q_before − Q_after) = 0
+            // (the output spring's force q_O = Q_before − Q_after + Σ q_s eliminated), scaled
+            // by `s` so that the beam terms keep their signs and `M` entries above.
+            let m_coef = |k: usize| {
+                if self.inputs[k] == Port::Beam(Side::After) {
+                    1.0
+                } else {
+                    -1.0
+                }
+            };
+            let s = terms[0].1 / m_coef(beams[0]);
+            let a_o = self.output_arm;
+            for (k, sign, block) in terms.iter_mut() {
+                if a_o != 0.0 {
+                    // Q_before enters R with −a_O, Q_after with +a_O.
+                    block.data[(0, Q)] = s * m_coef(*k) * a_o / *sign;
+                }
+            }
+            for k in 0..self.inputs.len() {
+                let lever = self.arms[k] - a_o;
+                if self.inputs[k] == Port::Spring && lever != 0.0 {
+                    let mut e = Block::zeros(1, 2);
+                    e.data[(0, SPRING_Q)] = s * lever;
+                    terms.push((k, 1.0, e));
+                }
+            }
+            terms.sort_by_key(|t| t.0);
+        }
         vec![SupplementaryEquation { entry: "M", terms }]
     }
 }

@@ -68,6 +68,22 @@ pub enum ElementError {
         /// `"Y"` or `"Θ"`.
         entry: &'static str,
     },
+    /// The arms of a body's ports do not match its ports: not one per input, not finite, or a
+    /// non-zero arm on a beam port.
+    #[error("dummy body: one finite arm per port is required, zero on beam ports")]
+    ArmMismatch,
+    /// A `Y` row between two spring inputs at different arms needs `Θ`, which neither carries.
+    #[error(
+        "dummy body: the `Y` row between spring inputs I{} and I{} at different arms needs `Θ` of a third input; make a beam side the dominant input",
+        reference + 1,
+        input + 1
+    )]
+    ArmWithoutRotation {
+        /// 0-based reference input.
+        reference: usize,
+        /// 0-based further input.
+        input: usize,
+    },
 }
 
 pub(crate) fn finite(element: &'static str, parameter: &'static str, value: f64) -> Result<f64, ElementError> {

@@ -44,30 +44,46 @@ impl TranslationalSpring {
 /// before it (in the transfer direction) to the one just after.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PointElement {
-    /// Translational spring from the beam point to ground: `Q⁺ = Q⁻ − K·Y`.
+    /// Translational spring from the beam point to ground: `Q⁺ = Q⁻ − K·Y`. With an `arm`
+    /// `a` (the spring sits at a point of a rigid body mounted at the beam point, `a` along the
+    /// beam's `+x` from the mount) it stretches by `Y + a·Θ`: `Q⁺ = Q⁻ − K·(Y + a·Θ)`,
+    /// `M⁺ = M⁻ + a·K·(Y + a·Θ)`.
     GroundSpring {
         /// Stiffness `K`, N/m.
         stiffness: f64,
+        /// Arm `a`, m (0: at the beam point itself).
+        arm: f64,
     },
     /// Rotational spring from the beam point to ground: `M⁺ = M⁻ + k·Θ`.
     RotationalGroundSpring {
         /// Stiffness `k`, N·m/rad.
         stiffness: f64,
     },
-    /// Lumped mass with rotary inertia: `Q⁺ = Q⁻ + m·ω²·Y`, `M⁺ = M⁻ − J·ω²·Θ`.
+    /// Lumped mass with rotary inertia: `Q⁺ = Q⁻ + m·ω²·Y`, `M⁺ = M⁻ − J·ω²·Θ`. With an
+    /// `offset` `c` of its centre of mass from the beam point (a rigid body mounted there, `c`
+    /// along the beam's `+x`, `J` about the centre of mass): `Q⁺ = Q⁻ + m·ω²·(Y + c·Θ)`,
+    /// `M⁺ = M⁻ − m·c·ω²·Y − (J + m·c²)·ω²·Θ`.
     LumpedMass {
         /// Mass `m`, kg.
         mass: f64,
-        /// Rotary inertia `J`, kg·m².
+        /// Rotary inertia `J` about the centre of mass, kg·m².
         rotary_inertia: f64,
+        /// Offset `c` of the centre of mass from the beam point, m (0: at the point).
+        offset: f64,
     },
 }
 
 impl PointElement {
     /// A spring to ground. Errors if `K` is not finite and positive.
     pub fn ground_spring(stiffness: f64) -> Result<Self, ElementError> {
+        Self::ground_spring_with_arm(stiffness, 0.0)
+    }
+    /// A spring to ground at the arm `a` of a rigid body mounted at the beam point. Errors if
+    /// `K` is not finite and positive or `a` is not finite.
+    pub fn ground_spring_with_arm(stiffness: f64, arm: f64) -> Result<Self, ElementError> {
         Ok(Self::GroundSpring {
             stiffness: positive("ground spring", "stiffness", stiffness)?,
+            arm: crate::error::finite("ground spring", "arm", arm)?,
         })
     }
     /// A rotational spring to ground. Errors if `k` is not finite and positive.
@@ -78,32 +94,78 @@ impl PointElement {
     }
     /// A lumped mass. Errors if `m` or `J` is not finite and non-negative.
     pub fn lumped_mass(mass: f64, rotary_inertia: f64) -> Result<Self, ElementError> {
+        Self::offset_mass(mass, rotary_inertia, 0.0)
+    }
+    /// The inertia of a rigid body mounted at the beam point: mass `m`, rotary inertia `J`
+    /// about its centre of mass, centre of mass at `offset` `c` from the point (along `+x`).
+    /// Errors if `m` or `J` is not finite and non-negative or `c` is not finite.
+    pub fn offset_mass(mass: f64, rotary_inertia: f64, offset: f64) -> Result<Self, ElementError> {
         Ok(Self::LumpedMass {
             mass: non_negative("lumped mass", "mass", mass)?,
             rotary_inertia: non_negative("lumped mass", "rotary_inertia", rotary_inertia)?,
+            offset: crate::error::finite("lumped mass", "offset", offset)?,
         })
     }
 
-    /// `(f, c)` with the jumps along the axis `ΔQ = f·Y`, `ΔM = c·Θ`.
-    fn jumps<T: Scalar>(&self, omega_sq: T) -> (T, T) {
+    /// The jumps along the axis, `[[ΔM/Y, ΔM/Θ], [ΔQ/Y, ΔQ/Θ]]`: `ΔM = n[0][0]·Y + n[0][1]·Θ`,
+    /// `ΔQ = n[1][0]·Y + n[1][1]·Θ`. Entries that vanish for a zero arm or offset are exact
+    /// zeros (not `−0`), so that those elements are bit for bit the plain ones.
+    fn jumps<T: Scalar>(&self, omega_sq: T) -> [[T; 2]; 2] {
         let r = T::from_real;
+        let z = T::zero();
         match *self {
-            PointElement::GroundSpring { stiffness } => (r(-stiffness), T::zero()),
-            PointElement::RotationalGroundSpring { stiffness } => (T::zero(), r(stiffness)),
-            PointElement::LumpedMass { mass, rotary_inertia } => (omega_sq * r(mass), -omega_sq * r(rotary_inertia)),
+            PointElement::GroundSpring { stiffness, arm } => {
+                if arm == 0.0 {
+                    [[z, z], [r(-stiffness), z]]
+                } else {
+                    let ka = stiffness * arm;
+                    [[r(ka), r(ka * arm)], [r(-stiffness), r(-ka)]]
+                }
+            }
+            PointElement::RotationalGroundSpring { stiffness } => [[z, r(stiffness)], [z, z]],
+            PointElement::LumpedMass {
+                mass,
+                rotary_inertia,
+                offset,
+            } => {
+                if offset == 0.0 {
+                    [[z, -omega_sq * r(rotary_inertia)], [omega_sq * r(mass), z]]
+                } else {
+                    let mc = mass * offset;
+                    [
+                        [-omega_sq * r(mc), -omega_sq * r(rotary_inertia + mc * offset)],
+                        [omega_sq * r(mass), omega_sq * r(mc)],
+                    ]
+                }
+            }
         }
     }
 
-    /// Transfer matrix in `direction`: along the axis `I + f·e₄e₁ᵀ + c·e₃e₂ᵀ`, against it the
-    /// inverse `I − f·e₄e₁ᵀ − c·e₃e₂ᵀ`. The jump conditions follow from virtual work:
-    /// `Q⁺ − Q⁻ = F` and `M⁺ − M⁻ = −C` for a point force `F` and couple `C` on the beam.
+    /// Transfer matrix in `direction`: along the axis `I + N`, against it the inverse `I − N`,
+    /// where `N` holds the jumps of `M` (row 3) and `Q` (row 4) in the columns of `Y` and `Θ`
+    /// (so `N² = 0`). The jump conditions follow from virtual work: `Q⁺ − Q⁻ = F` and
+    /// `M⁺ − M⁻ = −C` for a point force `F` and couple `C` on the beam.
     pub fn transfer<T: Scalar>(&self, direction: Direction, omega_sq: T) -> Matrix4<T> {
-        let (f, c) = self.jumps(omega_sq);
+        let n = self.jumps(omega_sq);
         let sign = T::from_real(direction.sign());
         let mut u = Matrix4::identity();
-        u[(3, 0)] = f * sign;
-        u[(2, 1)] = c * sign;
+        u[(3, 0)] = n[1][0] * sign;
+        u[(2, 1)] = n[0][1] * sign;
+        if self.arm() != 0.0 {
+            u[(2, 0)] = n[0][0] * sign;
+            u[(3, 1)] = n[1][1] * sign;
+        }
         u
+    }
+
+    /// The arm of a ground spring or the centre-of-mass offset of a mass (0 for the others):
+    /// the lever that couples the element's `Y` and `Θ` terms.
+    pub fn arm(&self) -> f64 {
+        match *self {
+            PointElement::GroundSpring { arm, .. } => arm,
+            PointElement::LumpedMass { offset, .. } => offset,
+            PointElement::RotationalGroundSpring { .. } => 0.0,
+        }
     }
 }
 

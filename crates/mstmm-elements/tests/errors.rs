@@ -16,10 +16,14 @@ fn variant(e: &ElementError) -> &'static str {
         ElementError::BodyWithoutInputs => "BodyWithoutInputs",
         ElementError::DuplicateBeamSide { .. } => "DuplicateBeamSide",
         ElementError::MissingKinematicEntry { .. } => "MissingKinematicEntry",
+        ElementError::ArmMismatch => "ArmMismatch",
+        ElementError::ArmWithoutRotation { .. } => "ArmWithoutRotation",
     }
 }
 
-const ALL_VARIANTS: [&str; 6] = [
+const ALL_VARIANTS: [&str; 8] = [
+    "ArmMismatch",
+    "ArmWithoutRotation",
     "NonFinite",
     "NonPositive",
     "Negative",
@@ -118,7 +122,7 @@ fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
     // Per parameter: how it is built from the value, the element and parameter named, the
     // values besides the non-finite ones that are refused, and how.
     #[rustfmt::skip]
-    let parameters: [(Build, &str, &str, &[f64], &str); 13] = [
+    let parameters: [(Build, &str, &str, &[f64], &str); 16] = [
         // BeamSegment::new(length, EI, mass_per_length, axial_force), and its `with_` copies.
         (&|v| BeamSegment::new(v, 1.0, 1.0, 0.0).map(drop), beam, "length", &[0.0, -0.0, -2.5], "NonPositive"),
         (&|v| BeamSegment::new(1.0, v, 1.0, 0.0).map(drop), beam, "EI", &[0.0, -1e6], "NonPositive"),
@@ -131,6 +135,10 @@ fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
         (&|v| PointElement::rotational_ground_spring(v).map(drop), "rotational spring", "stiffness", &[0.0, -1.0], "NonPositive"),
         (&|v| PointElement::lumped_mass(v, 0.0).map(drop), lumped, "mass", &[-1.0], "Negative"),
         (&|v| PointElement::lumped_mass(1.0, v).map(drop), lumped, "rotary_inertia", &[-1.0], "Negative"),
+        // Rigid bodies: the centre-of-mass offset and a ground spring's arm (any finite value).
+        (&|v| PointElement::offset_mass(1.0, 1.0, v).map(drop), lumped, "offset", &[], "NonFinite"),
+        (&|v| PointElement::offset_mass(v, 1.0, 0.5).map(drop), lumped, "mass", &[-1.0], "Negative"),
+        (&|v| PointElement::ground_spring_with_arm(1.0, v).map(drop), "ground spring", "arm", &[], "NonFinite"),
         // Thrust (Eq. 6): the thrust, each segment's length and mass (a massless beam below).
         (&|v| thrust_axial_forces(&[(1.0, 1.0)], v).map(drop), "thrust", "thrust", &[], "NonFinite"),
         (&|v| thrust_axial_forces(&[(1.0, 1.0), (v, 1.0)], 10.0).map(drop), beam, "length", &[0.0, -1.0], "NonPositive"),
@@ -200,6 +208,42 @@ fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
         assert!(err.to_string().contains("`Θ`"), "{err}");
         seen.insert(variant(&err));
     }
+
+    // Arms: one per input, finite, zero on beam ports; a Y row between two spring inputs at
+    // different arms with Θ only at a third input.
+    let (after, before) = (Port::Beam(Side::After), Port::Beam(Side::Before));
+    for (out_arm, inputs, arms) in [
+        (0.0, vec![before, Port::Spring], vec![0.0]),
+        (0.0, vec![before, Port::Spring], vec![0.0, f64::NAN]),
+        (0.0, vec![before, Port::Spring], vec![1.0, 0.0]),
+        (f64::INFINITY, vec![before, Port::Spring], vec![0.0, 0.0]),
+    ] {
+        let err = DummyBody::with_arms(after, out_arm, inputs, arms).unwrap_err();
+        assert_eq!(err, ElementError::ArmMismatch);
+        assert!(err.to_string().contains("arm"), "{err}");
+        seen.insert(variant(&err));
+    }
+    let err = DummyBody::with_arms(
+        after,
+        0.0,
+        vec![Port::Spring, Port::Spring, before],
+        vec![0.5, 1.5, 0.0],
+    )
+    .unwrap_err();
+    assert_eq!(err, ElementError::ArmWithoutRotation { reference: 0, input: 1 });
+    assert!(err.to_string().contains("I1 and I2"), "{err}");
+    seen.insert(variant(&err));
+    // The same springs at one arm need no Θ in their row.
+    assert!(DummyBody::with_arms(
+        after,
+        0.0,
+        vec![Port::Spring, Port::Spring, before],
+        vec![0.5, 0.5, 0.0]
+    )
+    .is_ok());
+    // An output spring at an arm with only springs as inputs has no Θ for its Y.
+    let err = DummyBody::with_arms(Port::Spring, 1.0, vec![Port::Spring], vec![0.0]).unwrap_err();
+    assert_eq!(err, ElementError::MissingKinematicEntry { entry: "Θ" });
 
     let want: BTreeSet<&str> = ALL_VARIANTS.into_iter().collect();
     assert_eq!(seen, want, "every variant produced");

@@ -66,11 +66,20 @@ fn rigid_spring_is_exactly_the_identity() {
 
 /// A random point element: ground spring, rotational ground spring, or mass with inertia.
 fn random_point(rng: &mut fastrand::Rng) -> PointElement {
-    match rng.usize(0..4) {
+    match rng.usize(0..6) {
         0 => PointElement::ground_spring(log_uniform(rng, 1.0, 1e9)).unwrap(),
         1 => PointElement::rotational_ground_spring(log_uniform(rng, 1.0, 1e9)).unwrap(),
         2 => PointElement::lumped_mass(log_uniform(rng, 0.01, 1e4), 0.0).unwrap(),
-        _ => PointElement::lumped_mass(log_uniform(rng, 0.01, 1e4), log_uniform(rng, 1e-4, 1e3)).unwrap(),
+        3 => PointElement::lumped_mass(log_uniform(rng, 0.01, 1e4), log_uniform(rng, 1e-4, 1e3)).unwrap(),
+        // A rigid body's inertia with its centre of mass off the mount point, and a ground
+        // spring at a body point's arm.
+        4 => PointElement::offset_mass(
+            log_uniform(rng, 0.01, 1e4),
+            log_uniform(rng, 1e-4, 1e3),
+            uniform(rng, -3.0, 3.0),
+        )
+        .unwrap(),
+        _ => PointElement::ground_spring_with_arm(log_uniform(rng, 1.0, 1e9), uniform(rng, -3.0, 3.0)).unwrap(),
     }
 }
 
@@ -111,11 +120,22 @@ fn point_element_jumps_are_the_point_force_and_couple() {
         );
         assert_eq!(plus[Y], minus[Y], "Y continuous");
         assert_eq!(plus[THETA], minus[THETA], "Θ continuous");
+        // The force F on the beam and the couple C about the beam point: a force f acting at
+        // the arm a gives the couple a·f; the body's inertia force m·ω²·(Y + c·Θ) acts at its
+        // centre of mass c, its inertia couple J·ω²·Θ about it.
         let (force, couple) = match p {
-            PointElement::GroundSpring { stiffness } => (-stiffness * minus[Y], 0.0),
+            PointElement::GroundSpring { stiffness, arm } => {
+                let f = -stiffness * (minus[Y] + arm * minus[THETA]);
+                (f, arm * f)
+            }
             PointElement::RotationalGroundSpring { stiffness } => (0.0, -stiffness * minus[THETA]),
-            PointElement::LumpedMass { mass, rotary_inertia } => {
-                (mass * w2 * minus[Y], rotary_inertia * w2 * minus[THETA])
+            PointElement::LumpedMass {
+                mass,
+                rotary_inertia,
+                offset,
+            } => {
+                let f = mass * w2 * (minus[Y] + offset * minus[THETA]);
+                (f, offset * f + rotary_inertia * w2 * minus[THETA])
             }
         };
         // Q⁺ − Q⁻ = F and M⁺ − M⁻ = −C.

@@ -478,25 +478,35 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
         let x = model.locate(item, p)?;
         Ok(&phys_all[p.beam][node_at(p.beam, x)][kind as usize])
     };
+    // The displacement `v + arm·θ` of a rigid body's point at `arm` from the node `p`.
+    let at_arm = |item: Item, p: crate::model::FePoint, arm: f64| -> Result<Combo, FeError> {
+        let mut v = combo_of(item, p, DofKind::Deflection)?.clone();
+        if arm != 0.0 {
+            let t = combo_of(item, p, DofKind::Rotation)?;
+            v.extend(t.iter().map(|&(g, c)| (g, c * arm)));
+        }
+        Ok(v)
+    };
     for (i, sp) in model.springs.iter().enumerate() {
-        let a = combo_of(Item::Spring(i), sp.a, DofKind::Deflection)?;
-        let b = combo_of(Item::Spring(i), sp.b, DofKind::Deflection)?;
+        let a = at_arm(Item::Spring(i), sp.a, sp.arm_a)?;
+        let b = at_arm(Item::Spring(i), sp.b, sp.arm_b)?;
         // k·(v_a − v_b)²; the coefficients of a DOF common to both ends cancel exactly.
-        let mut d: Combo = a.clone();
+        let mut d: Combo = a;
         d.extend(b.iter().map(|&(g, c)| (g, -c)));
         push_combos(&mut kt, &[&d], &[&d], &[[sp.stiffness]]);
     }
     for (i, sp) in model.ground_springs.iter().enumerate() {
-        let a = combo_of(Item::GroundSpring(i), sp.at, DofKind::Deflection)?;
-        push_combos(&mut kt, &[a], &[a], &[[sp.stiffness]]);
+        let a = at_arm(Item::GroundSpring(i), sp.at, sp.arm)?;
+        push_combos(&mut kt, &[&a], &[&a], &[[sp.stiffness]]);
     }
     for (i, sp) in model.rotational_ground_springs.iter().enumerate() {
         let a = combo_of(Item::RotationalGroundSpring(i), sp.at, DofKind::Rotation)?;
         push_combos(&mut kt, &[a], &[a], &[[sp.stiffness]]);
     }
     for (i, m) in model.masses.iter().enumerate() {
-        let v = combo_of(Item::Mass(i), m.at, DofKind::Deflection)?;
-        push_combos(&mut mt, &[v], &[v], &[[m.mass]]);
+        // The centre of mass moves by `v + c·θ`: m·(v + c·θ)² + J·θ².
+        let v = at_arm(Item::Mass(i), m.at, m.offset)?;
+        push_combos(&mut mt, &[&v], &[&v], &[[m.mass]]);
         let t = combo_of(Item::Mass(i), m.at, DofKind::Rotation)?;
         push_combos(&mut mt, &[t], &[t], &[[m.rotary_inertia]]);
     }

@@ -165,6 +165,11 @@ pub struct FeSpring {
     pub b: FePoint,
     /// Stiffness `K` (N/m), ≥ 0.
     pub stiffness: f64,
+    /// Arm of end `a` (m): the end is a point of a rigid body mounted at `a`, at this axial
+    /// distance from it, and moves by `v + arm·θ` of the node (0: the node itself).
+    pub arm_a: f64,
+    /// Arm of end `b` (m).
+    pub arm_b: f64,
 }
 
 /// A translational spring from a beam point to the ground.
@@ -174,6 +179,8 @@ pub struct FeGroundSpring {
     pub at: FePoint,
     /// Stiffness `K` (N/m), ≥ 0.
     pub stiffness: f64,
+    /// Arm (m): the spring stretches by `v + arm·θ` of the node.
+    pub arm: f64,
 }
 
 /// A rotational spring from a beam point to the ground.
@@ -192,8 +199,11 @@ pub struct FeMass {
     pub at: FePoint,
     /// Mass `m` (kg), ≥ 0, acting on the deflection.
     pub mass: f64,
-    /// Rotary inertia `J` (kg·m²), ≥ 0, acting on the rotation.
+    /// Rotary inertia `J` (kg·m²), ≥ 0, about the centre of mass, acting on the rotation.
     pub rotary_inertia: f64,
+    /// Axial offset `c` (m) of the centre of mass from the node (a rigid body mounted there):
+    /// the mass moves by `v + c·θ`, a 2×2 block `[[m, m·c], [m·c, J + m·c²]]` on `(v, θ)`.
+    pub offset: f64,
 }
 
 /// A structure of beams coupled by springs, with ground springs and lumped masses.
@@ -225,19 +235,41 @@ impl FeModel {
 
     /// Adds a spring of stiffness `stiffness` between points `a` and `b`.
     pub fn add_spring(&mut self, a: impl Into<FePoint>, b: impl Into<FePoint>, stiffness: f64) -> &mut Self {
+        self.add_spring_with_arms(a, 0.0, b, 0.0, stiffness)
+    }
+
+    /// Adds a spring of stiffness `stiffness` between the points at arms `arm_a` from `a` and
+    /// `arm_b` from `b` of rigid bodies mounted there (see [`FeSpring::arm_a`]).
+    pub fn add_spring_with_arms(
+        &mut self,
+        a: impl Into<FePoint>,
+        arm_a: f64,
+        b: impl Into<FePoint>,
+        arm_b: f64,
+        stiffness: f64,
+    ) -> &mut Self {
         self.springs.push(FeSpring {
             a: a.into(),
             b: b.into(),
             stiffness,
+            arm_a,
+            arm_b,
         });
         self
     }
 
     /// Adds a translational spring to the ground at `at`.
     pub fn add_ground_spring(&mut self, at: impl Into<FePoint>, stiffness: f64) -> &mut Self {
+        self.add_ground_spring_with_arm(at, 0.0, stiffness)
+    }
+
+    /// Adds a translational spring to the ground at the arm `arm` from `at` of a rigid body
+    /// mounted there.
+    pub fn add_ground_spring_with_arm(&mut self, at: impl Into<FePoint>, arm: f64, stiffness: f64) -> &mut Self {
         self.ground_springs.push(FeGroundSpring {
             at: at.into(),
             stiffness,
+            arm,
         });
         self
     }
@@ -253,10 +285,23 @@ impl FeModel {
 
     /// Adds a lumped mass `mass` with rotary inertia `rotary_inertia` at `at`.
     pub fn add_mass(&mut self, at: impl Into<FePoint>, mass: f64, rotary_inertia: f64) -> &mut Self {
+        self.add_offset_mass(at, 0.0, mass, rotary_inertia)
+    }
+
+    /// Adds a rigid body mounted at `at` with its centre of mass at the axial `offset` from it:
+    /// mass `mass`, rotary inertia `rotary_inertia` about the centre of mass.
+    pub fn add_offset_mass(
+        &mut self,
+        at: impl Into<FePoint>,
+        offset: f64,
+        mass: f64,
+        rotary_inertia: f64,
+    ) -> &mut Self {
         self.masses.push(FeMass {
             at: at.into(),
             mass,
             rotary_inertia,
+            offset,
         });
         self
     }
@@ -329,11 +374,21 @@ impl FeModel {
                 Err(FeError::InvalidParameter { item, parameter, value })
             }
         };
+        let finite = |item: Item, parameter: &'static str, value: f64| {
+            if value.is_finite() {
+                Ok(())
+            } else {
+                Err(FeError::InvalidParameter { item, parameter, value })
+            }
+        };
         for (i, s) in self.springs.iter().enumerate() {
             check(Item::Spring(i), "stiffness", s.stiffness)?;
+            finite(Item::Spring(i), "arm_a", s.arm_a)?;
+            finite(Item::Spring(i), "arm_b", s.arm_b)?;
         }
         for (i, s) in self.ground_springs.iter().enumerate() {
             check(Item::GroundSpring(i), "stiffness", s.stiffness)?;
+            finite(Item::GroundSpring(i), "arm", s.arm)?;
         }
         for (i, s) in self.rotational_ground_springs.iter().enumerate() {
             check(Item::RotationalGroundSpring(i), "stiffness", s.stiffness)?;
@@ -341,6 +396,7 @@ impl FeModel {
         for (i, m) in self.masses.iter().enumerate() {
             check(Item::Mass(i), "mass", m.mass)?;
             check(Item::Mass(i), "rotary_inertia", m.rotary_inertia)?;
+            finite(Item::Mass(i), "offset", m.offset)?;
         }
         for (item, p) in self.attachment_points() {
             self.locate(item, p)?;

@@ -102,8 +102,8 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
         springs.push(SpringSpec {
             name: if rng.bool() { Some(format!("k{i}")) } else { None },
             stiffness: log_uniform(rng, 1e-6, 1e12) * ei / l.powi(3),
-            a: attach(pa),
-            b: Some(attach(pb)),
+            a: attach(pa).into(),
+            b: Some(attach(pb).into()),
         });
     }
     for i in 0..rng.usize(0..=3) {
@@ -112,7 +112,7 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
         springs.push(SpringSpec {
             name: Some(format!("g{i}")),
             stiffness: log_uniform(rng, 1e-6, 1e12) * ei / l.powi(3),
-            a: attach(p),
+            a: attach(p).into(),
             b: None,
         });
     }

@@ -263,9 +263,9 @@ pub fn geometry(model: &ValidModel, reference: &Reference) -> Result<ModalGeomet
         }
     }
     for p in &model.points {
-        if let PointElement::LumpedMass { mass: m, .. } = p.element {
+        if let PointElement::LumpedMass { mass: m, offset, .. } = p.element {
             mass += m;
-            first += m * (offsets[p.at.beam] + p.at.x);
+            first += m * (offsets[p.at.beam] + p.at.x + offset);
         }
     }
     if mass.is_nan() || mass <= 0.0 {
@@ -308,9 +308,11 @@ pub fn geometry(model: &ValidModel, reference: &Reference) -> Result<ModalGeomet
         if let PointElement::LumpedMass {
             mass: m,
             rotary_inertia,
+            offset,
         } = p.element
         {
-            let d = offsets[p.at.beam] + p.at.x - z_ref;
+            // A rigid body's centre of mass sits at `offset` from its mount point.
+            let d = offsets[p.at.beam] + p.at.x + offset - z_ref;
             inertia += m * d * d + rotary_inertia;
         }
     }
@@ -462,15 +464,22 @@ pub fn properties(model: &ValidModel, geometry: &ModalGeometry, shape: &ModeShap
         let z = at(p.at.beam, p.at.x);
         let d = geometry.offsets[p.at.beam] + p.at.x - geometry.reference;
         match p.element {
-            PointElement::LumpedMass { mass, rotary_inertia } => {
-                let t = mass * z[0] * z[0] + rotary_inertia * z[1] * z[1];
+            PointElement::LumpedMass {
+                mass,
+                rotary_inertia,
+                offset,
+            } => {
+                // The centre of mass of a rigid body at `offset` moves by `Y + offset·Θ`.
+                let yc = z[0] + offset * z[1];
+                let t = mass * yc * yc + rotary_inertia * z[1] * z[1];
                 m_gen += t;
-                g_t += mass * z[0];
-                g_r += mass * z[0] * d + rotary_inertia * z[1];
+                g_t += mass * yc;
+                g_r += mass * yc * (d + offset) + rotary_inertia * z[1];
                 *kinetic.entry(model.beams[p.at.beam].name.clone()).or_default() += t;
             }
-            PointElement::GroundSpring { stiffness } => {
-                let e = stiffness * z[0] * z[0];
+            PointElement::GroundSpring { stiffness, arm } => {
+                let ys = z[0] + arm * z[1];
+                let e = stiffness * ys * ys;
                 terms.springs += e;
                 strain.insert(p.name.clone(), e);
             }
@@ -483,7 +492,9 @@ pub fn properties(model: &ValidModel, geometry: &ModalGeometry, shape: &ModeShap
     }
     for s in &model.springs {
         let (za, zb) = (at(s.a.beam, s.a.x), at(s.b.beam, s.b.x));
-        let e = s.element.stiffness() * (za[0] - zb[0]).powi(2);
+        // A spring end at a rigid body's point moves by `Y + arm·Θ` of the mount.
+        let (ya, yb) = (za[0] + s.arm_a * za[1], zb[0] + s.arm_b * zb[1]);
+        let e = s.element.stiffness() * (ya - yb).powi(2);
         terms.springs += e;
         strain.insert(s.name.clone(), e);
     }

@@ -18,8 +18,8 @@ fn model(xi1: f64) -> Model {
     .expect("example model");
     let mut spec = Model::from_json(&text).expect("valid").spec;
     for (s, x) in spec.springs.iter_mut().zip([xi1, 0.5, 1.0 - xi1]) {
-        s.a.x = x;
-        s.b.as_mut().expect("two-beam spring").x = x;
+        s.a.x = Some(x);
+        s.b.as_mut().expect("two-beam spring").x = Some(x);
     }
     spec
 }

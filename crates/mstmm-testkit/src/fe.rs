@@ -33,23 +33,29 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
         );
     }
     for s in &m.springs {
-        fe.add_spring(
+        fe.add_spring_with_arms(
             FePoint::new(s.a.beam, s.a.x),
+            s.arm_a,
             FePoint::new(s.b.beam, s.b.x),
+            s.arm_b,
             s.element.stiffness(),
         );
     }
     for p in &m.points {
         let at = FePoint::new(p.at.beam, p.at.x);
         match p.element {
-            PointElement::GroundSpring { stiffness } => {
-                fe.add_ground_spring(at, stiffness);
+            PointElement::GroundSpring { stiffness, arm } => {
+                fe.add_ground_spring_with_arm(at, arm, stiffness);
             }
             PointElement::RotationalGroundSpring { stiffness } => {
                 fe.add_rotational_ground_spring(at, stiffness);
             }
-            PointElement::LumpedMass { mass, rotary_inertia } => {
-                fe.add_mass(at, mass, rotary_inertia);
+            PointElement::LumpedMass {
+                mass,
+                rotary_inertia,
+                offset,
+            } => {
+                fe.add_offset_mass(at, offset, mass, rotary_inertia);
             }
         }
     }

@@ -132,6 +132,7 @@ pub fn model_of(
         analysis,
         axial_model: None,
         stations: Vec::new(),
+        rigid_bodies: Vec::new(),
     }
 }
 
@@ -218,8 +219,8 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
         springs.push(SpringSpec {
             name: Some(format!("k{i}")),
             stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
-            a: pa,
-            b: Some(pb),
+            a: pa.into(),
+            b: Some(pb.into()),
         });
     }
     for i in 0..rng.usize(0..3) {
@@ -227,7 +228,7 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
         springs.push(SpringSpec {
             name: Some(format!("g{i}")),
             stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
-            a: point(rng, b),
+            a: point(rng, b).into(),
             b: None,
         });
     }
@@ -371,15 +372,15 @@ pub fn model_strategy(options: Options) -> impl Strategy<Value = Model> {
                 all.push(SpringSpec {
                     name: Some(format!("k{i}")),
                     stiffness: 10f64.powf(k),
-                    a,
-                    b: Some(b),
+                    a: a.into(),
+                    b: Some(b.into()),
                 });
             }
             for (i, (p, k)) in ground.into_iter().enumerate() {
                 all.push(SpringSpec {
                     name: Some(format!("g{i}")),
                     stiffness: 10f64.powf(k),
-                    a: at(p),
+                    a: at(p).into(),
                     b: None,
                 });
             }
@@ -459,5 +460,6 @@ pub fn uniform_beam(
         analysis: None,
         axial_model: None,
         stations: Vec::new(),
+        rigid_bodies: Vec::new(),
     }
 }

@@ -1,8 +1,8 @@
 //! A readable dump of an analysed topology, and a machine-readable summary.
 
-use crate::analysis::{fmt_x, Analysis, BoundaryKind, ComponentKind, Downstream, Part, Upstream};
+use crate::analysis::{fmt_x, Analysis, BoundaryKind, ComponentKind, Downstream, Part, PortRef, Upstream};
 use crate::model::{BeamEnd, SpringEnd};
-use mstmm_elements::Direction;
+use mstmm_elements::{Direction, PointElement};
 use serde::Serialize;
 use std::fmt::{self, Write};
 
@@ -179,21 +179,46 @@ impl fmt::Display for Analysis {
                             fmt_x(*x),
                             dir(*direction)
                         )?;
+                        if let Some(rb) = m.rigid_bodies.iter().find(|r| r.item == *item) {
+                            write!(
+                                what,
+                                ", rigid body m = {} kg, J = {} kg·m² about its centre of mass at {} m from the mount",
+                                rb.mass,
+                                rb.inertia,
+                                fmt_x(rb.centre_offset)
+                            )?;
+                        } else if let PointElement::GroundSpring { arm, .. } = m.points[*item].element {
+                            if arm != 0.0 {
+                                write!(what, ", at a rigid body's point, arm {} m", fmt_x(arm))?;
+                            }
+                        }
                     }
                     ComponentKind::Body {
                         beam,
                         x,
                         output_port,
                         input_ports,
-                        ..
+                        body,
                     } => {
-                        let ports: Vec<String> = input_ports.iter().map(|p| format!("{p:?}")).collect();
+                        // A spring port at a rigid body's point shows its arm.
+                        let port = |p: &PortRef, arm: f64| {
+                            if arm == 0.0 {
+                                format!("{p:?}")
+                            } else {
+                                format!("{p:?} arm {}", fmt_x(arm))
+                            }
+                        };
+                        let ports: Vec<String> = input_ports
+                            .iter()
+                            .enumerate()
+                            .map(|(k, p)| port(p, body.arm(k)))
+                            .collect();
                         write!(
                             what,
-                            "dummy body on {} at {} m, output port {:?}, input ports [{}]",
+                            "dummy body on {} at {} m, output port {}, input ports [{}]",
                             m.beams[*beam].name,
                             fmt_x(*x),
-                            output_port,
+                            port(output_port, body.output_arm()),
                             ports.join(", ")
                         )?;
                     }

@@ -99,6 +99,62 @@ pub enum TopologyError {
         /// The beam's length.
         length: f64,
     },
+    /// An item names a rigid body that does not exist.
+    #[error("{item}: unknown rigid body `{body}`")]
+    UnknownBody {
+        /// The item, e.g. "spring `k1`, end `a`".
+        item: String,
+        /// The body name given.
+        body: String,
+    },
+    /// An item names a point that its rigid body does not have.
+    #[error("{item}: rigid body `{body}` has no point `{point}`")]
+    UnknownBodyPoint {
+        /// The item.
+        item: String,
+        /// The body.
+        body: String,
+        /// The point name given.
+        point: String,
+    },
+    /// Two points of one rigid body share a name.
+    #[error("rigid body `{body}`: duplicate point name `{point}`")]
+    DuplicateBodyPoint {
+        /// The body.
+        body: String,
+        /// The name.
+        point: String,
+    },
+    /// A spring end that is neither a beam point (`beam`, `x`) nor a body point (`body`,
+    /// `point`), or both.
+    #[error("{item}: {reason}")]
+    InvalidAttachment {
+        /// The item, e.g. "spring `k1`, end `b`".
+        item: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A number of a rigid body that is not physical.
+    #[error("rigid body `{body}`: `{field}` must be {requirement}, got {}", mstmm_elements::compact(*value))]
+    InvalidBody {
+        /// The body.
+        body: String,
+        /// The field (`mass`, `inertia`, `mount_offset`, `points[k].offset`).
+        field: String,
+        /// What it must be.
+        requirement: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A spring whose two ends move with one rigid body (two of its points, or a point and the
+    /// beam point it is mounted at).
+    #[error("spring `{spring}` joins rigid body `{body}` to itself or to its own mount point")]
+    SpringWithinBody {
+        /// Spring name.
+        spring: String,
+        /// The body.
+        body: String,
+    },
     /// A spring connects a point to itself.
     #[error("spring `{spring}` connects a point to itself")]
     SpringToSamePoint {

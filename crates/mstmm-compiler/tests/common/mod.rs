@@ -131,8 +131,8 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
         springs.push(SpringSpec {
             name: Some(format!("k{s}")),
             stiffness: log_uniform(rng, 1.0e1, 1.0e5),
-            a: at(a),
-            b: Some(at(b)),
+            a: at(a).into(),
+            b: Some(at(b).into()),
         });
     }
     for g in 0..rng.usize(0..=2) {
@@ -140,7 +140,7 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
         springs.push(SpringSpec {
             name: Some(format!("g{g}")),
             stiffness: log_uniform(rng, 1.0e1, 1.0e5),
-            a: at(p),
+            a: at(p).into(),
             b: None,
         });
     }

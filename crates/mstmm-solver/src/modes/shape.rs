@@ -283,14 +283,20 @@ pub(super) fn shape_from(
     }
     for (item, z) in &point_states {
         match model.points[*item].element {
-            PointElement::LumpedMass { mass, rotary_inertia } => {
-                modal_mass += mass * z[0] * z[0] + rotary_inertia * z[1] * z[1];
-                forms.mass.push(mass.sqrt() * z[0]);
+            PointElement::LumpedMass {
+                mass,
+                rotary_inertia,
+                offset,
+            } => {
+                // A rigid body's centre of mass at `offset` moves by `Y + offset·Θ`.
+                let yc = z[0] + offset * z[1];
+                modal_mass += mass * yc * yc + rotary_inertia * z[1] * z[1];
+                forms.mass.push(mass.sqrt() * yc);
                 forms.mass.push(rotary_inertia.sqrt() * z[1]);
             }
             // §4: F = −K·Y does the virtual work −K·Y·v; C = −k·Θ the work −k·Θ·v'.
-            PointElement::GroundSpring { stiffness } => {
-                forms.stiff.push(z[0]);
+            PointElement::GroundSpring { stiffness, arm } => {
+                forms.stiff.push(z[0] + arm * z[1]);
                 forms.stiff_w.push(stiffness);
             }
             PointElement::RotationalGroundSpring { stiffness } => {
@@ -306,11 +312,15 @@ pub(super) fn shape_from(
         pieces
             .iter()
             .find(|p| p.beam == beam && p.x0 - tol <= x && x <= p.x1 + tol)
-            .map(|p| piece_state(p, x, w2)[0])
+            .map(|p| piece_state(p, x, w2))
+            .map(|z| (z[0], z[1]))
     };
+    // A spring end at a rigid body's point moves by `Y + arm·Θ` of the mount.
+    let end_y = |(y, theta): (f64, f64), arm: f64| y + arm * theta;
     for spring in &model.springs {
         let k = spring.element.stiffness();
-        if let (Some(ya), Some(yb)) = (y_at(spring.a.beam, spring.a.x), y_at(spring.b.beam, spring.b.x)) {
+        if let (Some(za), Some(zb)) = (y_at(spring.a.beam, spring.a.x), y_at(spring.b.beam, spring.b.x)) {
+            let (ya, yb) = (end_y(za, spring.arm_a), end_y(zb, spring.arm_b));
             if k.is_finite() {
                 forms.stiff.push(ya - yb);
                 forms.stiff_w.push(k);

@@ -102,11 +102,18 @@ impl Scales {
                             // stiffness of its beam, κ = |f|·L³/EI + |c|·L/EI.
                             let (l, ei) = beams.get(beam).map_or((1.0, 1.0), |b| (b.length, b.ei));
                             let term = match *element {
-                                PointElement::GroundSpring { stiffness } => (stiffness * l.powi(3) / ei, 0.0),
-                                PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
-                                PointElement::LumpedMass { mass, rotary_inertia } => {
-                                    (0.0, mass * l.powi(3) / ei + rotary_inertia * l / ei)
+                                PointElement::GroundSpring { stiffness, arm } => {
+                                    (stiffness * (l.powi(3) + arm * arm * l) / ei, 0.0)
                                 }
+                                PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
+                                PointElement::LumpedMass {
+                                    mass,
+                                    rotary_inertia,
+                                    offset,
+                                } => (
+                                    0.0,
+                                    mass * l.powi(3) / ei + (rotary_inertia + mass * offset * offset) * l / ei,
+                                ),
                             };
                             if term.1 > 0.0 {
                                 g.masses.push(term.1);

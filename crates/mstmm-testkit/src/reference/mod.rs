@@ -264,9 +264,23 @@ impl Reference {
         for &((b, x), e) in &point_items {
             let j = &mut jumps[col[b][node_at(b, x)] / 4];
             match e {
-                PointElement::GroundSpring { stiffness } => j.k_ground += stiffness,
+                PointElement::GroundSpring { stiffness, arm } => {
+                    assert!(
+                        arm == 0.0,
+                        "the reference has no rigid-body arms (ground spring at arm {arm})"
+                    );
+                    j.k_ground += stiffness
+                }
                 PointElement::RotationalGroundSpring { stiffness } => j.k_rot += stiffness,
-                PointElement::LumpedMass { mass, rotary_inertia } => {
+                PointElement::LumpedMass {
+                    mass,
+                    rotary_inertia,
+                    offset,
+                } => {
+                    assert!(
+                        offset == 0.0,
+                        "the reference has no rigid-body offsets (mass at offset {offset})"
+                    );
                     j.mass += mass;
                     j.inertia += rotary_inertia;
                 }

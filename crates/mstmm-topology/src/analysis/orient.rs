@@ -382,26 +382,36 @@ fn component_kind(
             )
         }
         Proto::Body { beam, index, x } => {
+            // A spring port sits at the spring end's arm (a rigid body's point; 0 at a beam
+            // point); a cut boundary takes its spring's place and arm.
             let port_of = |l: Link| match l {
-                Link::Before => (Port::Beam(Side::Before), PortRef::Before),
-                Link::After => (Port::Beam(Side::After), PortRef::After),
-                Link::SpringAt(s, _) => (Port::Spring, PortRef::Spring(model.springs[s].name.clone())),
+                Link::Before => (Port::Beam(Side::Before), PortRef::Before, 0.0),
+                Link::After => (Port::Beam(Side::After), PortRef::After, 0.0),
+                Link::SpringAt(s, e) => (
+                    Port::Spring,
+                    PortRef::Spring(model.springs[s].name.clone()),
+                    model.springs[s].arm(e),
+                ),
                 Link::EndPort => unreachable!("a body has no end port"),
             };
-            let (out_port, out_ref) = port_of(visit.out_link);
+            let (out_port, out_ref, out_arm) = port_of(visit.out_link);
             let mut in_ports = Vec::new();
             let mut in_refs = Vec::new();
+            let mut in_arms = Vec::new();
             for i in &visit.inputs {
-                let (p, r) = match i {
+                let (p, r, a) = match i {
                     In::Child(_, l) | In::Cut(_, l) => port_of(*l),
                 };
                 in_ports.push(p);
                 in_refs.push(r);
+                in_arms.push(a);
             }
             let label = format!("{}@{}", model.beams[beam].name, fmt_x(x));
-            let body = DummyBody::new(out_port, in_ports).map_err(|e| TopologyError::InvalidInputOrder {
-                body: label.clone(),
-                reason: e.to_string(),
+            let body = DummyBody::with_arms(out_port, out_arm, in_ports, in_arms).map_err(|e| {
+                TopologyError::InvalidInputOrder {
+                    body: label.clone(),
+                    reason: e.to_string(),
+                }
             })?;
             (
                 ComponentKind::Body {

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 mod valid;
 
-pub use valid::{Beam, Point, PointItem, Spring, Station, ValidModel, POSITION_TOLERANCE};
+pub use valid::{Beam, Point, PointItem, RigidBody, Spring, Station, ValidModel, POSITION_TOLERANCE};
 
 /// Boundary condition at a beam end (the seed's Table 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -119,6 +119,50 @@ pub struct Model {
     /// `Y, Θ, M, Q` are reported. They do not change the model: no body, no split of a beam.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub stations: Vec<StationSpec>,
+    /// Rigid bodies with mass and inertia, each mounted rigidly at one beam point, with named
+    /// points (at axial offsets) that springs may attach to.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rigid_bodies: Vec<RigidBodySpec>,
+}
+
+/// A rigid body mounted rigidly at one beam point (an engine, a payload, an interstage).
+///
+/// Offsets are axial positions (m, along the mount beam's `+x`) relative to the body's centre
+/// of mass: `mount_offset` that of the mount point, each point's `offset` its own. A spring at
+/// a point acts at the arm `offset − mount_offset` from the mount.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodySpec {
+    /// Unique name (shared with every other item of the model).
+    pub name: String,
+    /// Mass `m`, kg, `≥ 0`.
+    pub mass: f64,
+    /// Rotary inertia `J` about the centre of mass, kg·m², `≥ 0` (default 0).
+    #[serde(default)]
+    pub inertia: f64,
+    /// The beam point the body is mounted at (a beam end or an interior point).
+    pub mount: Attachment,
+    /// Axial offset of the mount point from the centre of mass, m (default 0: the centre of
+    /// mass is at the mount point).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub mount_offset: f64,
+    /// Named points of the body, for springs to attach to.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub points: Vec<BodyPointSpec>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+/// A named point of a rigid body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyPointSpec {
+    /// Name, unique within its body.
+    pub name: String,
+    /// Axial offset from the body's centre of mass, m.
+    pub offset: f64,
 }
 
 /// A named output point on a beam.
@@ -180,6 +224,46 @@ pub struct Attachment {
     pub x: f64,
 }
 
+/// A spring end: a beam point (`beam` and `x`) or a point of a rigid body (`body` and
+/// `point`); exactly one of the two pairs.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringAttachment {
+    /// Beam name (with `x`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beam: Option<String>,
+    /// Distance from the beam's start, m (with `beam`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x: Option<f64>,
+    /// Rigid body name (with `point`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
+    /// Name of a point of that body (with `body`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<String>,
+}
+
+impl SpringAttachment {
+    /// The point `point` of rigid body `body`.
+    pub fn body_point(body: impl Into<String>, point: impl Into<String>) -> Self {
+        SpringAttachment {
+            body: Some(body.into()),
+            point: Some(point.into()),
+            ..Self::default()
+        }
+    }
+}
+
+impl From<Attachment> for SpringAttachment {
+    fn from(a: Attachment) -> Self {
+        SpringAttachment {
+            beam: Some(a.beam),
+            x: Some(a.x),
+            ..Self::default()
+        }
+    }
+}
+
 /// A translational spring; without `b` it goes to ground.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -190,10 +274,10 @@ pub struct SpringSpec {
     /// Stiffness `K`, N/m.
     pub stiffness: f64,
     /// First end.
-    pub a: Attachment,
+    pub a: SpringAttachment,
     /// Second end; absent for a spring to ground.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub b: Option<Attachment>,
+    pub b: Option<SpringAttachment>,
 }
 
 /// A lumped mass with rotary inertia at a beam point.
@@ -315,7 +399,7 @@ impl Model {
 
 /// The fields of a model file whose value is an array (of objects); every other value that is
 /// not a number, string, boolean or null is an object.
-const ARRAY_FIELDS: [&str; 7] = [
+const ARRAY_FIELDS: [&str; 9] = [
     "beams",
     "segments",
     "springs",
@@ -323,6 +407,8 @@ const ARRAY_FIELDS: [&str; 7] = [
     "rotational_springs",
     "cuts",
     "stations",
+    "rigid_bodies",
+    "points",
 ];
 
 /// Checks that `value` (at `path`) is an object, each of its [`ARRAY_FIELDS`] an array of

@@ -1,7 +1,7 @@
 //! Validation of a model file into a [`ValidModel`]: names, positions, segments with their
 //! axial force resolved (thrust or given), springs and point elements.
 
-use super::{Attachment, AxialModel, BeamSpec, BoundaryCondition, Model, SegmentSpec};
+use super::{Attachment, AxialModel, BeamSpec, BoundaryCondition, Model, SegmentSpec, SpringAttachment};
 use crate::error::TopologyError;
 use mstmm_elements::{thrust_axial_forces, BeamSegment, PointElement, TranslationalSpring};
 use std::collections::HashMap;
@@ -65,6 +65,41 @@ pub struct Spring {
     pub a: Point,
     /// End `b`.
     pub b: Point,
+    /// Arm of end `a`, m: 0 at a beam point; at a rigid body's point, that point's axial
+    /// position relative to the body's mount point (the point moves by `Y + arm·Θ` of `a`).
+    pub arm_a: f64,
+    /// Arm of end `b`, m.
+    pub arm_b: f64,
+}
+
+impl Spring {
+    /// The arm at `end`.
+    pub fn arm(&self, end: super::SpringEnd) -> f64 {
+        match end {
+            super::SpringEnd::A => self.arm_a,
+            super::SpringEnd::B => self.arm_b,
+        }
+    }
+}
+
+/// A validated rigid body: its inertia is the point element of the same name at `mount`
+/// (a [`PointElement::LumpedMass`] with the centre of mass at `offset`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidBody {
+    /// Name.
+    pub name: String,
+    /// The beam point it is mounted at.
+    pub mount: Point,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Rotary inertia about the centre of mass, kg·m².
+    pub inertia: f64,
+    /// Axial position of the centre of mass relative to the mount point, m (`−mount_offset`).
+    pub centre_offset: f64,
+    /// Its points: name and arm (axial position relative to the mount point, m).
+    pub points: Vec<(String, f64)>,
+    /// Index of its inertia in [`ValidModel::points`].
+    pub item: usize,
 }
 
 /// A validated point element (ground spring, rotational ground spring, lumped mass).
@@ -97,8 +132,10 @@ pub struct ValidModel {
     /// Springs between two beam points, in file order.
     pub springs: Vec<Spring>,
     /// Point elements (ground springs first, in file order, then masses, then rotational
-    /// springs).
+    /// springs, then the inertia of each rigid body).
     pub points: Vec<PointItem>,
+    /// Rigid bodies, in file order.
+    pub rigid_bodies: Vec<RigidBody>,
     /// Output stations, in file order.
     pub stations: Vec<Station>,
 }
@@ -176,24 +213,131 @@ impl ValidModel {
                 source,
             }
         };
+        let mut rigid_bodies: Vec<RigidBody> = Vec::new();
+        for rb in &spec.rigid_bodies {
+            claim(&rb.name, "rigid body")?;
+            let bad = |field: String, requirement: &'static str, value: f64| TopologyError::InvalidBody {
+                body: rb.name.clone(),
+                field,
+                requirement,
+                value,
+            };
+            let mount = find(&format!("rigid body `{}`, mount", rb.name), &rb.mount)?;
+            for (field, value) in [("mass", rb.mass), ("inertia", rb.inertia)] {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(bad(field.into(), "finite and >= 0", value));
+                }
+            }
+            if !rb.mount_offset.is_finite() {
+                return Err(bad("mount_offset".into(), "finite", rb.mount_offset));
+            }
+            let mut body_points: Vec<(String, f64)> = Vec::new();
+            for (k, p) in rb.points.iter().enumerate() {
+                check_name(&p.name, "rigid body point", false)?;
+                if body_points.iter().any(|(n, _)| *n == p.name) {
+                    return Err(TopologyError::DuplicateBodyPoint {
+                        body: rb.name.clone(),
+                        point: p.name.clone(),
+                    });
+                }
+                if !p.offset.is_finite() {
+                    return Err(bad(format!("points[{k}].offset"), "finite", p.offset));
+                }
+                body_points.push((p.name.clone(), p.offset - rb.mount_offset));
+            }
+            rigid_bodies.push(RigidBody {
+                name: rb.name.clone(),
+                mount,
+                mass: rb.mass,
+                inertia: rb.inertia,
+                centre_offset: -rb.mount_offset,
+                points: body_points,
+                item: 0,
+            });
+        }
+        // A spring end: a beam point with arm 0, or a body point at its arm from the mount.
+        // A beam point is reported against the spring (as before bodies existed), anything
+        // about a body or the shape of the attachment against the spring's end.
+        let end =
+            |spring: &str, label: &str, a: &SpringAttachment| -> Result<(Point, f64, Option<usize>), TopologyError> {
+                let item = format!("{spring}, end `{label}`");
+                let invalid = |reason: &str| TopologyError::InvalidAttachment {
+                    item: item.clone(),
+                    reason: reason.to_string(),
+                };
+                const EITHER: &str =
+                    "give either `beam` and `x` (a beam point) or `body` and `point` (a rigid body's point)";
+                let on_beam = a.beam.is_some() || a.x.is_some();
+                let on_body = a.body.is_some() || a.point.is_some();
+                match (on_beam, on_body) {
+                    (true, true) => Err(invalid(&format!("{EITHER}, got both"))),
+                    (false, false) => Err(invalid(&format!("{EITHER}, got neither"))),
+                    (true, false) => match (&a.beam, a.x) {
+                        (Some(beam), Some(x)) => Ok((find(spring, &Attachment { beam: beam.clone(), x })?, 0.0, None)),
+                        (Some(_), None) => Err(invalid("`beam` without `x`")),
+                        (None, _) => Err(invalid("`x` without `beam`")),
+                    },
+                    (false, true) => {
+                        let (Some(body), Some(point)) = (&a.body, &a.point) else {
+                            return Err(invalid(if a.body.is_some() {
+                                "`body` without `point`"
+                            } else {
+                                "`point` without `body`"
+                            }));
+                        };
+                        let k = rigid_bodies.iter().position(|r| r.name == *body).ok_or_else(|| {
+                            TopologyError::UnknownBody {
+                                item: item.clone(),
+                                body: body.clone(),
+                            }
+                        })?;
+                        let rb = &rigid_bodies[k];
+                        let arm = rb
+                            .points
+                            .iter()
+                            .find(|(n, _)| n == point)
+                            .map(|(_, arm)| *arm)
+                            .ok_or_else(|| TopologyError::UnknownBodyPoint {
+                                item: item.clone(),
+                                body: body.clone(),
+                                point: point.clone(),
+                            })?;
+                        Ok((rb.mount, arm, Some(k)))
+                    }
+                }
+            };
         let mut springs = Vec::new();
         let mut points = Vec::new();
         for (i, s) in spec.springs.iter().enumerate() {
             let name = s.name.clone().unwrap_or_else(|| format!("spring{}", i + 1));
             claim(&name, "spring")?;
             let item = format!("spring `{name}`");
-            let a = find(&item, &s.a)?;
+            let (a, arm_a, body_a) = end(&item, "a", &s.a)?;
             match &s.b {
                 Some(b) => {
-                    let b = find(&item, b)?;
+                    let (b, arm_b, body_b) = end(&item, "b", b)?;
                     if a.beam == b.beam && (a.x - b.x).abs() <= POSITION_TOLERANCE * beams[a.beam].length {
+                        if let Some(k) = body_a.or(body_b) {
+                            return Err(TopologyError::SpringWithinBody {
+                                spring: name,
+                                body: rigid_bodies[k].name.clone(),
+                            });
+                        }
                         return Err(TopologyError::SpringToSamePoint { spring: name });
                     }
                     let element = TranslationalSpring::new(s.stiffness).map_err(element_error(&item))?;
-                    springs.push(Spring { name, element, a, b });
+                    springs.push(Spring {
+                        name,
+                        element,
+                        a,
+                        b,
+                        arm_a,
+                        arm_b,
+                    });
                 }
                 None => {
-                    let element = PointElement::ground_spring(s.stiffness).map_err(element_error(&item))?;
+                    let element =
+                        PointElement::ground_spring_with_arm(s.stiffness, arm_a).map_err(element_error(&item))?;
                     points.push(PointItem { name, at: a, element });
                 }
             }
@@ -226,6 +370,16 @@ impl ValidModel {
             let element = PointElement::rotational_ground_spring(r.stiffness).map_err(element_error(&item))?;
             points.push(PointItem { name, at, element });
         }
+        for rb in rigid_bodies.iter_mut() {
+            let element = PointElement::offset_mass(rb.mass, rb.inertia, rb.centre_offset)
+                .map_err(element_error(&format!("rigid body `{}`", rb.name)))?;
+            rb.item = points.len();
+            points.push(PointItem {
+                name: rb.name.clone(),
+                at: rb.mount,
+                element,
+            });
+        }
         let mut stations = Vec::new();
         for st in &spec.stations {
             claim(&st.name, "station")?;
@@ -247,6 +401,7 @@ impl ValidModel {
             beams,
             springs,
             points,
+            rigid_bodies,
             stations,
         })
     }
