@@ -95,30 +95,40 @@ impl<T: Scalar> Evaluator<T> {
         let mut row0 = 0;
         for row in &eq.rows {
             for t in &row.terms {
-                let (anchor, select): (Option<(usize, usize)>, Vec<usize>) = match (&row.kind, &t.selector) {
-                    (RowKind::Transfer, _) => (None, (0..4).collect()),
+                // Per row, the entries of the input state it takes with their coefficients: a
+                // selector (1), plus the lever of a spring port at an arm.
+                type Select = Vec<Vec<(usize, f64)>>;
+                let (anchor, select): (Option<(usize, usize)>, Select) = match (&row.kind, &t.selector) {
+                    (RowKind::Transfer, _) => (None, (0..4).map(|r| vec![(r, 1.0)]).collect()),
                     (_, Some((j, k, sel))) => {
                         let block = match sel {
                             Selector::H(b) | Selector::E(b) => b,
                         };
                         let picks = (0..block.rows)
-                            .map(|i| (0..block.cols).find(|&m| block.get(i, m) != 0.0).expect("selector row"))
+                            .map(|i| {
+                                (0..block.cols)
+                                    .filter(|&m| block.get(i, m) != 0.0)
+                                    .map(|m| (m, block.get(i, m)))
+                                    .collect()
+                            })
                             .collect();
                         (Some((*j, *k)), picks)
                     }
                     _ => unreachable!("G and S terms carry a selector"),
                 };
                 let slot = w[&(anchor, t.boundary)];
-                for (i, &w_row) in select.iter().enumerate() {
-                    for e in 0..part.boundaries[t.boundary].dim() {
-                        scatter.push(Scatter {
-                            row: row0 + i,
-                            boundary: t.boundary,
-                            entry: e,
-                            slot,
-                            w_row,
-                            coef: t.sign,
-                        });
+                for (i, entries) in select.iter().enumerate() {
+                    for &(w_row, c) in entries {
+                        for e in 0..part.boundaries[t.boundary].dim() {
+                            scatter.push(Scatter {
+                                row: row0 + i,
+                                boundary: t.boundary,
+                                entry: e,
+                                slot,
+                                w_row,
+                                coef: t.sign * c,
+                            });
+                        }
                     }
                 }
             }

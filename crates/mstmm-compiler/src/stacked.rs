@@ -67,7 +67,8 @@ struct BlockRow {
     own: Source,
 }
 
-/// A selector row of a G or S block: `sign · e_entry(Z_in(body, input))`.
+/// One entry of a G or S row: `sign · e_entry(Z_in(body, input))` (`sign` the block's entry: ±1
+/// for a selector, the lever of a spring port at an arm for its `Θ` or `Q` terms).
 #[derive(Debug, Clone, Copy)]
 struct Pick {
     row: usize,
@@ -340,29 +341,32 @@ impl<T: Scalar> StackedEvaluator<T> {
                         .find(|g| g.reference == a && g.input == b)
                         .expect("the compiled row comes from this body");
                     for i in 0..g.entries.len() {
+                        // A selector, plus the lever `a·Θ` of a spring port at an arm.
                         for (k, sign, h) in [(a, -1.0, &g.h_reference), (b, 1.0, &g.h_input)] {
-                            let e = (0..h.cols).find(|&m| h.get(i, m) != 0.0).expect("selector");
-                            picks.push(Pick {
-                                row: row + i,
-                                component: j,
-                                input: k,
-                                entry: e,
-                                sign,
-                            });
+                            for e in (0..h.cols).filter(|&m| h.get(i, m) != 0.0) {
+                                picks.push(Pick {
+                                    row: row + i,
+                                    component: j,
+                                    input: k,
+                                    entry: e,
+                                    sign: sign * h.get(i, e),
+                                });
+                            }
                         }
                     }
                 }
                 RowKind::Supplementary => {
                     let se = body.supplementary_equations();
                     for (k, sign, e) in &se[0].terms {
-                        let m = (0..e.cols).find(|&m| e.get(0, m) != 0.0).expect("selector");
-                        picks.push(Pick {
-                            row,
-                            component: j,
-                            input: *k,
-                            entry: m,
-                            sign: *sign,
-                        });
+                        for m in (0..e.cols).filter(|&m| e.get(0, m) != 0.0) {
+                            picks.push(Pick {
+                                row,
+                                component: j,
+                                input: *k,
+                                entry: m,
+                                sign: *sign * e.get(0, m),
+                            });
+                        }
                     }
                 }
                 RowKind::Transfer => {}
