@@ -383,6 +383,7 @@ impl Model {
         if !value.is_object() {
             objects_only(&value, "(top level)")?;
         }
+        one_mount_each(&value)?;
         let model: Model = serde_json::from_str(text).map_err(json)?;
         objects_only(&value, "(top level)")?;
         model.validate()
@@ -410,6 +411,24 @@ const ARRAY_FIELDS: [&str; 9] = [
     "rigid_bodies",
     "points",
 ];
+
+/// A rigid body has one mount: a list of mounts (several points, two beams) is refused before
+/// serde would read the list as the fields of one.
+fn one_mount_each(value: &serde_json::Value) -> Result<(), TopologyError> {
+    let Some(bodies) = value.get("rigid_bodies").and_then(|b| b.as_array()) else {
+        return Ok(());
+    };
+    for (i, b) in bodies.iter().enumerate() {
+        if b.get("mount").is_some_and(|m| m.is_array()) {
+            let name = b.get("name").and_then(|n| n.as_str()).map_or(format!("rigid_bodies[{i}]"), |n| format!("rigid body `{n}`"));
+            return Err(TopologyError::InvalidAttachment {
+                item: format!("{name}, mount"),
+                reason: "a rigid body is mounted at exactly one beam point, `{\"beam\": …, \"x\": …}`; several mounts (also on two beams) are not supported".into(),
+            });
+        }
+    }
+    Ok(())
+}
 
 /// Checks that `value` (at `path`) is an object, each of its [`ARRAY_FIELDS`] an array of
 /// objects and every other non-scalar field an object, recursively.

@@ -3,10 +3,11 @@
 //! outside a beam (and the tolerance that is accepted), empty segments, non-physical numbers
 //! (naming beam and segment, or the spring, mass or rotational spring), thrust together with an
 //! axial force, a spring from a point to itself, the seed numbering on a non-booster model, and
-//! stations ([`stations`]).
+//! stations ([`stations`]), rigid bodies and springs at their points ([`rigid_bodies`]).
 
 #[path = "../common/mod.rs"]
 mod common;
+mod rigid_bodies;
 mod stations;
 
 use mstmm_elements::ElementError;
