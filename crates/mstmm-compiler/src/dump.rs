@@ -2,7 +2,7 @@
 //! seed's notation, the states, the cut relations and the sizes of `U_all`.
 
 use crate::symbolic::{sizes, BlockRow, Factor, PartEquations, RowKind, Selector, Term};
-use mstmm_elements::ShearEntry;
+use mstmm_elements::{PointElement, ShearEntry};
 use mstmm_topology::{BoundaryKind, ComponentKind, Part};
 use std::fmt::Write;
 
@@ -184,6 +184,68 @@ pub fn state_lines(part: &Part) -> Vec<String> {
             part.components[f.component].label,
             part.components[f.component].label
         ));
+    }
+    lines.extend(rigid_body_lines(part));
+    lines
+}
+
+/// The components of rigid bodies with offsets (`docs/theory.md` §4.1): the inertia of a body
+/// whose centre of mass is off its mount, ground springs at a body's point, and dummy bodies
+/// whose spring ports sit at arms.
+fn rigid_body_lines(part: &Part) -> Vec<String> {
+    let x = mstmm_topology::fmt_x;
+    let mut lines = Vec::new();
+    for c in &part.components {
+        match &c.kind {
+            ComponentKind::Point {
+                element:
+                    PointElement::LumpedMass {
+                        mass,
+                        rotary_inertia,
+                        offset,
+                    },
+                ..
+            } if *offset != 0.0 => lines.push(format!(
+                "rigid body {}: m = {mass} kg, J = {rotary_inertia} kg·m² at its centre of mass c = {} m from the mount: \
+                 U_{} = I ± N, N = ω²·[[−m·c, −(J + m·c²)], [m, m·c]] in rows M, Q and columns Y, Θ",
+                c.label,
+                x(*offset),
+                c.label
+            )),
+            ComponentKind::Point {
+                element: PointElement::GroundSpring { stiffness, arm },
+                ..
+            } if *arm != 0.0 => lines.push(format!(
+                "ground spring {} at a rigid body's point, arm a = {} m: U_{} = I ± N, N = K·[[a, a²], [−1, −a]] in rows M, Q and \
+                 columns Y, Θ (K = {stiffness} N/m)",
+                c.label,
+                x(*arm),
+                c.label
+            )),
+            ComponentKind::Body {
+                body,
+                output_port,
+                input_ports,
+                ..
+            } if body.has_arms() => {
+                let mut ports = Vec::new();
+                if body.output_arm() != 0.0 {
+                    ports.push(format!("{output_port:?} (output) a = {}", x(body.output_arm())));
+                }
+                for (k, p) in input_ports.iter().enumerate() {
+                    if body.arm(k) != 0.0 {
+                        ports.push(format!("{p:?} (I{}) a = {}", k + 1, x(body.arm(k))));
+                    }
+                }
+                lines.push(format!(
+                    "body {}: spring ports at a rigid body's points, {}: Y_spring = Y + a·Θ and the spring force q adds \
+                     the couple a·q (U, H and E blocks carry the arm terms)",
+                    c.label,
+                    ports.join(", ")
+                ));
+            }
+            _ => {}
+        }
     }
     lines
 }

@@ -139,3 +139,16 @@ fn latex_escapes_every_special_character() {
     }
     assert!(latex.contains(r"a\#b\&c"), "{latex}");
 }
+
+/// A rigid body with offsets (`examples/models/rigid_bodies.json`): the state lines name the
+/// body's inertia with its centre-of-mass offset, the ground spring at a body point and the
+/// dummy body whose spring ports sit at arms. 2 beams (8 unknowns) and 2 cuts (4): 12 rows;
+/// 4·4 + 4·2 = 24 columns, 20 after the cut relations.
+#[test]
+fn rigid_bodies() {
+    let text = snapshot("rigid_bodies", &analyse_default(example("rigid_bodies")));
+    assert!(text.starts_with("U_all: 12x24 -> 12x20 -> 12x12\n"), "{text}");
+    assert!(text.contains("rigid body frame: m = 6 kg, J = 0.8 kg·m² at its centre of mass c = -0.3 m"));
+    assert!(text.contains("ground spring g at a rigid body's point, arm a = 0.2 m"));
+    assert!(text.contains("body upper@1.2: spring ports at a rigid body's points"));
+}

@@ -162,3 +162,23 @@ fn two_disconnected_parts() {
     assert_eq!((a.parts[0].unknowns(), a.parts[1].unknowns()), (12, 10));
     snapshot("two_parts", &a);
 }
+
+/// A rigid body with offsets (`examples/models/rigid_bodies.json`): its inertia is a point
+/// element at the mount (centre of mass 0.3 m behind it), a ground spring sits at one of its
+/// points, and the body's spring ports carry their arms (k1 at −1.2 m, the cut k2 at +0.8 m:
+/// the default cut falls on a body point). Two beams, three springs between them: 2 loops,
+/// 2·4 + 2·2 = 12 unknowns; 4 + 2·2 + 2·2 boundaries.
+#[test]
+fn rigid_body_with_points() {
+    let a = analyse(example("rigid_bodies"), &AnalysisOptions::default()).unwrap();
+    assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 2, 8, 12));
+    let dump = format!("{a}");
+    assert!(dump.contains("Spring(\"k1\") arm -1.2"), "{dump}");
+    assert!(dump.contains("Spring(\"k2\") arm 0.8"), "{dump}");
+    assert!(dump.contains("rigid body m = 6 kg, J = 0.8 kg·m² about its centre of mass at -0.3 m from the mount"));
+    assert!(
+        dump.contains("point element g on upper at 1.2 m, against x, at a rigid body's point, arm 0.2 m"),
+        "{dump}"
+    );
+    snapshot("rigid_bodies", &a);
+}

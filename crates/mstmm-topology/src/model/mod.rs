@@ -420,7 +420,10 @@ fn one_mount_each(value: &serde_json::Value) -> Result<(), TopologyError> {
     };
     for (i, b) in bodies.iter().enumerate() {
         if b.get("mount").is_some_and(|m| m.is_array()) {
-            let name = b.get("name").and_then(|n| n.as_str()).map_or(format!("rigid_bodies[{i}]"), |n| format!("rigid body `{n}`"));
+            let name = b
+                .get("name")
+                .and_then(|n| n.as_str())
+                .map_or(format!("rigid_bodies[{i}]"), |n| format!("rigid body `{n}`"));
             return Err(TopologyError::InvalidAttachment {
                 item: format!("{name}, mount"),
                 reason: "a rigid body is mounted at exactly one beam point, `{\"beam\": …, \"x\": …}`; several mounts (also on two beams) are not supported".into(),

@@ -37,18 +37,36 @@ fn a_body_is_a_point_element_at_its_mount_and_its_points_are_arms() {
     assert_eq!(p.element, PointElement::offset_mass(20.0, 3.0, -0.1).unwrap());
     assert_eq!(rb.item, m.points.len() - 1);
     // k1 from the gimbal (arm 0.6 − 0.1) to the lower beam; g1 to ground at the aft point.
-    assert_eq!((m.springs[0].a, m.springs[0].arm_a, m.springs[0].arm_b), (rb.mount, 0.5, 0.0));
-    assert_eq!(m.points[0].element, PointElement::ground_spring_with_arm(10.0, -0.6).unwrap());
+    assert_eq!(
+        (m.springs[0].a, m.springs[0].arm_a, m.springs[0].arm_b),
+        (rb.mount, 0.5, 0.0)
+    );
+    assert_eq!(
+        m.points[0].element,
+        PointElement::ground_spring_with_arm(10.0, -0.6).unwrap()
+    );
     // Beam-point attachments keep reading as before; a massless body is allowed (a rigid
     // lever), so is a body without points.
-    let lever = changed(with_body(), &[("/rigid_bodies/0/mass", json!(0.0)), ("/rigid_bodies/0/inertia", json!(0.0))]);
+    let lever = changed(
+        with_body(),
+        &[
+            ("/rigid_bodies/0/mass", json!(0.0)),
+            ("/rigid_bodies/0/inertia", json!(0.0)),
+        ],
+    );
     assert!(read(&lever).is_ok());
     let bare = changed(
         base(),
-        &[("/rigid_bodies", json!([{"name": "e", "mass": 1.0, "mount": {"beam": "lower", "x": 2.0}}]))],
+        &[(
+            "/rigid_bodies",
+            json!([{"name": "e", "mass": 1.0, "mount": {"beam": "lower", "x": 2.0}}]),
+        )],
     );
     let m = read(&bare).unwrap();
-    assert_eq!(m.points.last().unwrap().element, PointElement::lumped_mass(1.0, 0.0).unwrap());
+    assert_eq!(
+        m.points.last().unwrap().element,
+        PointElement::lumped_mass(1.0, 0.0).unwrap()
+    );
     // The model writes back the fields it read.
     let text = serde_json::to_string(&read(&with_body()).unwrap().spec).unwrap();
     assert!(text.contains(r#""a":{"body":"engine","point":"gimbal"}"#), "{text}");
@@ -142,7 +160,9 @@ fn non_finite_body_numbers_are_refused() {
         let mut m = spec.clone();
         edit(&mut m);
         match m.validate() {
-            Err(TopologyError::InvalidBody { body, field: f, .. }) => assert_eq!((body.as_str(), f.as_str()), ("engine", field)),
+            Err(TopologyError::InvalidBody { body, field: f, .. }) => {
+                assert_eq!((body.as_str(), f.as_str()), ("engine", field))
+            }
             other => panic!("{field}: {other:?}"),
         }
     }
@@ -154,7 +174,10 @@ fn non_finite_body_numbers_are_refused() {
 fn one_mount_per_body() {
     let two = changed(
         with_body(),
-        &[("/rigid_bodies/0/mount", json!([{"beam": "upper", "x": 0.4}, {"beam": "lower", "x": 1.0}]))],
+        &[(
+            "/rigid_bodies/0/mount",
+            json!([{"beam": "upper", "x": 0.4}, {"beam": "lower", "x": 1.0}]),
+        )],
     );
     let e = err(&two);
     assert_eq!(
@@ -166,9 +189,21 @@ fn one_mount_per_body() {
         .to_string()
         .replace(r#""mount":{"#, r#""mount":{"beam":"lower","x":1.0},"mount":{"#);
     let e = Model::from_json(&text).unwrap_err();
-    assert!(matches!(&e, TopologyError::Json { message, .. } if message.contains("duplicate field `mount`")), "{e}");
-    let e = err(&changed(with_body(), &[("/rigid_bodies/0/mount", json!({"body": "engine", "point": "aft"}))]));
-    assert!(matches!(&e, TopologyError::Json { message, .. } if message.contains("unknown field `body`")), "{e}");
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("duplicate field `mount`")),
+        "{e}"
+    );
+    let e = err(&changed(
+        with_body(),
+        &[("/rigid_bodies/0/mount", json!({"body": "engine", "point": "aft"}))],
+    ));
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("unknown field `body`")),
+        "{e}"
+    );
     let e = err(&changed(with_body(), &[("/rigid_bodies/0/offset", json!(1.0))]));
-    assert!(matches!(&e, TopologyError::Json { message, .. } if message.contains("unknown field `offset`")), "{e}");
+    assert!(
+        matches!(&e, TopologyError::Json { message, .. } if message.contains("unknown field `offset`")),
+        "{e}"
+    );
 }
