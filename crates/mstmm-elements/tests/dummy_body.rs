@@ -24,7 +24,7 @@
 //! checked block by block.
 
 use mstmm_elements::state::{M, Q, SPRING_Q, THETA, Y};
-use mstmm_elements::{Block, DummyBody, Port, Side};
+use mstmm_elements::{Block, DummyBody, ElementError, Port, Side};
 use nalgebra::{DMatrix, Vector4};
 
 /// A random port configuration.
@@ -414,4 +414,104 @@ fn seed_body_11_two_beams_to_spring() {
     assert_eq!(se[0].entry, "M");
     let e = block(&[&[0.0, 0.0, 1.0, 0.0]]);
     assert_eq!(se[0].terms, vec![(0, -1.0, e), (1, 1.0, e)]);
+}
+
+/// Spring ports at arms (a rigid body's points, `docs/theory.md` §4.1): with every arm zero
+/// `with_arms` is `new` exactly; with arms, the states of a rigid body mounted at the beam point
+/// (spring ends moving by `Y + a·Θ`, the spring forces `f` on the body giving
+/// `Q_after − Q_before = Σ f`, `M_after − M_before = −Σ a·f`, a missing beam side at
+/// `M = Q = 0`) satisfy every equation exactly (small integers: exact arithmetic), and the
+/// equations leave exactly those states.
+#[test]
+fn spring_ports_at_arms_hold_the_rigid_body_states_exactly() {
+    let mut rng = fastrand::Rng::with_seed(0xb0d1_00a1);
+    let mut refused = 0;
+    let mut checked = 0;
+    for _ in 0..600 {
+        let (output, inputs) = random_config(&mut rng);
+        let plain = DummyBody::new(output, inputs.clone()).unwrap();
+        let zero = DummyBody::with_arms(output, 0.0, inputs.clone(), vec![0.0; inputs.len()]).unwrap();
+        assert_eq!(plain, zero, "zero arms are the plain body");
+        if !inputs.iter().chain([&output]).any(|p| matches!(p, Port::Beam(_))) {
+            // A junction of springs only: no beam, no rotation for an arm to act on.
+            continue;
+        }
+        let arm = |rng: &mut fastrand::Rng, p: &Port| {
+            if *p == Port::Spring {
+                rng.i32(-3..=3) as f64
+            } else {
+                0.0
+            }
+        };
+        let out_arm = arm(&mut rng, &output);
+        let arms: Vec<f64> = inputs.iter().map(|p| arm(&mut rng, p)).collect();
+        let body = match DummyBody::with_arms(output, out_arm, inputs.clone(), arms.clone()) {
+            Ok(b) => b,
+            Err(ElementError::ArmWithoutRotation { .. }) => {
+                // Only a spring dominant input with a further spring at another arm.
+                assert_eq!(inputs[0], Port::Spring);
+                refused += 1;
+                continue;
+            }
+            Err(e) => panic!("{e}: {output:?} ← {inputs:?}"),
+        };
+        let ports: Vec<(Port, f64)> = inputs
+            .iter()
+            .copied()
+            .zip(arms.iter().copied())
+            .chain([(output, out_arm)])
+            .collect();
+        let has = |side: Side| ports.iter().any(|(p, _)| *p == Port::Beam(side));
+        let n_springs = ports.iter().filter(|(p, _)| *p == Port::Spring).count();
+        let dof = 2 + n_springs + if has(Side::Before) && has(Side::After) { 2 } else { 0 };
+        for _ in 0..5 {
+            let int = |rng: &mut fastrand::Rng| rng.i32(-9..=9) as f64;
+            let (y, theta) = (int(&mut rng), int(&mut rng));
+            // The forces on the body at each spring port (the output's is −q_O).
+            let forces: Vec<f64> = ports.iter().map(|_| int(&mut rng)).collect();
+            let sum_f: f64 = forces
+                .iter()
+                .zip(&ports)
+                .filter(|(_, (p, _))| *p == Port::Spring)
+                .map(|(f, _)| f)
+                .sum();
+            let sum_af: f64 = forces
+                .iter()
+                .zip(&ports)
+                .filter(|(_, (p, _))| *p == Port::Spring)
+                .map(|(f, (_, a))| f * a)
+                .sum();
+            let (mut mb, mut qb) = (int(&mut rng), int(&mut rng));
+            if !has(Side::After) {
+                // M_after = Q_after = 0.
+                (mb, qb) = (sum_af, -sum_f);
+            } else if !has(Side::Before) {
+                (mb, qb) = (0.0, 0.0);
+            }
+            let (ma, qa) = (mb - sum_af, qb + sum_f);
+            let state = |k: usize| -> Vector4<f64> {
+                let (p, a) = ports[k];
+                match p {
+                    Port::Beam(Side::Before) => Vector4::new(y, theta, mb, qb),
+                    Port::Beam(Side::After) => Vector4::new(y, theta, ma, qa),
+                    // An input spring's state carries its force on the body, the output's the
+                    // opposite of it.
+                    Port::Spring if k < inputs.len() => Vector4::new(y + a * theta, forces[k], 0.0, 0.0),
+                    Port::Spring => Vector4::new(y + a * theta, -forces[k], 0.0, 0.0),
+                }
+            };
+            let zi: Vec<Vector4<f64>> = (0..inputs.len()).map(state).collect();
+            let zo = state(inputs.len());
+            let (t, g, s) = residuals(&body, &zi, &zo);
+            assert!(
+                t.iter().chain(&g).chain(&s).all(|r| *r == 0.0),
+                "{output:?} at {out_arm} ← {inputs:?} at {arms:?}: T {t:?}, G {g:?}, S {s:?}"
+            );
+            let eqs = equation_matrix(&body);
+            assert_eq!(eqs.ncols() - eqs.rank(1e-9), dof, "{output:?} ← {inputs:?} at {arms:?}");
+            checked += 1;
+        }
+    }
+    println!("{checked} states checked, {refused} bodies refused (spring dominant, springs at two arms)");
+    assert!(checked > 1500, "{checked}");
 }
