@@ -150,7 +150,8 @@ fn body_refusals_are_the_exact_error_and_message() {
 fn non_finite_body_numbers_are_refused() {
     use mstmm_topology::model::Model as M;
     let spec: M = serde_json::from_value(with_body()).unwrap();
-    let cases: [(fn(&mut M), &str); 4] = [
+    type Edit = fn(&mut M);
+    let cases: [(Edit, &str); 4] = [
         (|m| m.rigid_bodies[0].mass = f64::NAN, "mass"),
         (|m| m.rigid_bodies[0].inertia = f64::INFINITY, "inertia"),
         (|m| m.rigid_bodies[0].mount_offset = f64::NEG_INFINITY, "mount_offset"),
