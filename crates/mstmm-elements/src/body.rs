@@ -18,6 +18,11 @@
 //!   equals the first input that carries it: `−H_{j,Ia} Z_{Ia} + H_{j,Ir} Z_{Ir} = 0`.
 //! - `E_{j,Ik}` (supplementary): when the output is a spring it cannot carry a moment, so
 //!   `M_before = M_after` must be stated separately: `−E_{j,Ia} Z_{Ia} + E_{j,Ib} Z_{Ib} = 0`.
+//!
+//! # Spring ports at arms
+//! [`DummyBody::with_arms`]: a spring port may sit at a point of a rigid body mounted at the
+//! beam point, at an axial arm `a`: its `Y` is `Y + a·Θ` and its force adds the couple `a·q`
+//! (`M_after − M_before = −Σ a·q`); the blocks gain the arm terms (`docs/theory.md` §4.1).
 
 use crate::error::ElementError;
 use crate::state::{M, Q, SPRING_Q, THETA, Y};

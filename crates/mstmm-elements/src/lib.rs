@@ -9,8 +9,9 @@
 //!   The state's fourth entry is `Q = EI·Y'''` (the seed's) or `V = EI·Y''' − S·Y'`
 //!   ([`ShearEntry`], [`to_v_state`]).
 //! - [`TranslationalSpring`]: `U = [[1, −1/K], [0, 1]]` (Eq. 5); [`PointElement`]: spring and
-//!   rotational spring to ground, lumped mass with rotary inertia; [`FollowerForce`]: a thrust
-//!   along the beam's tangent (`V⁺ = V⁻ + T·Θ`).
+//!   rotational spring to ground, lumped mass with rotary inertia — with the centre-of-mass
+//!   offset of a rigid body mounted at the point, and a ground spring at a body point's arm;
+//!   [`FollowerForce`]: a thrust along the beam's tangent (`V⁺ = V⁻ + T·Θ`).
 //! - [`DummyBody`]: the massless junction with its transfer `U_{j,Ik}`, geometric `H_{j,Ik}` and
 //!   supplementary `E_{j,Ik}` blocks; [`CUT_C`]: the relation `Z_body = C·Z_spring` across a
 //!   virtual cut between a body and a spring (Eq. 11).

@@ -229,3 +229,47 @@ fn bad_follower_thrust_names_the_beam() {
     );
     assert!(e.to_string().contains("`follower_thrust` must be finite"), "{e}");
 }
+
+/// The rigid-body extensions: a spring end's arm, a ground spring's arm and a mass's
+/// centre-of-mass offset must be finite, and the error names the item and the field.
+#[test]
+fn bad_arms_and_offsets_name_the_item() {
+    let cases: [(fn(&mut FeModel), Item, &str); 4] = [
+        (
+            |m| {
+                m.add_spring_with_arms((0, 1.0), f64::NAN, (1, 0.5), 0.0, 1.0);
+            },
+            Item::Spring(0),
+            "arm_a",
+        ),
+        (
+            |m| {
+                m.add_spring_with_arms((0, 1.0), 0.0, (1, 0.5), f64::INFINITY, 1.0);
+            },
+            Item::Spring(0),
+            "arm_b",
+        ),
+        (
+            |m| {
+                m.add_ground_spring_with_arm((0, 1.0), f64::NEG_INFINITY, 1.0);
+            },
+            Item::GroundSpring(0),
+            "arm",
+        ),
+        (
+            |m| {
+                m.add_offset_mass((0, 1.0), f64::NAN, 1.0, 0.0);
+            },
+            Item::Mass(0),
+            "offset",
+        ),
+    ];
+    for (add, item, field) in cases {
+        let m = model_with(add);
+        assert!(
+            matches!(err(&m), FeError::InvalidParameter { item: i, parameter, .. } if i == item && parameter == field),
+            "{field}: {:?}",
+            err(&m)
+        );
+    }
+}
