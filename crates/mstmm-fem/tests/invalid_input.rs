@@ -234,7 +234,8 @@ fn bad_follower_thrust_names_the_beam() {
 /// centre-of-mass offset must be finite, and the error names the item and the field.
 #[test]
 fn bad_arms_and_offsets_name_the_item() {
-    let cases: [(fn(&mut FeModel), Item, &str); 4] = [
+    type Add = fn(&mut FeModel);
+    let cases: [(Add, Item, &str); 4] = [
         (
             |m| {
                 m.add_spring_with_arms((0, 1.0), f64::NAN, (1, 0.5), 0.0, 1.0);

@@ -9,6 +9,7 @@
 //!   axial model;
 //! - springs at body points with non-zero arms in a closed loop (a cut on such a spring end,
 //!   and a body whose output is such a spring), against the FE oracle;
+//! - 30 seeded random two-beam models with one or two bodies against the FE oracle;
 //! - invariants: zero offsets and arms give exactly the plain elements' spectrum; the
 //!   generalised stiffness equals `ω²·m_gen` with bodies; the rigid-body sum rules count the
 //!   body's mass and inertia at its centre of mass.
@@ -503,4 +504,108 @@ fn rigid_body_sums_count_the_body_at_its_centre_of_mass() {
     println!("booster + engine: mass {mass}, centre {centre}, inertia {inertia:e}; rigid effective {t}, {r:e}");
     assert!((t - mass).abs() < 1e-8 * mass, "translation {t} vs {mass}");
     assert!((r - inertia).abs() < 1e-8 * inertia, "rotation {r} vs {inertia}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6. Seeded random models with rigid bodies against the FE oracle.
+
+/// Two beams (random end conditions, one or two segments), one or two rigid bodies on them
+/// (random mass, inertia, centre-of-mass offset, two or three points), springs from body
+/// points to beam points, to the other body and to ground, and springs between the beams:
+/// loops, cuts at body points and bodies whose output is a spring at an arm all occur. The
+/// lowest 6 frequencies against the FE oracle with the agreement rule.
+#[test]
+fn random_models_with_rigid_bodies_agree_with_fe() {
+    let mut rng = fastrand::Rng::with_seed(0x16b0_0002);
+    let u = |rng: &mut fastrand::Rng, lo: f64, hi: f64| lo + (hi - lo) * rng.f64();
+    let log_u = |rng: &mut fastrand::Rng, lo: f64, hi: f64| (lo.ln() + rng.f64() * (hi / lo).ln()).exp();
+    let (mut worst, mut compared) = (0.0_f64, 0);
+    for case in 0..30 {
+        let ends = ["free", "pinned", "clamped", "sliding"];
+        let mut beams = Vec::new();
+        let mut lengths = Vec::new();
+        for b in 0..2 {
+            let l = u(&mut rng, 1.0, 4.0);
+            let n = rng.usize(1..=2);
+            let segs: Vec<Value> = (0..n)
+                .map(|_| {
+                    json!({"length": l / n as f64, "EI": log_u(&mut rng, 1e4, 1e6),
+                           "mass_per_length": u(&mut rng, 1.0, 10.0)})
+                })
+                .collect();
+            beams.push(json!({"name": format!("b{b}"), "start": ends[rng.usize(0..4)],
+                              "end": ends[rng.usize(0..4)], "segments": segs}));
+            lengths.push(l);
+        }
+        let n_bodies = rng.usize(1..=2);
+        let mut bodies = Vec::new();
+        let mut body_points: Vec<(String, Vec<String>)> = Vec::new();
+        for k in 0..n_bodies {
+            let beam = rng.usize(0..2);
+            let x = if rng.bool() {
+                u(&mut rng, 0.2, 0.8) * lengths[beam]
+            } else {
+                [0.0, lengths[beam]][rng.usize(0..2)]
+            };
+            let np = rng.usize(2..=3);
+            let names: Vec<String> = (0..np).map(|p| format!("p{p}")).collect();
+            let points: Vec<Value> = names
+                .iter()
+                .map(|n| json!({"name": n, "offset": u(&mut rng, -1.0, 1.0)}))
+                .collect();
+            bodies.push(json!({"name": format!("body{k}"), "mass": log_u(&mut rng, 0.5, 30.0),
+                               "inertia": if rng.bool() { log_u(&mut rng, 0.01, 3.0) } else { 0.0 },
+                               "mount": {"beam": format!("b{beam}"), "x": x},
+                               "mount_offset": u(&mut rng, -0.5, 0.5), "points": points}));
+            body_points.push((format!("body{k}"), names));
+        }
+        let mut springs = Vec::new();
+        let body_end = |rng: &mut fastrand::Rng, k: usize| {
+            let (b, names) = &body_points[k];
+            json!({"body": b, "point": names[rng.usize(0..names.len())]})
+        };
+        for s in 0..rng.usize(2..=4) {
+            let k = rng.usize(0..n_bodies);
+            let a = body_end(&mut rng, k);
+            let stiffness = log_u(&mut rng, 1e3, 1e5);
+            let b = match rng.usize(0..4) {
+                // To the other body, when there is one.
+                0 if n_bodies == 2 => Some(body_end(&mut rng, 1 - k)),
+                1 => None,
+                _ => {
+                    // A beam point away from every mount.
+                    let beam = rng.usize(0..2);
+                    Some(json!({"beam": format!("b{beam}"), "x": u(&mut rng, 0.05, 0.95) * lengths[beam]}))
+                }
+            };
+            let mut spring = json!({"name": format!("k{s}"), "stiffness": stiffness, "a": a});
+            if let Some(b) = b {
+                spring["b"] = b;
+            }
+            springs.push(spring);
+        }
+        springs.push(json!({"name": "link", "stiffness": log_u(&mut rng, 1e3, 1e5),
+                            "a": {"beam": "b0", "x": u(&mut rng, 0.1, 0.9) * lengths[0]},
+                            "b": {"beam": "b1", "x": u(&mut rng, 0.1, 0.9) * lengths[1]}}));
+        let v = json!({"name": format!("random rigid bodies {case}"), "beams": beams,
+                       "rigid_bodies": bodies, "springs": springs});
+        let mdl = match Model::from_json(&v.to_string()) {
+            Ok(m) => m,
+            // A spring drawn between a body and its own mount point: refused, not counted.
+            Err(
+                mstmm_topology::TopologyError::SpringWithinBody { .. }
+                | mstmm_topology::TopologyError::SpringToSamePoint { .. },
+            ) => continue,
+            Err(e) => panic!("case {case}: {e}\n{v}"),
+        };
+        if frequencies_with_error(&fe_model(&mdl), &FeOptions::lowest(8, 12)).is_err() {
+            println!("case {case}: no FE estimate; not counted");
+            continue;
+        }
+        let w = against_fe(&mdl, &AnalysisOptions::default(), 6, &format!("case {case}: {v}")).unwrap();
+        worst = worst.max(w);
+        compared += 1;
+    }
+    println!("{compared} random models with rigid bodies: worst relative difference vs FE {worst:e}");
+    assert!(compared >= 25, "{compared}");
 }
