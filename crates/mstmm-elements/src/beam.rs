@@ -33,7 +33,13 @@ impl ShearEntry {
     }
 }
 
-/// A beam segment with constant properties.
+/// A beam segment with constant properties: Euler–Bernoulli by default, Timoshenko (shear
+/// deformation and rotary inertia, `docs/theory.md` Sect. 2.7) with
+/// [`with_timoshenko`](Self::with_timoshenko).
+///
+/// In a Timoshenko segment the second state entry is the rotation `ψ` of the cross-section
+/// (`M = EI·ψ'`), which differs from the slope `Y'` by the shear angle; in an Euler–Bernoulli
+/// one `ψ = Θ = Y'`. Every junction, boundary condition and point element acts on that entry.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BeamSegment {
     length: f64,
@@ -41,6 +47,10 @@ pub struct BeamSegment {
     mass_per_length: f64,
     axial_force: f64,
     shear: ShearEntry,
+    /// `κGA` (N); `+∞` for no shear deformation.
+    shear_stiffness: f64,
+    /// `ρI` (kg·m), the rotary inertia per unit length; 0 for none.
+    rotary_inertia: f64,
 }
 
 impl BeamSegment {
@@ -58,7 +68,111 @@ impl BeamSegment {
             mass_per_length: non_negative(E, "mass_per_length", mass_per_length)?,
             axial_force: finite(E, "axial_force", axial_force)?,
             shear: ShearEntry::Q,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
         })
+    }
+
+    /// The same segment as a Timoshenko beam: with the shear stiffness `κGA` (N; `None` for
+    /// none, i.e. infinite) and the rotary inertia per unit length `ρI` (kg·m; 0 for none).
+    /// `None` and 0 give back the Euler–Bernoulli segment exactly.
+    ///
+    /// # Errors
+    /// [`ElementError`] naming the parameter if `κGA` is not finite and positive or `ρI` not
+    /// finite and non-negative, and [`ElementError::ShearBuckling`] if the segment's
+    /// compression reaches `κGA` (`κGA + S ≤ 0`).
+    pub fn with_timoshenko(&self, shear_stiffness: Option<f64>, rotary_inertia: f64) -> Result<Self, ElementError> {
+        const E: &str = "beam segment";
+        let g = match shear_stiffness {
+            Some(g) => positive(E, "shear_stiffness", g)?,
+            None => f64::INFINITY,
+        };
+        Self {
+            shear_stiffness: g,
+            rotary_inertia: non_negative(E, "rotary_inertia", rotary_inertia)?,
+            ..*self
+        }
+        .checked()
+    }
+
+    /// `self` if its shear stiffness exceeds its compression.
+    fn checked(self) -> Result<Self, ElementError> {
+        if self.shear_stiffness.is_finite() && self.shear_stiffness + self.axial_force <= 0.0 {
+            return Err(ElementError::ShearBuckling {
+                shear_stiffness: self.shear_stiffness,
+                axial_force: self.axial_force,
+            });
+        }
+        Ok(self)
+    }
+
+    /// The shear stiffness `κGA` (N), `None` where the segment does not deform in shear.
+    pub fn shear_stiffness(&self) -> Option<f64> {
+        self.shear_stiffness.is_finite().then_some(self.shear_stiffness)
+    }
+
+    /// The rotary inertia per unit length `ρI` (kg·m), 0 where not modelled.
+    pub fn rotary_inertia(&self) -> f64 {
+        self.rotary_inertia
+    }
+
+    /// Whether the segment is an Euler–Bernoulli beam (no shear deformation, no rotary
+    /// inertia).
+    pub fn is_euler_bernoulli(&self) -> bool {
+        self.shear_stiffness == f64::INFINITY && self.rotary_inertia == 0.0
+    }
+
+    /// `(g/d, 1/d)` with `g = κGA`, `d = κGA + S`: `(1, 0)` without shear deformation.
+    fn shear_factors(&self) -> (f64, f64) {
+        if self.shear_stiffness.is_finite() {
+            let inv_d = 1.0 / (self.shear_stiffness + self.axial_force);
+            (self.shear_stiffness * inv_d, inv_d)
+        } else {
+            (1.0, 0.0)
+        }
+    }
+
+    /// The invariants `(s, k⁴)` of the system matrix at `ω²`: `A⁴ = s·A² + k⁴·I`.
+    ///
+    /// Euler–Bernoulli: `s = S/EI`, `k⁴ = m̄ω²/EI`. Timoshenko (`docs/theory.md`, Sect. 2.7), with
+    /// `g = κGA`, `d = g + S`, `J = ρI`: `s = S·g/(d·EI) − Jω²/EI − m̄ω²/d`,
+    /// `k⁴ = m̄ω²·(g − Jω²)/(d·EI)`.
+    pub fn invariants<T: Scalar>(&self, omega_sq: T) -> (T, T) {
+        let r = T::from_real;
+        if self.is_euler_bernoulli() {
+            return (
+                r(self.axial_force / self.ei),
+                omega_sq * r(self.mass_per_length / self.ei),
+            );
+        }
+        let (gd, inv_d) = self.shear_factors();
+        let (ei, j, m) = (self.ei, self.rotary_inertia, self.mass_per_length);
+        let s = r(self.axial_force * gd / ei) - omega_sq * r(j / ei + m * inv_d);
+        // m̄ω²(g − Jω²)/(d·EI) = m̄ω²·(g/d − J·ω²/d)/EI.
+        let k4 = omega_sq * r(m / ei) * (r(gd) - omega_sq * r(j * inv_d));
+        (s, k4)
+    }
+
+    /// The two roots `μ` of `μ² − s·μ − k⁴ = 0` at real `ω` (per m², complex where they are):
+    /// each root gives the wavenumbers `±√μ` of the segment's free waves.
+    pub fn wave_roots(&self, omega: f64) -> [crate::Complex<f64>; 2] {
+        let (s, k4) = self.invariants(omega * omega);
+        let d = crate::Complex::new(s * s + 4.0 * k4, 0.0).sqrt();
+        let s = crate::Complex::new(s, 0.0);
+        [(s + d) * 0.5, (s - d) * 0.5]
+    }
+
+    /// The growth rate of the segment's transfer matrix at `ω`: the largest real part of its
+    /// wavenumbers `√μ` (1/m; `β₁` of the seed's notation for an Euler–Bernoulli beam).
+    pub fn growth_rate(&self, omega: f64) -> f64 {
+        self.wave_roots(omega).iter().map(|mu| mu.sqrt().re).fold(0.0, f64::max)
+    }
+
+    /// The sum of the oscillatory wavenumbers at `ω` (1/m): `Σ |Im √μ|` over both roots. Over a
+    /// length `l` it counts about `l·this/π` roots below `ω` (Weyl); for an Euler–Bernoulli beam
+    /// it is `β₂ ≈ (m̄ω²/EI)^¼`.
+    pub fn oscillation_rate(&self, omega: f64) -> f64 {
+        self.wave_roots(omega).iter().map(|mu| mu.sqrt().im.abs()).sum()
     }
 
     /// The same segment with its state's fourth entry `shear` (`Q` by default): every transfer
@@ -91,22 +205,49 @@ impl BeamSegment {
     /// The same segment with another length (used where an attachment point splits it; both
     /// pieces keep the segment's axial force).
     pub fn with_length(&self, length: f64) -> Result<Self, ElementError> {
-        Ok(Self::new(length, self.ei, self.mass_per_length, self.axial_force)?.with_shear_entry(self.shear))
+        Ok(Self {
+            length: Self::new(length, self.ei, self.mass_per_length, self.axial_force)?.length,
+            ..*self
+        })
     }
     /// The same segment with another axial force.
+    ///
+    /// # Errors
+    /// [`ElementError`] if the force is not finite or (Timoshenko) reaches the shear stiffness.
     pub fn with_axial_force(&self, axial_force: f64) -> Result<Self, ElementError> {
-        Ok(Self::new(self.length, self.ei, self.mass_per_length, axial_force)?.with_shear_entry(self.shear))
+        Self {
+            axial_force: Self::new(self.length, self.ei, self.mass_per_length, axial_force)?.axial_force,
+            ..*self
+        }
+        .checked()
     }
 
     /// The system matrix `A` of `Z' = A·Z` at `ω²` (THEORY-NOTES): in the `Q` state
     /// `A = [[0,1,0,0],[0,0,1/EI,0],[0,0,0,1],[m̄ω²,0,S/EI,0]]`, in the `V` state
     /// `P·A·P⁻¹ = [[0,1,0,0],[0,0,1/EI,0],[0,S,0,1],[m̄ω²,0,0,0]]` (`M' = V + S·Θ`, `V' = m̄ω²Y`).
+    ///
+    /// A Timoshenko segment (Sect. 2.7, `g = κGA`, `d = g + S`, `J = ρI`) has in the `Q` state
+    /// `Y' = ψ − Q/d`, `M' = (g/d)·Q − Jω²·ψ`; in the `V` state `Y' = (g/d)·ψ − V/d`,
+    /// `M' = (g/d)·V + (S·g/d − Jω²)·ψ`.
     pub fn system_matrix<T: Scalar>(&self, omega_sq: T) -> Matrix4<T> {
         let mut a = system_matrix(self.ei, self.mass_per_length, self.axial_force, omega_sq);
+        let r = T::from_real;
+        let timoshenko = !self.is_euler_bernoulli();
+        let (gd, inv_d) = self.shear_factors();
+        if timoshenko {
+            a[(0, 3)] = r(-inv_d);
+            a[(2, 3)] = r(gd);
+            a[(2, 1)] = -omega_sq * r(self.rotary_inertia);
+        }
         if self.shear == ShearEntry::V {
             // P·A·P⁻¹ written out (exactly; `to_v_state` would leave S/EI − S·(1/EI) there).
             a[(3, 2)] = T::zero();
-            a[(2, 1)] = T::from_real(self.axial_force);
+            if timoshenko {
+                a[(0, 1)] = r(gd);
+                a[(2, 1)] = r(self.axial_force * gd) - omega_sq * r(self.rotary_inertia);
+            } else {
+                a[(2, 1)] = r(self.axial_force);
+            }
         }
         a
     }
@@ -129,7 +270,13 @@ impl BeamSegment {
     /// Transfer matrix over a signed distance `dx` inside the segment (any `dx`, also
     /// negative or zero): `exp(A·dx)`. Used to sample mode shapes.
     pub fn transfer_over<T: Scalar>(&self, dx: f64, omega_sq: T) -> Matrix4<T> {
-        let u = beam_transfer(self.ei, self.mass_per_length, self.axial_force, dx, omega_sq);
+        let u = if self.is_euler_bernoulli() {
+            beam_transfer(self.ei, self.mass_per_length, self.axial_force, dx, omega_sq)
+        } else {
+            let (s, k4) = self.invariants(omega_sq);
+            let a = self.with_shear_entry(ShearEntry::Q).system_matrix(omega_sq);
+            exp_by_invariants(a, s, k4, dx)
+        };
         match self.shear {
             ShearEntry::Q => u,
             ShearEntry::V => to_v_state(u, self.axial_force),
@@ -215,12 +362,31 @@ const GAUSS_LEGENDRE_4: [(f64, f64); 4] = [
 /// For real scalars `ω²` must be `≥ 0`.
 pub fn beam_transfer<T: Scalar>(ei: f64, mass_per_length: f64, axial_force: f64, dx: f64, omega_sq: T) -> Matrix4<T> {
     let r = T::from_real;
-    let s = axial_force / ei;
-    let k4 = omega_sq * r(mass_per_length / ei);
-    let sqrt_d = (r(s * s) + k4 * r(4.0)).sqrt();
+    let a = system_matrix(ei, mass_per_length, axial_force, omega_sq);
+    exp_by_invariants(a, r(axial_force / ei), omega_sq * r(mass_per_length / ei), dx)
+}
+
+/// `exp(A·dx)` of a system matrix `A` with `A⁴ = s·A² + k⁴·I` (an Euler–Bernoulli or a
+/// Timoshenko segment, [`BeamSegment::invariants`]), by the closed form of [`beam_transfer`].
+///
+/// A real `A` whose roots `μ` are complex (a Timoshenko segment under compression) is
+/// evaluated in complex arithmetic; the result is real up to rounding and its real part is
+/// returned.
+fn exp_by_invariants<T: Scalar>(a: Matrix4<T>, s: T, k4: T, dx: f64) -> Matrix4<T> {
+    let r = T::from_real;
+    let disc = s * s + k4 * r(4.0);
+    if T::REAL && disc.real() < 0.0 {
+        let u = exp_by_invariants(a.map(T::to_complex), s.to_complex(), k4.to_complex(), dx);
+        return u.map(T::from_complex);
+    }
+    let sqrt_d = disc.sqrt();
     // μa: the root of larger modulus, (s ± √D)/2 with the sign that adds magnitudes.
-    let sigma = if s * sqrt_d.real() >= 0.0 { 1.0 } else { -1.0 };
-    let mu_a = (r(s) + sqrt_d * r(sigma)) * r(0.5);
+    let sigma = if (s.conjugate() * sqrt_d).real() >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
+    let mu_a = (s + sqrt_d * r(sigma)) * r(0.5);
     let mu_b = if mu_a.modulus() == 0.0 { T::zero() } else { -k4 / mu_a };
     let l2 = dx * dx;
     let (wa, wb) = (mu_a * r(l2), mu_b * r(l2));
@@ -268,7 +434,6 @@ pub fn beam_transfer<T: Scalar>(ei: f64, mass_per_length: f64, axial_force: f64,
     let c3 = ds * r(l2 * dx);
     let c0 = T::one() + T::cosh_sqrt_m1(wb) - wb * dc;
     let c1 = (T::one() + T::shc_sqrt_m1(wb) - wb * ds) * r(dx);
-    let a = system_matrix(ei, mass_per_length, axial_force, omega_sq);
     let a2 = a * a;
     let a3 = a2 * a;
     Matrix4::identity() * c0 + a * c1 + a2 * c2 + a3 * c3

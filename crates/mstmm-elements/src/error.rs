@@ -53,6 +53,19 @@ pub enum ElementError {
         /// The offending value.
         value: f64,
     },
+    /// A Timoshenko segment's compression reaches its shear stiffness (`κGA + S ≤ 0`): the
+    /// segment would buckle in shear, and its transfer matrix is undefined.
+    #[error(
+        "beam segment: compression {} reaches the shear stiffness `shear_stiffness` {} (shear buckling: kGA + S must be > 0)",
+        compact(-*axial_force),
+        compact(*shear_stiffness)
+    )]
+    ShearBuckling {
+        /// `κGA`, N.
+        shear_stiffness: f64,
+        /// The axial force `S`, N (tension positive).
+        axial_force: f64,
+    },
     /// A dummy body was given no input port.
     #[error("dummy body: at least one input is required")]
     BodyWithoutInputs,

@@ -20,6 +20,12 @@ pub trait Scalar: ComplexField<RealField = f64> + Copy {
     fn cosh_sqrt(w: Self) -> Self {
         Self::cosh_sqrt_m1(w) + Self::one()
     }
+    /// Whether the field is the real line (`f64`).
+    const REAL: bool;
+    /// The value as a complex number.
+    fn to_complex(self) -> Complex<f64>;
+    /// A complex number in this field: for `f64` its real part.
+    fn from_complex(z: Complex<f64>) -> Self;
 }
 
 /// `|w|` below which the power series are used.
@@ -41,6 +47,14 @@ fn series_m1<T: ComplexField<RealField = f64> + Copy>(w: T, offset: usize) -> T 
 }
 
 impl Scalar for f64 {
+    const REAL: bool = true;
+    fn to_complex(self) -> Complex<f64> {
+        Complex::new(self, 0.0)
+    }
+    fn from_complex(z: Complex<f64>) -> f64 {
+        z.re
+    }
+
     fn cosh_sqrt_m1(w: f64) -> f64 {
         if w.abs() < SERIES_LIMIT {
             series_m1(w, 0)
@@ -67,6 +81,14 @@ impl Scalar for f64 {
 }
 
 impl Scalar for Complex<f64> {
+    const REAL: bool = false;
+    fn to_complex(self) -> Complex<f64> {
+        self
+    }
+    fn from_complex(z: Complex<f64>) -> Self {
+        z
+    }
+
     fn cosh_sqrt_m1(w: Self) -> Self {
         if w.norm() < SERIES_LIMIT {
             series_m1(w, 0)

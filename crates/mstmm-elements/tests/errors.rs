@@ -16,10 +16,12 @@ fn variant(e: &ElementError) -> &'static str {
         ElementError::BodyWithoutInputs => "BodyWithoutInputs",
         ElementError::DuplicateBeamSide { .. } => "DuplicateBeamSide",
         ElementError::MissingKinematicEntry { .. } => "MissingKinematicEntry",
+        ElementError::ShearBuckling { .. } => "ShearBuckling",
     }
 }
 
-const ALL_VARIANTS: [&str; 6] = [
+const ALL_VARIANTS: [&str; 7] = [
+    "ShearBuckling",
     "NonFinite",
     "NonPositive",
     "Negative",
@@ -118,7 +120,7 @@ fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
     // Per parameter: how it is built from the value, the element and parameter named, the
     // values besides the non-finite ones that are refused, and how.
     #[rustfmt::skip]
-    let parameters: [(Build, &str, &str, &[f64], &str); 13] = [
+    let parameters: [(Build, &str, &str, &[f64], &str); 15] = [
         // BeamSegment::new(length, EI, mass_per_length, axial_force), and its `with_` copies.
         (&|v| BeamSegment::new(v, 1.0, 1.0, 0.0).map(drop), beam, "length", &[0.0, -0.0, -2.5], "NonPositive"),
         (&|v| BeamSegment::new(1.0, v, 1.0, 0.0).map(drop), beam, "EI", &[0.0, -1e6], "NonPositive"),
@@ -126,6 +128,9 @@ fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
         (&|v| BeamSegment::new(1.0, 1.0, 1.0, v).map(drop), beam, "axial_force", &[], "NonFinite"),
         (&|v| ok.with_length(v).map(drop), beam, "length", &[0.0, -1.0], "NonPositive"),
         (&|v| ok.with_axial_force(v).map(drop), beam, "axial_force", &[], "NonFinite"),
+        // with_timoshenko(shear_stiffness, rotary_inertia).
+        (&|v| ok.with_timoshenko(Some(v), 0.0).map(drop), beam, "shear_stiffness", &[0.0, -1.0], "NonPositive"),
+        (&|v| ok.with_timoshenko(None, v).map(drop), beam, "rotary_inertia", &[-1e-9], "Negative"),
         // Point elements.
         (&|v| PointElement::ground_spring(v).map(drop), "ground spring", "stiffness", &[0.0, -1.0], "NonPositive"),
         (&|v| PointElement::rotational_ground_spring(v).map(drop), "rotational spring", "stiffness", &[0.0, -1.0], "NonPositive"),
@@ -144,6 +149,31 @@ fn every_variant_is_produced_with_a_message_naming_parameter_and_value() {
         "massless, compressed segment is valid"
     );
     assert!(PointElement::lumped_mass(0.0, 0.0).is_ok());
+
+    // Shear buckling: a Timoshenko segment whose compression reaches κGA, built either way.
+    let compressed = BeamSegment::new(1.0, 1.0, 1.0, -250.0).unwrap();
+    let shear_soft = ok.with_timoshenko(Some(100.0), 0.5).unwrap();
+    for (result, g, s) in [
+        (compressed.with_timoshenko(Some(250.0), 0.0), 250.0, -250.0),
+        (shear_soft.with_axial_force(-100.5), 100.0, -100.5),
+    ] {
+        let err = result.unwrap_err();
+        assert_eq!(
+            err,
+            ElementError::ShearBuckling {
+                shear_stiffness: g,
+                axial_force: s
+            }
+        );
+        let text = err.to_string();
+        assert!(
+            text.contains("shear_stiffness") && text.contains(&format!("{}", -s)),
+            "{text}"
+        );
+        seen.insert(variant(&err));
+    }
+    assert!(compressed.with_timoshenko(Some(250.1), 0.0).is_ok());
+    assert!(shear_soft.with_axial_force(-99.9).is_ok());
 
     // TranslationalSpring::new(K): +∞ is a rigid link, −∞ and NaN are not finite.
     for (v, want) in [

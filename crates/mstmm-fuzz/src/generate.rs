@@ -45,6 +45,8 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
                     m0 * log_uniform(rng, 0.1, 10.0)
                 },
                 axial_force: None,
+                shear_stiffness: None,
+                rotary_inertia: None,
             });
         }
         let length: f64 = segments.iter().map(|s| s.length).sum();

@@ -165,6 +165,8 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
                 ei: 10f64.powf(3.0 + 2.0 * rng.f64()),
                 mass_per_length: 1.0 + 20.0 * rng.f64(),
                 axial_force: None,
+                shear_stiffness: None,
+                rotary_inertia: None,
             })
             .collect();
         let mut thrust = None;
@@ -306,6 +308,8 @@ pub fn model_strategy(options: Options) -> impl Strategy<Value = Model> {
         ei: 10f64.powf(e),
         mass_per_length: m,
         axial_force: None,
+        shear_stiffness: None,
+        rotary_inertia: None,
     });
     let load_kinds = match options.loads {
         Loads::NoneUniformOrThrust => 3,
@@ -448,6 +452,8 @@ pub fn uniform_beam(
                     ei,
                     mass_per_length: m,
                     axial_force,
+                    shear_stiffness: None,
+                    rotary_inertia: None,
                 })
                 .collect(),
             thrust: None,

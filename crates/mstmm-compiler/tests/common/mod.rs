@@ -97,6 +97,8 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
                 ei,
                 mass_per_length: uniform(rng, 0.5, 20.0),
                 axial_force: (mode == 1).then(|| uniform(rng, -3.0, 3.0) * ei / (length * length)),
+                shear_stiffness: None,
+                rotary_inertia: None,
             });
         }
         let len: f64 = segments.iter().map(|s| s.length).sum();

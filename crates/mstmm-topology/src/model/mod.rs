@@ -168,6 +168,13 @@ pub struct SegmentSpec {
     /// Axial force, N, tension positive (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axial_force: Option<f64>,
+    /// Shear stiffness `κGA`, N: makes the segment a Timoshenko beam that deforms in shear
+    /// (absent: no shear deformation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_stiffness: Option<f64>,
+    /// Rotary inertia per unit length `ρI`, kg·m (absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotary_inertia: Option<f64>,
 }
 
 /// A point on a beam.

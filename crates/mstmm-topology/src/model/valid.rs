@@ -318,8 +318,10 @@ fn validate_beam(b: &BeamSpec, default_model: AxialModel) -> Result<Beam, Topolo
 }
 
 fn segment(b: &BeamSpec, k: usize, s: &SegmentSpec, axial_force: f64) -> Result<BeamSegment, TopologyError> {
-    BeamSegment::new(s.length, s.ei, s.mass_per_length, axial_force).map_err(|source| TopologyError::Element {
-        item: format!("beam `{}`, segment {}", b.name, k + 1),
-        source,
-    })
+    BeamSegment::new(s.length, s.ei, s.mass_per_length, axial_force)
+        .and_then(|seg| seg.with_timoshenko(s.shear_stiffness, s.rotary_inertia.unwrap_or(0.0)))
+        .map_err(|source| TopologyError::Element {
+            item: format!("beam `{}`, segment {}", b.name, k + 1),
+            source,
+        })
 }
