@@ -153,6 +153,36 @@ impl BeamSegment {
         (s, k4)
     }
 
+    /// The shear angle `γ = Y' − ψ` of a state `z` of this segment (in its own state, `Q` or
+    /// `V`): `γ = −Q/(κGA + S)` with `Q = V + S·ψ`; 0 without shear deformation.
+    pub fn shear_angle<T: Scalar>(&self, z: &nalgebra::Vector4<T>) -> T {
+        let (_, inv_d) = self.shear_factors();
+        if inv_d == 0.0 {
+            return T::zero();
+        }
+        let q = match self.shear {
+            ShearEntry::Q => z[3],
+            ShearEntry::V => z[3] + z[1] * T::from_real(self.axial_force),
+        };
+        -q * T::from_real(inv_d)
+    }
+
+    /// The slope `Y' = ψ + γ` of a state `z` of this segment ([`shear_angle`](Self::shear_angle)).
+    pub fn slope<T: Scalar>(&self, z: &nalgebra::Vector4<T>) -> T {
+        z[1] + self.shear_angle(z)
+    }
+
+    /// A wavenumber (1/m) bounding how fast the segment's states vary at `ω`: the largest
+    /// `|√μ|` of its free waves, and at least `√(|S|/EI)`. For an Euler–Bernoulli segment
+    /// `max((m̄ω²/EI)^¼, √(|S|/EI))`, the quadrature's and the sampling's step.
+    pub fn wavenumber(&self, omega: f64) -> f64 {
+        let axial = (self.axial_force.abs() / self.ei).sqrt();
+        if self.is_euler_bernoulli() {
+            return (self.mass_per_length * omega * omega / self.ei).sqrt().sqrt().max(axial);
+        }
+        self.wave_roots(omega).iter().map(|mu| mu.norm().sqrt()).fold(axial, f64::max)
+    }
+
     /// The two roots `μ` of `μ² − s·μ − k⁴ = 0` at real `ω` (per m², complex where they are):
     /// each root gives the wavenumbers `±√μ` of the segment's free waves.
     pub fn wave_roots(&self, omega: f64) -> [crate::Complex<f64>; 2] {

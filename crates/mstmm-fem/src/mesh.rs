@@ -223,9 +223,82 @@ fn nearest(sorted: &[f64], x: f64) -> Option<usize> {
     Some(best)
 }
 
+/// Element matrices `[v1, θ1, v2, θ2]` of a segment's element of length `h`: Hermite cubics
+/// for an Euler–Bernoulli segment, the interdependent Timoshenko element otherwise.
+fn element_matrices(h: f64, seg: &crate::model::FeSegment) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+    if seg.shear_stiffness == f64::INFINITY && seg.rotary_inertia == 0.0 {
+        hermite_matrices(h, seg.ei, seg.mass_per_length, seg.axial_force)
+    } else {
+        timoshenko_matrices(h, seg)
+    }
+}
+
+/// 5-point Gauss–Legendre rule on `[0, 1]` (exact for degree 9): `(node, weight)`.
+const GAUSS5: [(f64, f64); 5] = [
+    (0.046_910_077_030_668, 0.118_463_442_528_094_5),
+    (0.230_765_344_947_158_45, 0.239_314_335_249_683_23),
+    (0.5, 0.284_444_444_444_444_45),
+    (0.769_234_655_052_841_6, 0.239_314_335_249_683_23),
+    (0.953_089_922_969_332, 0.118_463_442_528_094_5),
+];
+
+/// The Timoshenko element `[v1, ψ1, v2, ψ2]` (`ψ` the section rotation) of length `h`: the
+/// interdependent interpolation (cubic `v`, quadratic `ψ`, exact for the static beam, with
+/// `φ = 12EI/(κGA·h²)`) integrated exactly by Gauss: stiffness
+/// `∫EI·ψ'² + κGA·(v' − ψ)² + S·v'²`, consistent mass `∫m̄·v² + ρI·ψ²`.
+fn timoshenko_matrices(h: f64, seg: &crate::model::FeSegment) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+    let g = seg.shear_stiffness;
+    let phi = if g.is_finite() { 12.0 * seg.ei / (g * h * h) } else { 0.0 };
+    let c = 1.0 / (1.0 + phi);
+    let mut k = [[0.0; 4]; 4];
+    let mut m = [[0.0; 4]; 4];
+    for (xi, w) in GAUSS5 {
+        let (x2, x3) = (xi * xi, xi * xi * xi);
+        // Deflection shape functions and their derivatives in x = ξh.
+        let nv = [
+            c * (2.0 * x3 - 3.0 * x2 - phi * xi + 1.0 + phi),
+            c * h * (x3 - (2.0 + 0.5 * phi) * x2 + (1.0 + 0.5 * phi) * xi),
+            -c * (2.0 * x3 - 3.0 * x2 - phi * xi),
+            c * h * (x3 - (1.0 - 0.5 * phi) * x2 - 0.5 * phi * xi),
+        ];
+        let dv = [
+            c * (6.0 * x2 - 6.0 * xi - phi) / h,
+            c * (3.0 * x2 - (4.0 + phi) * xi + 1.0 + 0.5 * phi),
+            -c * (6.0 * x2 - 6.0 * xi - phi) / h,
+            c * (3.0 * x2 - (2.0 - phi) * xi - 0.5 * phi),
+        ];
+        // Rotation shape functions and their derivatives.
+        let npsi = [
+            c * 6.0 * (x2 - xi) / h,
+            c * (3.0 * x2 - (4.0 + phi) * xi + 1.0 + phi),
+            -c * 6.0 * (x2 - xi) / h,
+            c * (3.0 * x2 - (2.0 - phi) * xi),
+        ];
+        let dpsi = [
+            c * 6.0 * (2.0 * xi - 1.0) / (h * h),
+            c * (6.0 * xi - 4.0 - phi) / h,
+            -c * 6.0 * (2.0 * xi - 1.0) / (h * h),
+            c * (6.0 * xi - 2.0 + phi) / h,
+        ];
+        let wh = w * h;
+        for i in 0..4 {
+            for j in 0..4 {
+                let shear = if g.is_finite() {
+                    g * (dv[i] - npsi[i]) * (dv[j] - npsi[j])
+                } else {
+                    0.0
+                };
+                k[i][j] += wh * (seg.ei * dpsi[i] * dpsi[j] + shear + seg.axial_force * dv[i] * dv[j]);
+                m[i][j] += wh * (seg.mass_per_length * nv[i] * nv[j] + seg.rotary_inertia * npsi[i] * npsi[j]);
+            }
+        }
+    }
+    (k, m)
+}
+
 /// Hermite-cubic element matrices `[v1, θ1, v2, θ2]`: elastic + geometric stiffness, and
 /// consistent mass.
-fn element_matrices(h: f64, ei: f64, mbar: f64, s: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+fn hermite_matrices(h: f64, ei: f64, mbar: f64, s: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
     let (h2, h3) = (h * h, h * h * h);
     let ke = [
         [12.0, 6.0 * h, -12.0, 6.0 * h],
@@ -411,7 +484,7 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
     let mut mt: Vec<(usize, usize, f64)> = Vec::with_capacity(elements.len() * 16 + 64);
     for &(b, na, nb, h, seg) in &elements {
         let s = model.beams[b].segments[seg];
-        let (ke, me) = element_matrices(h, s.ei, s.mass_per_length, s.axial_force);
+        let (ke, me) = element_matrices(h, &s);
         let ph = &phys_all[b];
         let loc = [&ph[na][0], &ph[na][1], &ph[nb][0], &ph[nb][1]];
         push_combos(&mut mt, &loc, &loc, &me);

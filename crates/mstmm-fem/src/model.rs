@@ -40,6 +40,11 @@ pub struct FeSegment {
     pub mass_per_length: f64,
     /// Constant axial force `S` (N), tension positive.
     pub axial_force: f64,
+    /// Shear stiffness `κGA` (N), > 0; `+∞` (the default) for no shear deformation. A finite
+    /// value makes the segment's elements Timoshenko elements.
+    pub shear_stiffness: f64,
+    /// Rotary inertia per unit length `ρI` (kg·m), ≥ 0 (default 0).
+    pub rotary_inertia: f64,
 }
 
 impl FeSegment {
@@ -50,6 +55,20 @@ impl FeSegment {
             ei,
             mass_per_length,
             axial_force,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
+        }
+    }
+
+    /// The same segment as a Timoshenko beam with shear stiffness `κGA` (N, `+∞` for none) and
+    /// rotary inertia `ρI` (kg·m). Its elements interpolate the deflection and the section
+    /// rotation with the interdependent cubic and quadratic functions that are exact for the
+    /// static Timoshenko beam (no shear locking), with consistent mass.
+    pub fn with_timoshenko(self, shear_stiffness: f64, rotary_inertia: f64) -> Self {
+        FeSegment {
+            shear_stiffness,
+            rotary_inertia,
+            ..self
         }
     }
 }
@@ -312,6 +331,16 @@ impl FeModel {
                 }
                 if !s.axial_force.is_finite() {
                     return Err(bad("axial_force", "must be finite", s.axial_force));
+                }
+                if !(s.shear_stiffness > 0.0) || s.shear_stiffness + s.axial_force <= 0.0 {
+                    return Err(bad(
+                        "shear_stiffness",
+                        "must be > 0 and exceed the compression",
+                        s.shear_stiffness,
+                    ));
+                }
+                if !(s.rotary_inertia.is_finite() && s.rotary_inertia >= 0.0) {
+                    return Err(bad("rotary_inertia", "must be finite and >= 0", s.rotary_inertia));
                 }
             }
             if !beam.follower_thrust.is_finite() {

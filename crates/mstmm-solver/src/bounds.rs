@@ -26,6 +26,10 @@ use std::f64::consts::PI;
 
 /// `C₁ = 1/π² + 24/π⁴` of the interpolation inequality.
 const C1: f64 = 1.0 / (PI * PI) + 24.0 / (PI * PI * PI * PI);
+/// `9.2/π²`: the interpolation constant of `‖Y'‖²` by `h²‖ψ'‖²` with shear deformation.
+const T_C1: f64 = 9.2 / (PI * PI);
+/// `½ + 9.2/π²`: the trace constant of `|ψ(0)·Y(0)|` by `h²‖ψ'‖²` with shear deformation.
+const T_F1: f64 = 0.5 + 9.2 / (PI * PI);
 
 /// One slice of constant properties of a beam.
 #[derive(Debug, Clone, Copy)]
@@ -36,6 +40,8 @@ struct Slice {
     ei: f64,
     mass: f64,
     axial: f64,
+    /// `κGA` (`+∞` without shear deformation).
+    shear: f64,
     /// Whether the slice's state is the seed's (`Q` continuous): jumps of `S` and the ends are
     /// then follower terms.
     seed_state: bool,
@@ -53,8 +59,8 @@ pub(crate) struct SpectrumBounds {
 }
 
 /// A stretch of beam bounded as one: `(length, EI_min, m̄_min, largest compression |S|,
-/// follower coefficients)`.
-type Group = (f64, f64, f64, f64, Vec<f64>);
+/// follower coefficients, κGA_min)` (`κGA_min = +∞` where no segment deforms in shear).
+type Group = (f64, f64, f64, f64, Vec<f64>, f64);
 
 impl SpectrumBounds {
     /// The bounds of the part made of `components`, with the follower forces `followers` of the
@@ -95,6 +101,7 @@ impl SpectrumBounds {
                         ei: s.ei(),
                         mass: s.mass_per_length(),
                         axial: s.axial_force(),
+                        shear: s.shear_stiffness().unwrap_or(f64::INFINITY),
                         seed_state: s.shear_entry() == mstmm_elements::ShearEntry::Q,
                     });
                     x += s.length();
@@ -116,6 +123,7 @@ impl SpectrumBounds {
             let ei = run.iter().map(|s| s.ei).fold(f64::INFINITY, f64::min);
             let mass = run.iter().map(|s| s.mass).fold(f64::INFINITY, f64::min);
             let compression = run.iter().map(|s| (-s.axial).max(0.0)).fold(0.0, f64::max);
+            let shear = run.iter().map(|s| s.shear).fold(f64::INFINITY, f64::min);
             // Follower terms of the seed's state: the axial force at a free end, every jump
             // between slices (a beam's slices share one state). In the `V` state: none but the
             // thrust of the inertial model.
@@ -142,7 +150,7 @@ impl SpectrumBounds {
             }
             beam_followers.extend(thrusts.iter().map(|t| t.1));
             beam_followers.retain(|&c| c > 0.0);
-            beams.push((length, ei, mass, compression, beam_followers));
+            beams.push((length, ei, mass, compression, beam_followers, shear));
             for (k, s) in run.iter().enumerate() {
                 let mut f = Vec::new();
                 if seed(k) {
@@ -170,7 +178,7 @@ impl SpectrumBounds {
                     }
                 }
                 f.retain(|&c| c > 0.0);
-                per_slice.push((s.length, s.ei, s.mass, (-s.axial).max(0.0), f));
+                per_slice.push((s.length, s.ei, s.mass, (-s.axial).max(0.0), f, s.shear));
             }
             i = j;
         }
@@ -223,8 +231,8 @@ impl SpectrumBounds {
 fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64, f64) {
     let mut total = 0.0_f64;
     let mut follower = 0.0_f64;
-    for (length, ei, mass, compression, followers) in groups {
-        let (length, ei, mass, compression) = (*length, *ei, *mass, *compression);
+    for (length, ei, mass, compression, followers, shear) in groups {
+        let (length, ei, mass, compression, shear) = (*length, *ei, *mass, *compression, *shear);
         if !(mass > 0.0 && length > 0.0 && ei > 0.0) {
             if compression > 0.0 || !followers.is_empty() {
                 // A massless loaded stretch: no bound from it.
@@ -232,22 +240,39 @@ fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64
             }
             continue;
         }
+        // The constants of the interpolation and trace inequalities, Euler–Bernoulli or with
+        // shear deformation (`Y' = ψ + γ`, docs/theory.md §9.8): `(C_bend, C_Y, C_γ)` of
+        // `‖Y'‖² ≤ C_bend·h²‖ψ'‖² + C_Y·h⁻²‖Y‖² + C_γ‖γ‖²` and `(F_bend, F_Y, F_γ)` of
+        // `|ψ(0)·Y(0)| ≤ F_bend·h²‖ψ'‖² + F_Y·h⁻²‖Y‖² + F_γ‖γ‖²` on a piece `[0, h]`.
+        let timoshenko = shear.is_finite();
+        let (c_bend, c_y, c_gamma) = if timoshenko { (T_C1, 72.0, 9.2) } else { (C1, 24.0, 0.0) };
+        let (f_bend, f_y, f_gamma) = if timoshenko { (T_F1, 73.0, 8.2) } else { (0.0, 37.0, 0.0) };
         let mut c = 0.0;
         if compression > 0.0 {
-            // Pieces of length h with |S|·C₁·h² ≤ δ_c·EI.
-            let h_max = (delta_c * ei / (C1 * compression)).sqrt();
+            // The shear energy pays for the compression's `C_γ·‖γ‖²`: at most its fraction δ_c.
+            if c_gamma * compression > delta_c * shear {
+                return (f64::INFINITY, f64::INFINITY);
+            }
+            // Pieces of length h with |S|·C_bend·h² ≤ δ_c·EI.
+            let h_max = (delta_c * ei / (c_bend * compression)).sqrt();
             let pieces = (length / h_max).ceil().max(1.0);
             let h = length / pieces;
-            c += 24.0 * compression / (h * h * mass);
+            c += c_y * compression / (h * h * mass);
         }
         let mut f = 0.0;
         let delta_f = delta_followers / followers.len().max(1) as f64;
         for &coefficient in followers {
-            // |c|·h²·(3C₁ + 1)/2 ≤ δ_f·EI on a piece at the point.
-            let h = (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0)))
-                .sqrt()
-                .min(0.5 * length);
-            f += 37.0 * coefficient / (h * h * mass);
+            if f_gamma * coefficient > delta_f * shear {
+                return (f64::INFINITY, f64::INFINITY);
+            }
+            // |c|·h²·F_bend ≤ δ_f·EI on a piece at the point.
+            let h = if timoshenko {
+                (delta_f * ei / (coefficient * f_bend)).sqrt()
+            } else {
+                (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0))).sqrt()
+            }
+            .min(0.5 * length);
+            f += f_y * coefficient / (h * h * mass);
         }
         total = total.max(c + f);
         follower = follower.max(f);

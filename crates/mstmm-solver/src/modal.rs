@@ -422,10 +422,7 @@ pub fn properties(model: &ValidModel, geometry: &ModalGeometry, shape: &ModeShap
                 if c <= a {
                     continue;
                 }
-                let kk = (s.mass_per_length() * w2 / s.ei())
-                    .sqrt()
-                    .sqrt()
-                    .max((s.axial_force().abs() / s.ei()).sqrt());
+                let kk = s.wavenumber(w2.max(0.0).sqrt());
                 let chunks = ((kk * (c - a)).ceil() as usize + 1).clamp(1, 10_000);
                 let h = (c - a) / chunks as f64;
                 for ch in 0..chunks {
@@ -433,11 +430,19 @@ pub fn properties(model: &ValidModel, geometry: &ModalGeometry, shape: &ModeShap
                         let x = a + (ch as f64 + t) * h;
                         let z = smp.state_in(i, x);
                         let w = wt * h;
-                        kin += w * s.mass_per_length() * z[0] * z[0];
+                        // Timoshenko (theory §2.7): ρI·ψ² in the kinetic energy and the
+                        // rotation about the reference, κGA·γ² in the strain energy, S·Y'²
+                        // with the slope Y' = ψ + γ (all zero or ψ = Y' for Euler–Bernoulli).
+                        let (j, gamma) = (s.rotary_inertia(), s.shear_angle(&z));
+                        kin += w * (s.mass_per_length() * z[0] * z[0] + j * z[1] * z[1]);
                         g_t += w * s.mass_per_length() * z[0];
-                        g_r += w * s.mass_per_length() * z[0] * (z0 + x - geometry.reference);
+                        g_r += w * (s.mass_per_length() * z[0] * (z0 + x - geometry.reference) + j * z[1]);
                         bend += w * z[2] * z[2] / s.ei();
-                        terms.axial += w * s.axial_force() * z[1] * z[1];
+                        if let Some(g) = s.shear_stiffness() {
+                            bend += w * g * gamma * gamma;
+                        }
+                        let slope = z[1] + gamma;
+                        terms.axial += w * s.axial_force() * slope * slope;
                     }
                 }
             }

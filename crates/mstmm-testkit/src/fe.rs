@@ -19,7 +19,10 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
         let segs = b
             .segments
             .iter()
-            .map(|s| FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force()))
+            .map(|s| {
+                FeSegment::new(s.length(), s.ei(), s.mass_per_length(), s.axial_force())
+                    .with_timoshenko(s.shear_stiffness().unwrap_or(f64::INFINITY), s.rotary_inertia())
+            })
             .collect();
         // The axial-load model passes through: the FE keeps the matching boundary terms.
         let axial = match b.axial_model {

@@ -88,3 +88,37 @@ pub fn beal_determinant(omega: f64, p: f64) -> f64 {
     }
     cols[0].0 * cols[1].1 - cols[0].1 * cols[1].0
 }
+
+/// The natural frequencies `ω` (rad/s, ascending) of the `n`-th half-wave (`n` from 1) of a
+/// uniform pinned–pinned Timoshenko beam of length `l` with `EI`, `m̄`, shear stiffness
+/// `g = κGA` (N), rotary inertia `j = ρI` (kg·m) and axial force `s` (N, tension positive):
+/// both branches of its spectrum (one where `j = 0`).
+///
+/// With `Y = A·sin kx`, `ψ = B·cos kx`, `k = nπ/l` (every pinned end condition `Y = M = 0` holds)
+/// the equations of motion `(g·(Y' − ψ) + S·Y')' + m̄ω²Y = 0` and
+/// `EI·ψ'' + g·(Y' − ψ) + Jω²ψ = 0` give
+/// `[(g + S)k² − m̄λ]·(EIk² + g − Jλ) = g²k²` (`λ = ω²`), a quadratic in `λ`:
+/// `m̄J·λ² − [m̄(EIk² + g) + J(g + S)k²]·λ + (g + S)EI·k⁴ + S·g·k² = 0`.
+/// Its Euler–Bernoulli limit (`g → ∞`, `J = 0`) is `m̄λ = EIk⁴ + S·k²`.
+///
+/// ```
+/// use mstmm_testkit::spectra::timoshenko_pinned_pinned;
+/// // Stiff in shear, no rotary inertia: the Euler–Bernoulli value (π²·√(EI/m̄) for l = 1).
+/// let w = timoshenko_pinned_pinned(1, 1.0, 1.0, 1.0, 1e12, 0.0, 0.0);
+/// assert_eq!(w.len(), 1);
+/// assert!((w[0] / std::f64::consts::PI.powi(2) - 1.0).abs() < 1e-10);
+/// ```
+pub fn timoshenko_pinned_pinned(n: usize, l: f64, ei: f64, m: f64, g: f64, j: f64, s: f64) -> Vec<f64> {
+    let k = n as f64 * PI / l;
+    let k2 = k * k;
+    let a = m * j;
+    let b = m * (ei * k2 + g) + j * (g + s) * k2;
+    let c = (g + s) * ei * k2 * k2 + s * g * k2;
+    if a == 0.0 {
+        return vec![(c / b).sqrt()];
+    }
+    // Roots of aλ² − bλ + c = 0 without cancellation: q = (b + √(b² − 4ac))/2.
+    let q = 0.5 * (b + (b * b - 4.0 * a * c).sqrt());
+    let (lo, hi) = (c / q, q / a);
+    vec![lo.sqrt(), hi.sqrt()]
+}

@@ -239,7 +239,11 @@ pub(super) fn shape_from(
         // ~(2κh)¹⁰·4·10⁻¹³, is then below 10⁻¹⁵ of the integral): `m̄·Y²` for the generalised
         // mass, `M²/EI = EI·Y''²` and `S·Θ²` for the stiffness.
         for (k, s) in p.segments.iter().enumerate() {
-            let kk = (s.mass_per_length() * wq * wq / s.ei()).sqrt().sqrt();
+            let kk = if s.is_euler_bernoulli() {
+                (s.mass_per_length() * wq * wq / s.ei()).sqrt().sqrt()
+            } else {
+                s.wavenumber(wq)
+            };
             let chunks = ((4.0 * kk * s.length()).ceil() as usize + 1).clamp(1, 40_000);
             let h = s.length() / chunks as f64;
             let start = seg_ends[k] - s.length();
@@ -250,8 +254,23 @@ pub(super) fn shape_from(
                     forms.mass.push((wt * h * s.mass_per_length()).sqrt() * z[0]);
                     forms.stiff.push(z[2]);
                     forms.stiff_w.push(wt * h / s.ei());
-                    forms.stiff.push(z[1]);
+                    if s.is_euler_bernoulli() {
+                        forms.stiff.push(z[1]);
+                        forms.stiff_w.push(wt * h * s.axial_force());
+                        continue;
+                    }
+                    // Timoshenko (theory §2.7): ρI·ψ² in the mass, κGA·γ² and S·Y'² (the
+                    // slope Y' = ψ + γ) in the stiffness.
+                    let j = s.rotary_inertia();
+                    modal_mass += wt * h * j * z[1] * z[1];
+                    forms.mass.push((wt * h * j).sqrt() * z[1]);
+                    let gamma = s.shear_angle(&z);
+                    forms.stiff.push(z[1] + gamma);
                     forms.stiff_w.push(wt * h * s.axial_force());
+                    if let Some(g) = s.shear_stiffness() {
+                        forms.stiff.push(gamma);
+                        forms.stiff_w.push(wt * h * g);
+                    }
                 }
             }
             // −[S·Θ·v] over the segment (the by-parts term of −S·Y''·v) in the seed's `Q` state;

@@ -71,10 +71,9 @@ pub struct PartSolver {
     stacked_sign: f64,
     /// Growth of the condensed transfer products, per path from a tip to the root.
     growth: Vec<PathGrowth>,
-    /// `Σ l·(m/EI)^¼` over every beam segment of the part: Weyl's leading term of the number of
-    /// roots below `ω` is this `·√ω/π` (a free beam's `n`-th root is near `(n + ½)π` in
-    /// `βL = L·(m·ω²/EI)^¼`), so scans are sized to the roots they can expect.
-    weyl_length: f64,
+    /// Weyl's estimate of the number of roots below `ω`, so that scans are sized to the roots
+    /// they can expect.
+    weyl: weyl::Weyl,
     /// A provable lower bound of `Re λ` over the part's spectrum (`0` without compression or
     /// follower loads; see `bounds`).
     lambda_floor: f64,
@@ -116,7 +115,7 @@ impl PartSolver {
         let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
         let Scales {
             growth,
-            weyl_length,
+            weyl,
             omega_scale: scale,
         } = Scales::of(&compiled);
         let bounds = SpectrumBounds::new(
@@ -137,7 +136,7 @@ impl PartSolver {
             sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
             growth,
-            weyl_length,
+            weyl,
             lambda_floor: 1.05 * bounds.floor(),
             bounds,
             roots: Vec::new(),

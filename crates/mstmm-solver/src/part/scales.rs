@@ -2,7 +2,7 @@
 //! path's condensed transfer product (where `Δ` is taken from the stacked matrix), Weyl's
 //! length (how many roots to expect below `ω`) and a frequency scale (the first scan).
 
-use super::weyl::wave_length;
+use super::weyl::{wave_length, Weyl};
 use mstmm_compiler::CompiledPart;
 use mstmm_elements::PointElement;
 use mstmm_topology::ComponentKind;
@@ -48,8 +48,8 @@ struct BeamScales {
 pub(super) struct Scales {
     /// Growth of the condensed transfer products, per path from a tip to the root.
     pub growth: Vec<PathGrowth>,
-    /// `Σ l·(m/EI)^¼` over every beam segment (Weyl's estimate: this `·√ω/π` roots below `ω`).
-    pub weyl_length: f64,
+    /// Weyl's estimate of the number of roots below `ω`.
+    pub weyl: Weyl,
     /// The first free–free frequency of the softest beam (rad/s).
     pub omega_scale: f64,
 }
@@ -124,16 +124,21 @@ impl Scales {
                 g
             })
             .collect();
-        let weyl_length = compiled
-            .part
-            .components
-            .iter()
-            .filter_map(|c| match &c.kind {
-                ComponentKind::Piece { segments, .. } => Some(segments.iter().map(wave_length).sum::<f64>()),
-                _ => None,
-            })
-            .filter(|w| w.is_finite())
-            .sum();
+        let mut weyl = Weyl::default();
+        for c in &compiled.part.components {
+            if let ComponentKind::Piece { segments, .. } = &c.kind {
+                let eb: f64 = segments
+                    .iter()
+                    .filter(|s| s.is_euler_bernoulli())
+                    .map(wave_length)
+                    .sum();
+                if eb.is_finite() {
+                    weyl.length += eb;
+                }
+                weyl.timoshenko
+                    .extend(segments.iter().filter(|s| !s.is_euler_bernoulli()).copied());
+            }
+        }
         // Frequency scale: the first free–free bending frequency 22.37·√(EI/(m̄L⁴)) of each
         // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
         // smallest over beams.
@@ -150,7 +155,7 @@ impl Scales {
         }
         Scales {
             growth,
-            weyl_length,
+            weyl,
             omega_scale: scale,
         }
     }

@@ -13,16 +13,75 @@ use std::f64::consts::PI;
 /// with this reason rather than run for minutes to an uncertain end.
 pub const MAX_EXPECTED_ROOTS: f64 = 500.0;
 
+/// Weyl's estimate of the number of roots of a part below `ω`: `Σ l·k(ω)/π` over its beam
+/// segments, `k` the sum of a segment's oscillatory wavenumbers. For an Euler–Bernoulli
+/// segment `k = (m̄ω²/EI)^¼` (a free beam's `n`-th root is near `(n + ½)π` in
+/// `βL = L·(m·ω²/EI)^¼`), summed in closed form as `length·√ω`; a Timoshenko segment's
+/// wavenumbers are evaluated ([`BeamSegment::oscillation_rate`]): its two branches give more
+/// roots than that at high frequency.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Weyl {
+    /// `Σ l·(m/EI)^¼` over the Euler–Bernoulli segments.
+    pub length: f64,
+    /// The Timoshenko segments.
+    pub timoshenko: Vec<BeamSegment>,
+}
+
+impl Weyl {
+    /// The estimated number of roots with `ω` in `[0, omega]`.
+    pub fn count(&self, omega: f64) -> f64 {
+        let omega = omega.max(0.0);
+        let t: f64 = self
+            .timoshenko
+            .iter()
+            .map(|s| s.length() * s.oscillation_rate(omega))
+            .sum();
+        (self.length * omega.sqrt() + t) / PI
+    }
+
+    /// The `ω` below which the estimate expects `count` roots (the inverse of
+    /// [`count`](Self::count), by bisection where Timoshenko segments make it non-algebraic).
+    pub fn omega(&self, count: f64) -> f64 {
+        let eb = (PI * count / self.length.max(f64::MIN_POSITIVE)).powi(2);
+        if self.timoshenko.is_empty() {
+            return eb;
+        }
+        if count <= 0.0 {
+            return 0.0;
+        }
+        let mut hi = eb.min(1.0).max(1e-300);
+        while self.count(hi) < count && hi < 1e300 {
+            hi *= 2.0;
+        }
+        let mut lo = 0.0;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if self.count(mid) < count {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 1e-12 * hi {
+                break;
+            }
+        }
+        hi
+    }
+}
+
 impl PartSolver {
     /// The `ω` below which Weyl's estimate expects `count` roots (the inverse of
     /// [`weyl_roots`](Self::weyl_roots) from 0).
     pub(super) fn weyl_omega(&self, count: f64) -> f64 {
-        (PI * count / self.weyl_length.max(f64::MIN_POSITIVE)).powi(2)
+        self.weyl.omega(count)
     }
 
-    /// Weyl's estimate of the number of roots with `ω` in `[lo, hi]` (`weyl_length`).
+    /// Weyl's estimate of the number of roots with `ω` in `[lo, hi]` ([`Weyl`]).
     pub(super) fn weyl_roots(&self, lo: f64, hi: f64) -> f64 {
-        self.weyl_length * (hi.max(0.0).sqrt() - lo.max(0.0).sqrt()) / PI
+        if self.weyl.timoshenko.is_empty() {
+            return self.weyl.length * (hi.max(0.0).sqrt() - lo.max(0.0).sqrt()) / PI;
+        }
+        self.weyl.count(hi) - self.weyl.count(lo)
     }
 
     /// The search for the lowest `n` roots when its scan has reached `hi`: unchanged below the
