@@ -178,9 +178,15 @@ impl BeamSegment {
     pub fn wavenumber(&self, omega: f64) -> f64 {
         let axial = (self.axial_force.abs() / self.ei).sqrt();
         if self.is_euler_bernoulli() {
-            return (self.mass_per_length * omega * omega / self.ei).sqrt().sqrt().max(axial);
+            return (self.mass_per_length * omega * omega / self.ei)
+                .sqrt()
+                .sqrt()
+                .max(axial);
         }
-        self.wave_roots(omega).iter().map(|mu| mu.norm().sqrt()).fold(axial, f64::max)
+        self.wave_roots(omega)
+            .iter()
+            .map(|mu| mu.norm().sqrt())
+            .fold(axial, f64::max)
     }
 
     /// The two roots `μ` of `μ² − s·μ − k⁴ = 0` at real `ω` (per m², complex where they are):

@@ -248,7 +248,11 @@ const GAUSS5: [(f64, f64); 5] = [
 /// `∫EI·ψ'² + κGA·(v' − ψ)² + S·v'²`, consistent mass `∫m̄·v² + ρI·ψ²`.
 fn timoshenko_matrices(h: f64, seg: &crate::model::FeSegment) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
     let g = seg.shear_stiffness;
-    let phi = if g.is_finite() { 12.0 * seg.ei / (g * h * h) } else { 0.0 };
+    let phi = if g.is_finite() {
+        12.0 * seg.ei / (g * h * h)
+    } else {
+        0.0
+    };
     let c = 1.0 / (1.0 + phi);
     let mut k = [[0.0; 4]; 4];
     let mut m = [[0.0; 4]; 4];

@@ -251,6 +251,29 @@ pub fn frequencies_with_error(model: &FeModel, options: &FeOptions) -> Result<Fe
     };
     let coarse = solve_system(model, &coarse_sys, modes)?;
     let fine = solve_system(model, &fine_sys, modes)?;
+    // Timoshenko elements converge like h² (their shear strain is constant per element): a
+    // third mesh, the fine one halved, and Richardson in two levels (h², then h⁴) with the
+    // error of the last level.
+    let timoshenko = model
+        .beams
+        .iter()
+        .flat_map(|b| &b.segments)
+        .any(|s| s.shear_stiffness != f64::INFINITY || s.rotary_inertia != 0.0);
+    let finest = if timoshenko {
+        let sys = assemble_refined(model, options.mesh, 4)?;
+        let finest = solve_system(model, &sys, modes)?;
+        if finest.zero_modes != fine.zero_modes {
+            return Err(FeError::InconsistentMeshes {
+                coarse_zero: fine.zero_modes,
+                fine_zero: finest.zero_modes,
+                coarse_other: fine.non_real.len(),
+                fine_other: finest.non_real.len(),
+            });
+        }
+        Some(finest)
+    } else {
+        None
+    };
     if coarse.zero_modes != fine.zero_modes || (keep == usize::MAX && coarse.non_real.len() != fine.non_real.len()) {
         return Err(FeError::InconsistentMeshes {
             coarse_zero: coarse.zero_modes,
@@ -259,12 +282,25 @@ pub fn frequencies_with_error(model: &FeModel, options: &FeOptions) -> Result<Fe
             fine_other: fine.non_real.len(),
         });
     }
-    let npair = coarse.omegas.len().min(fine.omegas.len());
+    let mut npair = coarse.omegas.len().min(fine.omegas.len());
+    if let Some(f) = &finest {
+        npair = npair.min(f.omegas.len());
+    }
     let mut out = Vec::with_capacity(npair);
     for i in 0..npair {
         let (wc, wf) = (coarse.omegas[i], fine.omegas[i]);
         let (omega, error) = if i < fine.zero_modes {
             (0.0, fine.rounding_errors[i].max(coarse.rounding_errors[i]))
+        } else if let Some(finest) = &finest {
+            let wff = finest.omegas[i];
+            let r1 = (4.0 * wf * wf - wc * wc) / 3.0;
+            let r2 = (4.0 * wff * wff - wf * wf) / 3.0;
+            let wr = ((16.0 * r2 - r1) / 15.0).max(0.0).sqrt();
+            let w2 = r2.max(0.0).sqrt();
+            (
+                wr,
+                (wr - w2).abs() + finest.rounding_errors[i] + 4.0 * f64::EPSILON * wr,
+            )
         } else {
             let l2 = (16.0 * wf * wf - wc * wc) / 15.0;
             let wr = l2.max(0.0).sqrt();

@@ -26,8 +26,9 @@ use std::f64::consts::PI;
 
 /// `C₁ = 1/π² + 24/π⁴` of the interpolation inequality.
 const C1: f64 = 1.0 / (PI * PI) + 24.0 / (PI * PI * PI * PI);
-/// `9.2/π²`: the interpolation constant of `‖Y'‖²` by `h²‖ψ'‖²` with shear deformation.
-const T_C1: f64 = 9.2 / (PI * PI);
+/// `70/(3π²)`, `120`, `70/27`: the constants of `‖Y'‖² ≤ T_C1·h²‖ψ'‖² + 120·h⁻²‖Y‖² +
+/// (70/27)·‖γ‖²` with shear deformation (docs/theory.md §9.8).
+const T_C1: f64 = 70.0 / (3.0 * PI * PI);
 /// `½ + 9.2/π²`: the trace constant of `|ψ(0)·Y(0)|` by `h²‖ψ'‖²` with shear deformation.
 const T_F1: f64 = 0.5 + 9.2 / (PI * PI);
 
@@ -195,10 +196,22 @@ impl SpectrumBounds {
 
     /// A lower bound of `Re λ` over every root (`≤ 0`).
     pub fn floor(&self) -> f64 {
+        // Any fractions with δ_c + δ_F ≤ 1 bound the floor; with shear deformation the
+        // compression's share of the shear energy may need more than a quarter.
+        let fractions: &[(f64, f64)] = if self.has_shear() {
+            &[(0.25, 0.25), (0.6, 0.3), (0.85, 0.1)]
+        } else {
+            &[(0.25, 0.25)]
+        };
         self.partitions()
             .iter()
-            .map(|g| -group_constants(g, 0.25, 0.25).0)
+            .flat_map(|g| fractions.iter().map(|&(c, f)| -group_constants(g, c, f).0))
             .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Whether a beam of the part deforms in shear (Timoshenko segments).
+    fn has_shear(&self) -> bool {
+        self.beams.iter().any(|b| b.5.is_finite())
     }
 
     /// Whether the part has follower terms (a non-self-adjoint problem: complex roots possible).
@@ -212,12 +225,14 @@ impl SpectrumBounds {
         if !self.has_followers() {
             return 0.0;
         }
-        let delta_c = 0.25;
+        let compression_fractions: &[f64] = if self.has_shear() { &[0.25, 0.5] } else { &[0.25] };
         let mut best = f64::INFINITY;
         for g in self.partitions() {
-            for u in [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0] {
-                let (c, cf) = group_constants(g, delta_c, u);
-                best = best.min(u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf);
+            for &delta_c in compression_fractions {
+                for u in [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0] {
+                    let (c, cf) = group_constants(g, delta_c, u);
+                    best = best.min(u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf);
+                }
             }
         }
         best
@@ -245,8 +260,16 @@ fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64
         // `‖Y'‖² ≤ C_bend·h²‖ψ'‖² + C_Y·h⁻²‖Y‖² + C_γ‖γ‖²` and `(F_bend, F_Y, F_γ)` of
         // `|ψ(0)·Y(0)| ≤ F_bend·h²‖ψ'‖² + F_Y·h⁻²‖Y‖² + F_γ‖γ‖²` on a piece `[0, h]`.
         let timoshenko = shear.is_finite();
-        let (c_bend, c_y, c_gamma) = if timoshenko { (T_C1, 72.0, 9.2) } else { (C1, 24.0, 0.0) };
-        let (f_bend, f_y, f_gamma) = if timoshenko { (T_F1, 73.0, 8.2) } else { (0.0, 37.0, 0.0) };
+        let (c_bend, c_y, c_gamma) = if timoshenko {
+            (T_C1, 120.0, 70.0 / 27.0)
+        } else {
+            (C1, 24.0, 0.0)
+        };
+        let (f_bend, f_y, f_gamma) = if timoshenko {
+            (T_F1, 73.0, 8.2)
+        } else {
+            (0.0, 37.0, 0.0)
+        };
         let mut c = 0.0;
         if compression > 0.0 {
             // The shear energy pays for the compression's `C_γ·‖γ‖²`: at most its fraction δ_c.

@@ -89,7 +89,7 @@ pub fn beal_determinant(omega: f64, p: f64) -> f64 {
     cols[0].0 * cols[1].1 - cols[0].1 * cols[1].0
 }
 
-/// The natural frequencies `ω` (rad/s, ascending) of the `n`-th half-wave (`n` from 1) of a
+/// The natural frequencies `ω` (rad/s, ascending) of the `n`-th half-wave (`n` from 0) of a
 /// uniform pinned–pinned Timoshenko beam of length `l` with `EI`, `m̄`, shear stiffness
 /// `g = κGA` (N), rotary inertia `j = ρI` (kg·m) and axial force `s` (N, tension positive):
 /// both branches of its spectrum (one where `j = 0`).
@@ -101,6 +101,10 @@ pub fn beal_determinant(omega: f64, p: f64) -> f64 {
 /// `m̄J·λ² − [m̄(EIk² + g) + J(g + S)k²]·λ + (g + S)EI·k⁴ + S·g·k² = 0`.
 /// Its Euler–Bernoulli limit (`g → ∞`, `J = 0`) is `m̄λ = EIk⁴ + S·k²`.
 ///
+/// `n = 0` is the shear mode `Y = 0`, `ψ = B` (uniform rotation, `M = 0`): the moment
+/// equation leaves `g = Jλ`, so `ω = √(g/J)`, the cut-off frequency, whatever `S` (none where
+/// `J = 0`).
+///
 /// ```
 /// use mstmm_testkit::spectra::timoshenko_pinned_pinned;
 /// // Stiff in shear, no rotary inertia: the Euler–Bernoulli value (π²·√(EI/m̄) for l = 1).
@@ -109,6 +113,9 @@ pub fn beal_determinant(omega: f64, p: f64) -> f64 {
 /// assert!((w[0] / std::f64::consts::PI.powi(2) - 1.0).abs() < 1e-10);
 /// ```
 pub fn timoshenko_pinned_pinned(n: usize, l: f64, ei: f64, m: f64, g: f64, j: f64, s: f64) -> Vec<f64> {
+    if n == 0 {
+        return if j > 0.0 { vec![(g / j).sqrt()] } else { Vec::new() };
+    }
     let k = n as f64 * PI / l;
     let k2 = k * k;
     let a = m * j;
