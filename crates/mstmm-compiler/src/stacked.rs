@@ -109,7 +109,7 @@ pub struct StackedEvaluator<T: Scalar> {
 /// `β₁·l` of a segment of `length` at `omega`.
 fn growth(s: &BeamSegment, length: f64, omega: f64) -> f64 {
     if !s.is_euler_bernoulli() {
-        return s.growth_rate(omega) * length;
+        return s.growth_bound(omega) * length;
     }
     let sa = s.axial_force() / s.ei();
     let k4 = s.mass_per_length() * omega * omega / s.ei();

@@ -204,6 +204,20 @@ impl BeamSegment {
         self.wave_roots(omega).iter().map(|mu| mu.sqrt().re).fold(0.0, f64::max)
     }
 
+    /// A bound of the growth rate (1/m) at every complex `ω²` of modulus `omega_abs²`:
+    /// `√|μ|max` with `|μ| ≤ (|s| + √(|s|² + 4|k⁴|))/2` and `|s|`, `|k⁴|` bounded termwise
+    /// ([`invariants`](Self::invariants)). Shear deformation and rotary inertia make `s`
+    /// grow like `ω²` where `ω²` is negative or complex, so the growth there far exceeds the
+    /// one at real `ω`.
+    pub fn growth_bound(&self, omega_abs: f64) -> f64 {
+        let r = omega_abs * omega_abs;
+        let (gd, inv_d) = self.shear_factors();
+        let (ei, j, m) = (self.ei, self.rotary_inertia, self.mass_per_length);
+        let s = (self.axial_force * gd / ei).abs() + r * (j / ei + m * inv_d);
+        let k4 = r * (m / ei) * (gd + r * j * inv_d);
+        (0.5 * (s + (s * s + 4.0 * k4).sqrt())).sqrt()
+    }
+
     /// The sum of the oscillatory wavenumbers at `ω` (1/m): `Σ |Im √μ|` over both roots. Over a
     /// length `l` it counts about `l·this/π` roots below `ω` (Weyl); for an Euler–Bernoulli beam
     /// it is `β₂ ≈ (m̄ω²/EI)^¼`.

@@ -26,11 +26,6 @@ use std::f64::consts::PI;
 
 /// `C₁ = 1/π² + 24/π⁴` of the interpolation inequality.
 const C1: f64 = 1.0 / (PI * PI) + 24.0 / (PI * PI * PI * PI);
-/// `70/(3π²)`, `120`, `70/27`: the constants of `‖Y'‖² ≤ T_C1·h²‖ψ'‖² + 120·h⁻²‖Y‖² +
-/// (70/27)·‖γ‖²` with shear deformation (docs/theory.md §9.8).
-const T_C1: f64 = 70.0 / (3.0 * PI * PI);
-/// `½ + 9.2/π²`: the trace constant of `|ψ(0)·Y(0)|` by `h²‖ψ'‖²` with shear deformation.
-const T_F1: f64 = 0.5 + 9.2 / (PI * PI);
 
 /// One slice of constant properties of a beam.
 #[derive(Debug, Clone, Copy)]
@@ -205,13 +200,28 @@ impl SpectrumBounds {
         };
         self.partitions()
             .iter()
-            .flat_map(|g| fractions.iter().map(|&(c, f)| -group_constants(g, c, f).0))
+            .flat_map(|g| {
+                fractions
+                    .iter()
+                    .flat_map(move |&(c, f)| self.shear_sets().iter().map(move |k| -group_constants(g, c, f, k).0))
+            })
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Whether a beam of the part deforms in shear (Timoshenko segments).
     fn has_shear(&self) -> bool {
         self.beams.iter().any(|b| b.5.is_finite())
+    }
+
+    /// The constants of the inequalities with shear deformation to try (each gives a valid
+    /// bound): one set without Timoshenko segments (it is not used), else every set of
+    /// [`ShearConstants::all`].
+    fn shear_sets(&self) -> &'static [ShearConstants] {
+        if self.has_shear() {
+            ShearConstants::all()
+        } else {
+            &ShearConstants::all()[..1]
+        }
     }
 
     /// Whether the part has follower terms (a non-self-adjoint problem: complex roots possible).
@@ -230,8 +240,10 @@ impl SpectrumBounds {
         for g in self.partitions() {
             for &delta_c in compression_fractions {
                 for u in [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0] {
-                    let (c, cf) = group_constants(g, delta_c, u);
-                    best = best.min(u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf);
+                    for k in self.shear_sets() {
+                        let (c, cf) = group_constants(g, delta_c, u, k);
+                        best = best.min(u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf);
+                    }
                 }
             }
         }
@@ -243,7 +255,62 @@ impl SpectrumBounds {
 /// `follower` constants (rad²/s²), the compression costing the fraction `δ_c` of a group's
 /// bending energy and its follower terms `δ_F` together (each piece of the inequalities lies
 /// within its group, at most half of it for a follower term).
-fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64, f64) {
+/// The constants of the two inequalities on a piece `[0, h]` of a beam that deforms in shear
+/// (`Y' = ψ + γ`, `ψ` the section rotation; docs/theory.md §9.8):
+/// `‖Y'‖² ≤ c_bend·h²‖ψ'‖² + c_y·h⁻²‖Y‖² + c_gamma·‖γ‖²` and
+/// `|ψ(0)·Y(0)| ≤ f_bend·h²‖ψ'‖² + f_y·h⁻²‖Y‖² + f_gamma·‖γ‖²`.
+#[derive(Debug, Clone, Copy)]
+struct ShearConstants {
+    c_bend: f64,
+    c_y: f64,
+    c_gamma: f64,
+    f_bend: f64,
+    f_y: f64,
+    f_gamma: f64,
+}
+
+impl ShearConstants {
+    /// The constants for the free parameters of the derivation: `β` (and `1 − β`) and `ε`
+    /// split the mean and the oscillation of `Y'`, `(α, b, χ)` (summing to 1) those of `ψ`,
+    /// `t` weighs `|ψ(0)|²` against `|Y(0)|²`.
+    fn new(beta: f64, eps: f64, (alpha, b, chi): (f64, f64, f64), t: f64) -> Self {
+        let pi2 = PI * PI;
+        // ‖Y'‖²: the mean by the weight x(h − x) (‖w‖²·h/(∫w)² = 1.2, ‖w'‖²/(∫w)²·h³ = 12),
+        // the oscillation by Wirtinger on ψ.
+        let k = 1.0 + 1.2 / beta;
+        let (c_bend, c_y, c_gamma) = (k * (1.0 + eps) / pi2, 12.0 / (1.0 - beta), k * (1.0 + 1.0 / eps));
+        // ‖ψ‖² the same way, then the traces |f(0)|² ≤ (2/h)‖f‖² + h‖f'‖².
+        let (a_bend, a_y, a_gamma) = ((1.0 + 1.2 / chi) / pi2, 12.0 / alpha, 1.2 / b);
+        Self {
+            c_bend,
+            c_y,
+            c_gamma,
+            f_bend: 0.5 * t * (2.0 * a_bend + 1.0) + c_bend / (2.0 * t),
+            f_y: t * a_y + (2.0 + c_y) / (2.0 * t),
+            f_gamma: t * a_gamma + c_gamma / (2.0 * t),
+        }
+    }
+
+    /// The sets tried: a grid of the free parameters.
+    fn all() -> &'static [ShearConstants] {
+        static SETS: std::sync::OnceLock<Vec<ShearConstants>> = std::sync::OnceLock::new();
+        SETS.get_or_init(|| {
+            let mut v = Vec::new();
+            for beta in [0.9, 0.5, 0.2] {
+                for eps in [9.0, 1.0, 0.25] {
+                    for split in [(0.05, 0.9, 0.05), (0.3, 0.4, 0.3), (0.6, 0.2, 0.2)] {
+                        for t in [1.0, 0.3, 3.0] {
+                            v.push(ShearConstants::new(beta, eps, split, t));
+                        }
+                    }
+                }
+            }
+            v
+        })
+    }
+}
+
+fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64, k: &ShearConstants) -> (f64, f64) {
     let mut total = 0.0_f64;
     let mut follower = 0.0_f64;
     for (length, ei, mass, compression, followers, shear) in groups {
@@ -261,12 +328,12 @@ fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64
         // `|ψ(0)·Y(0)| ≤ F_bend·h²‖ψ'‖² + F_Y·h⁻²‖Y‖² + F_γ‖γ‖²` on a piece `[0, h]`.
         let timoshenko = shear.is_finite();
         let (c_bend, c_y, c_gamma) = if timoshenko {
-            (T_C1, 120.0, 70.0 / 27.0)
+            (k.c_bend, k.c_y, k.c_gamma)
         } else {
             (C1, 24.0, 0.0)
         };
         let (f_bend, f_y, f_gamma) = if timoshenko {
-            (T_F1, 73.0, 8.2)
+            (k.f_bend, k.f_y, k.f_gamma)
         } else {
             (0.0, 37.0, 0.0)
         };

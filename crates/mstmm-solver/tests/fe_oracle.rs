@@ -182,6 +182,59 @@ fn random_models_agree_with_fe(axial_model: &str, seed: u64, refusal_allowed: bo
     (n_models, refused)
 }
 
+/// Makes about two thirds of the segments of `spec` Timoshenko segments: shear stiffness
+/// `κGA = f·EI/r²` (`f` 0.2 to 0.5) and rotary inertia `ρI = m̄·r²`, the radius of gyration `r`
+/// a tenth to a fortieth of the segment's beam, drawn from `rng` (the models' own draws are
+/// unchanged); a few get only one of the two.
+fn with_timoshenko_segments(spec: &mut Model, rng: &mut fastrand::Rng) {
+    for beam in &mut spec.beams {
+        let length: f64 = beam.segments.iter().map(|s| s.length).sum();
+        for s in &mut beam.segments {
+            let r = length / (10.0 + 30.0 * rng.f64());
+            match rng.usize(0..6) {
+                0 | 1 => {}
+                2 => s.rotary_inertia = Some(s.mass_per_length * r * r),
+                3 => s.shear_stiffness = Some((0.2 + 0.3 * rng.f64()) * s.ei / (r * r)),
+                _ => {
+                    s.shear_stiffness = Some((0.2 + 0.3 * rng.f64()) * s.ei / (r * r));
+                    s.rotary_inertia = Some(s.mass_per_length * r * r);
+                }
+            }
+        }
+    }
+}
+
+/// Seeded random models with Timoshenko segments under every axial model, against the FE
+/// oracle's Timoshenko element (three meshes, two-level Richardson).
+#[test]
+fn random_models_with_timoshenko_segments_agree_with_fe() {
+    let mut rng = fastrand::Rng::with_seed(2031);
+    let mut shear_rng = fastrand::Rng::with_seed(2032);
+    let (mut compared, mut refused, mut skipped, mut index) = (0, 0, 0, 0);
+    let mut worst = 0.0_f64;
+    while compared + refused < 90 {
+        let axial = ["seed", "inertial", "dead"][index % 3];
+        let mut spec = random_model(&mut rng, &Options::oracle(axial));
+        with_timoshenko_segments(&mut spec, &mut shear_rng);
+        index += 1;
+        let Ok(model) = spec.validate() else { continue };
+        let label = format!("timoshenko ({axial}): random model {index}");
+        match compare(&model, 8, &label, axial != "seed") {
+            Outcome::Agree(w, _) | Outcome::AgreeMissedDivergence(w, _) => {
+                worst = worst.max(w);
+                compared += 1;
+            }
+            Outcome::NoFe => skipped += 1,
+            Outcome::BothUnstable(_) => refused += 1,
+        }
+    }
+    println!(
+        "timoshenko: worst relative difference MSTMM vs FE over {compared} models: {worst:e}; {refused} refused as \
+         statically unstable by both; {skipped} without an FE estimate"
+    );
+    assert!(compared >= 60 && skipped <= 5, "{compared} compared, {skipped} skipped");
+}
+
 #[test]
 fn two_hundred_random_models_agree_with_fe() {
     // The seed's convention: the models and numbers of the test before the axial model existed.

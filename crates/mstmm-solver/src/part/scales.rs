@@ -22,12 +22,20 @@ pub(super) struct PathGrowth {
     static_: f64,
     /// `m·L³/EI + J·L/EI` of the lumped masses on the path.
     masses: Vec<f64>,
+    /// The Timoshenko segments on the path (their growth is evaluated,
+    /// [`BeamSegment::growth_bound`](mstmm_elements::BeamSegment::growth_bound)).
+    timoshenko: Vec<mstmm_elements::BeamSegment>,
 }
 
 impl PathGrowth {
     pub(super) fn at(&self, omega_abs: f64) -> f64 {
         let w2 = omega_abs * omega_abs;
-        self.wave * omega_abs.sqrt() + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
+        let t: f64 = self
+            .timoshenko
+            .iter()
+            .map(|s| s.length() * s.growth_bound(omega_abs))
+            .sum();
+        self.wave * omega_abs.sqrt() + t + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
     }
 }
 
@@ -93,8 +101,12 @@ impl Scales {
                     match &compiled.part.components[f.component].kind {
                         ComponentKind::Piece { segments, .. } => {
                             for s in segments {
-                                g.wave += wave_length(s);
-                                g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                                if s.is_euler_bernoulli() {
+                                    g.wave += wave_length(s);
+                                    g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                                } else {
+                                    g.timoshenko.push(*s);
+                                }
                             }
                         }
                         ComponentKind::Point { beam, element, .. } => {
