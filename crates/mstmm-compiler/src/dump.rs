@@ -176,6 +176,19 @@ pub fn state_lines(part: &Part) -> Vec<String> {
             })
             .collect()
     };
+    // Timoshenko pieces (theory §2.7): their Θ is the section rotation ψ.
+    let timoshenko: Vec<&str> = part
+        .components
+        .iter()
+        .filter(|c| matches!(&c.kind, ComponentKind::Piece { segments, .. } if segments.iter().any(|s| !s.is_euler_bernoulli())))
+        .map(|c| c.label.as_str())
+        .collect();
+    if !timoshenko.is_empty() {
+        lines.push(format!(
+            "Timoshenko segments (shear stiffness, rotary inertia) in {}: their Θ is the section rotation ψ, Y' = ψ + γ",
+            timoshenko.join(", ")
+        ));
+    }
     for f in &part.followers {
         lines.push(format!(
             "follower thrust T = {} N at x = {} of {}: U_{} includes F = I + T·e4·e2^T there",

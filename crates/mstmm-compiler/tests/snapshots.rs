@@ -139,3 +139,20 @@ fn latex_escapes_every_special_character() {
     }
     assert!(latex.contains(r"a\#b\&c"), "{latex}");
 }
+
+/// A Timoshenko segment in a tree (two beams, one spring): the same blocks and sizes as the
+/// Euler–Bernoulli tree (8×8, counted in `tree`), and a line naming the pieces whose `Θ` is the
+/// section rotation.
+#[test]
+fn tree_with_a_timoshenko_segment() {
+    let json = TWO_BEAMS_ONE_SPRING.replacen(
+        r#""mass_per_length": 2.0}"#,
+        r#""mass_per_length": 2.0, "shear_stiffness": 4.0e5, "rotary_inertia": 0.01}"#,
+        1,
+    );
+    assert_ne!(json, TWO_BEAMS_ONE_SPRING, "the fixture has the segment to change");
+    let text = snapshot("tree_timoshenko", &analyse_default(from_json(&json)));
+    assert!(text.starts_with("U_all: 8x16 -> 8x16 -> 8x8\n"));
+    assert_eq!(text.matches("Timoshenko segments").count(), 1, "{text}");
+    assert!(text.contains("section rotation ψ"), "{text}");
+}

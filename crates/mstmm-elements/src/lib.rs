@@ -4,7 +4,9 @@
 //! multibody systems (MSTMM), evaluated at one angular frequency `ω`.
 //!
 //! - [`BeamSegment`]: Euler–Bernoulli beam with constant axial force, `U = exp(A·l)` in closed
-//!   form (the seed's Eq. 3, without the ill-conditioned `B(0)⁻¹`), and its reverse transfer.
+//!   form (the seed's Eq. 3, without the ill-conditioned `B(0)⁻¹`), and its reverse transfer;
+//!   with [`BeamSegment::with_timoshenko`] a Timoshenko segment (shear stiffness `κGA`, rotary
+//!   inertia `ρI`) by the same closed form of its invariants ([`BeamSegment::invariants`]).
 //! - [`thrust_axial_forces`]: per-segment axial force from a thrust at the rear end (Eq. 6).
 //!   The state's fourth entry is `Q = EI·Y'''` (the seed's) or `V = EI·Y''' − S·Y'`
 //!   ([`ShearEntry`], [`to_v_state`]).
@@ -32,6 +34,10 @@
 //! // non-trivial solution: the 2×2 determinant vanishes.
 //! let det = u[(0, 1)] * u[(2, 3)] - u[(0, 3)] * u[(2, 1)];
 //! assert!(det.abs() < 1e-10 * (u[(0, 1)] * u[(2, 3)]).abs());
+//! // A Timoshenko segment very stiff in shear, without rotary inertia, is close to it.
+//! let thick = beam.with_timoshenko(Some(1e6 * ei / (l * l)), 0.0)?;
+//! let ut = thick.transfer(omega1 * omega1);
+//! assert!((ut - u).norm() < 1e-4 * u.norm());
 //! // The reverse transfer is the inverse.
 //! let back = beam.reverse_transfer(omega1 * omega1) * u;
 //! assert!((back - nalgebra::Matrix4::identity()).norm() < 1e-9);

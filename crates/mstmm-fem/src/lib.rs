@@ -13,6 +13,15 @@
 //! rotational springs to the ground, and lumped masses with rotary inertia. Points are
 //! `(beam index, x)` ([`FePoint`]).
 //!
+//! A segment with a shear stiffness `κGA` or a rotary inertia `ρI`
+//! ([`FeSegment::with_timoshenko`]) is meshed with Timoshenko elements: the interdependent
+//! interpolation (cubic deflection, quadratic section rotation `ψ`, exact for the static beam,
+//! free of shear locking), stiffness `∫EI·ψ'² + κGA·(v' − ψ)² + S·v'²` and consistent mass
+//! `∫m̄·v² + ρI·ψ²`, integrated exactly. The rotation DOF is then `ψ`. Their shear strain is
+//! constant per element, so they converge like `h²`: [`frequencies_with_error`] then solves a
+//! third mesh (the fine one halved) and extrapolates in two Richardson levels (`h²`, `h⁴`),
+//! its error estimate being the last level's change.
+//!
 //! ## The equations
 //!
 //! In each segment `EI Y'''' − S Y'' = m̄ ω² Y` for `y = Y e^{iωt}`. The force state is the

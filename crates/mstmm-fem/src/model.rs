@@ -332,7 +332,7 @@ impl FeModel {
                 if !s.axial_force.is_finite() {
                     return Err(bad("axial_force", "must be finite", s.axial_force));
                 }
-                if !(s.shear_stiffness > 0.0) || s.shear_stiffness + s.axial_force <= 0.0 {
+                if s.shear_stiffness.is_nan() || s.shear_stiffness <= 0.0 || s.shear_stiffness + s.axial_force <= 0.0 {
                     return Err(bad(
                         "shear_stiffness",
                         "must be > 0 and exceed the compression",

@@ -150,6 +150,10 @@ impl fmt::Display for Analysis {
                             segments.len(),
                             dir(*direction)
                         )?;
+                        let timoshenko = segments.iter().filter(|s| !s.is_euler_bernoulli()).count();
+                        if timoshenko > 0 {
+                            write!(what, ", {timoshenko} Timoshenko")?;
+                        }
                     }
                     ComponentKind::Spring {
                         spring,

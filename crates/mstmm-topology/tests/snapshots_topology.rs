@@ -162,3 +162,20 @@ fn two_disconnected_parts() {
     assert_eq!((a.parts[0].unknowns(), a.parts[1].unknowns()), (12, 10));
     snapshot("two_parts", &a);
 }
+
+/// A chain whose middle segment is a Timoshenko segment: one piece, marked in the dump.
+#[test]
+fn chain_with_a_timoshenko_segment() {
+    let a = analyse_json(
+        r#"{
+          "name": "clamped-free beam, a Timoshenko segment",
+          "beams": [{"name": "mast", "start": "clamped", "end": "free", "segments": [
+            {"length": 2.0, "EI": 3.0e6, "mass_per_length": 40.0},
+            {"length": 1.5, "EI": 2.0e6, "mass_per_length": 30.0, "shear_stiffness": 4.0e8, "rotary_inertia": 0.2},
+            {"length": 0.5, "EI": 1.0e6, "mass_per_length": 20.0}]}]
+        }"#,
+    );
+    assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 0, 2, 4));
+    assert!(format!("{a}").contains("3 segment(s), against x, 1 Timoshenko"), "{a}");
+    snapshot("chain_timoshenko", &a);
+}

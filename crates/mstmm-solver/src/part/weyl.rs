@@ -49,7 +49,7 @@ impl Weyl {
         if count <= 0.0 {
             return 0.0;
         }
-        let mut hi = eb.min(1.0).max(1e-300);
+        let mut hi = eb.clamp(1e-300, 1.0);
         while self.count(hi) < count && hi < 1e300 {
             hi *= 2.0;
         }

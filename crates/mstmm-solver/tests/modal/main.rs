@@ -319,6 +319,67 @@ fn generalized_stiffness_is_omega_squared_under_every_axial_model() {
     }
 }
 
+/// The booster with every segment a Timoshenko segment: a thin-walled shell of radius of
+/// gyration `r = 1.2 m` (`κGA = EI/(2r²)`, `ρI = m̄·r²`).
+fn timoshenko_booster(v: &mut Value) {
+    let r: f64 = 1.2;
+    for b in v["beams"].as_array_mut().unwrap() {
+        for s in b["segments"].as_array_mut().unwrap() {
+            let (ei, m) = (s["EI"].as_f64().unwrap(), s["mass_per_length"].as_f64().unwrap());
+            s["shear_stiffness"] = json!(0.5 * ei / (r * r));
+            s["rotary_inertia"] = json!(m * r * r);
+        }
+    }
+}
+
+#[test]
+fn generalized_stiffness_is_omega_squared_with_timoshenko_segments() {
+    // K_gen holds the shear energy κGA·γ² and S·Y'² with the slope Y' = ψ + γ, m_gen the
+    // rotary inertia ρI·ψ²: without either, K_gen = ω²·m_gen fails (checked by the ratio of
+    // the shear energy below).
+    for axial in ["seed", "inertial", "dead"] {
+        let mut v = booster_json();
+        v["beams"][0]["start"] = json!("clamped");
+        v["axial_model"] = json!(axial);
+        timoshenko_booster(&mut v);
+        let model = Model::from_json(&v.to_string()).unwrap();
+        let (_, modal, omegas) = solve(&model, 12, &Reference::CentreOfMass, 200);
+        let mut worst = 0.0_f64;
+        for (p, w) in modal.modes.iter().zip(&omegas) {
+            let Some(p) = p else { continue };
+            assert!(
+                (p.generalized_mass - 1.0).abs() < 1e-9,
+                "{axial}: {}",
+                p.generalized_mass
+            );
+            worst = worst.max((p.generalized_stiffness - w * w * p.generalized_mass).abs() / (w * w));
+        }
+        println!("timoshenko booster ({axial}): |K_gen − ω²·m_gen|/ω² ≤ {worst:.2e}");
+        assert!(worst < 1e-8, "{axial}: {worst:e}");
+    }
+    // The shear deformation matters here: the lowest flexible frequencies move by more than
+    // 1e-4 from the Euler–Bernoulli booster's.
+    let mut v = booster_json();
+    v["beams"][0]["start"] = json!("clamped");
+    let eb = solve(
+        &Model::from_json(&v.to_string()).unwrap(),
+        6,
+        &Reference::CentreOfMass,
+        20,
+    )
+    .2;
+    timoshenko_booster(&mut v);
+    let t = solve(
+        &Model::from_json(&v.to_string()).unwrap(),
+        6,
+        &Reference::CentreOfMass,
+        20,
+    )
+    .2;
+    assert!(eb.iter().zip(&t).all(|(e, t)| t < e), "{eb:?} {t:?}");
+    assert!((eb[5] - t[5]) / eb[5] > 1e-4, "{eb:?} {t:?}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Mode signs.
 

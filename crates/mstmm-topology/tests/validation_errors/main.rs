@@ -3,7 +3,7 @@
 //! outside a beam (and the tolerance that is accepted), empty segments, non-physical numbers
 //! (naming beam and segment, or the spring, mass or rotational spring), thrust together with an
 //! axial force, a spring from a point to itself, the seed numbering on a non-booster model, and
-//! stations ([`stations`]).
+//! stations ([`stations`]), and the Timoshenko fields (non-physical values, shear buckling).
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -594,4 +594,56 @@ fn numbers_in_messages_and_labels_are_compact() {
     let text = a.to_string();
     assert!(!text.contains("@-0"), "{text}");
     assert!(text.contains("upper@0"), "{text}");
+}
+
+#[test]
+fn timoshenko_fields_name_beam_and_segment() {
+    for (field, value, parameter) in [
+        ("shear_stiffness", 0.0, "shear_stiffness"),
+        ("shear_stiffness", -3.0e6, "shear_stiffness"),
+        ("rotary_inertia", -0.5, "rotary_inertia"),
+    ] {
+        let mut v = base();
+        v["beams"][0]["segments"][1][field] = json!(value);
+        let (item, p, x) = bad_number(&v);
+        assert_eq!(item, "beam `upper`, segment 2", "{field} = {value}");
+        assert_eq!((p, x), (parameter, value));
+    }
+    // Valid: either or both fields (a Timoshenko or a Rayleigh segment).
+    let mut v = base();
+    v["beams"][0]["segments"][0]["shear_stiffness"] = json!(5.0e4);
+    v["beams"][0]["segments"][1]["rotary_inertia"] = json!(0.01);
+    let m = read(&v).unwrap();
+    assert_eq!(m.beams[0].segments[0].shear_stiffness(), Some(5.0e4));
+    assert_eq!(m.beams[0].segments[1].rotary_inertia(), 0.01);
+    assert!(m.beams[1].segments[0].is_euler_bernoulli());
+    // Shear buckling: a compression that reaches κGA, given or from the thrust, names the
+    // segment and both numbers.
+    let mut v = base();
+    v["beams"][1]["segments"][0]["axial_force"] = json!(-200.0);
+    v["beams"][1]["segments"][0]["shear_stiffness"] = json!(150.0);
+    let (item, source) = element_error(&v);
+    assert_eq!(item, "beam `lower`, segment 1");
+    assert_eq!(
+        source,
+        ElementError::ShearBuckling {
+            shear_stiffness: 150.0,
+            axial_force: -200.0
+        }
+    );
+    let text = err(&v).to_string();
+    assert!(
+        text.contains("beam `lower`, segment 1") && text.contains("shear_stiffness"),
+        "{text}"
+    );
+    let mut v = base();
+    v["beams"][0]["thrust"] = json!(1000.0);
+    v["beams"][0]["segments"][0]["shear_stiffness"] = json!(100.0);
+    let (item, source) = element_error(&v);
+    assert_eq!(item, "beam `upper`, segment 1");
+    assert!(matches!(source, ElementError::ShearBuckling { .. }), "{source:?}");
+    // Not a number.
+    let mut v = base();
+    v["beams"][0]["segments"][0]["shear_stiffness"] = json!("stiff");
+    assert!(matches!(err(&v), TopologyError::Json { .. }));
 }
