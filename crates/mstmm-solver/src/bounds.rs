@@ -36,6 +36,8 @@ struct Slice {
     ei: f64,
     mass: f64,
     axial: f64,
+    /// `κGA` (`+∞` without shear deformation).
+    shear: f64,
     /// Whether the slice's state is the seed's (`Q` continuous): jumps of `S` and the ends are
     /// then follower terms.
     seed_state: bool,
@@ -53,8 +55,8 @@ pub(crate) struct SpectrumBounds {
 }
 
 /// A stretch of beam bounded as one: `(length, EI_min, m̄_min, largest compression |S|,
-/// follower coefficients)`.
-type Group = (f64, f64, f64, f64, Vec<f64>);
+/// follower coefficients, κGA_min)` (`κGA_min = +∞` where no segment deforms in shear).
+type Group = (f64, f64, f64, f64, Vec<f64>, f64);
 
 impl SpectrumBounds {
     /// The bounds of the part made of `components`, with the follower forces `followers` of the
@@ -95,6 +97,7 @@ impl SpectrumBounds {
                         ei: s.ei(),
                         mass: s.mass_per_length(),
                         axial: s.axial_force(),
+                        shear: s.shear_stiffness().unwrap_or(f64::INFINITY),
                         seed_state: s.shear_entry() == mstmm_elements::ShearEntry::Q,
                     });
                     x += s.length();
@@ -116,6 +119,7 @@ impl SpectrumBounds {
             let ei = run.iter().map(|s| s.ei).fold(f64::INFINITY, f64::min);
             let mass = run.iter().map(|s| s.mass).fold(f64::INFINITY, f64::min);
             let compression = run.iter().map(|s| (-s.axial).max(0.0)).fold(0.0, f64::max);
+            let shear = run.iter().map(|s| s.shear).fold(f64::INFINITY, f64::min);
             // Follower terms of the seed's state: the axial force at a free end, every jump
             // between slices (a beam's slices share one state). In the `V` state: none but the
             // thrust of the inertial model.
@@ -142,7 +146,7 @@ impl SpectrumBounds {
             }
             beam_followers.extend(thrusts.iter().map(|t| t.1));
             beam_followers.retain(|&c| c > 0.0);
-            beams.push((length, ei, mass, compression, beam_followers));
+            beams.push((length, ei, mass, compression, beam_followers, shear));
             for (k, s) in run.iter().enumerate() {
                 let mut f = Vec::new();
                 if seed(k) {
@@ -170,7 +174,7 @@ impl SpectrumBounds {
                     }
                 }
                 f.retain(|&c| c > 0.0);
-                per_slice.push((s.length, s.ei, s.mass, (-s.axial).max(0.0), f));
+                per_slice.push((s.length, s.ei, s.mass, (-s.axial).max(0.0), f, s.shear));
             }
             i = j;
         }
@@ -187,10 +191,37 @@ impl SpectrumBounds {
 
     /// A lower bound of `Re λ` over every root (`≤ 0`).
     pub fn floor(&self) -> f64 {
+        // Any fractions with δ_c + δ_F ≤ 1 bound the floor; with shear deformation the
+        // compression's share of the shear energy may need more than a quarter.
+        let fractions: &[(f64, f64)] = if self.has_shear() {
+            &[(0.25, 0.25), (0.6, 0.3), (0.85, 0.1)]
+        } else {
+            &[(0.25, 0.25)]
+        };
         self.partitions()
             .iter()
-            .map(|g| -group_constants(g, 0.25, 0.25).0)
+            .flat_map(|g| {
+                fractions
+                    .iter()
+                    .flat_map(move |&(c, f)| self.shear_sets().iter().map(move |k| -group_constants(g, c, f, k).0))
+            })
             .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Whether a beam of the part deforms in shear (Timoshenko segments).
+    fn has_shear(&self) -> bool {
+        self.beams.iter().any(|b| b.5.is_finite())
+    }
+
+    /// The constants of the inequalities with shear deformation to try (each gives a valid
+    /// bound): one set without Timoshenko segments (it is not used), else every set of
+    /// [`ShearConstants::all`].
+    fn shear_sets(&self) -> &'static [ShearConstants] {
+        if self.has_shear() {
+            ShearConstants::all()
+        } else {
+            &ShearConstants::all()[..1]
+        }
     }
 
     /// Whether the part has follower terms (a non-self-adjoint problem: complex roots possible).
@@ -204,12 +235,16 @@ impl SpectrumBounds {
         if !self.has_followers() {
             return 0.0;
         }
-        let delta_c = 0.25;
+        let compression_fractions: &[f64] = if self.has_shear() { &[0.25, 0.5] } else { &[0.25] };
         let mut best = f64::INFINITY;
         for g in self.partitions() {
-            for u in [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0] {
-                let (c, cf) = group_constants(g, delta_c, u);
-                best = best.min(u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf);
+            for &delta_c in compression_fractions {
+                for u in [0.25, 1.0 / 16.0, 1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0] {
+                    for k in self.shear_sets() {
+                        let (c, cf) = group_constants(g, delta_c, u, k);
+                        best = best.min(u * (lambda_max.max(-c) + c) / (1.0 - delta_c - u) + cf);
+                    }
+                }
             }
         }
         best
@@ -220,11 +255,66 @@ impl SpectrumBounds {
 /// `follower` constants (rad²/s²), the compression costing the fraction `δ_c` of a group's
 /// bending energy and its follower terms `δ_F` together (each piece of the inequalities lies
 /// within its group, at most half of it for a follower term).
-fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64, f64) {
+/// The constants of the two inequalities on a piece `[0, h]` of a beam that deforms in shear
+/// (`Y' = ψ + γ`, `ψ` the section rotation; docs/theory.md §9.8):
+/// `‖Y'‖² ≤ c_bend·h²‖ψ'‖² + c_y·h⁻²‖Y‖² + c_gamma·‖γ‖²` and
+/// `|ψ(0)·Y(0)| ≤ f_bend·h²‖ψ'‖² + f_y·h⁻²‖Y‖² + f_gamma·‖γ‖²`.
+#[derive(Debug, Clone, Copy)]
+struct ShearConstants {
+    c_bend: f64,
+    c_y: f64,
+    c_gamma: f64,
+    f_bend: f64,
+    f_y: f64,
+    f_gamma: f64,
+}
+
+impl ShearConstants {
+    /// The constants for the free parameters of the derivation: `β` (and `1 − β`) and `ε`
+    /// split the mean and the oscillation of `Y'`, `(α, b, χ)` (summing to 1) those of `ψ`,
+    /// `t` weighs `|ψ(0)|²` against `|Y(0)|²`.
+    fn new(beta: f64, eps: f64, (alpha, b, chi): (f64, f64, f64), t: f64) -> Self {
+        let pi2 = PI * PI;
+        // ‖Y'‖²: the mean by the weight x(h − x) (‖w‖²·h/(∫w)² = 1.2, ‖w'‖²/(∫w)²·h³ = 12),
+        // the oscillation by Wirtinger on ψ.
+        let k = 1.0 + 1.2 / beta;
+        let (c_bend, c_y, c_gamma) = (k * (1.0 + eps) / pi2, 12.0 / (1.0 - beta), k * (1.0 + 1.0 / eps));
+        // ‖ψ‖² the same way, then the traces |f(0)|² ≤ (2/h)‖f‖² + h‖f'‖².
+        let (a_bend, a_y, a_gamma) = ((1.0 + 1.2 / chi) / pi2, 12.0 / alpha, 1.2 / b);
+        Self {
+            c_bend,
+            c_y,
+            c_gamma,
+            f_bend: 0.5 * t * (2.0 * a_bend + 1.0) + c_bend / (2.0 * t),
+            f_y: t * a_y + (2.0 + c_y) / (2.0 * t),
+            f_gamma: t * a_gamma + c_gamma / (2.0 * t),
+        }
+    }
+
+    /// The sets tried: a grid of the free parameters.
+    fn all() -> &'static [ShearConstants] {
+        static SETS: std::sync::OnceLock<Vec<ShearConstants>> = std::sync::OnceLock::new();
+        SETS.get_or_init(|| {
+            let mut v = Vec::new();
+            for beta in [0.9, 0.5, 0.2] {
+                for eps in [9.0, 1.0, 0.25] {
+                    for split in [(0.05, 0.9, 0.05), (0.3, 0.4, 0.3), (0.6, 0.2, 0.2)] {
+                        for t in [1.0, 0.3, 3.0] {
+                            v.push(ShearConstants::new(beta, eps, split, t));
+                        }
+                    }
+                }
+            }
+            v
+        })
+    }
+}
+
+fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64, k: &ShearConstants) -> (f64, f64) {
     let mut total = 0.0_f64;
     let mut follower = 0.0_f64;
-    for (length, ei, mass, compression, followers) in groups {
-        let (length, ei, mass, compression) = (*length, *ei, *mass, *compression);
+    for (length, ei, mass, compression, followers, shear) in groups {
+        let (length, ei, mass, compression, shear) = (*length, *ei, *mass, *compression, *shear);
         if !(mass > 0.0 && length > 0.0 && ei > 0.0) {
             if compression > 0.0 || !followers.is_empty() {
                 // A massless loaded stretch: no bound from it.
@@ -232,22 +322,47 @@ fn group_constants(groups: &[Group], delta_c: f64, delta_followers: f64) -> (f64
             }
             continue;
         }
+        // The constants of the interpolation and trace inequalities, Euler–Bernoulli or with
+        // shear deformation (`Y' = ψ + γ`, docs/theory.md §9.8): `(C_bend, C_Y, C_γ)` of
+        // `‖Y'‖² ≤ C_bend·h²‖ψ'‖² + C_Y·h⁻²‖Y‖² + C_γ‖γ‖²` and `(F_bend, F_Y, F_γ)` of
+        // `|ψ(0)·Y(0)| ≤ F_bend·h²‖ψ'‖² + F_Y·h⁻²‖Y‖² + F_γ‖γ‖²` on a piece `[0, h]`.
+        let timoshenko = shear.is_finite();
+        let (c_bend, c_y, c_gamma) = if timoshenko {
+            (k.c_bend, k.c_y, k.c_gamma)
+        } else {
+            (C1, 24.0, 0.0)
+        };
+        let (f_bend, f_y, f_gamma) = if timoshenko {
+            (k.f_bend, k.f_y, k.f_gamma)
+        } else {
+            (0.0, 37.0, 0.0)
+        };
         let mut c = 0.0;
         if compression > 0.0 {
-            // Pieces of length h with |S|·C₁·h² ≤ δ_c·EI.
-            let h_max = (delta_c * ei / (C1 * compression)).sqrt();
+            // The shear energy pays for the compression's `C_γ·‖γ‖²`: at most its fraction δ_c.
+            if c_gamma * compression > delta_c * shear {
+                return (f64::INFINITY, f64::INFINITY);
+            }
+            // Pieces of length h with |S|·C_bend·h² ≤ δ_c·EI.
+            let h_max = (delta_c * ei / (c_bend * compression)).sqrt();
             let pieces = (length / h_max).ceil().max(1.0);
             let h = length / pieces;
-            c += 24.0 * compression / (h * h * mass);
+            c += c_y * compression / (h * h * mass);
         }
         let mut f = 0.0;
         let delta_f = delta_followers / followers.len().max(1) as f64;
         for &coefficient in followers {
-            // |c|·h²·(3C₁ + 1)/2 ≤ δ_f·EI on a piece at the point.
-            let h = (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0)))
-                .sqrt()
-                .min(0.5 * length);
-            f += 37.0 * coefficient / (h * h * mass);
+            if f_gamma * coefficient > delta_f * shear {
+                return (f64::INFINITY, f64::INFINITY);
+            }
+            // |c|·h²·F_bend ≤ δ_f·EI on a piece at the point.
+            let h = if timoshenko {
+                (delta_f * ei / (coefficient * f_bend)).sqrt()
+            } else {
+                (2.0 * delta_f * ei / (coefficient * (3.0 * C1 + 1.0))).sqrt()
+            }
+            .min(0.5 * length);
+            f += f_y * coefficient / (h * h * mass);
         }
         total = total.max(c + f);
         follower = follower.max(f);

@@ -2,7 +2,7 @@
 //! path's condensed transfer product (where `Δ` is taken from the stacked matrix), Weyl's
 //! length (how many roots to expect below `ω`) and a frequency scale (the first scan).
 
-use super::weyl::wave_length;
+use super::weyl::{wave_length, Weyl};
 use mstmm_compiler::CompiledPart;
 use mstmm_elements::PointElement;
 use mstmm_topology::ComponentKind;
@@ -22,12 +22,20 @@ pub(super) struct PathGrowth {
     static_: f64,
     /// `m·L³/EI + J·L/EI` of the lumped masses on the path.
     masses: Vec<f64>,
+    /// The Timoshenko segments on the path (their growth is evaluated,
+    /// [`BeamSegment::growth_bound`](mstmm_elements::BeamSegment::growth_bound)).
+    timoshenko: Vec<mstmm_elements::BeamSegment>,
 }
 
 impl PathGrowth {
     pub(super) fn at(&self, omega_abs: f64) -> f64 {
         let w2 = omega_abs * omega_abs;
-        self.wave * omega_abs.sqrt() + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
+        let t: f64 = self
+            .timoshenko
+            .iter()
+            .map(|s| s.length() * s.growth_bound(omega_abs))
+            .sum();
+        self.wave * omega_abs.sqrt() + t + self.static_ + self.masses.iter().map(|m| (m * w2).ln_1p()).sum::<f64>()
     }
 }
 
@@ -48,8 +56,8 @@ struct BeamScales {
 pub(super) struct Scales {
     /// Growth of the condensed transfer products, per path from a tip to the root.
     pub growth: Vec<PathGrowth>,
-    /// `Σ l·(m/EI)^¼` over every beam segment (Weyl's estimate: this `·√ω/π` roots below `ω`).
-    pub weyl_length: f64,
+    /// Weyl's estimate of the number of roots below `ω`.
+    pub weyl: Weyl,
     /// The first free–free frequency of the softest beam (rad/s).
     pub omega_scale: f64,
 }
@@ -93,8 +101,12 @@ impl Scales {
                     match &compiled.part.components[f.component].kind {
                         ComponentKind::Piece { segments, .. } => {
                             for s in segments {
-                                g.wave += wave_length(s);
-                                g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                                if s.is_euler_bernoulli() {
+                                    g.wave += wave_length(s);
+                                    g.static_ += s.length() * (s.axial_force().abs() / s.ei()).sqrt();
+                                } else {
+                                    g.timoshenko.push(*s);
+                                }
                             }
                         }
                         ComponentKind::Point { beam, element, .. } => {
@@ -131,16 +143,21 @@ impl Scales {
                 g
             })
             .collect();
-        let weyl_length = compiled
-            .part
-            .components
-            .iter()
-            .filter_map(|c| match &c.kind {
-                ComponentKind::Piece { segments, .. } => Some(segments.iter().map(wave_length).sum::<f64>()),
-                _ => None,
-            })
-            .filter(|w| w.is_finite())
-            .sum();
+        let mut weyl = Weyl::default();
+        for c in &compiled.part.components {
+            if let ComponentKind::Piece { segments, .. } = &c.kind {
+                let eb: f64 = segments
+                    .iter()
+                    .filter(|s| s.is_euler_bernoulli())
+                    .map(wave_length)
+                    .sum();
+                if eb.is_finite() {
+                    weyl.length += eb;
+                }
+                weyl.timoshenko
+                    .extend(segments.iter().filter(|s| !s.is_euler_bernoulli()).copied());
+            }
+        }
         // Frequency scale: the first free–free bending frequency 22.37·√(EI/(m̄L⁴)) of each
         // beam, raised by the string term (π/L)·√(S/m̄) of a beam in tension throughout;
         // smallest over beams.
@@ -157,7 +174,7 @@ impl Scales {
         }
         Scales {
             growth,
-            weyl_length,
+            weyl,
             omega_scale: scale,
         }
     }
