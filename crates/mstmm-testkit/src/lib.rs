@@ -9,7 +9,8 @@
 //! - [`reference`](mod@reference): the natural frequencies of a model from its boundary-value
 //!   problem assembled and factorised in double-double, roots by an Illinois iteration.
 //! - [`roots`]: grid sign changes refined by bisection, and an Illinois iteration.
-//! - [`spectra`]: closed-form frequency equations of uniform beams and Beal's beam.
+//! - [`spectra`]: closed-form frequency equations of uniform beams (Euler–Bernoulli, and the
+//!   pinned–pinned Timoshenko beam's two branches) and Beal's beam.
 //! - [`fixtures`]: small hand-written models the tests of several crates share.
 //! - [`mass`]: segment mass tables and the trapezoid mass product of sampled mode shapes.
 //! - [`models`]: one random-model generator, seeded ([`models::random_model`]) and as a
