@@ -20,7 +20,7 @@
 //! `∫m̄·v² + ρI·ψ²`, integrated exactly. The rotation DOF is then `ψ`. Their shear strain is
 //! constant per element, so they converge like `h²`: [`frequencies_with_error`] then solves a
 //! third mesh (the fine one halved) and extrapolates in two Richardson levels (`h²`, `h⁴`),
-//! its error estimate being the last level's change.
+//! its error estimate being the change of the first level between the two mesh pairs.
 //!
 //! ## The equations
 //!

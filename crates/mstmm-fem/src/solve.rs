@@ -296,10 +296,15 @@ pub fn frequencies_with_error(model: &FeModel, options: &FeOptions) -> Result<Fe
             let r1 = (4.0 * wf * wf - wc * wc) / 3.0;
             let r2 = (4.0 * wff * wff - wf * wf) / 3.0;
             let wr = ((16.0 * r2 - r1) / 15.0).max(0.0).sqrt();
-            let w2 = r2.max(0.0).sqrt();
+            // The error: the change of the first level between the two mesh pairs, which
+            // estimates that level's h⁴ error and so bounds the second level's also where the
+            // coarse mesh is not yet asymptotic (a random model with bodies and Timoshenko
+            // segments had the second level off by 9× the second level's own change at 12
+            // elements a piece).
+            let (w1, w2) = (r1.max(0.0).sqrt(), r2.max(0.0).sqrt());
             (
                 wr,
-                (wr - w2).abs() + finest.rounding_errors[i] + 4.0 * f64::EPSILON * wr,
+                (w1 - w2).abs() + finest.rounding_errors[i] + 4.0 * f64::EPSILON * wr,
             )
         } else {
             let l2 = (16.0 * wf * wf - wc * wc) / 15.0;

@@ -9,7 +9,8 @@
 //!   axial model;
 //! - springs at body points with non-zero arms in a closed loop (a cut on such a spring end,
 //!   and a body whose output is such a spring), against the FE oracle;
-//! - 30 seeded random two-beam models with one or two bodies against the FE oracle;
+//! - 30 seeded random two-beam models with one or two bodies against the FE oracle, and 24
+//!   with Timoshenko segments too;
 //! - invariants: zero offsets and arms give exactly the plain elements' spectrum; the
 //!   generalised stiffness equals `ω²·m_gen` with bodies; the rigid-body sum rules count the
 //!   body's mass and inertia at its centre of mass.
@@ -516,23 +517,49 @@ fn rigid_body_sums_count_the_body_at_its_centre_of_mass() {
 /// lowest 6 frequencies against the FE oracle with the agreement rule.
 #[test]
 fn random_models_with_rigid_bodies_agree_with_fe() {
-    let mut rng = fastrand::Rng::with_seed(0x16b0_0002);
+    let compared = random_body_models(0x16b0_0002, 30, None);
+    assert!(compared >= 25, "{compared}");
+}
+
+/// The same models with Timoshenko segments (shear stiffness `f·EI/r²`, rotary inertia
+/// `m̄·r²`, the radius of gyration `r` a tenth to a thirtieth of the beam, drawn from a second
+/// generator so that the models' own draws are those above): every element built for issue 16
+/// in one model, against the FE oracle's Timoshenko element and offset masses.
+#[test]
+fn random_models_with_rigid_bodies_and_timoshenko_segments_agree_with_fe() {
+    let mut shear = fastrand::Rng::with_seed(0x16b0_0003);
+    let compared = random_body_models(0x16b0_0002, 24, Some(&mut shear));
+    assert!(compared >= 20, "{compared}");
+}
+
+/// `cases` seeded random models with rigid bodies against the FE oracle (with Timoshenko
+/// segments drawn from `shear` where given); returns how many were compared.
+fn random_body_models(seed: u64, cases: usize, mut shear: Option<&mut fastrand::Rng>) -> usize {
+    let mut rng = fastrand::Rng::with_seed(seed);
     let u = |rng: &mut fastrand::Rng, lo: f64, hi: f64| lo + (hi - lo) * rng.f64();
     let log_u = |rng: &mut fastrand::Rng, lo: f64, hi: f64| (lo.ln() + rng.f64() * (hi / lo).ln()).exp();
     let (mut worst, mut compared) = (0.0_f64, 0);
-    for case in 0..30 {
+    for case in 0..cases {
         let ends = ["free", "pinned", "clamped", "sliding"];
         let mut beams = Vec::new();
         let mut lengths = Vec::new();
         for b in 0..2 {
             let l = u(&mut rng, 1.0, 4.0);
             let n = rng.usize(1..=2);
-            let segs: Vec<Value> = (0..n)
+            let mut segs: Vec<Value> = (0..n)
                 .map(|_| {
                     json!({"length": l / n as f64, "EI": log_u(&mut rng, 1e4, 1e6),
                            "mass_per_length": u(&mut rng, 1.0, 10.0)})
                 })
                 .collect();
+            if let Some(g) = shear.as_deref_mut() {
+                for sg in &mut segs {
+                    let r = l / u(g, 10.0, 30.0);
+                    let (ei, m) = (sg["EI"].as_f64().unwrap(), sg["mass_per_length"].as_f64().unwrap());
+                    sg["shear_stiffness"] = json!(u(g, 0.2, 0.5) * ei / (r * r));
+                    sg["rotary_inertia"] = json!(m * r * r);
+                }
+            }
             beams.push(json!({"name": format!("b{b}"), "start": ends[rng.usize(0..4)],
                               "end": ends[rng.usize(0..4)], "segments": segs}));
             lengths.push(l);
@@ -606,6 +633,11 @@ fn random_models_with_rigid_bodies_agree_with_fe() {
         worst = worst.max(w);
         compared += 1;
     }
-    println!("{compared} random models with rigid bodies: worst relative difference vs FE {worst:e}");
-    assert!(compared >= 25, "{compared}");
+    let with = if shear.is_some() {
+        " and Timoshenko segments"
+    } else {
+        ""
+    };
+    println!("{compared} random models with rigid bodies{with}: worst relative difference vs FE {worst:e}");
+    compared
 }
