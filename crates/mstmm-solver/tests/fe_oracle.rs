@@ -342,3 +342,74 @@ fn random_model_23_of_seed_2027() {
         panic!("no FE estimate");
     };
 }
+
+/// The booster under the inertial model with a 4 t engine mass at the core's start (Eq. 6
+/// counts the beams' mass only, so the free vehicle is not quite in equilibrium and diverges
+/// slowly): a divergence root at `λ ≈ −0.115` next to the rigid-body root at 0, four orders of
+/// magnitude closer to it than the counting box is wide. The contour moments there show the
+/// divergence but not the rigid root (which the count holds at 0); the solver had refused the
+/// model ("the phase of Δ could not be tracked"). Now the divergence agrees with the FE's
+/// negative eigenvalue, and the flexible modes with the FE's.
+#[test]
+fn divergence_next_to_the_rigid_root_agrees_with_fe() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/models/triple_beam_booster.json"
+    ))
+    .unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["axial_model"] = serde_json::json!("inertial");
+    v["masses"] = serde_json::json!([{"name": "engine", "beam": "core", "x": 0.0, "mass": 4000.0}]);
+    let model = Model::from_json(&v.to_string()).unwrap();
+    // The FE's eigenvalues next to 0 carry its rounding level there, the error of its
+    // rigid-body mode (in ω; `ε_0²` in λ): its divergence moves by 1.4e-3 between 12 and 48
+    // elements a piece, within that level.
+    let fe = frequencies_with_error(&fe_model(&model), &FeOptions::lowest(8, 12)).unwrap();
+    let eps0 = fe.modes.iter().find(|m| m.omega == 0.0).map_or(0.0, |m| m.error);
+    let negative: Vec<f64> = fe.non_real.iter().filter(|l| l.re < 0.0).map(|l| l.re).collect();
+    assert_eq!(negative.len(), 1, "{:?}", fe.non_real);
+    let mut solver = Solver::new(model, &AnalysisOptions::default()).unwrap();
+    let sp = solver.solve(Target::Lowest(6)).unwrap();
+    for c in &sp.checks {
+        assert_eq!(c.counted as usize, c.found, "completeness");
+    }
+    let divergence: Vec<f64> = sp
+        .modes
+        .iter()
+        .filter(|m| m.stability == mstmm_solver::Stability::Divergence)
+        .map(|m| m.omega_sq_re)
+        .collect();
+    assert_eq!(divergence.len(), 1, "{:?}", sp.modes);
+    assert!(
+        (divergence[0] - negative[0]).abs() <= 1e-4 * negative[0].abs() + 2.0 * eps0 * eps0,
+        "MSTMM {} vs FE {} (FE rounding level {:e} in λ)",
+        divergence[0],
+        negative[0],
+        eps0 * eps0
+    );
+    let flexible: Vec<f64> = sp
+        .modes
+        .iter()
+        .filter(|m| !m.rigid_body && m.stability != mstmm_solver::Stability::Divergence)
+        .map(|m| m.omega)
+        .collect();
+    let fe_flexible: Vec<(f64, f64)> = fe
+        .modes
+        .iter()
+        .filter(|m| m.omega > 0.0)
+        .map(|m| (m.omega, m.error))
+        .collect();
+    for (k, (t, (f, e))) in flexible.iter().zip(&fe_flexible).enumerate() {
+        assert!(
+            mstmm_testkit::fe::within(*t, 0.0, *f, *e),
+            "flexible mode {}: MSTMM {t} vs FE {f} ± {e}",
+            k + 1
+        );
+    }
+    println!(
+        "divergence next to the rigid root: MSTMM {} vs FE {} (FE rounding level {:e})",
+        divergence[0],
+        negative[0],
+        eps0 * eps0
+    );
+}

@@ -77,10 +77,16 @@ impl PartSolver {
         }
         if rigid > 0 {
             vals.sort_by(|p, q| p.norm().total_cmp(&q.norm()));
-            if vals.len() < rigid || vals[rigid - 1].norm() > 1e-6 * a {
+            let at_zero = vals.iter().take_while(|v| v.norm() <= 1e-6 * a).count();
+            if at_zero >= rigid {
+                vals.drain(..rigid);
+            } else if at_zero == 0 && vals.len() + rigid == count {
+                // The moments show every root but the rigid-body ones, which the count holds at
+                // λ = 0 (a divergence root next to them, far closer to 0 than the box is wide,
+                // takes the numerical rank they would have): the values are the other roots.
+            } else {
                 return None;
             }
-            vals.drain(..rigid);
         }
         vals.sort_by(|p, q| p.re.total_cmp(&q.re));
         // Groups of values within 1e-4 of the ellipse's size of each other.
