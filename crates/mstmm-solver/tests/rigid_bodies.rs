@@ -285,10 +285,10 @@ fn booster_with_engine(axial: &str) -> Value {
 /// Under the seed's model the free vehicle agrees with the FE mode by mode. Under the inertial
 /// and the dead model the free vehicle with the engine diverges (the FE: `λ = −0.126` rad²/s²
 /// inertial; the thrust distribution of Eq. 6 counts the beams' mass only, so the engine's
-/// inertia is not balanced by the dead axial loads), and the solver refuses it: under the
-/// inertial model the contour near `ω² = 0` fails (also with a plain lumped mass of the same
-/// size at the start, offset 0: not a rigid-body matter). With the boosters' rear ends clamped
-/// every model is stable and agrees mode by mode.
+/// inertia is not balanced by the dead axial loads), and the solver reports the divergence too
+/// (under the inertial model it had refused it, the contour near `ω² = 0` failing, also with a
+/// plain lumped mass: `fe_oracle::divergence_next_to_the_rigid_root_agrees_with_fe`). With the
+/// boosters' rear ends clamped every model is stable and agrees mode by mode.
 #[test]
 fn booster_with_an_engine_body_agrees_with_fe_under_every_axial_model() {
     for axial in ["seed", "inertial", "dead"] {
