@@ -107,6 +107,7 @@
 //! ```
 
 mod eigen;
+mod element;
 mod error;
 mod mesh;
 mod model;

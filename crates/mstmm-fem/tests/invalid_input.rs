@@ -46,17 +46,6 @@ fn empty_model_and_beams() {
     );
 }
 
-/// The axial force of a segment, set (test helper).
-trait WithAxial {
-    fn with_axial(self, s: f64) -> Self;
-}
-
-impl WithAxial for FeSegment {
-    fn with_axial(self, s: f64) -> Self {
-        FeSegment { axial_force: s, ..self }
-    }
-}
-
 #[test]
 fn bad_segment_parameters_name_beam_segment_and_field() {
     type Setter = fn(&mut FeSegment);
@@ -65,7 +54,10 @@ fn bad_segment_parameters_name_beam_segment_and_field() {
         ("shear_stiffness", |s| s.shear_stiffness = f64::NAN),
         // Compression reaching κGA: shear buckling.
         ("shear_stiffness", |s| {
-            *s = s.with_timoshenko(10.0, 0.0).with_axial(-10.0)
+            *s = FeSegment {
+                axial_force: -10.0,
+                ..s.with_timoshenko(10.0, 0.0)
+            }
         }),
         ("rotary_inertia", |s| s.rotary_inertia = -1.0),
         ("rotary_inertia", |s| s.rotary_inertia = f64::INFINITY),

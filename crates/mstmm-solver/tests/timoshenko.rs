@@ -25,6 +25,19 @@ fn beam_model(start: &str, end: &str, segments: &str, extra: &str) -> ValidModel
     .unwrap_or_else(|e| panic!("{e}: {segments}"))
 }
 
+/// A uniform pinned–pinned Timoshenko beam of one segment.
+fn pinned_pinned(l: f64, ei: f64, m: f64, s: f64, g: f64, j: f64) -> ValidModel {
+    beam_model(
+        "pinned",
+        "pinned",
+        &format!(
+            r#"{{"length": {l}, "EI": {ei}, "mass_per_length": {m}, "axial_force": {s},
+                "shear_stiffness": {g}, "rotary_inertia": {j}}}"#
+        ),
+        "",
+    )
+}
+
 fn solve(model: &ValidModel, target: Target) -> Spectrum {
     let mut solver = Solver::new(model.clone(), &AnalysisOptions::default()).unwrap();
     let sp = solver.solve(target).unwrap();
@@ -69,15 +82,7 @@ fn pinned_pinned_thick_beams_match_both_branches_of_the_closed_form() {
             // (Within the certified region's reach: |S| ≤ 0.85·κGA·27/70.)
             _ => -uniform(&mut rng, 0.0, 0.8) * buckling.min(0.3 * g),
         };
-        let model = beam_model(
-            "pinned",
-            "pinned",
-            &format!(
-                r#"{{"length": {l}, "EI": {ei}, "mass_per_length": {m}, "axial_force": {s},
-                    "shear_stiffness": {g}, "rotary_inertia": {j}}}"#
-            ),
-            "",
-        );
+        let model = pinned_pinned(l, ei, m, s, g, j);
         let want = closed_form(l, ei, m, g, j, s, 12);
         let cutoff = (g / j).sqrt();
         second_branch += want.iter().filter(|&&w| w > cutoff).count();
@@ -102,15 +107,7 @@ fn fe_oracle_timoshenko_element_converges_to_the_closed_form() {
     for case in 0..6 {
         let (l, ei, m, g, j) = random_thick_beam(&mut rng);
         let s = if case % 2 == 0 { 0.0 } else { 2.0 * ei / (l * l) };
-        let model = beam_model(
-            "pinned",
-            "pinned",
-            &format!(
-                r#"{{"length": {l}, "EI": {ei}, "mass_per_length": {m}, "axial_force": {s},
-                    "shear_stiffness": {g}, "rotary_inertia": {j}}}"#
-            ),
-            "",
-        );
+        let model = pinned_pinned(l, ei, m, s, g, j);
         let fe = frequencies_with_error(&fe_model(&model), &FeOptions::lowest(8, 48)).unwrap();
         let want = closed_form(l, ei, m, g, j, s, 8);
         for (k, (f, w)) in fe.modes.iter().zip(&want).enumerate() {

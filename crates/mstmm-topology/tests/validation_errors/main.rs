@@ -285,6 +285,9 @@ fn non_physical_segment_numbers_name_beam_and_segment() {
         ("length", 0.0, "length"),
         ("length", -1.0, "length"),
         ("mass_per_length", -1.0, "mass_per_length"),
+        ("shear_stiffness", 0.0, "shear_stiffness"),
+        ("shear_stiffness", -3.0e6, "shear_stiffness"),
+        ("rotary_inertia", -0.5, "rotary_inertia"),
     ] {
         let mut v = base();
         v["beams"][0]["segments"][1][field] = json!(value);
@@ -600,17 +603,7 @@ fn numbers_in_messages_and_labels_are_compact() {
 
 #[test]
 fn timoshenko_fields_name_beam_and_segment() {
-    for (field, value, parameter) in [
-        ("shear_stiffness", 0.0, "shear_stiffness"),
-        ("shear_stiffness", -3.0e6, "shear_stiffness"),
-        ("rotary_inertia", -0.5, "rotary_inertia"),
-    ] {
-        let mut v = base();
-        v["beams"][0]["segments"][1][field] = json!(value);
-        let (item, p, x) = bad_number(&v);
-        assert_eq!(item, "beam `upper`, segment 2", "{field} = {value}");
-        assert_eq!((p, x), (parameter, value));
-    }
+    // (Non-physical values: in `non_physical_segment_numbers_name_beam_and_segment`.)
     // Valid: either or both fields (a Timoshenko or a Rayleigh segment).
     let mut v = base();
     v["beams"][0]["segments"][0]["shear_stiffness"] = json!(5.0e4);
