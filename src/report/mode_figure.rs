@@ -159,7 +159,7 @@ pub fn mode_shapes_figure(model: &ValidModel, modes: &[(Mode, ModeShape)], title
         for p in &model.points {
             let (x, y) = (sx(p.at.x), sy(p.at.beam, p.at.x));
             match p.element {
-                PointElement::GroundSpring { .. } => {
+                PointElement::GroundSpring { .. } | PointElement::DampedGroundSpring { .. } => {
                     let g = base(p.at.beam) + 0.45 * slot_h;
                     svg.path(&zigzag(x, y, x, g, 4, 3.5), "spring", "");
                     ground(&mut svg, x, g);

@@ -235,6 +235,27 @@ fn rigid_body_lines(part: &Part) -> Vec<String> {
                 x(*arm),
                 c.label
             )),
+            ComponentKind::Point {
+                element: PointElement::DampedGroundSpring { stiffness, damping, arm },
+                ..
+            } => lines.push(format!(
+                "damped ground spring {}: U_{} = I ± N, N = K(ω)·[[a, a²], [−1, −a]] in rows M, Q and columns Y, Θ with the dynamic \
+                 stiffness K(ω) = K·(1 + iη·sgn Re ω) + iωc (K = {stiffness} N/m, η = {}, c = {} N·s/m, a = {} m)",
+                c.label,
+                c.label,
+                damping.loss_factor,
+                damping.coefficient,
+                x(*arm)
+            )),
+            ComponentKind::Spring { element, .. } if element.is_damped() => lines.push(format!(
+                "damped spring {}: U_{} = [[1, −1/K(ω)], [0, 1]] (Eq. 5) with the dynamic stiffness K(ω) = K·(1 + iη·sgn Re ω) + iωc \
+                 (K = {} N/m, η = {}, c = {} N·s/m)",
+                c.label,
+                c.label,
+                element.stiffness(),
+                element.damping().loss_factor,
+                element.damping().coefficient
+            )),
             ComponentKind::Body {
                 body,
                 output_port,

@@ -35,6 +35,8 @@ pub(crate) enum Elem {
         element: mstmm_elements::PointElement,
         direction: Direction,
     },
+    /// A damped spring: its `K(ω)` depends on `ω` (an elastic one is constant).
+    Spring { element: mstmm_elements::TranslationalSpring },
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -73,6 +75,8 @@ pub struct Evaluator<T: Scalar> {
     root_dim: usize,
     mats: Vec<Matrix4<T>>,
     out: [DMatrix<T>; 3],
+    /// Whether an element depends on `ω` itself, not only on `ω²` (a damper or a loss factor).
+    damped: bool,
 }
 
 /// Slots of `W(anchor, tip)`: anchor `None` is the root, `Some((j, k))` input `k` of body `j`.
@@ -170,7 +174,13 @@ impl<T: Scalar> Evaluator<T> {
         }
         let rows = row0;
         let out = std::array::from_fn(|s| DMatrix::zeros(rows, widths[s]));
+        let damped = elems.iter().any(|(_, e)| match e {
+            Elem::Spring { .. } => true,
+            Elem::Point { element, .. } => element.is_damped(),
+            Elem::Piece { .. } => false,
+        });
         Self {
+            damped,
             elems,
             elem_slot,
             ops,
@@ -204,14 +214,39 @@ impl<T: Scalar> Evaluator<T> {
         &self.mats[self.elem_slot[c][k]]
     }
 
-    /// Computes the element matrices at `ω²`.
+    /// Computes the element matrices at `ω²` (a damped element at `ω = √ω²`, the principal
+    /// root: see [`update_elements_at`](Self::update_elements_at)).
     pub fn update_elements(&mut self, omega_sq: T) {
-        update_elements(&self.elems, &mut self.mats, omega_sq);
+        update_elements(&self.elems, &mut self.mats, omega_sq, omega_sq.sqrt());
+    }
+
+    /// Computes the element matrices at `ω` (a damped element's `K(ω)` is linear in `ω`, so the
+    /// branch of `√ω²` matters; the others depend on `ω²` only).
+    pub fn update_elements_at(&mut self, omega: T) {
+        update_elements(&self.elems, &mut self.mats, omega * omega, omega);
+    }
+
+    /// Whether an element depends on `ω` itself (a damper, a spring's loss factor): the part's
+    /// matrix is then a function of `ω`, to be evaluated with [`evaluate_at`](Self::evaluate_at)
+    /// in complex arithmetic.
+    pub fn is_damped(&self) -> bool {
+        self.damped
     }
 
     /// Evaluates `U_all(ω²)` at `stage`; the returned matrix lives in the evaluator.
     pub fn evaluate(&mut self, omega_sq: T, stage: Stage) -> &DMatrix<T> {
         self.update_elements(omega_sq);
+        self.assemble(stage)
+    }
+
+    /// Evaluates `U_all` at the frequency `ω` (complex for a damped part) at `stage`.
+    pub fn evaluate_at(&mut self, omega: T, stage: Stage) -> &DMatrix<T> {
+        self.update_elements_at(omega);
+        self.assemble(stage)
+    }
+
+    /// The products and the scatter of `U_all` from the current element matrices.
+    fn assemble(&mut self, stage: Stage) -> &DMatrix<T> {
         for op in &self.ops {
             match *op {
                 Op::Mul { dst, a, b } => self.mats[dst] = self.mats[a] * self.mats[b],
@@ -278,9 +313,14 @@ pub(crate) fn build_elements<T: Scalar>(part: &Part) -> Elements<T> {
             }
             ComponentKind::Spring { element, .. } => {
                 slots.push(mats.len());
-                let mut m = Matrix4::zeros();
-                m.fixed_view_mut::<2, 2>(0, 0).copy_from(&element.transfer::<T>());
-                mats.push(m);
+                if element.is_damped() {
+                    mats.push(Matrix4::zeros());
+                    elems.push((slots[0], Elem::Spring { element: *element }));
+                } else {
+                    let mut m = Matrix4::zeros();
+                    m.fixed_view_mut::<2, 2>(0, 0).copy_from(&element.transfer::<T>());
+                    mats.push(m);
+                }
             }
             ComponentKind::Body { body, .. } => {
                 for k in 0..body.inputs().len() {
@@ -300,8 +340,9 @@ pub(crate) fn follower_of(part: &Part, c: usize) -> Option<FollowerForce> {
         .map(|f| FollowerForce::new(f.thrust).expect("the thrust of a valid model is finite"))
 }
 
-/// Recomputes the ω-dependent element matrices in `mats`.
-pub(crate) fn update_elements<T: Scalar>(elems: &[(usize, Elem)], mats: &mut [Matrix4<T>], omega_sq: T) {
+/// Recomputes the ω-dependent element matrices in `mats` at `ω²` (`omega_sq`), damped
+/// elements at `ω` (`omega`, a root of `omega_sq`).
+pub(crate) fn update_elements<T: Scalar>(elems: &[(usize, Elem)], mats: &mut [Matrix4<T>], omega_sq: T, omega: T) {
     for (slot, e) in elems {
         match e {
             Elem::Piece {
@@ -331,7 +372,11 @@ pub(crate) fn update_elements<T: Scalar>(elems: &[(usize, Elem)], mats: &mut [Ma
                 }
                 mats[*slot] = m;
             }
-            Elem::Point { element, direction } => mats[*slot] = element.transfer(*direction, omega_sq),
+            Elem::Point { element, direction } => mats[*slot] = element.transfer_at(*direction, omega_sq, omega),
+            // Eq. 5 with the dynamic stiffness K(ω).
+            Elem::Spring { element } => mats[*slot]
+                .fixed_view_mut::<2, 2>(0, 0)
+                .copy_from(&element.transfer_at::<T>(omega)),
         }
     }
 }

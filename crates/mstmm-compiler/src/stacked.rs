@@ -130,7 +130,7 @@ impl<T: Scalar> StackedEvaluator<T> {
         let (elems, elem_slot, mut mats) = build_elements::<T>(part);
         let points: Vec<(usize, Elem)> = elems
             .into_iter()
-            .filter(|(_, e)| matches!(e, Elem::Point { .. }))
+            .filter(|(_, e)| matches!(e, Elem::Point { .. } | Elem::Spring { .. }))
             .collect();
         let n = part.components.len();
         // Sub-pieces of every piece, in transfer order: (its segment parts with signed lengths,
@@ -421,9 +421,10 @@ impl<T: Scalar> StackedEvaluator<T> {
         &self.nodes[c]
     }
 
-    /// Computes the element matrices at `ω²` (points and sub-pieces).
-    fn update(&mut self, omega_sq: T) {
-        update_elements(&self.points, &mut self.mats, omega_sq);
+    /// Computes the element matrices at `ω²` (points, damped springs and sub-pieces), damped
+    /// elements at `ω`.
+    fn update(&mut self, omega_sq: T, omega: T) {
+        update_elements(&self.points, &mut self.mats, omega_sq, omega);
         for (slot, sub) in &self.subs {
             self.mats[*slot] = match sub {
                 SubElem::Parts(parts) => {
@@ -440,7 +441,7 @@ impl<T: Scalar> StackedEvaluator<T> {
 
     /// Assembles the stacked matrix at `ω²`; the returned matrix lives in the evaluator.
     pub fn evaluate(&mut self, omega_sq: T) -> &DMatrix<T> {
-        self.update(omega_sq);
+        self.update(omega_sq, omega_sq.sqrt());
         let out = &mut self.out;
         out.fill(T::zero());
         assemble(&self.blocks, &self.mats, &self.inputs, &self.picks, |r, c, v| {
@@ -458,7 +459,19 @@ impl<T: Scalar> StackedEvaluator<T> {
     /// row's element, plus the `−I` and selector entries, about `5·size` in all) and lives in
     /// the evaluator: after the first call, no allocation.
     pub fn evaluate_triplets(&mut self, omega_sq: T) -> &[(usize, usize, T)] {
-        self.update(omega_sq);
+        self.update(omega_sq, omega_sq.sqrt());
+        self.triplets()
+    }
+
+    /// [`evaluate_triplets`](Self::evaluate_triplets) at the frequency `ω` (complex for a
+    /// damped part, whose dampers depend on `ω` itself).
+    pub fn evaluate_triplets_at(&mut self, omega: T) -> &[(usize, usize, T)] {
+        self.update(omega * omega, omega);
+        self.triplets()
+    }
+
+    /// The triplets of the current element matrices.
+    fn triplets(&mut self) -> &[(usize, usize, T)] {
         let list = &mut self.triplets;
         list.clear();
         assemble(&self.blocks, &self.mats, &self.inputs, &self.picks, |r, c, v| {

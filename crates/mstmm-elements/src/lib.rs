@@ -65,7 +65,7 @@ pub use body::{Block, DummyBody, GeometricEquation, Port, Side, SupplementaryEqu
 pub use cut::CUT_C;
 pub use error::{compact, ElementError};
 pub use scalar::Scalar;
-pub use spring::{FollowerForce, PointElement, TranslationalSpring};
+pub use spring::{Damping, FollowerForce, PointElement, TranslationalSpring};
 pub use state::{BeamState, Direction, SpringState};
 pub use thrust::thrust_axial_forces;
 

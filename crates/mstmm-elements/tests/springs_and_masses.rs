@@ -129,6 +129,7 @@ fn point_element_jumps_are_the_point_force_and_couple() {
                 (f, arm * f)
             }
             PointElement::RotationalGroundSpring { stiffness } => (0.0, -stiffness * minus[THETA]),
+            PointElement::DampedGroundSpring { .. } => unreachable!("`random_point` makes no damped spring"),
             PointElement::LumpedMass {
                 mass,
                 rotary_inertia,

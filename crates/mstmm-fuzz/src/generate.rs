@@ -102,6 +102,7 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
         }
         let (l, ei, _) = &scales[pa.0];
         springs.push(SpringSpec {
+            loss_factor: None,
             name: if rng.bool() { Some(format!("k{i}")) } else { None },
             stiffness: log_uniform(rng, 1e-6, 1e12) * ei / l.powi(3),
             a: attach(pa).into(),
@@ -112,6 +113,7 @@ pub fn structurally_valid(rng: &mut fastrand::Rng) -> Model {
         let p = point(rng);
         let (l, ei, _) = &scales[p.0];
         springs.push(SpringSpec {
+            loss_factor: None,
             name: Some(format!("g{i}")),
             stiffness: log_uniform(rng, 1e-6, 1e12) * ei / l.powi(3),
             a: attach(p).into(),

@@ -482,7 +482,9 @@ pub fn properties(model: &ValidModel, geometry: &ModalGeometry, shape: &ModeShap
                 g_r += mass * yc * (d + offset) + rotary_inertia * z[1];
                 *kinetic.entry(model.beams[p.at.beam].name.clone()).or_default() += t;
             }
-            PointElement::GroundSpring { stiffness, arm } => {
+            // A damped spring's elastic part (the modal quantities are those of the undamped
+            // modes).
+            PointElement::GroundSpring { stiffness, arm } | PointElement::DampedGroundSpring { stiffness, arm, .. } => {
                 let ys = z[0] + arm * z[1];
                 let e = stiffness * ys * ys;
                 terms.springs += e;

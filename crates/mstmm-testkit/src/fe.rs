@@ -50,6 +50,10 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
             PointElement::GroundSpring { stiffness, arm } => {
                 fe.add_ground_spring_with_arm(at, arm, stiffness);
             }
+            PointElement::DampedGroundSpring { stiffness, arm, .. } => {
+                // The elastic part; `fe_damped_model` adds the damping.
+                fe.add_ground_spring_with_arm(at, arm, stiffness);
+            }
             PointElement::RotationalGroundSpring { stiffness } => {
                 fe.add_rotational_ground_spring(at, stiffness);
             }

@@ -124,6 +124,7 @@ pub fn model_of(
     analysis: Option<AnalysisSpec>,
 ) -> Model {
     Model {
+        dampers: Vec::new(),
         name: name.into(),
         beams,
         springs,
@@ -219,6 +220,7 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
             continue;
         }
         springs.push(SpringSpec {
+            loss_factor: None,
             name: Some(format!("k{i}")),
             stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
             a: pa.into(),
@@ -228,6 +230,7 @@ pub fn random_model(rng: &mut fastrand::Rng, options: &Options) -> Model {
     for i in 0..rng.usize(0..3) {
         let b = rng.usize(0..n_beams);
         springs.push(SpringSpec {
+            loss_factor: None,
             name: Some(format!("g{i}")),
             stiffness: 10f64.powf(2.0 + 3.0 * rng.f64()),
             a: point(rng, b).into(),
@@ -374,6 +377,7 @@ pub fn model_strategy(options: Options) -> impl Strategy<Value = Model> {
                     continue;
                 }
                 all.push(SpringSpec {
+                    loss_factor: None,
                     name: Some(format!("k{i}")),
                     stiffness: 10f64.powf(k),
                     a: a.into(),
@@ -382,6 +386,7 @@ pub fn model_strategy(options: Options) -> impl Strategy<Value = Model> {
             }
             for (i, (p, k)) in ground.into_iter().enumerate() {
                 all.push(SpringSpec {
+                    loss_factor: None,
                     name: Some(format!("g{i}")),
                     stiffness: 10f64.powf(k),
                     a: at(p).into(),
@@ -442,6 +447,7 @@ pub fn uniform_beam(
     pieces: usize,
 ) -> Model {
     Model {
+        dampers: Vec::new(),
         name: name.into(),
         beams: vec![BeamSpec {
             name: "b".into(),

@@ -167,6 +167,13 @@ impl fmt::Display for Analysis {
                             element.stiffness(),
                             if *input_end == SpringEnd::A { "a" } else { "b" }
                         )?;
+                        let d = element.damping();
+                        if d.loss_factor != 0.0 {
+                            write!(what, ", loss factor η = {}", d.loss_factor)?;
+                        }
+                        if d.coefficient != 0.0 {
+                            write!(what, ", dashpot c = {} N·s/m", d.coefficient)?;
+                        }
                     }
                     ComponentKind::Point {
                         beam,
@@ -192,6 +199,18 @@ impl fmt::Display for Analysis {
                                 fmt_x(rb.centre_offset)
                             )?;
                         } else if let PointElement::GroundSpring { arm, .. } = m.points[*item].element {
+                            if arm != 0.0 {
+                                write!(what, ", at a rigid body's point, arm {} m", fmt_x(arm))?;
+                            }
+                        } else if let PointElement::DampedGroundSpring { stiffness, damping, arm } = m.points[*item].element
+                        {
+                            write!(what, ", to ground: K = {stiffness}")?;
+                            if damping.loss_factor != 0.0 {
+                                write!(what, ", loss factor η = {}", damping.loss_factor)?;
+                            }
+                            if damping.coefficient != 0.0 {
+                                write!(what, ", dashpot c = {} N·s/m", damping.coefficient)?;
+                            }
                             if arm != 0.0 {
                                 write!(what, ", at a rigid body's point, arm {} m", fmt_x(arm))?;
                             }

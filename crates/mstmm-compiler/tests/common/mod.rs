@@ -131,6 +131,7 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
             }
         };
         springs.push(SpringSpec {
+            loss_factor: None,
             name: Some(format!("k{s}")),
             stiffness: log_uniform(rng, 1.0e1, 1.0e5),
             a: at(a).into(),
@@ -140,6 +141,7 @@ pub fn random_model(rng: &mut fastrand::Rng) -> ValidModel {
     for g in 0..rng.usize(0..=2) {
         let p = point(rng);
         springs.push(SpringSpec {
+            loss_factor: None,
             name: Some(format!("g{g}")),
             stiffness: log_uniform(rng, 1.0e1, 1.0e5),
             a: at(p).into(),

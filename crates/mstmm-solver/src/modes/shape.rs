@@ -314,7 +314,7 @@ pub(super) fn shape_from(
                 forms.mass.push(rotary_inertia.sqrt() * z[1]);
             }
             // §4: F = −K·Y does the virtual work −K·Y·v; C = −k·Θ the work −k·Θ·v'.
-            PointElement::GroundSpring { stiffness, arm } => {
+            PointElement::GroundSpring { stiffness, arm } | PointElement::DampedGroundSpring { stiffness, arm, .. } => {
                 forms.stiff.push(z[0] + arm * z[1]);
                 forms.stiff_w.push(stiffness);
             }

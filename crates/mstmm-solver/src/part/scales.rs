@@ -117,6 +117,16 @@ impl Scales {
                                 PointElement::GroundSpring { stiffness, arm } => {
                                     (stiffness * (l.powi(3) + arm * arm * l) / ei, 0.0)
                                 }
+                                // |K(ω)| ≤ K(1 + η) + c|ω| ≤ K(1 + η) + c(1 + ω²)/2.
+                                PointElement::DampedGroundSpring {
+                                    stiffness,
+                                    damping,
+                                    arm,
+                                } => {
+                                    let lever = (l.powi(3) + arm * arm * l) / ei;
+                                    let c = 0.5 * damping.coefficient;
+                                    ((stiffness * (1.0 + damping.loss_factor) + c) * lever, c * lever)
+                                }
                                 PointElement::RotationalGroundSpring { stiffness } => (stiffness * l / ei, 0.0),
                                 PointElement::LumpedMass {
                                     mass,
@@ -129,13 +139,21 @@ impl Scales {
                             };
                             if term.1 > 0.0 {
                                 g.masses.push(term.1);
-                            } else {
+                            }
+                            if term.0 > 0.0 {
                                 g.static_ += term.0.ln_1p();
                             }
                         }
                         ComponentKind::Spring { element, .. } => {
-                            // A spring on the path adds Q/K to Y: κ = (EI/L³)/K.
-                            g.static_ += (beam_stiffness / element.stiffness()).ln_1p();
+                            // A spring on the path adds Q/K to Y: κ = (EI/L³)/K. A dashpot alone
+                            // (K = 0) has the flexibility 1/(iωc), unbounded near ω = 0: its
+                            // paths count as grown past COARSE_GROWTH, so that Δ comes from the
+                            // stacked matrix.
+                            if element.stiffness() > 0.0 {
+                                g.static_ += (beam_stiffness / element.stiffness()).ln_1p();
+                            } else {
+                                g.static_ += 2.0 * super::COARSE_GROWTH;
+                            }
                         }
                         ComponentKind::Body { .. } => {}
                     }

@@ -271,6 +271,9 @@ impl Reference {
                     );
                     j.k_ground += stiffness
                 }
+                PointElement::DampedGroundSpring { .. } => {
+                    panic!("the reference is undamped (a damped ground spring)")
+                }
                 PointElement::RotationalGroundSpring { stiffness } => j.k_rot += stiffness,
                 PointElement::LumpedMass {
                     mass,

@@ -123,6 +123,26 @@ pub struct Model {
     /// points (at axial offsets) that springs may attach to.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rigid_bodies: Vec<RigidBodySpec>,
+    /// Viscous dampers (dashpots) between two beam points, or from a beam point to ground.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dampers: Vec<DamperSpec>,
+}
+
+/// A viscous damper (dashpot) on the transverse deflection: the force `c·(ẏ_a − ẏ_b)`;
+/// without `b` it goes to ground. It attaches to beam points (`beam` and `x`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DamperSpec {
+    /// Unique name (default `damper<N>`, 1-based).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Viscous coefficient `c`, N·s/m (> 0).
+    pub coefficient: f64,
+    /// First end.
+    pub a: SpringAttachment,
+    /// Second end; absent for a damper to ground.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b: Option<SpringAttachment>,
 }
 
 /// A rigid body mounted rigidly at one beam point (an engine, a payload, an interstage).
@@ -280,6 +300,10 @@ pub struct SpringSpec {
     pub name: Option<String>,
     /// Stiffness `K`, N/m.
     pub stiffness: f64,
+    /// Loss factor `η ≥ 0` (hysteretic damping: the stiffness is `K·(1 + iη)` at positive
+    /// frequencies; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loss_factor: Option<f64>,
     /// First end.
     pub a: SpringAttachment,
     /// Second end; absent for a spring to ground.
@@ -407,7 +431,7 @@ impl Model {
 
 /// The fields of a model file whose value is an array (of objects); every other value that is
 /// not a number, string, boolean or null is an object.
-const ARRAY_FIELDS: [&str; 9] = [
+const ARRAY_FIELDS: [&str; 10] = [
     "beams",
     "segments",
     "springs",
@@ -417,6 +441,7 @@ const ARRAY_FIELDS: [&str; 9] = [
     "stations",
     "rigid_bodies",
     "points",
+    "dampers",
 ];
 
 /// A rigid body has one mount: a list of mounts (several points, two beams) is refused before

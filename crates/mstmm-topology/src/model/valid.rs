@@ -3,7 +3,7 @@
 
 use super::{Attachment, AxialModel, BeamSpec, BoundaryCondition, Model, SegmentSpec, SpringAttachment};
 use crate::error::TopologyError;
-use mstmm_elements::{thrust_axial_forces, BeamSegment, PointElement, TranslationalSpring};
+use mstmm_elements::{thrust_axial_forces, BeamSegment, Damping, PointElement, TranslationalSpring};
 use std::collections::HashMap;
 /// A validated beam: element segments with their axial force resolved.
 #[derive(Debug, Clone, PartialEq)]
@@ -131,7 +131,7 @@ pub struct ValidModel {
     pub beams: Vec<Beam>,
     /// Springs between two beam points, in file order.
     pub springs: Vec<Spring>,
-    /// Point elements (ground springs first, in file order, then masses, then rotational
+    /// Point elements (ground springs first, in file order, then dampers to ground, then masses, then rotational
     /// springs, then the inertia of each rigid body).
     pub points: Vec<PointItem>,
     /// Rigid bodies, in file order.
@@ -308,6 +308,7 @@ impl ValidModel {
             };
         let mut springs = Vec::new();
         let mut points = Vec::new();
+        let loss = |eta: Option<f64>| Damping::new(eta.unwrap_or(0.0), 0.0);
         for (i, s) in spec.springs.iter().enumerate() {
             let name = s.name.clone().unwrap_or_else(|| format!("spring{}", i + 1));
             claim(&name, "spring")?;
@@ -325,7 +326,9 @@ impl ValidModel {
                         }
                         return Err(TopologyError::SpringToSamePoint { spring: name });
                     }
-                    let element = TranslationalSpring::new(s.stiffness).map_err(element_error(&item))?;
+                    let element = TranslationalSpring::new(s.stiffness)
+                        .and_then(|e| e.with_damping(loss(s.loss_factor)?))
+                        .map_err(element_error(&item))?;
                     springs.push(Spring {
                         name,
                         element,
@@ -336,8 +339,59 @@ impl ValidModel {
                     });
                 }
                 None => {
-                    let element =
-                        PointElement::ground_spring_with_arm(s.stiffness, arm_a).map_err(element_error(&item))?;
+                    let element = loss(s.loss_factor)
+                        .and_then(|d| {
+                            if d.is_none() {
+                                PointElement::ground_spring_with_arm(s.stiffness, arm_a)
+                            } else {
+                                PointElement::ground_spring(s.stiffness)?;
+                                PointElement::damped_ground_spring(s.stiffness, d, arm_a)
+                            }
+                        })
+                        .map_err(element_error(&item))?;
+                    points.push(PointItem { name, at: a, element });
+                }
+            }
+        }
+        // Dampers: a dashpot alone, a spring of zero stiffness with damping (between two beam
+        // points: a connection like a spring; to ground: a point element).
+        for (i, d) in spec.dampers.iter().enumerate() {
+            let name = d.name.clone().unwrap_or_else(|| format!("damper{}", i + 1));
+            claim(&name, "damper")?;
+            let item = format!("damper `{name}`");
+            let on_beam = |label: &str, e: &SpringAttachment| -> Result<Point, TopologyError> {
+                let (p, _, body) = end(&item, label, e)?;
+                match body {
+                    Some(_) => Err(TopologyError::InvalidAttachment {
+                        item: format!("{item}, end `{label}`"),
+                        reason:
+                            "a damper attaches to beam points (`beam` and `x`); a rigid body's point is not supported"
+                                .into(),
+                    }),
+                    None => Ok(p),
+                }
+            };
+            let a = on_beam("a", &d.a)?;
+            match &d.b {
+                Some(b) => {
+                    let b = on_beam("b", b)?;
+                    if a.beam == b.beam && (a.x - b.x).abs() <= POSITION_TOLERANCE * beams[a.beam].length {
+                        return Err(TopologyError::SpringToSamePoint { spring: name });
+                    }
+                    let element = TranslationalSpring::dashpot(d.coefficient).map_err(element_error(&item))?;
+                    springs.push(Spring {
+                        name,
+                        element,
+                        a,
+                        b,
+                        arm_a: 0.0,
+                        arm_b: 0.0,
+                    });
+                }
+                None => {
+                    let element = TranslationalSpring::dashpot(d.coefficient)
+                        .and_then(|e| PointElement::damped_ground_spring(0.0, e.damping(), 0.0))
+                        .map_err(element_error(&item))?;
                     points.push(PointItem { name, at: a, element });
                 }
             }
@@ -417,6 +471,10 @@ impl ValidModel {
     /// Index of the spring (between two beams) called `name`.
     pub fn spring_index(&self, name: &str) -> Option<usize> {
         self.springs.iter().position(|s| s.name == name)
+    }
+    /// Whether the model dissipates: a damper, or a spring with a loss factor.
+    pub fn is_damped(&self) -> bool {
+        self.springs.iter().any(|s| s.element.is_damped()) || self.points.iter().any(|p| p.element.is_damped())
     }
 }
 
