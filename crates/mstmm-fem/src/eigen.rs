@@ -91,7 +91,7 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
     let k = &sys.k;
     let m = &sys.m;
 
-    let chol = Symbolic::default().cholesky(m).ok_or_else(|| singular_mass(sys))?;
+    let chol = Symbolic::default().cholesky(m).ok_or_else(|| singular_mass_error(sys))?;
     let lambda_max = estimate_lambda_max(k, m, &chol);
     let floor = 0.1 * f64::EPSILON * lambda_max;
 
@@ -184,7 +184,7 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
 /// The error for a mass matrix that is not positive definite, at the degree of freedom with
 /// the smallest diagonal entry relative to its row (zero at the inner nodes of a massless
 /// segment).
-fn singular_mass(sys: &FeSystem) -> FeError {
+pub(crate) fn singular_mass_error(sys: &FeSystem) -> FeError {
     let m = &sys.m;
     let ratio = |i: usize| {
         let (mut diag, mut row) = (0.0, 0.0);

@@ -16,6 +16,10 @@ pub enum Item {
     RotationalGroundSpring(usize),
     /// `model.masses[i]`.
     Mass(usize),
+    /// `model.dashpots[i]` (between two beam points).
+    Dashpot(usize),
+    /// `model.ground_dashpots[i]`.
+    GroundDashpot(usize),
 }
 
 impl fmt::Display for Item {
@@ -25,6 +29,8 @@ impl fmt::Display for Item {
             Item::GroundSpring(i) => write!(f, "ground spring {i}"),
             Item::RotationalGroundSpring(i) => write!(f, "rotational ground spring {i}"),
             Item::Mass(i) => write!(f, "mass {i}"),
+            Item::Dashpot(i) => write!(f, "dashpot {i}"),
+            Item::GroundDashpot(i) => write!(f, "ground dashpot {i}"),
         }
     }
 }
@@ -96,12 +102,14 @@ pub enum FeError {
         /// The beam's length.
         length: f64,
     },
-    /// A spring stiffness, mass or rotary inertia is negative or not finite.
+    /// A spring stiffness or loss factor, a dashpot coefficient, a mass or rotary inertia is
+    /// negative or not finite, or an arm or offset is not finite.
     #[error("{item}: `{parameter}` must be finite and >= 0, got {value}")]
     InvalidParameter {
         /// The attachment.
         item: Item,
-        /// `"stiffness"`, `"mass"` or `"rotary_inertia"`.
+        /// `"stiffness"`, `"loss_factor"`, `"coefficient"`, `"mass"`, `"rotary_inertia"`,
+        /// `"arm"`, `"arm_a"`, `"arm_b"` or `"offset"`.
         parameter: &'static str,
         /// The offending value.
         value: f64,

@@ -106,6 +106,7 @@
 //! # Ok::<(), mstmm_fem::FeError>(())
 //! ```
 
+mod damped;
 mod eigen;
 mod element;
 mod error;
@@ -114,10 +115,15 @@ mod model;
 mod solve;
 mod sparse;
 
+pub use damped::{
+    damped_frequencies, damped_frequencies_with_error, DampedRootEstimate, FeDampedEstimate, FeDampedOptions,
+    FeDampedRoot, FeDampedSpectrum, DAMPED_MAX_DOFS,
+};
 pub use error::{FeError, Item};
 pub use mesh::{assemble, Dof, DofKind, FeSystem, Mesh, MAX_DOFS, SHORT_ELEMENT};
 pub use model::{
-    FeAxialModel, FeBeam, FeBoundary, FeGroundSpring, FeMass, FeModel, FePoint, FeRotationalSpring, FeSegment, FeSpring,
+    FeAxialModel, FeBeam, FeBoundary, FeDashpot, FeGroundDashpot, FeGroundSpring, FeMass, FeModel, FePoint,
+    FeRotationalSpring, FeSegment, FeSpring,
 };
 pub use solve::{frequencies, frequencies_with_error, FeEstimate, FeOptions, FeSpectrum, FrequencyEstimate, Modes};
 

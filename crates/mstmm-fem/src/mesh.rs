@@ -149,11 +149,16 @@ fn push_combos<const R: usize, const C: usize>(
     }
 }
 
-/// The assembled finite-element system `K φ = ω² M φ` over the free degrees of freedom.
+/// The assembled finite-element system `K φ = ω² M φ` over the free degrees of freedom, with
+/// the damping matrices of the damped problem `(K + i·K_η + i·ω·C − ω²·M)·φ = 0`.
 #[derive(Debug, Clone)]
 pub struct FeSystem {
     pub(crate) k: Csr,
     pub(crate) m: Csr,
+    /// The viscous damping matrix `C` of the dashpots.
+    pub(crate) c: Csr,
+    /// `K_η`: the springs' stiffness times their loss factors.
+    pub(crate) k_eta: Csr,
     dofs: Vec<Dof>,
     elements: usize,
     /// For every beam, its node coordinates.
@@ -209,6 +214,18 @@ impl FeSystem {
     /// The mass matrix `M` (dense copy).
     pub fn mass(&self) -> DMatrix<f64> {
         self.m.to_dense()
+    }
+
+    /// The viscous damping matrix `C` of the dashpots (dense copy), assembled like a spring's
+    /// stiffness with the coefficient `c` in place of the stiffness.
+    pub fn damping(&self) -> DMatrix<f64> {
+        self.c.to_dense()
+    }
+
+    /// The hysteretic (loss) stiffness `K_η` (dense copy): every spring's stiffness
+    /// contribution times its loss factor, so that the complex stiffness is `K + i·K_η`.
+    pub fn loss_stiffness(&self) -> DMatrix<f64> {
+        self.k_eta.to_dense()
     }
 }
 
@@ -375,6 +392,8 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
     let n = dofs.len();
 
     let mut kt: Vec<(usize, usize, f64)> = Vec::with_capacity(elements.len() * 16 + 64);
+    let mut ct: Vec<(usize, usize, f64)> = Vec::new();
+    let mut et: Vec<(usize, usize, f64)> = Vec::new();
     let mut mt: Vec<(usize, usize, f64)> = Vec::with_capacity(elements.len() * 16 + 64);
     for &(b, na, nb, h, seg) in &elements {
         let s = model.beams[b].segments[seg];
@@ -461,10 +480,29 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
         let mut d: Combo = a;
         d.extend(b.iter().map(|&(g, c)| (g, -c)));
         push_combos(&mut kt, &[&d], &[&d], &[[sp.stiffness]]);
+        if sp.loss_factor != 0.0 {
+            push_combos(&mut et, &[&d], &[&d], &[[sp.stiffness * sp.loss_factor]]);
+        }
     }
     for (i, sp) in model.ground_springs.iter().enumerate() {
         let a = at_arm(Item::GroundSpring(i), sp.at, sp.arm)?;
         push_combos(&mut kt, &[&a], &[&a], &[[sp.stiffness]]);
+        if sp.loss_factor != 0.0 {
+            push_combos(&mut et, &[&a], &[&a], &[[sp.stiffness * sp.loss_factor]]);
+        }
+    }
+    // Dashpots: C is assembled exactly like the springs' stiffness, with the same arms and the
+    // same (relative) DOF combinations of the short-element runs.
+    for (i, dp) in model.dashpots.iter().enumerate() {
+        let a = at_arm(Item::Dashpot(i), dp.a, dp.arm_a)?;
+        let b = at_arm(Item::Dashpot(i), dp.b, dp.arm_b)?;
+        let mut d: Combo = a;
+        d.extend(b.iter().map(|&(g, c)| (g, -c)));
+        push_combos(&mut ct, &[&d], &[&d], &[[dp.coefficient]]);
+    }
+    for (i, dp) in model.ground_dashpots.iter().enumerate() {
+        let a = at_arm(Item::GroundDashpot(i), dp.at, dp.arm)?;
+        push_combos(&mut ct, &[&a], &[&a], &[[dp.coefficient]]);
     }
     for (i, sp) in model.rotational_ground_springs.iter().enumerate() {
         let a = combo_of(Item::RotationalGroundSpring(i), sp.at, DofKind::Rotation)?;
@@ -487,6 +525,8 @@ pub(crate) fn assemble_refined(model: &FeModel, mesh: Mesh, refine: usize) -> Re
     Ok(FeSystem {
         k: Csr::from_triplets(n, kt),
         m: Csr::from_triplets(n, mt),
+        c: Csr::from_triplets(n, ct),
+        k_eta: Csr::from_triplets(n, et),
         dofs,
         elements: elements.len(),
         nodes: nodes_all,

@@ -189,6 +189,16 @@ pub struct FeSpring {
     pub arm_a: f64,
     /// Arm of end `b` (m).
     pub arm_b: f64,
+    /// Loss factor `η` (≥ 0, default 0): the stiffness is the hysteretic `K·(1 + iη)`. Only
+    /// the damped solver ([`damped_frequencies`](crate::damped_frequencies)) sees it.
+    pub loss_factor: f64,
+}
+
+impl FeSpring {
+    /// The same spring with the loss factor `η` (its stiffness becomes `K·(1 + iη)`).
+    pub fn with_loss_factor(self, loss_factor: f64) -> Self {
+        FeSpring { loss_factor, ..self }
+    }
 }
 
 /// A translational spring from a beam point to the ground.
@@ -199,6 +209,45 @@ pub struct FeGroundSpring {
     /// Stiffness `K` (N/m), ≥ 0.
     pub stiffness: f64,
     /// Arm (m): the spring stretches by `v + arm·θ` of the node.
+    pub arm: f64,
+    /// Loss factor `η` (≥ 0, default 0): the stiffness is the hysteretic `K·(1 + iη)`. Only
+    /// the damped solver ([`damped_frequencies`](crate::damped_frequencies)) sees it.
+    pub loss_factor: f64,
+}
+
+impl FeGroundSpring {
+    /// The same spring with the loss factor `η` (its stiffness becomes `K·(1 + iη)`).
+    pub fn with_loss_factor(self, loss_factor: f64) -> Self {
+        FeGroundSpring { loss_factor, ..self }
+    }
+}
+
+/// A massless viscous dashpot between two beam points: the force `c·(v̇_a − v̇_b)` on the
+/// transverse velocities of its ends, which move like the ends of an [`FeSpring`] (`v + arm·θ`).
+/// Only the damped solver ([`damped_frequencies`](crate::damped_frequencies)) sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeDashpot {
+    /// First end.
+    pub a: FePoint,
+    /// Second end.
+    pub b: FePoint,
+    /// Viscous coefficient `c` (N·s/m), ≥ 0.
+    pub coefficient: f64,
+    /// Arm of end `a` (m), as [`FeSpring::arm_a`].
+    pub arm_a: f64,
+    /// Arm of end `b` (m).
+    pub arm_b: f64,
+}
+
+/// A viscous dashpot from a beam point to the ground: the force `c·(v̇ + arm·θ̇)`.
+/// Only the damped solver ([`damped_frequencies`](crate::damped_frequencies)) sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeGroundDashpot {
+    /// Attachment point.
+    pub at: FePoint,
+    /// Viscous coefficient `c` (N·s/m), ≥ 0.
+    pub coefficient: f64,
+    /// Arm (m), as [`FeGroundSpring::arm`].
     pub arm: f64,
 }
 
@@ -238,6 +287,10 @@ pub struct FeModel {
     pub rotational_ground_springs: Vec<FeRotationalSpring>,
     /// Lumped masses with rotary inertia.
     pub masses: Vec<FeMass>,
+    /// Viscous dashpots between two beam points (damped solver only).
+    pub dashpots: Vec<FeDashpot>,
+    /// Viscous dashpots to the ground (damped solver only).
+    pub ground_dashpots: Vec<FeGroundDashpot>,
 }
 
 impl FeModel {
@@ -273,6 +326,29 @@ impl FeModel {
             stiffness,
             arm_a,
             arm_b,
+            loss_factor: 0.0,
+        });
+        self
+    }
+
+    /// Adds a spring of stiffness `stiffness·(1 + i·loss_factor)` between the points at arms
+    /// `arm_a` from `a` and `arm_b` from `b` (see [`FeModel::add_spring_with_arms`]).
+    pub fn add_spring_with_loss(
+        &mut self,
+        a: impl Into<FePoint>,
+        arm_a: f64,
+        b: impl Into<FePoint>,
+        arm_b: f64,
+        stiffness: f64,
+        loss_factor: f64,
+    ) -> &mut Self {
+        self.springs.push(FeSpring {
+            a: a.into(),
+            b: b.into(),
+            stiffness,
+            arm_a,
+            arm_b,
+            loss_factor,
         });
         self
     }
@@ -289,8 +365,77 @@ impl FeModel {
             at: at.into(),
             stiffness,
             arm,
+            loss_factor: 0.0,
         });
         self
+    }
+
+    /// Adds a translational spring of stiffness `stiffness·(1 + i·loss_factor)` to the ground at
+    /// the arm `arm` from `at` (see [`FeModel::add_ground_spring_with_arm`]).
+    pub fn add_ground_spring_with_loss(
+        &mut self,
+        at: impl Into<FePoint>,
+        arm: f64,
+        stiffness: f64,
+        loss_factor: f64,
+    ) -> &mut Self {
+        self.ground_springs.push(FeGroundSpring {
+            at: at.into(),
+            stiffness,
+            arm,
+            loss_factor,
+        });
+        self
+    }
+
+    /// Adds a viscous dashpot of coefficient `coefficient` (N·s/m) between points `a` and `b`.
+    pub fn add_dashpot(&mut self, a: impl Into<FePoint>, b: impl Into<FePoint>, coefficient: f64) -> &mut Self {
+        self.add_dashpot_with_arms(a, 0.0, b, 0.0, coefficient)
+    }
+
+    /// Adds a viscous dashpot between the points at arms `arm_a` from `a` and `arm_b` from `b`
+    /// of rigid bodies mounted there (see [`FeSpring::arm_a`]).
+    pub fn add_dashpot_with_arms(
+        &mut self,
+        a: impl Into<FePoint>,
+        arm_a: f64,
+        b: impl Into<FePoint>,
+        arm_b: f64,
+        coefficient: f64,
+    ) -> &mut Self {
+        self.dashpots.push(FeDashpot {
+            a: a.into(),
+            b: b.into(),
+            coefficient,
+            arm_a,
+            arm_b,
+        });
+        self
+    }
+
+    /// Adds a viscous dashpot of coefficient `coefficient` (N·s/m) from `at` to the ground.
+    pub fn add_ground_dashpot(&mut self, at: impl Into<FePoint>, coefficient: f64) -> &mut Self {
+        self.add_ground_dashpot_with_arm(at, 0.0, coefficient)
+    }
+
+    /// Adds a viscous dashpot to the ground at the arm `arm` from `at` of a rigid body mounted
+    /// there.
+    pub fn add_ground_dashpot_with_arm(&mut self, at: impl Into<FePoint>, arm: f64, coefficient: f64) -> &mut Self {
+        self.ground_dashpots.push(FeGroundDashpot {
+            at: at.into(),
+            coefficient,
+            arm,
+        });
+        self
+    }
+
+    /// Whether the model has a dashpot or a spring with a non-zero loss factor (which only the
+    /// damped solver sees).
+    pub fn is_damped(&self) -> bool {
+        !self.dashpots.is_empty()
+            || !self.ground_dashpots.is_empty()
+            || self.springs.iter().any(|s| s.loss_factor != 0.0)
+            || self.ground_springs.iter().any(|s| s.loss_factor != 0.0)
     }
 
     /// Adds a rotational spring to the ground at `at`.
@@ -340,6 +485,13 @@ impl FeModel {
         }
         for (i, m) in self.masses.iter().enumerate() {
             out.push((Item::Mass(i), m.at));
+        }
+        for (i, d) in self.dashpots.iter().enumerate() {
+            out.push((Item::Dashpot(i), d.a));
+            out.push((Item::Dashpot(i), d.b));
+        }
+        for (i, d) in self.ground_dashpots.iter().enumerate() {
+            out.push((Item::GroundDashpot(i), d.at));
         }
         out
     }
@@ -414,10 +566,21 @@ impl FeModel {
             check(Item::Spring(i), "stiffness", s.stiffness)?;
             finite(Item::Spring(i), "arm_a", s.arm_a)?;
             finite(Item::Spring(i), "arm_b", s.arm_b)?;
+            check(Item::Spring(i), "loss_factor", s.loss_factor)?;
         }
         for (i, s) in self.ground_springs.iter().enumerate() {
             check(Item::GroundSpring(i), "stiffness", s.stiffness)?;
             finite(Item::GroundSpring(i), "arm", s.arm)?;
+            check(Item::GroundSpring(i), "loss_factor", s.loss_factor)?;
+        }
+        for (i, d) in self.dashpots.iter().enumerate() {
+            check(Item::Dashpot(i), "coefficient", d.coefficient)?;
+            finite(Item::Dashpot(i), "arm_a", d.arm_a)?;
+            finite(Item::Dashpot(i), "arm_b", d.arm_b)?;
+        }
+        for (i, d) in self.ground_dashpots.iter().enumerate() {
+            check(Item::GroundDashpot(i), "coefficient", d.coefficient)?;
+            finite(Item::GroundDashpot(i), "arm", d.arm)?;
         }
         for (i, s) in self.rotational_ground_springs.iter().enumerate() {
             check(Item::RotationalGroundSpring(i), "stiffness", s.stiffness)?;

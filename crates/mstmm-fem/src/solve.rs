@@ -132,7 +132,7 @@ impl FeEstimate {
 /// `M`-orthogonal and part of that error leaks into the flexible eigenvalues. With
 /// `τ = min EI/(m̄L⁴)` a free–free beam under compression showed a relative noise of 3e-8 in
 /// `ω` at 64 elements; with `100×` that it is back to the 1e-11 of the symmetric case.
-fn shift_scale(model: &FeModel) -> f64 {
+pub(crate) fn shift_scale(model: &FeModel) -> f64 {
     let mut tau = f64::INFINITY;
     for (b, beam) in model.beams.iter().enumerate() {
         let len = beam.length();
@@ -153,6 +153,16 @@ fn shift_scale(model: &FeModel) -> f64 {
     } else {
         1.0
     }
+}
+
+/// Whether a segment of `model` has a finite shear stiffness or a rotary inertia (Timoshenko
+/// elements, which converge like `h²`).
+pub(crate) fn uses_timoshenko(model: &FeModel) -> bool {
+    model
+        .beams
+        .iter()
+        .flat_map(|b| &b.segments)
+        .any(|s| s.shear_stiffness != f64::INFINITY || s.rotary_inertia != 0.0)
 }
 
 fn solve_system(model: &FeModel, sys: &FeSystem, modes: Modes) -> Result<FeSpectrum, FeError> {
@@ -254,12 +264,7 @@ pub fn frequencies_with_error(model: &FeModel, options: &FeOptions) -> Result<Fe
     // Timoshenko elements converge like h² (their shear strain is constant per element): a
     // third mesh, the fine one halved, and Richardson in two levels (h², then h⁴) with the
     // error of the last level.
-    let timoshenko = model
-        .beams
-        .iter()
-        .flat_map(|b| &b.segments)
-        .any(|s| s.shear_stiffness != f64::INFINITY || s.rotary_inertia != 0.0);
-    let finest = if timoshenko {
+    let finest = if uses_timoshenko(model) {
         let sys = assemble_refined(model, options.mesh, 4)?;
         let finest = solve_system(model, &sys, modes)?;
         if finest.zero_modes != fine.zero_modes {
