@@ -41,8 +41,11 @@
 //! which is the right measure at an undamped rigid-body mode, a double root `ω² = 0` that
 //! rounding splits into `±√δ`. An undamped rigid-body mode gives two zero roots, one damped by
 //! a dashpot gives one (and a root `≈ i·c/m`); the number of rigid-body modes reported is the
-//! dimension of the span of the zero roots' null vectors `x` (numerical rank, singular values
-//! above `10⁻⁴` of the largest, of the unit vectors).
+//! dimension of the null space of `K_c` that they span: for every zero root a vector of it by
+//! inverse iteration with `K_c + 10⁻¹⁰s²M` from a random start, and the numerical rank of these
+//! unit vectors (singular values above `10⁻⁴` of the largest). (The null vector of `Q(ω)` at
+//! the zero root itself would not do: there inverse iteration prefers an undamped rigid-body
+//! mode, `|Q(ω)x| ≈ |ω|²m`, to a damped one, `≈ |ω|c`.)
 //!
 //! Without loss factors the roots come in pairs `ω`, `−ω̄`; with them the root `−ω̄` of the
 //! pair belongs to the problem with `−η` and the roots with `Re ω < 0` are the growing,
@@ -244,7 +247,9 @@ impl Dense {
     /// `Q(ω) = K_c + iωC − ω²M`.
     fn q(&self, w: Complex<f64>) -> Mat<c64> {
         let (iw, w2) = (to_fc(Complex::<f64>::i() * w), to_fc(-w * w));
-        Mat::from_fn(self.n, self.n, |i, j| self.k[(i, j)] + iw * self.c[(i, j)] + w2 * self.m[(i, j)])
+        Mat::from_fn(self.n, self.n, |i, j| {
+            self.k[(i, j)] + iw * self.c[(i, j)] + w2 * self.m[(i, j)]
+        })
     }
 }
 
@@ -386,7 +391,12 @@ fn refine(d: &Dense, w0: Complex<f64>, dense_level: f64, s: f64, seed: u64) -> R
         let r1 = q / a;
         let r2 = if q.norm() > 0.0 { c0 / q } else { r1 };
         let next = if (r1 - w).norm() <= (r2 - w).norm() { r1 } else { r2 };
-        if !(next.re.is_finite() && next.im.is_finite()) || (next - w0).norm() > 1e-3 * w0.norm() + 1e-6 * s {
+        // A jump to a neighbour is refused, except near zero, where rounding splits a double
+        // root into `±√δ` (that may be `1e-5·s` wide) and the refined root may fall to zero.
+        let near_zero = w0.norm() <= 1e-3 * s && next.norm() <= 2.0 * w0.norm() + 1e-6 * s;
+        if !(next.re.is_finite() && next.im.is_finite())
+            || (!near_zero && (next - w0).norm() > 1e-3 * w0.norm() + 1e-6 * s)
+        {
             ok = false;
             break;
         }
@@ -394,7 +404,9 @@ fn refine(d: &Dense, w0: Complex<f64>, dense_level: f64, s: f64, seed: u64) -> R
         w = next;
         ok = true;
         let sens = f64::EPSILON
-            * (abs_form(&z, &d.abs_k, &x) + w.norm() * abs_form(&z, &d.abs_c, &x) + w.norm_sqr() * abs_form(&z, &d.abs_m, &x));
+            * (abs_form(&z, &d.abs_k, &x)
+                + w.norm() * abs_form(&z, &d.abs_c, &x)
+                + w.norm_sqr() * abs_form(&z, &d.abs_m, &x));
         let deriv = (Complex::<f64>::i() * form(&z, &d.c, &x) - 2.0 * w * form(&z, &d.m, &x)).norm();
         levels = Some((sens / deriv, 4.0 * sens / a.norm()));
         if change <= 4.0 * f64::EPSILON * w.norm() {
@@ -413,10 +425,26 @@ fn refine(d: &Dense, w0: Complex<f64>, dense_level: f64, s: f64, seed: u64) -> R
             omega: w0,
             x,
             rounding: dense_level,
-            zero_level: (1e-7 * s).powi(2),
+            zero_level: (1e-4 * s).powi(2),
             refined: false,
         },
     }
+}
+
+/// A vector of the null space of `K_c` by inverse iteration from a random start, with the
+/// real shift `δ = −10⁻¹⁰s²` (in `λ = ω²` units) that amplifies every null direction alike: the
+/// null vector of `Q(ω)` at a zero root `ω ≈ 10⁻⁵s` would not do, inverse iteration there
+/// preferring an undamped rigid-body mode (`|Q(ω)x| ≈ ω²m`) to a damped one (`≈ ωc`).
+fn null_vector(d: &Dense, s: f64, seed: u64) -> Mat<c64> {
+    let delta = 1e-10 * s * s;
+    let n = d.n;
+    let a = Mat::from_fn(n, n, |i, j| d.k[(i, j)] + d.m[(i, j)] * delta);
+    let lu = ScaledLu::new(&a);
+    let mut x = start(n, seed);
+    for _ in 0..3 {
+        x = normalized(lu.solve(&(&d.m * &x), false));
+    }
+    x
 }
 
 /// Numerical rank of the unit vectors `vs` (singular values above `1e-4` of the largest).
@@ -519,7 +547,7 @@ fn solve_damped(model: &FeModel, sys: &FeSystem, want: usize) -> Result<FeDamped
         let r = refine(&d, w0, level, s, 0x0dd5_eed0 + idx as u64);
         if r.omega.norm_sqr() <= r.zero_level {
             zero_roots.push(r.omega);
-            zero_vectors.push(r.x);
+            zero_vectors.push(null_vector(&d, s, 0x2e50 + idx as u64));
             continue;
         }
         let mut omega = r.omega;
@@ -579,6 +607,16 @@ pub fn damped_frequencies(model: &FeModel, options: &FeDampedOptions) -> Result<
     solve_damped(model, &sys, options.count)
 }
 
+/// The square root of `w2` nearest `near`; on the imaginary axis when both `on_axis` roots are.
+fn root_near(w2: Complex<f64>, near: Complex<f64>, on_axis: [Complex<f64>; 2]) -> Complex<f64> {
+    let r = w2.sqrt();
+    let mut w = if (r - near).norm() <= (-r - near).norm() { r } else { -r };
+    if on_axis.iter().all(|z| z.re == 0.0) {
+        w.re = 0.0;
+    }
+    w
+}
+
 /// For every root of `fine`, the index of the nearest unused root of `coarse` (greedy, in the
 /// order of `fine` by `|ω|`).
 fn match_roots(fine: &[Complex<f64>], coarse: &[Complex<f64>]) -> Vec<Option<usize>> {
@@ -601,17 +639,20 @@ fn match_roots(fine: &[Complex<f64>], coarse: &[Complex<f64>]) -> Vec<Option<usi
 /// The damped roots on the mesh `h = options.mesh` and on the mesh with every element halved
 /// (with Timoshenko segments also on `h/4`), Richardson-extrapolated.
 ///
-/// Hermite elements make the roots converge like `h⁴` (the discretisation error of `ω` is
-/// `(λ_h − λ)/(2ω)`-like: a smooth function of the matrix perturbation, whose leading term is
-/// `h⁴`, as for `ω²`). The extrapolation is done on `ω` itself,
-/// `ω_R = (16 ω_{h/2} − ω_h)/15`: it is linear, so it needs no branch of a complex square
-/// root, treats imaginary (overdamped) roots and roots near zero alike, and differs from the
-/// extrapolation of `ω²` only at order `h⁸` (the test `damped.rs` measures the order 4 on
-/// three meshes). With Timoshenko segments (order `h²`, see
-/// [`frequencies_with_error`](crate::frequencies_with_error)) two levels,
-/// `r = (4ω_{h/2} − ω_h)/3` on both pairs and `ω_R = (16r₂ − r₁)/15`, the error being
-/// `|r₁ − r₂|`. Without them the error estimate is `|ω_R − ω_{h/2}|`. Both add the rounding
-/// level of the finest mesh and `4ε|ω|`.
+/// Hermite elements make the roots converge like `h⁴` (`ω` is a smooth function of the
+/// matrices away from a multiple root; the test `damped.rs` measures the order 4 on three
+/// meshes). The extrapolation is done on `ω²`, as in
+/// [`frequencies_with_error`](crate::frequencies_with_error):
+/// `ω²_R = (16 ω²_{h/2} − ω²_h)/15`, `ω_R` the square root nearest `ω_{h/2}`. Extrapolating
+/// `ω` instead would be as good in order (the two differ by `O(h⁸)`, a relative
+/// `(ω_h/ω − 1)²/32`), but `ω²` makes the undamped limit reproduce `frequencies_with_error`
+/// to rounding (`ω` differed by 1e-8 for the sixth mode of a free–free beam at 8 elements),
+/// and `ω² = (K + iK_η)/M`-like is the quantity that is linear in the hysteretic stiffness.
+/// Imaginary (overdamped) roots have a negative real `ω²` and stay on the axis. With
+/// Timoshenko segments (order `h²`) two levels, `r = (4ω²_{h/2} − ω²_h)/3` on both pairs and
+/// `ω²_R = (16r₂ − r₁)/15`, the error being the change `|√r₁ − √r₂|` of the first level.
+/// Without them the error estimate is `|ω_R − ω_{h/2}|`. Both add the rounding level of the
+/// finest mesh and `4ε|ω|`.
 ///
 /// Roots are matched between meshes by nearest neighbour (each coarse root used once), from
 /// `count + 4` roots computed on every mesh; the `count` lowest extrapolated roots by `|ω|` are
@@ -651,10 +692,7 @@ pub fn damped_frequencies_with_error(model: &FeModel, options: &FeDampedOptions)
             for (i, m) in fine_to_coarse.iter().enumerate() {
                 let Some(j) = *m else { continue };
                 let (c0, f0) = (wc[j], wf[i]);
-                let mut w = (16.0 * f0 - c0) / 15.0;
-                if f0.re == 0.0 && c0.re == 0.0 {
-                    w.re = 0.0;
-                }
+                let w = root_near((16.0 * f0 * f0 - c0 * c0) / 15.0, f0, [c0, f0]);
                 let error = (w - f0).norm() + fine.roots[i].rounding_error + 4.0 * f64::EPSILON * w.norm();
                 out.push((w, error, c0, f0));
             }
@@ -666,13 +704,12 @@ pub fn damped_frequencies_with_error(model: &FeModel, options: &FeDampedOptions)
                 let Some(i) = *m else { continue };
                 let Some(j) = fine_to_coarse[i] else { continue };
                 let (c0, f0, ff) = (wc[j], wf[i], wff[k]);
-                let r1 = (4.0 * f0 - c0) / 3.0;
-                let r2 = (4.0 * ff - f0) / 3.0;
-                let mut w = (16.0 * r2 - r1) / 15.0;
-                if f0.re == 0.0 && c0.re == 0.0 && ff.re == 0.0 {
-                    w.re = 0.0;
-                }
-                let error = (r1 - r2).norm() + finest.roots[k].rounding_error + 4.0 * f64::EPSILON * w.norm();
+                let r1 = (4.0 * f0 * f0 - c0 * c0) / 3.0;
+                let r2 = (4.0 * ff * ff - f0 * f0) / 3.0;
+                let w = root_near((16.0 * r2 - r1) / 15.0, ff, [c0, ff]);
+                // As the undamped solver: the change of the first level between the pairs.
+                let (w1, w2) = (root_near(r1, f0, [c0, f0]), root_near(r2, ff, [f0, ff]));
+                let error = (w1 - w2).norm() + finest.roots[k].rounding_error + 4.0 * f64::EPSILON * w.norm();
                 out.push((w, error, c0, f0));
             }
         }

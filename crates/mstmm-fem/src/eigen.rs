@@ -91,7 +91,9 @@ pub(crate) fn solve(sys: &FeSystem, wanted: Option<usize>, tau: f64) -> Result<R
     let k = &sys.k;
     let m = &sys.m;
 
-    let chol = Symbolic::default().cholesky(m).ok_or_else(|| singular_mass_error(sys))?;
+    let chol = Symbolic::default()
+        .cholesky(m)
+        .ok_or_else(|| singular_mass_error(sys))?;
     let lambda_max = estimate_lambda_max(k, m, &chol);
     let floor = 0.1 * f64::EPSILON * lambda_max;
 
