@@ -29,7 +29,11 @@
 //! (`−zᴴMx·ω² + i·zᴴCx·ω + zᴴK_c x = 0`), three times at most. This is the two-sided
 //! Rayleigh quotient of the undamped solver generalised: exact for an exact pair `(x, z)` and
 //! second order in their errors. A refined root that moves more than `10⁻³|ω| + 10⁻⁶s` from
-//! its dense value (a jump to a neighbour), or whose `|zᴴMx|` vanishes, keeps the dense value.
+//! its dense value (a jump to a neighbour), or whose `|zᴴMx|` vanishes, keeps the dense value
+//! (and is a zero root when `|ω| ≤ 10⁻⁴s`). Near zero (`|ω| ≤ 10⁻³s`) the refined root may
+//! move anywhere within `2|ω| + 10⁻⁶s`: rounding splits the double root `ω² = 0` of an
+//! undamped rigid-body mode into `±√δ`, measured up to `2.5·10⁻⁵s` apart, and its refinement
+//! falls back towards zero.
 //!
 //! ## Rounding, zero modes, the pairing
 //!
@@ -337,10 +341,9 @@ fn abs_form(z: &Mat<c64>, a: &Mat<f64>, x: &Mat<c64>) -> f64 {
         .sum()
 }
 
-/// A refined root with its null vectors and rounding measures.
+/// A refined root with its rounding measures.
 struct Refined {
     omega: Complex<f64>,
-    x: Mat<c64>,
     /// Rounding level of `ω` (absolute), or the dense level when not refined.
     rounding: f64,
     /// `4·ε·|z|ᵀ(…)|x|/|zᴴMx|`: the zero-root threshold of `|ω|²`.
@@ -378,7 +381,7 @@ fn refine(d: &Dense, w0: Complex<f64>, dense_level: f64, s: f64, seed: u64) -> R
         let b = Complex::<f64>::i() * form(&z, &d.c, &x);
         let c0 = form(&z, &d.k, &x);
         let mx = norm(&(&d.m * &x));
-        if !(a.norm() > 1e-8 * mx) {
+        if a.norm().is_nan() || a.norm() <= 1e-8 * mx {
             break;
         }
         // Roots of a ω² + b ω + c0, in the cancellation-free form.
@@ -416,14 +419,12 @@ fn refine(d: &Dense, w0: Complex<f64>, dense_level: f64, s: f64, seed: u64) -> R
     match (ok, levels) {
         (true, Some((lin, zero))) => Refined {
             omega: w,
-            x,
             rounding: ROUNDING_FACTOR * lin + if change.is_finite() { change } else { 0.0 },
             zero_level: zero,
             refined: true,
         },
         _ => Refined {
             omega: w0,
-            x,
             rounding: dense_level,
             zero_level: (1e-4 * s).powi(2),
             refined: false,

@@ -10,7 +10,8 @@
 //! (its end) and made of property segments ([`FeSegment`]: length, `EI`, `m̄`, constant axial
 //! force `S`, tension positive), with a [`FeBoundary`] at each end (free, pinned `Y = 0`,
 //! clamped `Y = Θ = 0`, sliding `Θ = 0`); springs between two beam points, translational and
-//! rotational springs to the ground, and lumped masses with rotary inertia. Points are
+//! rotational springs to the ground, and lumped masses with rotary inertia (and, for the damped
+//! solver only, dashpots and spring loss factors: see below). Points are
 //! `(beam index, x)` ([`FePoint`]).
 //!
 //! A segment with a shear stiffness `κGA` or a rotary inertia `ρI`
@@ -72,6 +73,44 @@
 //! [`frequencies_with_error`] solves on the mesh and on its halved copy and
 //! Richardson-extrapolates `ω²_R = (16 ω²_{h/2} − ω²_h)/15`, with the error estimate
 //! `|ω_R − ω_{h/2}|` plus the rounding level.
+//!
+//! ## Damping: dashpots, loss factors and the damped solve
+//!
+//! A model may also carry viscous dashpots between two beam points ([`FeDashpot`], with arms
+//! like [`FeSpring`]) or to the ground ([`FeGroundDashpot`]), and loss factors `η` on its
+//! translational springs ([`FeSpring::loss_factor`], [`FeGroundSpring::loss_factor`]: the
+//! hysteretic stiffness `K_s·(1 + iη)`). With `y = φ·e^{iωt}` every mode solves
+//!
+//! ```text
+//! (K + i·K_η + i·ω·C − ω²·M)·φ = 0,
+//! ```
+//!
+//! `K`, `M` the undamped matrices above, `C` assembled like the springs' stiffness with the
+//! coefficient `c` in place of `K_s` (the same arms `v + arm·θ`, the same relative DOFs in runs
+//! of short elements), `K_η` like the springs' stiffness times their `η`
+//! ([`FeSystem::damping`], [`FeSystem::loss_stiffness`]). Roots with `Im ω > 0` decay.
+//! [`damped_frequencies`] solves one mesh: the quadratic problem is linearised on the state
+//! `[φ; ωφ]` (order `2n`), shift-inverted around `σ = −i·√τ` (the shift scale `τ` of the
+//! undamped solver, below the stable half-plane), its eigenvalues computed by faer's dense
+//! complex eigensolver, and every kept root refined on the quadratic itself by inverse
+//! iteration for its right and left null vectors `x`, `z` and the root nearest of the scalar
+//! quadratic `zᴴ(K + iK_η + iωC − ω²M)x = 0`. Each root carries its rounding level
+//! `½ε·|z|ᵀ(|K| + |K_η| + |ω||C| + |ω|²|M|)|x| / |zᴴ(iC − 2ωM)x|`. Only roots with
+//! `Re ω ≥ 0` are reported (the roots come in pairs `ω`, `−ω̄` without loss factors; with them
+//! the roots with `Re ω < 0` are the growing, non-causal ones of hysteretic damping);
+//! overdamped roots lie on the imaginary axis and are reported once, with `Re ω = 0` exactly.
+//! Rigid-body roots `ω = 0` are counted as zero modes: the dimension of the null space of
+//! `K + iK_η` spanned by the roots whose `|ω|²` is within their rounding level. Per root the
+//! natural frequency `|ω|` and the damping ratio `ζ = Im ω/|ω|` are given (for a viscous
+//! underdamped mode `ω = ω_n(√(1 − ζ²) + iζ)`). [`damped_frequencies_with_error`] solves the
+//! mesh and its halved copy (and a third mesh with Timoshenko segments), matches the roots
+//! by nearest neighbour and Richardson-extrapolates `ω²` like [`frequencies_with_error`],
+//! whose results it reproduces in the undamped limit. The damped solve is dense
+//! ([`DAMPED_MAX_DOFS`]).
+//!
+//! The undamped solvers ([`frequencies`], [`frequencies_with_error`]) ignore dashpots and loss
+//! factors: they solve `K φ = ω² M φ` of the same model, as if `C = K_η = 0`
+//! ([`FeModel::is_damped`] tells whether a model has any damping).
 //!
 //! ## Accuracy
 //!

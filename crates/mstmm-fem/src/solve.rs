@@ -224,6 +224,9 @@ fn classify(eigen: &[RawEigen], floor: f64, sys: &FeSystem) -> FeSpectrum {
 
 /// Natural frequencies of `model` on the mesh `options.mesh`.
 ///
+/// Dashpots and spring loss factors are ignored (`C = K_η = 0`): see
+/// [`damped_frequencies`](crate::damped_frequencies) for the damped problem.
+///
 /// ```
 /// use mstmm_fem::{frequencies, FeBeam, FeBoundary, FeModel, FeOptions};
 ///
@@ -240,7 +243,8 @@ pub fn frequencies(model: &FeModel, options: &FeOptions) -> Result<FeSpectrum, F
     solve_system(model, &sys, options.modes)
 }
 
-/// Frequencies on the mesh `h = options.mesh` and on the mesh with every element halved,
+/// Frequencies on the mesh `h = options.mesh` and on the mesh with every element halved
+/// (dashpots and loss factors ignored, as by [`frequencies`]),
 /// Richardson-extrapolated assuming `ω²` converges like `h⁴`:
 /// `ω²_R = (16 ω²_{h/2} − ω²_h)/15`; the error estimate of each mode is
 /// `|ω_R − ω_{h/2}|` plus the rounding level of the fine mesh.

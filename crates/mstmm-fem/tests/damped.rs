@@ -160,9 +160,9 @@ fn free_beam_with_an_end_dashpot() {
     println!("free beam with an end dashpot: worst relative error {worst:e}");
 }
 
-/// Three models solved by both solvers: a free–free beam (two rigid modes), a stepped
-/// pinned–pinned beam under the seed's axial forces (non-symmetric `K`), and two beams coupled
-/// by springs with a mass; with no dashpot and no loss factor the damped solver must give the
+/// Four models solved by both solvers: a free–free beam (two rigid modes), a stepped
+/// pinned–free beam under the seed's axial forces (non-symmetric `K`), two beams coupled
+/// by springs with an offset mass, and a Timoshenko cantilever (three meshes); with no dashpot and no loss factor the damped solver must give the
 /// undamped real frequencies.
 #[test]
 fn undamped_limit_equals_the_undamped_solver() {
@@ -208,6 +208,16 @@ fn undamped_limit_equals_the_undamped_solver() {
     coupled.add_spring_with_arms((0, 0.9), 0.1, (1, 0.8), -0.05, 2.0e4);
     coupled.add_offset_mass((1, 1.0), 0.1, 0.5, 0.01);
     models.push(coupled);
+    // Timoshenko segments: three meshes and two Richardson levels in both solvers.
+    let mut timoshenko = FeModel::new();
+    timoshenko.add_beam(FeBeam::new(
+        "t",
+        FeBoundary::Clamped,
+        FeBoundary::Free,
+        vec![FeSegment::new(1.2, 2.0e4, 4.0, 0.0).with_timoshenko(5.0e6, 0.02)],
+    ));
+    timoshenko.add_ground_spring((0, 1.2), 1.0e4);
+    models.push(timoshenko);
     let mut worst: f64 = 0.0;
     for (i, model) in models.iter().enumerate() {
         let count = 6;

@@ -4,8 +4,8 @@ mod common;
 
 use common::one_beam;
 use mstmm_fem::{
-    assemble, frequencies, frequencies_with_error, DofKind, FeBeam, FeBoundary, FeError, FeModel, FeOptions, FeSegment,
-    Item, Mesh, Modes,
+    assemble, damped_frequencies, damped_frequencies_with_error, frequencies, frequencies_with_error, DofKind, FeBeam,
+    FeBoundary, FeDampedOptions, FeError, FeModel, FeOptions, FeSegment, Item, Mesh, Modes, DAMPED_MAX_DOFS,
 };
 
 fn beam() -> FeBeam {
@@ -284,4 +284,161 @@ fn bad_arms_and_offsets_name_the_item() {
             err(&m)
         );
     }
+}
+
+/// Dashpots and loss factors: a negative or non-finite coefficient or loss factor, a non-finite
+/// arm, a point outside its beam or on an unknown beam give an error naming the item and the
+/// field, from the undamped and the damped solvers alike.
+#[test]
+fn bad_dampers_and_loss_factors_name_the_item() {
+    type Add = fn(&mut FeModel);
+    let cases: [(Add, Item, &str); 9] = [
+        (
+            |m| {
+                m.add_spring_with_loss((0, 1.0), 0.0, (1, 0.5), 0.0, 1.0, -0.1);
+            },
+            Item::Spring(0),
+            "loss_factor",
+        ),
+        (
+            |m| {
+                m.add_ground_spring_with_loss((0, 1.0), 0.0, 1.0, f64::NAN);
+            },
+            Item::GroundSpring(0),
+            "loss_factor",
+        ),
+        (
+            |m| {
+                m.add_ground_spring((0, 1.0), 1.0);
+                m.ground_springs[0] = m.ground_springs[0].with_loss_factor(f64::INFINITY);
+            },
+            Item::GroundSpring(0),
+            "loss_factor",
+        ),
+        (
+            |m| {
+                m.add_dashpot((0, 1.0), (1, 0.5), -1.0);
+            },
+            Item::Dashpot(0),
+            "coefficient",
+        ),
+        (
+            |m| {
+                m.add_dashpot((0, 1.0), (1, 0.5), 1.0);
+                m.add_dashpot_with_arms((0, 1.0), f64::NAN, (1, 0.5), 0.0, 1.0);
+            },
+            Item::Dashpot(1),
+            "arm_a",
+        ),
+        (
+            |m| {
+                m.add_dashpot_with_arms((0, 1.0), 0.0, (1, 0.5), f64::NEG_INFINITY, 1.0);
+            },
+            Item::Dashpot(0),
+            "arm_b",
+        ),
+        (
+            |m| {
+                m.add_ground_dashpot((0, 1.0), f64::INFINITY);
+            },
+            Item::GroundDashpot(0),
+            "coefficient",
+        ),
+        (
+            |m| {
+                m.add_ground_dashpot((0, 1.0), -0.5);
+            },
+            Item::GroundDashpot(0),
+            "coefficient",
+        ),
+        (
+            |m| {
+                m.add_ground_dashpot_with_arm((0, 1.0), f64::NAN, 0.5);
+            },
+            Item::GroundDashpot(0),
+            "arm",
+        ),
+    ];
+    for (add, item, field) in cases {
+        let m = model_with(add);
+        for e in [err(&m), damped_err(&m)] {
+            assert!(
+                matches!(e, FeError::InvalidParameter { item: i, parameter, .. } if i == item && parameter == field),
+                "{field}: {e:?}"
+            );
+            assert!(e.to_string().contains(&item.to_string()), "{e}");
+        }
+    }
+    assert_eq!(Item::Dashpot(3).to_string(), "dashpot 3");
+    assert_eq!(Item::GroundDashpot(0).to_string(), "ground dashpot 0");
+    // Points: outside the beam, unknown beam.
+    let m = model_with(|m| {
+        m.add_dashpot((0, 1.0), (1, 1.5), 1.0);
+    });
+    assert!(matches!(
+        damped_err(&m),
+        FeError::PointOutsideBeam {
+            item: Item::Dashpot(0),
+            beam: 1,
+            ..
+        }
+    ));
+    let m = model_with(|m| {
+        m.add_ground_dashpot((7, 0.5), 1.0);
+    });
+    assert!(matches!(
+        damped_err(&m),
+        FeError::UnknownBeam {
+            item: Item::GroundDashpot(0),
+            beam: 7,
+            beams: 2
+        }
+    ));
+}
+
+#[track_caller]
+fn damped_err(model: &FeModel) -> FeError {
+    damped_frequencies(model, &FeDampedOptions::default()).expect_err("must be rejected")
+}
+
+/// The damped solvers' own refusals: no root asked for, a mesh beyond the dense limit, a
+/// singular mass matrix naming the beam, an invalid mesh.
+#[test]
+fn damped_solver_refusals() {
+    let mut m = model_with(|m| {
+        m.add_ground_dashpot((0, 1.0), 1.0);
+    });
+    let zero = FeDampedOptions {
+        mesh: Mesh::PerPiece(4),
+        count: 0,
+    };
+    assert_eq!(damped_frequencies(&m, &zero), Err(FeError::NoModesRequested));
+    assert_eq!(
+        damped_frequencies_with_error(&m, &zero).unwrap_err(),
+        FeError::NoModesRequested
+    );
+    let huge = FeDampedOptions {
+        mesh: Mesh::PerPiece(400),
+        count: 3,
+    };
+    assert!(matches!(
+        damped_frequencies(&m, &huge),
+        Err(FeError::TooManyDofs {
+            limit: DAMPED_MAX_DOFS,
+            ..
+        })
+    ));
+    let bad_mesh = FeDampedOptions {
+        mesh: Mesh::PerPiece(0),
+        count: 3,
+    };
+    assert!(matches!(
+        damped_frequencies(&m, &bad_mesh),
+        Err(FeError::InvalidMesh { .. })
+    ));
+    m.beams[1].segments[0].mass_per_length = 0.0;
+    assert!(matches!(
+        damped_frequencies(&m, &FeDampedOptions::lowest(3, 4)),
+        Err(FeError::SingularMass { beam: 1, ref name, .. }) if name == "second"
+    ));
 }
