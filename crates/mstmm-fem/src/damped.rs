@@ -658,7 +658,8 @@ fn match_roots(fine: &[Complex<f64>], coarse: &[Complex<f64>]) -> Vec<Option<usi
 /// Roots are matched between meshes by nearest neighbour (each coarse root used once), from
 /// `count + 4` roots computed on every mesh; the `count` lowest extrapolated roots by `|ω|` are
 /// returned, ordered by `Re ω` (see [`FeDampedSpectrum::roots`]). The meshes must agree on the
-/// number of rigid-body modes, else [`FeError::InconsistentMeshes`].
+/// number of rigid-body modes, else [`FeError::InconsistentMeshes`] (whose `coarse_other` and
+/// `fine_other` then count the roots kept on the two meshes).
 pub fn damped_frequencies_with_error(model: &FeModel, options: &FeDampedOptions) -> Result<FeDampedEstimate, FeError> {
     if options.count == 0 {
         return Err(FeError::NoModesRequested);

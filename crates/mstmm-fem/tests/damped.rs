@@ -527,3 +527,51 @@ fn random_passive_models_are_stable_and_roots_are_roots() {
     );
     assert!(checked >= 60);
 }
+
+/// Dashpots and lossy springs in a run of short elements (assembled in relative DOFs): a
+/// ground dashpot at `x₀` and a lossy ground spring and a dashpot to the other beam
+/// `d = 10⁻⁶L` from it give the roots of the model with all of them at `x₀` (one node, no short
+/// element) up to the physical change `O(d/L)`, ten times larger at ten times `d`; an
+/// inconsistent transform of `C` or `K_η` would be off by `O(1)`.
+#[test]
+fn dampers_in_a_run_of_short_elements() {
+    let build = |d: f64| {
+        let mut model = FeModel::new();
+        model.add_beam(FeBeam::uniform(
+            "a",
+            FeBoundary::Pinned,
+            FeBoundary::Free,
+            2.0,
+            2.0e4,
+            5.0,
+            0.0,
+        ));
+        model.add_beam(FeBeam::uniform(
+            "b",
+            FeBoundary::Clamped,
+            FeBoundary::Free,
+            1.0,
+            1.0e4,
+            3.0,
+            0.0,
+        ));
+        model.add_ground_dashpot((0, 1.3), 30.0);
+        model.add_ground_spring_with_loss((0, 1.3 + d), 0.05, 2.0e4, 0.4);
+        model.add_dashpot_with_arms((0, 1.3 + 2.0 * d), 0.1, (1, 1.0), 0.0, 20.0);
+        model.add_spring((0, 2.0), (1, 0.5), 1.0e4);
+        model
+    };
+    let solve = |d: f64| damped_frequencies_with_error(&build(d), &FeDampedOptions::lowest(5, 12)).expect("solves");
+    let (same, near, farther) = (solve(0.0), solve(2.0e-6), solve(2.0e-5));
+    let mut worst: f64 = 0.0;
+    for ((a, b), f) in near.roots.iter().zip(&same.roots).zip(&farther.roots) {
+        let rel = (a.omega - b.omega).norm() / b.omega.norm();
+        let rel_far = (f.omega - b.omega).norm() / b.omega.norm();
+        worst = worst.max(rel);
+        assert!(rel < 1e-5, "{} vs {}: {rel:e}", a.omega, b.omega);
+        // The change is physical: ten times the distance, about ten times the change.
+        assert!(rel_far > 5.0 * rel && rel_far < 20.0 * rel, "{rel:e} then {rel_far:e}");
+        assert!(b.omega.im > 0.0);
+    }
+    println!("short elements: worst relative change {worst:e}");
+}
