@@ -318,8 +318,8 @@ fn cantilever_with_a_lossy_tip_spring() {
 
 /// A pinned–pinned beam with a small dashpot `c` to the ground at `x₀`: to first order
 /// `Im ω = φᵀCφ/(2φᵀMφ) = c·sin²(nπx₀/L)/(m̄L)` for the mode `φ = sin(nπx/L)`, with an error
-/// `O(c³)` (the `c²` term of `ω` is real: `ω(−c) = conj ω(c)`), and `Re ω = (nπ/L)²√(EI/m̄)`
-/// up to `O(c²)`.
+/// `O(c³)`, i.e. a relative `O(c²)` (the `c²` term of `ω` is real: `ω(−c) = conj ω(c)`), and
+/// `Re ω = (nπ/L)²√(EI/m̄)` up to `O(c²)`.
 #[test]
 fn light_damping_matches_first_order_perturbation() {
     let (l, ei, mb, x0) = (2.0, 1.0e4, 10.0, 0.6);
@@ -344,7 +344,7 @@ fn light_damping_matches_first_order_perturbation() {
             let ratio = r.omega.im / predicted;
             let dev = (ratio - 1.0).abs();
             println!("c = {c}, mode {i}: Im ω / first order = {ratio:.15} (|−1| = {dev:e})");
-            // The deviation falls at least like c² (here c³ until the discretisation error).
+            // The relative deviation falls like c² (until the rounding of the small Im ω).
             assert!(
                 dev < 1e-7 || dev < 0.02 * previous[i],
                 "c = {c}, mode {i}: {dev:e} after {:e}",
