@@ -132,7 +132,7 @@ impl FeEstimate {
 /// `M`-orthogonal and part of that error leaks into the flexible eigenvalues. With
 /// `τ = min EI/(m̄L⁴)` a free–free beam under compression showed a relative noise of 3e-8 in
 /// `ω` at 64 elements; with `100×` that it is back to the 1e-11 of the symmetric case.
-fn shift_scale(model: &FeModel) -> f64 {
+pub(crate) fn shift_scale(model: &FeModel) -> f64 {
     let mut tau = f64::INFINITY;
     for (b, beam) in model.beams.iter().enumerate() {
         let len = beam.length();
@@ -153,6 +153,16 @@ fn shift_scale(model: &FeModel) -> f64 {
     } else {
         1.0
     }
+}
+
+/// Whether a segment of `model` has a finite shear stiffness or a rotary inertia (Timoshenko
+/// elements, which converge like `h²`).
+pub(crate) fn uses_timoshenko(model: &FeModel) -> bool {
+    model
+        .beams
+        .iter()
+        .flat_map(|b| &b.segments)
+        .any(|s| s.shear_stiffness != f64::INFINITY || s.rotary_inertia != 0.0)
 }
 
 fn solve_system(model: &FeModel, sys: &FeSystem, modes: Modes) -> Result<FeSpectrum, FeError> {
@@ -214,6 +224,9 @@ fn classify(eigen: &[RawEigen], floor: f64, sys: &FeSystem) -> FeSpectrum {
 
 /// Natural frequencies of `model` on the mesh `options.mesh`.
 ///
+/// Dashpots and spring loss factors are ignored (`C = K_η = 0`): see
+/// [`damped_frequencies`](crate::damped_frequencies) for the damped problem.
+///
 /// ```
 /// use mstmm_fem::{frequencies, FeBeam, FeBoundary, FeModel, FeOptions};
 ///
@@ -230,7 +243,8 @@ pub fn frequencies(model: &FeModel, options: &FeOptions) -> Result<FeSpectrum, F
     solve_system(model, &sys, options.modes)
 }
 
-/// Frequencies on the mesh `h = options.mesh` and on the mesh with every element halved,
+/// Frequencies on the mesh `h = options.mesh` and on the mesh with every element halved
+/// (dashpots and loss factors ignored, as by [`frequencies`]),
 /// Richardson-extrapolated assuming `ω²` converges like `h⁴`:
 /// `ω²_R = (16 ω²_{h/2} − ω²_h)/15`; the error estimate of each mode is
 /// `|ω_R − ω_{h/2}|` plus the rounding level of the fine mesh.
@@ -254,12 +268,7 @@ pub fn frequencies_with_error(model: &FeModel, options: &FeOptions) -> Result<Fe
     // Timoshenko elements converge like h² (their shear strain is constant per element): a
     // third mesh, the fine one halved, and Richardson in two levels (h², then h⁴) with the
     // error of the last level.
-    let timoshenko = model
-        .beams
-        .iter()
-        .flat_map(|b| &b.segments)
-        .any(|s| s.shear_stiffness != f64::INFINITY || s.rotary_inertia != 0.0);
-    let finest = if timoshenko {
+    let finest = if uses_timoshenko(model) {
         let sys = assemble_refined(model, options.mesh, 4)?;
         let finest = solve_system(model, &sys, modes)?;
         if finest.zero_modes != fine.zero_modes {
