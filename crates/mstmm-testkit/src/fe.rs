@@ -1,6 +1,6 @@
 //! The FE oracle's model of a validated MSTMM model, built from the same physical data only
 //! (beams with their end conditions, resolved axial forces and axial-load model, springs,
-//! point elements), and the one agreement rule of the tests that compare against it.
+//! point elements, dampers and loss factors), and the one agreement rule of the tests that compare against it.
 
 use mstmm_elements::PointElement;
 use mstmm_fem::{FeAxialModel, FeBeam, FeBoundary, FeModel, FePoint, FeSegment};
@@ -36,13 +36,14 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
         );
     }
     for s in &m.springs {
-        fe.add_spring_with_arms(
-            FePoint::new(s.a.beam, s.a.x),
-            s.arm_a,
-            FePoint::new(s.b.beam, s.b.x),
-            s.arm_b,
-            s.element.stiffness(),
-        );
+        let (a, b) = (FePoint::new(s.a.beam, s.a.x), FePoint::new(s.b.beam, s.b.x));
+        let d = s.element.damping();
+        if s.element.stiffness() > 0.0 {
+            fe.add_spring_with_loss(a, s.arm_a, b, s.arm_b, s.element.stiffness(), d.loss_factor);
+        }
+        if d.coefficient > 0.0 {
+            fe.add_dashpot_with_arms(a, s.arm_a, b, s.arm_b, d.coefficient);
+        }
     }
     for p in &m.points {
         let at = FePoint::new(p.at.beam, p.at.x);
@@ -50,9 +51,13 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
             PointElement::GroundSpring { stiffness, arm } => {
                 fe.add_ground_spring_with_arm(at, arm, stiffness);
             }
-            PointElement::DampedGroundSpring { stiffness, arm, .. } => {
-                // The elastic part; `fe_damped_model` adds the damping.
-                fe.add_ground_spring_with_arm(at, arm, stiffness);
+            PointElement::DampedGroundSpring { stiffness, damping, arm } => {
+                if stiffness > 0.0 {
+                    fe.add_ground_spring_with_loss(at, arm, stiffness, damping.loss_factor);
+                }
+                if damping.coefficient > 0.0 {
+                    fe.add_ground_dashpot_with_arm(at, arm, damping.coefficient);
+                }
             }
             PointElement::RotationalGroundSpring { stiffness } => {
                 fe.add_rotational_ground_spring(at, stiffness);
