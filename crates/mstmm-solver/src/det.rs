@@ -43,6 +43,11 @@ pub struct DetWorkspace<T: Scalar> {
     work: DMatrix<T>,
     row_norms: Vec<f64>,
     cols: Vec<usize>,
+    /// `ln` of the product of the scale factors of the last equilibration (kept only when
+    /// `track_scale`).
+    log_scale: f64,
+    /// Whether to keep `log_scale` (it costs a logarithm per row and column).
+    track_scale: bool,
 }
 
 impl<T: Scalar> DetWorkspace<T> {
@@ -52,7 +57,21 @@ impl<T: Scalar> DetWorkspace<T> {
             work: DMatrix::zeros(n, n),
             row_norms: vec![0.0; n],
             cols: Vec::with_capacity(n),
+            log_scale: 0.0,
+            track_scale: false,
         }
+    }
+
+    /// Keep the scale of every equilibration ([`log_scale`](Self::log_scale)).
+    pub fn track_scale(&mut self, on: bool) {
+        self.track_scale = on;
+    }
+
+    /// `ln` of the product of the row and column scale factors of the last equilibration:
+    /// `ln|det u| = log_abs − log_scale` (the unscaled determinant, analytic in `ω` where the
+    /// scaled one is not).
+    pub fn log_scale(&self) -> f64 {
+        self.log_scale
     }
 
     /// Equilibrates `u` into the workspace and returns it (for singular-value checks).
@@ -73,8 +92,12 @@ impl<T: Scalar> DetWorkspace<T> {
                 *r += v.modulus_squared();
             }
         }
+        let mut log_scale = 0.0;
         for r in self.row_norms.iter_mut() {
             *r = if *r > 0.0 { 1.0 / r.sqrt() } else { 1.0 };
+            if self.track_scale {
+                log_scale += r.ln();
+            }
         }
         for col in data.chunks_exact_mut(n) {
             let mut sq = 0.0;
@@ -84,9 +107,13 @@ impl<T: Scalar> DetWorkspace<T> {
             }
             if sq > 0.0 {
                 let inv = 1.0 / sq.sqrt();
+                if self.track_scale {
+                    log_scale += inv.ln();
+                }
                 col.iter_mut().for_each(|v| *v = v.scale(inv));
             }
         }
+        self.log_scale = log_scale;
         &self.work
     }
 
@@ -167,6 +194,11 @@ pub struct SparseDetWorkspace<T: Scalar> {
     col_start: Vec<usize>,
     /// Column scale factors (`1/‖column‖`, or 1 for a zero column).
     col_scale: Vec<f64>,
+    /// `ln` of the product of the scale factors of the last equilibration (kept only when
+    /// `track_scale`).
+    log_scale: f64,
+    /// Whether to keep `log_scale`.
+    track_scale: bool,
     /// Per column: first row of its bucket (rows whose leading nonzero is there), or [`NONE`].
     head: Vec<usize>,
     /// Per row: the next row in its bucket, or [`NONE`].
@@ -184,6 +216,17 @@ pub struct SparseDetWorkspace<T: Scalar> {
 }
 
 impl<T: Scalar> SparseDetWorkspace<T> {
+    /// Keep the scale of every equilibration ([`log_scale`](Self::log_scale)).
+    pub fn track_scale(&mut self, on: bool) {
+        self.track_scale = on;
+    }
+
+    /// `ln` of the product of the row and column scale factors of the last equilibration (with
+    /// [`track_scale`](Self::track_scale)): `ln|det| = log_abs − log_scale`.
+    pub fn log_scale(&self) -> f64 {
+        self.log_scale
+    }
+
     /// A workspace sized for `n × n` matrices (any other size also works; the buffers grow).
     pub fn new(n: usize) -> Self {
         let mut ws = Self {
@@ -192,6 +235,8 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             order: Vec::new(),
             col_start: Vec::new(),
             col_scale: Vec::new(),
+            log_scale: 0.0,
+            track_scale: false,
             head: Vec::new(),
             next: Vec::new(),
             pos_of: Vec::new(),
@@ -320,9 +365,13 @@ impl<T: Scalar> SparseDetWorkspace<T> {
         }
         // Equilibration, rows first, then columns, in the dense code's order of summation (each
         // row along its columns, each column down the rows), so the scaled entries are the same.
+        let mut log_scale = 0.0;
         for (r, row) in rows.iter_mut().enumerate() {
             let sq: f64 = row.iter().map(|(_, v)| v.modulus_squared()).sum();
             let s = if sq > 0.0 { 1.0 / sq.sqrt() } else { 1.0 };
+            if self.track_scale {
+                log_scale += s.ln();
+            }
             for (_, v) in row.iter_mut() {
                 *v = v.scale(s);
             }
@@ -341,7 +390,11 @@ impl<T: Scalar> SparseDetWorkspace<T> {
         }
         for s in col_scale.iter_mut() {
             *s = if *s > 0.0 { 1.0 / s.sqrt() } else { 1.0 };
+            if self.track_scale {
+                log_scale += s.ln();
+            }
         }
+        self.log_scale = log_scale;
         for row in rows.iter_mut() {
             for (c, v) in row.iter_mut() {
                 *v = v.scale(col_scale[*c]);

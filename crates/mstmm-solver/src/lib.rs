@@ -35,6 +35,7 @@
 mod bounds;
 mod brent;
 mod contour;
+mod damped_region;
 mod det;
 mod error;
 pub mod modal;
@@ -45,7 +46,10 @@ pub use brent::{brent_min, brent_root};
 pub use det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
 pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
-pub use part::{CompletenessCheck, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE};
+pub use part::{
+    CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE,
+    STACKED_GROWTH,
+};
 // `Stability` is defined below.
 
 use mstmm_compiler::compile;
@@ -108,7 +112,9 @@ impl Stability {
 pub struct Mode {
     /// 1-based index in the merged spectrum.
     pub index: usize,
-    /// Angular frequency, rad/s (`Re √λ` for an unstable root: `0` for a divergence).
+    /// Angular frequency, rad/s (`Re √λ` for an unstable root: `0` for a divergence). For a
+    /// damped mode (a model with dampers or loss factors) the natural frequency `|ω|` of its
+    /// complex root `ω` ([`damping_ratio`](Self::damping_ratio) gives the rest).
     pub omega: f64,
     /// `Re λ`, `λ = ω²` (rad²/s²): negative for a divergence.
     pub omega_sq_re: f64,
@@ -125,8 +131,16 @@ pub struct Mode {
     /// Which of the `multiplicity` modes of that root this is (0-based).
     pub copy: usize,
     /// Estimated error of `omega` (rad/s) from the rounding noise of `Δ` near the root
-    /// ([`PartSolver::root_error`]); `0` for rigid-body modes.
+    /// ([`PartSolver::root_error`]); `0` for rigid-body modes. For a damped mode, of the complex
+    /// `ω` (modulus).
     pub error: f64,
+    /// Damping ratio `ζ = Im ω/|ω|` of a damped mode (`0` without damping): for viscous damping
+    /// `ω = ω_n·(√(1 − ζ²) + iζ)`, `ω_n = |ω|`; `1` for an overdamped root on the imaginary
+    /// axis.
+    pub damping_ratio: f64,
+    /// Decay rate `Im ω` (1/s) of a damped mode (`0` without damping): the motion decays like
+    /// `e^{−Im ω·t}`; negative grows.
+    pub decay_rate: f64,
 }
 
 impl Mode {
@@ -232,6 +246,9 @@ impl Solver {
             }
             _ => {}
         }
+        if self.parts.iter().any(|p| p.is_damped()) {
+            return self.solve_damped(target, options);
+        }
         let mut all = Vec::new();
         let mut checks = Vec::new();
         let (r0, c0): (usize, usize) = self
@@ -254,6 +271,8 @@ impl Solver {
                         multiplicity: r.multiplicity,
                         copy,
                         error: r.error,
+                        damping_ratio: 0.0,
+                        decay_rate: 0.0,
                     });
                 }
             }
@@ -263,6 +282,149 @@ impl Solver {
             a.omega_sq_re
                 .total_cmp(&b.omega_sq_re)
                 .then(a.omega_sq_im.total_cmp(&b.omega_sq_im))
+                .then(a.part.cmp(&b.part))
+        });
+        if let Target::Lowest(n) = target {
+            all.truncate(n);
+        }
+        for (i, m) in all.iter_mut().enumerate() {
+            m.index = i + 1;
+        }
+        let (r1, c1): (usize, usize) = self
+            .parts
+            .iter()
+            .map(|p| (p.real_evaluations, p.complex_evaluations))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        Ok(Spectrum {
+            modes: all,
+            checks,
+            real_evaluations: r1 - r0,
+            complex_evaluations: c1 - c0,
+        })
+    }
+
+    /// [`solve_with`](Self::solve_with) for a model with dampers or loss factors: the roots of
+    /// each damped part in the complex `ω` plane (`PartSolver::solve_damped`), from the roots of
+    /// the undamped model (the dampers removed, the loss factors zero), which also give the
+    /// rigid-body modes; the modes in ascending `|ω|`.
+    fn solve_damped(&mut self, target: Target, options: &SearchOptions) -> Result<Spectrum, SolveError> {
+        let model = self.analysis.model.clone();
+        let mut spec = model.spec.clone();
+        spec.dampers.clear();
+        for s in spec.springs.iter_mut() {
+            s.loss_factor = None;
+        }
+        // Cuts may name dampers: the undamped model takes the default analysis.
+        spec.analysis = None;
+        let undamped_target = match target {
+            Target::Lowest(n) => Target::Lowest(n + 4),
+            Target::UpTo(w) => Target::UpTo(1.25 * w),
+        };
+        let undamped = spec
+            .validate()
+            .map_err(SolveError::from)
+            .and_then(|m| Solver::new(m, &AnalysisOptions::default()))
+            .and_then(|mut s| {
+                let spectrum = s.solve_with(undamped_target, options)?;
+                let beams: Vec<Vec<usize>> = s.parts.iter().map(|p| p.compiled.part.beams.clone()).collect();
+                Ok((spectrum, beams))
+            })?;
+        let (undamped_spectrum, undamped_beams) = undamped;
+        let (r0, c0): (usize, usize) = self
+            .parts
+            .iter()
+            .map(|p| (p.real_evaluations, p.complex_evaluations))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let mut all = Vec::new();
+        let mut checks = Vec::new();
+        for p in self.parts.iter_mut() {
+            if !p.is_damped() {
+                let (roots, check) = p.solve(target, options.omega_limit)?;
+                for r in roots {
+                    for copy in 0..r.multiplicity {
+                        all.push(Mode {
+                            index: 0,
+                            omega: r.omega,
+                            omega_sq_re: r.lambda.re,
+                            omega_sq_im: r.lambda.im,
+                            stability: Stability::of(r.lambda),
+                            rigid_body: r.rigid_body,
+                            part: p.index,
+                            multiplicity: r.multiplicity,
+                            copy,
+                            error: r.error,
+                            damping_ratio: 0.0,
+                            decay_rate: 0.0,
+                        });
+                    }
+                }
+                checks.push(check);
+                continue;
+            }
+            // The undamped parts within this one give its rigid-body modes and the guesses.
+            let beams = &p.compiled.part.beams;
+            let within = |part: usize| {
+                undamped_beams
+                    .get(part.wrapping_sub(1))
+                    .is_some_and(|b| b.iter().all(|x| beams.contains(x)))
+            };
+            let mine: Vec<&Mode> = undamped_spectrum.modes.iter().filter(|m| within(m.part)).collect();
+            let rigid = mine.iter().filter(|m| m.rigid_body).count();
+            let guesses: Vec<Complex<f64>> = mine
+                .iter()
+                .filter(|m| !m.rigid_body)
+                .map(|m| Complex::new(m.omega_sq_re, m.omega_sq_im).sqrt())
+                .collect();
+            let before = p.complex_evaluations;
+            let (roots, check) = p.solve_damped(&model, target, rigid, &guesses, options.omega_limit)?;
+            let found: usize = roots.iter().map(|r| r.multiplicity).sum();
+            checks.push(CompletenessCheck {
+                part: p.index,
+                z_left: 0.0,
+                z_right: check.omega_right * check.omega_right,
+                height: check.im_high.max(-check.im_low).powi(2),
+                counted: found as i64,
+                found,
+                worst_rounding: 0.0,
+                evaluations: p.complex_evaluations - before,
+                damped: Some(check),
+            });
+            for r in roots {
+                let w = r.omega;
+                let lambda = w * w;
+                let norm = w.norm();
+                // Grows where Im ω < 0 beyond its error.
+                let stability = if w.im < -r.error.max(1e-12 * norm) {
+                    if w.re > 0.0 {
+                        Stability::Flutter
+                    } else {
+                        Stability::Divergence
+                    }
+                } else {
+                    Stability::Stable
+                };
+                for copy in 0..r.multiplicity {
+                    all.push(Mode {
+                        index: 0,
+                        omega: norm,
+                        omega_sq_re: lambda.re,
+                        omega_sq_im: lambda.im,
+                        stability,
+                        rigid_body: r.rigid_body,
+                        part: p.index,
+                        multiplicity: r.multiplicity,
+                        copy,
+                        error: r.error,
+                        damping_ratio: if norm > 0.0 { w.im / norm } else { 0.0 },
+                        decay_rate: w.im,
+                    });
+                }
+            }
+        }
+        all.sort_by(|a, b| {
+            a.omega
+                .total_cmp(&b.omega)
+                .then(a.decay_rate.total_cmp(&b.decay_rate))
                 .then(a.part.cmp(&b.part))
         });
         if let Target::Lowest(n) = target {

@@ -12,6 +12,9 @@ const STEP_GROWTH: f64 = 16.0;
 
 impl PartSolver {
     pub(super) fn phase(&mut self, z: Complex<f64>) -> Result<f64, SolveError> {
+        if self.omega_plane {
+            return self.phase_at(z);
+        }
         let d = self.det_complex(z);
         let p = d.phase.arg();
         if p.is_finite() {

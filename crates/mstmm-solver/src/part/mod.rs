@@ -10,6 +10,7 @@
 mod characteristic;
 mod contour_search;
 mod count;
+mod damped;
 mod estimate;
 mod layout;
 mod root;
@@ -17,6 +18,7 @@ mod scales;
 mod scan;
 mod weyl;
 
+pub use damped::{DampedCheck, DampedRoot};
 pub use root::{CompletenessCheck, Root};
 
 use crate::bounds::SpectrumBounds;
@@ -93,6 +95,11 @@ pub struct PartSolver {
     /// A frequency scale of the part (rad/s): the first free–free frequency of its softest
     /// beam (with the string term of a beam in tension), used only to size the first scan.
     pub(crate) omega_scale: f64,
+    /// Whether the phase tracking of the count runs in the `ω` plane (a damped part, `Δ̃(ω)`)
+    /// rather than the `ω²` plane.
+    omega_plane: bool,
+    /// The undamped roots a damped search starts from (`ω`, `Re ω ≥ 0`).
+    damped_guesses: Vec<Complex<f64>>,
 }
 
 impl std::fmt::Debug for PartSolver {
@@ -145,6 +152,8 @@ impl PartSolver {
             real_evaluations: 0,
             complex_evaluations: 0,
             omega_scale: scale,
+            omega_plane: false,
+            damped_guesses: Vec::new(),
         }
     }
 
@@ -289,6 +298,7 @@ impl PartSolver {
                     found,
                     worst_rounding: worst,
                     evaluations,
+                    damped: None,
                 };
                 if let Some(n) = wanted {
                     if rigid + total(&inc) < n {

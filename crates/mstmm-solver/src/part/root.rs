@@ -71,4 +71,8 @@ pub struct CompletenessCheck {
     pub worst_rounding: f64,
     /// Complex `Δ` evaluations spent on the count.
     pub evaluations: usize,
+    /// For a damped part: the box of the `ω` plane counted (`z_left`, `z_right` and `height`
+    /// are then `0`, `W²` and `max|Im ω|²`, for orientation only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damped: Option<super::DampedCheck>,
 }
