@@ -96,6 +96,20 @@ pub fn modal_summary(model: &ValidModel, spectrum: &Spectrum, modal: &ModalAnaly
 /// `check part 1: argument principle counts 12 root(s) with ω < 1.95e2 rad/s, found 12: complete`.
 pub fn check_line(c: &CompletenessCheck) -> String {
     let r = CheckRecord::from(c);
+    if let Some(d) = &c.damped {
+        return format!(
+            "check part {}: the argument principle counts {} root(s) of Δ̃(ω) in Re ω ∈ [0, {}], Im ω ∈ [{}, {}] rad/s \
+             (every root with |ω| ≤ {} rad/s), found {}: {}",
+            r.part,
+            r.counted,
+            fmt_sig(d.omega_right, 6),
+            fmt_sig(d.im_low, 6),
+            fmt_sig(d.im_high, 6),
+            fmt_sig(d.omega_right, 6),
+            r.found,
+            if r.complete { "complete" } else { "INCOMPLETE" }
+        );
+    }
     format!(
         "check part {}: the argument principle counts {} root(s) of Δ(ω²) with ω < {} rad/s (box ω² ∈ [{}, {}] ± {}i), found {}: {}",
         r.part,
@@ -109,8 +123,9 @@ pub fn check_line(c: &CompletenessCheck) -> String {
     )
 }
 
-/// The readable table of `mstmm solve`: index, ω, f, rigid-body flag (and the part when the
-/// model has several), then one completeness line per part.
+/// The readable table of `mstmm solve`: index, ω, f, rigid-body flag (for a damped model `|ω|`,
+/// then the damping ratio `ζ` and the decay rate `Im ω`; the part when the model has several),
+/// then one completeness line per part.
 pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
     let parts = spectrum.checks.len();
     let mut s = String::new();
@@ -118,11 +133,19 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
         let _ = writeln!(s, "model: {model}");
     }
     let unstable = spectrum.modes.iter().any(|m| m.stability != Stability::Stable);
+    let damped = spectrum.checks.iter().any(|c| c.damped.is_some());
     let _ = write!(
         s,
         "{:>5}  {:>18}  {:>16}  {:<10}  {:>10}",
-        "mode", "omega [rad/s]", "f [Hz]", "rigid body", "± [rad/s]"
+        "mode",
+        if damped { "|omega| [rad/s]" } else { "omega [rad/s]" },
+        "f [Hz]",
+        "rigid body",
+        "± [rad/s]"
     );
+    if damped {
+        let _ = write!(s, "  {:>12}  {:>14}", "zeta", "Im ω [1/s]");
+    }
     if unstable {
         let _ = write!(
             s,
@@ -144,6 +167,9 @@ pub fn spectrum_table(model: &str, spectrum: &Spectrum) -> String {
             if m.rigid_body { "yes" } else { "no" },
             m.error
         );
+        if damped {
+            let _ = write!(s, "  {:>12.6e}  {:>14.6e}", m.damping_ratio, m.decay_rate);
+        }
         if unstable {
             let _ = write!(
                 s,

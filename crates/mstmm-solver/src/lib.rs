@@ -35,7 +35,6 @@
 mod bounds;
 mod brent;
 mod contour;
-mod damped_region;
 mod det;
 mod error;
 pub mod modal;
@@ -376,7 +375,7 @@ impl Solver {
                 .map(|m| Complex::new(m.omega_sq_re, m.omega_sq_im).sqrt())
                 .collect();
             let before = p.complex_evaluations;
-            let (roots, check) = p.solve_damped(&model, target, rigid, &guesses, options.omega_limit)?;
+            let (roots, check) = p.solve_damped(target, rigid, &guesses, options.omega_limit)?;
             let found: usize = roots.iter().map(|r| r.multiplicity).sum();
             checks.push(CompletenessCheck {
                 part: p.index,
@@ -479,6 +478,15 @@ impl Solver {
                 option: "mode",
                 reason: format!("no part {}", mode.part),
             })?;
+        if part.is_damped() {
+            return Err(SolveError::InvalidOption {
+                option: "mode",
+                reason: format!(
+                    "mode {} belongs to a damped part (dampers or loss factors): its shape is complex and is not computed",
+                    mode.index
+                ),
+            });
+        }
         let shapes = modes::root_shapes(&model, part, mode.omega, mode.multiplicity, points);
         let mut shape = shapes
             .into_iter()

@@ -44,7 +44,7 @@ pub use analysis::{
 pub use dump::{PartSummary, TopologySummary};
 pub use error::TopologyError;
 pub use model::{
-    AxialModel, BeamEnd, BodyPointSpec, BoundaryCondition, CutRef, EndRef, Model, RigidBody, RigidBodySpec,
+    AxialModel, BeamEnd, BodyPointSpec, BoundaryCondition, CutRef, DamperSpec, EndRef, Model, RigidBody, RigidBodySpec,
     SpringAttachment, SpringEnd, Station, StationSpec, ValidModel,
 };
 pub use seed::seed_booster_options;

@@ -2,8 +2,9 @@
 //! characteristic function `Δ̃(ω) = Δ(ω)·Π K_s(ω)` (the reduced determinant times the dynamic
 //! stiffness of each damped spring between two beams, which makes it entire: `Δ` is affine in
 //! each flexibility `1/K_s`), roots refined by Muller's method from the undamped roots, and an
-//! argument-principle count on a box that provably holds every root with `0 ≤ Re ω ≤ W`
-//! (`damped_region`), refined by subdivision wherever the count exceeds the roots found.
+//! argument-principle count on the square `[0, W] × [−W, W]`, which holds every root with
+//! `|ω| ≤ W` whatever the damping (no bound of the region is needed), refined by subdivision
+//! wherever the count exceeds the roots found.
 //!
 //! The roots come in pairs `ω`, `−ω̄` (`Δ̃(−ω̄) = conj Δ̃(ω)`, docs/theory.md §10); only those
 //! with `Re ω ≥ 0` are kept. For a part with viscous damping only, a box `[0, x₁] × [y₀, y₁]`
@@ -14,12 +15,11 @@
 //! `ω = 0`.
 
 use super::{PartSolver, STACKED_GROWTH};
-use crate::damped_region::{damped_box, DampedBox, DashpotEnds, RegionRefusal};
 use crate::det::ScaledDet;
 use crate::error::SolveError;
 use mstmm_compiler::Stage;
 use mstmm_elements::{Complex, PointElement};
-use mstmm_topology::{ComponentKind, ValidModel};
+use mstmm_topology::ComponentKind;
 use std::f64::consts::PI;
 
 /// A root of a damped part.
@@ -35,12 +35,13 @@ pub struct DampedRoot {
     pub error: f64,
 }
 
-/// The completeness check of a damped part: the box of the `ω` plane counted.
+/// The completeness check of a damped part: the square `[0, W] × [im_low, im_high]` of the `ω`
+/// plane counted (`im_low ≤ −W`, `im_high ≥ W`), which holds every root with `|ω| ≤ W`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct DampedCheck {
-    /// Right edge `W` of the box (`0 ≤ Re ω ≤ W`), rad/s.
+    /// Right edge `W` of the box, rad/s: every root with `|ω| ≤ W` is in it.
     pub omega_right: f64,
-    /// Lower edge of `Im ω` (provable bound, `docs/theory.md` §10).
+    /// Lower edge of `Im ω`.
     pub im_low: f64,
     /// Upper edge of `Im ω`.
     pub im_high: f64,
@@ -125,73 +126,11 @@ impl PartSolver {
         (d, scale)
     }
 
-    /// The dashpots of the part (for the region) and its largest loss factor.
-    fn damping_items(&self, model: &ValidModel) -> (Vec<DashpotEnds>, f64) {
-        let mut dashpots: Vec<DashpotEnds> = Vec::new();
-        let mut eta: f64 = 0.0;
-        for c in &self.compiled.part.components {
-            match &c.kind {
-                ComponentKind::Spring { spring, element, .. } => {
-                    let d = element.damping();
-                    eta = eta.max(d.loss_factor);
-                    let s = &model.springs[*spring];
-                    // A spring between beams is one component per side of a cut: keep it once.
-                    if d.coefficient > 0.0 && !dashpots.iter().any(|p| p.name == s.name) {
-                        dashpots.push(DashpotEnds {
-                            name: s.name.clone(),
-                            coefficient: d.coefficient,
-                            ends: vec![(s.a.beam, s.a.x), (s.b.beam, s.b.x)],
-                        });
-                    }
-                }
-                ComponentKind::Point {
-                    beam,
-                    x,
-                    item,
-                    element: PointElement::DampedGroundSpring { damping, .. },
-                    ..
-                } => {
-                    eta = eta.max(damping.loss_factor);
-                    if damping.coefficient > 0.0 {
-                        dashpots.push(DashpotEnds {
-                            name: model.points[*item].name.clone(),
-                            coefficient: damping.coefficient,
-                            ends: vec![(*beam, *x)],
-                        });
-                    }
-                }
-                _ => {}
-            }
-        }
-        (dashpots, eta)
-    }
-
-    /// The provable box of the roots with `0 ≤ Re ω ≤ w`.
-    fn damped_region(&self, model: &ValidModel, w: f64) -> Result<DampedBox, SolveError> {
-        let (dashpots, eta) = self.damping_items(model);
-        damped_box(&self.bounds, &dashpots, eta, w).map_err(|e| match e {
-            RegionRefusal::DashpotOnTimoshenko { damper } => SolveError::InvalidOption {
-                option: "dampers",
-                reason: format!(
-                    "damper `{damper}` is in a part with Timoshenko segments: the damped solver bounds its roots \
-                     through the Euler–Bernoulli trace inequality only (docs/theory.md §10)"
-                ),
-            },
-            RegionRefusal::Unbounded => SolveError::RegionTooLarge {
-                part: self.index,
-                floor: self.lambda_floor,
-                height: f64::INFINITY,
-                z_right: w * w,
-            },
-        })
-    }
-
     /// The roots of the damped part with `|ω| ≤ W` for [`Target::UpTo`](crate::Target::UpTo),
     /// or its lowest `n` by `|ω|` (the `rigid` rigid-body modes first), from the undamped
     /// roots `guesses` (`ω`, any branch).
     pub(crate) fn solve_damped(
         &mut self,
-        model: &ValidModel,
         target: crate::Target,
         rigid: usize,
         guesses: &[Complex<f64>],
@@ -234,8 +173,9 @@ impl PartSolver {
                     omega_limit: limit,
                 });
             }
-            let region = self.damped_region(model, w)?;
-            self.design_for(Complex::new(w, region.v_hi.max(-region.v_lo)).norm());
+            // The square [0, W] × [−W, W] holds every root with |ω| ≤ W: no bound of the
+            // region is needed (docs/theory.md §10).
+            self.design_for(std::f64::consts::SQRT_2 * w * 1.01);
             // Polish the guesses below the edge (once each).
             while polished < start.len() && start[polished].norm() <= 1.5 * w {
                 let g = start[polished];
@@ -259,11 +199,12 @@ impl PartSolver {
                 zero_multiplicity = Some(c);
             }
             let m0 = zero_multiplicity.unwrap_or(0);
+            let edge = self.edge_away(w, &roots);
             let top = Cell {
                 x0: 0.0,
-                x1: self.edge_away(w, &roots),
-                y0: region.v_lo,
-                y1: region.v_hi,
+                x1: edge,
+                y0: -edge * (1.0 + 1.3e-4),
+                y1: edge * (1.0 + 1.1e-4),
             };
             self.resolve(top, &mut roots, viscous, m0, rho0, &mut cells)?;
             // Enough below the edge?
@@ -313,10 +254,13 @@ impl PartSolver {
         k
     }
 
-    /// `w`, moved a little where a root sits on it.
+    /// `w`, moved a little where a root sits on an edge of the square `[0, w] × [−w, w]`.
     fn edge_away(&self, w: f64, roots: &[DampedRoot]) -> f64 {
         let mut e = w;
-        while roots.iter().any(|r| (r.omega.re - e).abs() <= 1e-6 * e) {
+        while roots
+            .iter()
+            .any(|r| (r.omega.re - e).abs() <= 1e-6 * e || (r.omega.im.abs() - e).abs() <= 1e-6 * e)
+        {
             e *= 1.0 + 1.7e-5;
         }
         e

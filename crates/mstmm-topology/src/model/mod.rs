@@ -123,13 +123,14 @@ pub struct Model {
     /// points (at axial offsets) that springs may attach to.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rigid_bodies: Vec<RigidBodySpec>,
-    /// Viscous dampers (dashpots) between two beam points, or from a beam point to ground.
+    /// Viscous dampers (dashpots) between two points, or from a point to ground.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub dampers: Vec<DamperSpec>,
 }
 
 /// A viscous damper (dashpot) on the transverse deflection: the force `c·(ẏ_a − ẏ_b)`;
-/// without `b` it goes to ground. It attaches to beam points (`beam` and `x`).
+/// without `b` it goes to ground. Its ends attach like a spring's: to beam points (`beam` and
+/// `x`) or to points of rigid bodies (`body` and `point`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DamperSpec {

@@ -359,23 +359,17 @@ impl ValidModel {
             let name = d.name.clone().unwrap_or_else(|| format!("damper{}", i + 1));
             claim(&name, "damper")?;
             let item = format!("damper `{name}`");
-            let on_beam = |label: &str, e: &SpringAttachment| -> Result<Point, TopologyError> {
-                let (p, _, body) = end(&item, label, e)?;
-                match body {
-                    Some(_) => Err(TopologyError::InvalidAttachment {
-                        item: format!("{item}, end `{label}`"),
-                        reason:
-                            "a damper attaches to beam points (`beam` and `x`); a rigid body's point is not supported"
-                                .into(),
-                    }),
-                    None => Ok(p),
-                }
-            };
-            let a = on_beam("a", &d.a)?;
+            let (a, arm_a, body_a) = end(&item, "a", &d.a)?;
             match &d.b {
                 Some(b) => {
-                    let b = on_beam("b", b)?;
+                    let (b, arm_b, body_b) = end(&item, "b", b)?;
                     if a.beam == b.beam && (a.x - b.x).abs() <= POSITION_TOLERANCE * beams[a.beam].length {
+                        if let Some(k) = body_a.or(body_b) {
+                            return Err(TopologyError::SpringWithinBody {
+                                spring: name,
+                                body: rigid_bodies[k].name.clone(),
+                            });
+                        }
                         return Err(TopologyError::SpringToSamePoint { spring: name });
                     }
                     let element = TranslationalSpring::dashpot(d.coefficient).map_err(element_error(&item))?;
@@ -384,13 +378,13 @@ impl ValidModel {
                         element,
                         a,
                         b,
-                        arm_a: 0.0,
-                        arm_b: 0.0,
+                        arm_a,
+                        arm_b,
                     });
                 }
                 None => {
                     let element = TranslationalSpring::dashpot(d.coefficient)
-                        .and_then(|e| PointElement::damped_ground_spring(0.0, e.damping(), 0.0))
+                        .and_then(|e| PointElement::damped_ground_spring(0.0, e.damping(), arm_a))
                         .map_err(element_error(&item))?;
                     points.push(PointItem { name, at: a, element });
                 }
