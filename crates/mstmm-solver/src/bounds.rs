@@ -25,7 +25,7 @@ use mstmm_topology::{BeamEnd, BoundaryKind, ComponentKind};
 use std::f64::consts::PI;
 
 /// `C₁ = 1/π² + 24/π⁴` of the interpolation inequality.
-pub(crate) const C1: f64 = 1.0 / (PI * PI) + 24.0 / (PI * PI * PI * PI);
+const C1: f64 = 1.0 / (PI * PI) + 24.0 / (PI * PI * PI * PI);
 
 /// One slice of constant properties of a beam.
 #[derive(Debug, Clone, Copy)]
@@ -52,8 +52,6 @@ pub(crate) struct SpectrumBounds {
     /// The same per slice (a piece of constant properties), each follower term on one slice
     /// next to its point (a jump split in halves, one to each side).
     slices: Vec<Group>,
-    /// The model index of each entry of `beams`.
-    beam_ids: Vec<usize>,
 }
 
 /// A stretch of beam bounded as one: `(length, EI_min, m̄_min, largest compression |S|,
@@ -108,7 +106,6 @@ impl SpectrumBounds {
         }
         slices.sort_by(|a, b| a.beam.cmp(&b.beam).then(a.x0.total_cmp(&b.x0)));
         let mut beams = Vec::new();
-        let mut beam_ids = Vec::new();
         let mut per_slice: Vec<Group> = Vec::new();
         let mut i = 0;
         while i < slices.len() {
@@ -150,7 +147,6 @@ impl SpectrumBounds {
             beam_followers.extend(thrusts.iter().map(|t| t.1));
             beam_followers.retain(|&c| c > 0.0);
             beams.push((length, ei, mass, compression, beam_followers, shear));
-            beam_ids.push(beam);
             for (k, s) in run.iter().enumerate() {
                 let mut f = Vec::new();
                 if seed(k) {
@@ -185,16 +181,7 @@ impl SpectrumBounds {
         Self {
             beams,
             slices: per_slice,
-            beam_ids,
         }
-    }
-
-    /// Beam `beam` of the part bounded as a whole: `(length, EI_min, m̄_min, Euler–Bernoulli)`
-    /// (the last `false` where a segment deforms in shear).
-    pub fn beam(&self, beam: usize) -> Option<(f64, f64, f64, bool)> {
-        let k = self.beam_ids.iter().position(|&b| b == beam)?;
-        let g = &self.beams[k];
-        Some((g.0, g.1, g.2, !g.5.is_finite()))
     }
 
     /// The partitions bounded (each gives a valid bound; the best is taken).
@@ -222,7 +209,7 @@ impl SpectrumBounds {
     }
 
     /// Whether a beam of the part deforms in shear (Timoshenko segments).
-    pub fn has_shear(&self) -> bool {
+    fn has_shear(&self) -> bool {
         self.beams.iter().any(|b| b.5.is_finite())
     }
 

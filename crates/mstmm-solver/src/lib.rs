@@ -55,6 +55,47 @@ use mstmm_compiler::compile;
 use mstmm_elements::Complex;
 use mstmm_topology::{analyse, Analysis, AnalysisOptions, ValidModel};
 
+/// The rank of the dashpots' action on the rigid-body `shapes`: the matrix of the stretch
+/// `Δy` (ends at rigid-body arms included) of each dashpot on the beams `beams` in each shape.
+fn damped_rigid_rank(model: &ValidModel, beams: &[usize], shapes: &[&ModeShape]) -> usize {
+    use mstmm_elements::PointElement;
+    if shapes.is_empty() {
+        return 0;
+    }
+    let y = |shape: &ModeShape, beam: usize, x: f64, arm: f64| {
+        modal::state_at(model, shape, beam, x).map_or(0.0, |z| z[0] + arm * z[1])
+    };
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for s in &model.springs {
+        if s.element.damping().coefficient > 0.0 && beams.contains(&s.a.beam) {
+            rows.push(
+                shapes
+                    .iter()
+                    .map(|sh| y(sh, s.a.beam, s.a.x, s.arm_a) - y(sh, s.b.beam, s.b.x, s.arm_b))
+                    .collect(),
+            );
+        }
+    }
+    for p in &model.points {
+        if let PointElement::DampedGroundSpring { damping, arm, .. } = p.element {
+            if damping.coefficient > 0.0 && beams.contains(&p.at.beam) {
+                rows.push(shapes.iter().map(|sh| y(sh, p.at.beam, p.at.x, arm)).collect());
+            }
+        }
+    }
+    if rows.is_empty() {
+        return 0;
+    }
+    // Against the shapes' own displacements (a dashpot at a node of a rigid-body mode stretches
+    // by rounding only).
+    let scale = shapes
+        .iter()
+        .flat_map(|sh| sh.beams.iter().flat_map(|b| b.y.iter()))
+        .fold(0.0_f64, |a, v| a.max(v.abs()));
+    let a = nalgebra::DMatrix::from_fn(rows.len(), shapes.len(), |i, j| rows[i][j]);
+    a.singular_values().iter().filter(|&&v| v > 1e-8 * scale).count()
+}
+
 /// Which natural frequencies to find.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Target {
@@ -326,9 +367,14 @@ impl Solver {
             .and_then(|mut s| {
                 let spectrum = s.solve_with(undamped_target, options)?;
                 let beams: Vec<Vec<usize>> = s.parts.iter().map(|p| p.compiled.part.beams.clone()).collect();
-                Ok((spectrum, beams))
+                // The rigid-body shapes, for the dashpots' action on them.
+                let mut rigid_shapes = Vec::new();
+                for m in spectrum.modes.iter().filter(|m| m.rigid_body) {
+                    rigid_shapes.push((m.part, s.mode_shape(m, 3)?));
+                }
+                Ok((spectrum, beams, rigid_shapes))
             })?;
-        let (undamped_spectrum, undamped_beams) = undamped;
+        let (undamped_spectrum, undamped_beams, rigid_shapes) = undamped;
         let (r0, c0): (usize, usize) = self
             .parts
             .iter()
@@ -374,8 +420,10 @@ impl Solver {
                 .filter(|m| !m.rigid_body)
                 .map(|m| Complex::new(m.omega_sq_re, m.omega_sq_im).sqrt())
                 .collect();
+            let shapes: Vec<&ModeShape> = rigid_shapes.iter().filter(|s| within(s.0)).map(|s| &s.1).collect();
+            let zero_multiplicity = 2 * rigid - damped_rigid_rank(&model, beams, &shapes);
             let before = p.complex_evaluations;
-            let (roots, check) = p.solve_damped(target, rigid, &guesses, options.omega_limit)?;
+            let (roots, check) = p.solve_damped(target, rigid, zero_multiplicity, &guesses, options.omega_limit)?;
             let found: usize = roots.iter().map(|r| r.multiplicity).sum();
             checks.push(CompletenessCheck {
                 part: p.index,

@@ -128,11 +128,14 @@ impl PartSolver {
 
     /// The roots of the damped part with `|ω| ≤ W` for [`Target::UpTo`](crate::Target::UpTo),
     /// or its lowest `n` by `|ω|` (the `rigid` rigid-body modes first), from the undamped
-    /// roots `guesses` (`ω`, any branch).
+    /// roots `guesses` (`ω`, any branch). `zero_multiplicity` is that of the root `ω = 0` of
+    /// `Δ̃`: `2·rigid − d`, `d` the rank of the dashpots' action on the rigid-body modes (each
+    /// rigid-body mode a dashpot moves leaves `ω = 0` once and becomes an overdamped root).
     pub(crate) fn solve_damped(
         &mut self,
         target: crate::Target,
         rigid: usize,
+        zero_multiplicity: usize,
         guesses: &[Complex<f64>],
         omega_limit: Option<f64>,
     ) -> Result<(Vec<DampedRoot>, DampedCheck), SolveError> {
@@ -140,13 +143,15 @@ impl PartSolver {
         let limit = omega_limit.unwrap_or(1e8 * scale);
         let mut roots: Vec<DampedRoot> = Vec::new();
         let viscous = self.viscous_only();
-        // The rigid-body root: roots with |ω| < ρ₀ count as ω = 0.
-        let rho0 = 1e-6 * scale;
         let mut start: Vec<Complex<f64>> = guesses
             .iter()
             .map(|g| Complex::new(g.re.abs(), g.im))
-            .filter(|g| g.norm() > rho0)
+            .filter(|g| g.norm() > 1e-12 * scale)
             .collect();
+        // Roots with |ω| < ρ₀, far below the part's scale and its lowest undamped root, count
+        // as the rigid-body root ω = 0.
+        let lowest = start.iter().map(|g| g.norm()).fold(scale, f64::min);
+        let rho0 = 1e-5 * lowest;
         start.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
         self.damped_guesses = start.clone();
         let mut w = match target {
@@ -157,7 +162,6 @@ impl PartSolver {
                 (1.25 * at).max(start.first().map_or(scale, |g| 1.1 * g.norm()))
             }
         };
-        let mut zero_multiplicity = None;
         let mut polished = 0usize;
         let mut cells = 0usize;
         loop {
@@ -184,21 +188,7 @@ impl PartSolver {
                     self.add_root(&mut roots, r, rho0);
                 }
             }
-            if rigid > 0 && zero_multiplicity.is_none() && viscous {
-                let c = self.count_cell(
-                    Cell {
-                        x0: 0.0,
-                        x1: rho0,
-                        y0: -rho0,
-                        y1: rho0,
-                    },
-                    true,
-                    rho0,
-                    &[],
-                )?;
-                zero_multiplicity = Some(c);
-            }
-            let m0 = zero_multiplicity.unwrap_or(0);
+            let m0 = if viscous { zero_multiplicity } else { 0 };
             let edge = self.edge_away(w, &roots);
             let top = Cell {
                 x0: 0.0,
