@@ -25,7 +25,9 @@ pub(crate) fn solve(a: &SolveArgs) -> Result<String, Failure> {
     let spectrum = solver.solve(target).map_err(|e| solve_failure(path, e))?;
     let name = solver.analysis.model.spec.name.clone();
     eprint!("{}", output::stability_warnings(&spectrum));
-    let analysis = if a.json || a.summary {
+    // A damped model's modes are complex: no real shapes, no modal quantities.
+    let damped = spectrum.checks.iter().any(|c| c.damped.is_some());
+    let analysis = if (a.json || a.summary) && !damped {
         Some(
             modal::analyse_modes(&mut solver, &spectrum.modes, &reference, MODAL_POINTS)
                 .map_err(|e| solve_failure(path, e))?,
@@ -48,6 +50,8 @@ pub(crate) fn solve(a: &SolveArgs) -> Result<String, Failure> {
         let mut s = output::spectrum_table(&name, &spectrum);
         if let Some(m) = &analysis {
             s.push_str(&output::modal_summary(model, &spectrum, m));
+        } else if a.summary {
+            s.push_str("modal quantities: not computed for a damped model (its mode shapes are complex)\n");
         }
         s
     })

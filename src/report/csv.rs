@@ -6,12 +6,15 @@ use std::fmt::Write;
 
 /// `mstmm solve --csv`: a header
 /// `index,omega,hz,rigid_body,part,multiplicity,omega_error,stability,omega_sq_re,omega_sq_im`
-/// and one line per mode (ω and its estimated error in rad/s, `ω²` in rad²/s²).
+/// (for a damped model also `damping_ratio,decay_rate`, `omega` being `|ω|`) and one line per
+/// mode (ω and its estimated error in rad/s, `ω²` in rad²/s²).
 pub fn spectrum_csv(spectrum: &Spectrum) -> String {
+    let damped = spectrum.checks.iter().any(|c| c.damped.is_some());
     let mut s =
-        String::from("index,omega,hz,rigid_body,part,multiplicity,omega_error,stability,omega_sq_re,omega_sq_im\n");
+        String::from("index,omega,hz,rigid_body,part,multiplicity,omega_error,stability,omega_sq_re,omega_sq_im");
+    s.push_str(if damped { ",damping_ratio,decay_rate\n" } else { "\n" });
     for m in &spectrum.modes {
-        let _ = writeln!(
+        let _ = write!(
             s,
             "{},{},{},{},{},{},{},{},{},{}",
             m.index,
@@ -25,6 +28,10 @@ pub fn spectrum_csv(spectrum: &Spectrum) -> String {
             m.omega_sq_re,
             m.omega_sq_im
         );
+        if damped {
+            let _ = write!(s, ",{},{}", m.damping_ratio, m.decay_rate);
+        }
+        s.push('\n');
     }
     s
 }

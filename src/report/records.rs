@@ -30,6 +30,12 @@ pub struct ModeRecord {
     pub omega_sq_re: f64,
     /// `Im ω²` (rad²/s²).
     pub omega_sq_im: f64,
+    /// Damping ratio `ζ = Im ω/|ω|` (a damped model only; `omega` is then `|ω|`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
+    /// Decay rate `Im ω`, 1/s (a damped model only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub decay_rate: Option<f64>,
     /// The modal quantities (`generalized_mass`, `generalized_stiffness`, `stiffness_terms`,
     /// `participation`, `effective_mass`, `cumulative`, `energy`; see
     /// [`mstmm_solver::modal::ModalProperties`]); `null` for an unstable mode, absent when
@@ -118,6 +124,7 @@ pub struct SpectrumRecord {
 impl SpectrumRecord {
     /// Builds the record of `spectrum` for the model called `model`.
     pub fn new(model: &str, spectrum: &Spectrum) -> Self {
+        let damped = spectrum.checks.iter().any(|c| c.damped.is_some());
         Self {
             model: model.to_string(),
             modes: spectrum
@@ -134,6 +141,8 @@ impl SpectrumRecord {
                     stability: m.stability.name(),
                     omega_sq_re: m.omega_sq_re,
                     omega_sq_im: m.omega_sq_im,
+                    damping_ratio: damped.then_some(m.damping_ratio),
+                    decay_rate: damped.then_some(m.decay_rate),
                     modal: None,
                     stations: None,
                 })

@@ -36,7 +36,9 @@ pub(crate) enum Elem {
         direction: Direction,
     },
     /// A damped spring: its `K(ω)` depends on `ω` (an elastic one is constant).
-    Spring { element: mstmm_elements::TranslationalSpring },
+    Spring {
+        element: mstmm_elements::TranslationalSpring,
+    },
 }
 
 #[derive(Debug, Clone, Copy)]

@@ -169,3 +169,27 @@ fn tree_with_a_timoshenko_segment() {
     assert_eq!(text.matches("Timoshenko segments").count(), 1, "{text}");
     assert!(text.contains("section rotation ψ"), "{text}");
 }
+
+/// Dampers and a loss factor (the model of the topology snapshot `two_beams_dampers`): the state
+/// lines give each damped spring's `U` with its dynamic stiffness `K(ω)` (Eq. 5 with
+/// `K(ω) = K·(1 + iη·sgn Re ω) + iωc`) and the damped ground spring's jumps.
+#[test]
+fn two_beams_with_dampers() {
+    let json = r#"{
+      "name": "two beams, a lossy spring, a dashpot between them and one to ground",
+      "beams": [
+        {"name": "a", "start": "clamped", "end": "free", "segments": [{"length": 2.0, "EI": 1.0e4, "mass_per_length": 3.0}]},
+        {"name": "b", "start": "free", "end": "free", "segments": [{"length": 1.5, "EI": 5.0e3, "mass_per_length": 2.0}]}],
+      "springs": [{"name": "k", "stiffness": 2.0e3, "loss_factor": 0.05, "a": {"beam": "a", "x": 2.0}, "b": {"beam": "b", "x": 0.5}}],
+      "dampers": [{"name": "d", "coefficient": 40.0, "a": {"beam": "a", "x": 1.0}, "b": {"beam": "b", "x": 1.2}},
+                  {"name": "g", "coefficient": 10.0, "a": {"beam": "b", "x": 1.5}}]
+    }"#;
+    let text = snapshot("two_beams_dampers", &analyse_default(from_json(json)));
+    // 10 unknowns (the topology test's count): 10 rows; 6 boundaries of 4 or 2 entries
+    // (4·4 + 2·2 = 20 columns), 18 after the cut relation, 10 after the boundary conditions.
+    assert!(text.starts_with("U_all: 10x20 -> 10x18 -> 10x10\n"), "{text}");
+    assert_eq!(text.matches("damped spring").count(), 2, "{text}");
+    assert!(text.contains("K = 2000 N/m, η = 0.05, c = 0 N·s/m"), "{text}");
+    assert!(text.contains("K = 0 N/m, η = 0, c = 40 N·s/m"), "{text}");
+    assert!(text.contains("damped ground spring"), "{text}");
+}

@@ -39,7 +39,8 @@ impl State {
 /// argument-principle check of every connected part.
 ///
 /// Per-mode fields are numpy arrays (one entry per mode): `omega` (rad/s), `hz`,
-/// `omega_sq_re`, `omega_sq_im`, `omega_error`, `rigid_body`, `multiplicity`, `copy`, `part`,
+/// `omega_sq_re`, `omega_sq_im`, `omega_error`, `damping_ratio`, `decay_rate`, `rigid_body`,
+/// `multiplicity`, `copy`, `part`,
 /// `index`, `stability`, `stable`. The modal quantities (generalised mass and stiffness,
 /// participation factors, effective masses and their cumulative fractions, for translation and
 /// for rotation about the reference point) are computed from the mass-normalised shapes on
@@ -95,7 +96,8 @@ impl Spectrum {
                 .iter()
                 .map(|&k| {
                     let m = &self.spectrum.modes[k];
-                    if m.stability == Stability::Stable {
+                    let damped = state.solver.parts.get(m.part - 1).is_some_and(|p| p.is_damped());
+                    if m.stability == Stability::Stable && !damped {
                         state.solver.mode_shape(m, points).map(Some)
                     } else {
                         Ok(None)
@@ -167,6 +169,19 @@ impl Spectrum {
     #[getter]
     fn omega_sq_im<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         f64_array(py, self.modes().iter().map(|m| m.omega_sq_im))
+    }
+
+    /// Damping ratio `ζ = Im ω/|ω|` of each mode (0 without dampers or loss factors; for a
+    /// damped model `omega` is `|ω|`).
+    #[getter]
+    fn damping_ratio<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        f64_array(py, self.modes().iter().map(|m| m.damping_ratio))
+    }
+
+    /// Decay rate `Im ω` of each mode, 1/s (0 without damping).
+    #[getter]
+    fn decay_rate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        f64_array(py, self.modes().iter().map(|m| m.decay_rate))
     }
 
     /// Estimated error of `omega`, rad/s (0 for rigid-body modes).

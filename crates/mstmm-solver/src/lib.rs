@@ -16,6 +16,12 @@
 //! Rigid-body modes are reported at `ω = 0` with the multiplicity of the null space of
 //! `Ū_all(0)`.
 //!
+//! A model with dampers or loss factors is solved in the complex `ω` plane instead
+//! (`docs/theory.md` §10): its roots are complex, refined by Muller's method from the undamped
+//! roots, and certified by the argument principle on the square `[0, W] × [−W, W]`, which holds
+//! every root with `|ω| ≤ W`; each [`Mode`] then carries its natural frequency `|ω|`, its
+//! [`damping_ratio`](Mode::damping_ratio) and its [`decay_rate`](Mode::decay_rate).
+//!
 //! ```
 //! use mstmm_solver::{Solver, Target};
 //! use mstmm_topology::{AnalysisOptions, Model};
@@ -46,8 +52,7 @@ pub use det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
 pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
 pub use part::{
-    CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE,
-    STACKED_GROWTH,
+    CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE, STACKED_GROWTH,
 };
 // `Stability` is defined below.
 

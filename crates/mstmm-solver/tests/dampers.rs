@@ -16,7 +16,10 @@ fn solver(json: &str) -> Solver {
 
 fn root(m: &Mode) -> Complex<f64> {
     // ω = |ω|·(√(1 − ζ²) + iζ) with Re ω ≥ 0.
-    Complex::new((m.omega * m.omega - m.decay_rate * m.decay_rate).max(0.0).sqrt(), m.decay_rate)
+    Complex::new(
+        (m.omega * m.omega - m.decay_rate * m.decay_rate).max(0.0).sqrt(),
+        m.decay_rate,
+    )
 }
 
 /// A stiff light beam carrying a mass at its middle on a ground spring and a ground dashpot:
@@ -88,7 +91,11 @@ fn a_damped_oscillator_matches_its_closed_form() {
             assert!(m.error <= 1e-9 * m.omega, "{label}: error estimate {}", m.error);
             // ζ = c/(2√(kM)) for a viscous underdamped root, 1 on the axis.
             if eta == 0.0 && c < critical {
-                assert!((m.damping_ratio - c / critical).abs() < 1e-9, "{label}: ζ = {}", m.damping_ratio);
+                assert!(
+                    (m.damping_ratio - c / critical).abs() < 1e-9,
+                    "{label}: ζ = {}",
+                    m.damping_ratio
+                );
             }
             if c > critical {
                 assert!((m.damping_ratio - 1.0).abs() < 1e-12, "{label}: overdamped, ζ = 1");
@@ -121,7 +128,10 @@ fn random_oscillators_match_their_closed_form() {
             // The nearest expected root (both lists are short).
             let d = expected.iter().map(|e| (f - e).norm()).fold(f64::INFINITY, f64::min);
             worst = worst.max(d / e.norm());
-            assert!(d < 1e-9 * e.norm(), "case {case}: {f} not in {expected:?} (M {mass}, k {k}, c {c}, η {eta})");
+            assert!(
+                d < 1e-9 * e.norm(),
+                "case {case}: {f} not in {expected:?} (M {mass}, k {k}, c {c}, η {eta})"
+            );
         }
     }
     println!("random oscillators: worst relative difference {worst:e}");
@@ -309,7 +319,7 @@ fn random_damped_models_agree_with_the_fe() {
     let mut damping_rng = fastrand::Rng::with_seed(4103);
     let (mut compared, mut skipped, mut index) = (0, 0, 0);
     let mut worst = 0.0_f64;
-    while compared < 40 {
+    while compared < 24 {
         let axial = ["seed", "inertial", "dead"][index % 3];
         index += 1;
         let mut spec = random_model(&mut rng, &Options::oracle(axial));

@@ -51,7 +51,11 @@ pub fn fe_model(m: &ValidModel) -> FeModel {
             PointElement::GroundSpring { stiffness, arm } => {
                 fe.add_ground_spring_with_arm(at, arm, stiffness);
             }
-            PointElement::DampedGroundSpring { stiffness, damping, arm } => {
+            PointElement::DampedGroundSpring {
+                stiffness,
+                damping,
+                arm,
+            } => {
                 if stiffness > 0.0 {
                     fe.add_ground_spring_with_loss(at, arm, stiffness, damping.loss_factor);
                 }

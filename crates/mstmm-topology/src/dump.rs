@@ -202,7 +202,11 @@ impl fmt::Display for Analysis {
                             if arm != 0.0 {
                                 write!(what, ", at a rigid body's point, arm {} m", fmt_x(arm))?;
                             }
-                        } else if let PointElement::DampedGroundSpring { stiffness, damping, arm } = m.points[*item].element
+                        } else if let PointElement::DampedGroundSpring {
+                            stiffness,
+                            damping,
+                            arm,
+                        } = m.points[*item].element
                         {
                             write!(what, ", to ground: K = {stiffness}")?;
                             if damping.loss_factor != 0.0 {

@@ -199,3 +199,34 @@ fn chain_with_a_timoshenko_segment() {
     assert!(format!("{a}").contains("3 segment(s), against x, 1 Timoshenko"), "{a}");
     snapshot("chain_timoshenko", &a);
 }
+
+/// Dampers and a loss factor: a lossy spring and a dashpot join two beams (two connections of
+/// the graph: one loop, one cut), a dashpot to ground is a point element; the dump names each
+/// one's damping.
+#[test]
+fn two_beams_with_dampers() {
+    let a = analyse_json(
+        r#"{
+          "name": "two beams, a lossy spring, a dashpot between them and one to ground",
+          "beams": [
+            {"name": "a", "start": "clamped", "end": "free", "segments": [{"length": 2.0, "EI": 1.0e4, "mass_per_length": 3.0}]},
+            {"name": "b", "start": "free", "end": "free", "segments": [{"length": 1.5, "EI": 5.0e3, "mass_per_length": 2.0}]}],
+          "springs": [{"name": "k", "stiffness": 2.0e3, "loss_factor": 0.05, "a": {"beam": "a", "x": 2.0}, "b": {"beam": "b", "x": 0.5}}],
+          "dampers": [{"name": "d", "coefficient": 40.0, "a": {"beam": "a", "x": 1.0}, "b": {"beam": "b", "x": 1.2}},
+                      {"name": "g", "coefficient": 10.0, "a": {"beam": "b", "x": 1.5}}]
+        }"#,
+    );
+    // Root (2 unknowns), three free or clamped tips (2 each), the cut of one spring (2): 10.
+    assert_eq!((a.parts.len(), a.loops(), a.boundaries(), a.unknowns()), (1, 1, 6, 10));
+    let dump = format!("{a}");
+    assert!(dump.contains("loss factor η = 0.05"), "{dump}");
+    assert!(
+        dump.contains("spring d, K = 0") && dump.contains("dashpot c = 40 N·s/m"),
+        "{dump}"
+    );
+    assert!(
+        dump.contains("point element g on b at 1.5 m") && dump.contains("dashpot c = 10 N·s/m"),
+        "{dump}"
+    );
+    snapshot("two_beams_dampers", &a);
+}

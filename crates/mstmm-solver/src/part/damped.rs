@@ -198,7 +198,11 @@ impl PartSolver {
             };
             self.resolve(top, &mut roots, viscous, m0, rho0, &mut cells)?;
             // Enough below the edge?
-            let below: usize = roots.iter().filter(|r| r.omega.norm() <= w).map(|r| r.multiplicity).sum();
+            let below: usize = roots
+                .iter()
+                .filter(|r| r.omega.norm() <= w)
+                .map(|r| r.multiplicity)
+                .sum();
             let done = match target {
                 crate::Target::UpTo(_) => true,
                 crate::Target::Lowest(n) => rigid + below >= n,
@@ -370,10 +374,7 @@ impl PartSolver {
             if tries < 2 {
                 let mut added = false;
                 for &(a, b) in &probes {
-                    let z = Complex::new(
-                        cell.x0 + a * (cell.x1 - cell.x0),
-                        cell.y0 + b * (cell.y1 - cell.y0),
-                    );
+                    let z = Complex::new(cell.x0 + a * (cell.x1 - cell.x0), cell.y0 + b * (cell.y1 - cell.y0));
                     if let Some(r) = self.muller(z) {
                         if self.add_root(roots, r, rho0) && cell.contains(r) {
                             added = true;
@@ -448,7 +449,13 @@ impl PartSolver {
     }
 
     /// The zeros of `Δ̃` counted in `cell` (see the module doc for the mirror and the notch).
-    fn count_cell(&mut self, cell: Cell, viscous: bool, rho0: f64, known: &[Complex<f64>]) -> Result<usize, SolveError> {
+    fn count_cell(
+        &mut self,
+        cell: Cell,
+        viscous: bool,
+        rho0: f64,
+        known: &[Complex<f64>],
+    ) -> Result<usize, SolveError> {
         let c = |x: f64, y: f64| Complex::new(x, y);
         let (w, h) = (cell.x1 - cell.x0, cell.y1 - cell.y0);
         let step = 0.125 * w.min(h);
