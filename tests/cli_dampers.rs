@@ -84,7 +84,7 @@ fn mode_shapes_of_a_damped_model_are_refused() {
     let dir = common::scratch("damped-modes");
     common::fails(
         &["modes", &model, "--modes", "3", "--out", dir.to_str().unwrap()],
-        1,
+        2,
         &["damped", "complex"],
     );
 }
