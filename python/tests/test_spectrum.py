@@ -156,3 +156,21 @@ def test_help_and_stubs_are_there():
     assert "Natural frequencies" in mstmm.Model.solve.__doc__
     files = {p.name for p in importlib.resources.files("mstmm").iterdir()}
     assert {"__init__.pyi", "py.typed"} <= files
+
+
+def test_damped_booster_through_python_is_the_solve_json_document(cli):
+    """A damped model (loss factors and dashpots): `omega` is |ω|, `damping_ratio` and
+    `decay_rate` give the rest; no modal quantities (complex shapes); the same document as
+    `mstmm solve --json`."""
+    damped = BOOSTER.parent / "triple_beam_booster_damped.json"
+    spectrum = mstmm.Model.from_json(damped).solve(modes=6)
+    expected = json.loads(run_cli(cli, "solve", damped, "--modes", 6, "--json").stdout)
+    assert_same(spectrum.to_dict(), expected)
+    modes = expected["modes"]
+    for name in ["omega", "damping_ratio", "decay_rate"]:
+        assert_array_bits(getattr(spectrum, name), [m[name] for m in modes], np.float64, name)
+    rigid = spectrum.rigid_body
+    assert np.all(spectrum.damping_ratio[~rigid] > 0.0)
+    assert np.all(spectrum.damping_ratio[rigid] == 0.0)
+    assert all(m["modal"] is None for m in modes)
+    assert all(s is None for s in spectrum.mode_shapes(points=11))

@@ -25,9 +25,10 @@ pub(crate) fn solve(a: &SolveArgs) -> Result<String, Failure> {
     let spectrum = solver.solve(target).map_err(|e| solve_failure(path, e))?;
     let name = solver.analysis.model.spec.name.clone();
     eprint!("{}", output::stability_warnings(&spectrum));
-    // A damped model's modes are complex: no real shapes, no modal quantities.
+    // A damped model's modes are complex: no real shapes, no modal quantities (`null` in the
+    // JSON, as for an unstable mode; a note under the table).
     let damped = spectrum.checks.iter().any(|c| c.damped.is_some());
-    let analysis = if (a.json || a.summary) && !damped {
+    let analysis = if a.json || (a.summary && !damped) {
         Some(
             modal::analyse_modes(&mut solver, &spectrum.modes, &reference, MODAL_POINTS)
                 .map_err(|e| solve_failure(path, e))?,

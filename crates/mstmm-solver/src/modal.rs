@@ -606,7 +606,9 @@ pub fn analyse_modes(
     let geo = geometry(&model, reference)?;
     let mut out = Vec::with_capacity(modes.len());
     for m in modes {
-        if m.stability != Stability::Stable {
+        // An unstable mode, or a mode of a damped part (its shape is complex): none.
+        let damped = solver.parts.get(m.part.wrapping_sub(1)).is_some_and(|p| p.is_damped());
+        if m.stability != Stability::Stable || damped {
             out.push(None);
             continue;
         }
