@@ -60,6 +60,29 @@ use mstmm_compiler::compile;
 use mstmm_elements::Complex;
 use mstmm_topology::{analyse, Analysis, AnalysisOptions, ValidModel};
 
+/// The modes of part `part`'s (undamped) `roots`, each listed once per multiplicity.
+fn undamped_modes(part: usize, roots: &[Root]) -> Vec<Mode> {
+    roots
+        .iter()
+        .flat_map(|r| {
+            (0..r.multiplicity).map(move |copy| Mode {
+                index: 0,
+                omega: r.omega,
+                omega_sq_re: r.lambda.re,
+                omega_sq_im: r.lambda.im,
+                stability: Stability::of(r.lambda),
+                rigid_body: r.rigid_body,
+                part,
+                multiplicity: r.multiplicity,
+                copy,
+                error: r.error,
+                damping_ratio: 0.0,
+                decay_rate: 0.0,
+            })
+        })
+        .collect()
+}
+
 /// The rank of the dashpots' action on the rigid-body `shapes`: the matrix of the stretch
 /// `Δy` (ends at rigid-body arms included) of each dashpot on the beams `beams` in each shape.
 fn damped_rigid_rank(model: &ValidModel, beams: &[usize], shapes: &[&ModeShape]) -> usize {
@@ -296,31 +319,10 @@ impl Solver {
         }
         let mut all = Vec::new();
         let mut checks = Vec::new();
-        let (r0, c0): (usize, usize) = self
-            .parts
-            .iter()
-            .map(|p| (p.real_evaluations, p.complex_evaluations))
-            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let (r0, c0) = self.evaluations();
         for p in self.parts.iter_mut() {
             let (roots, check) = p.solve(target, options.omega_limit)?;
-            for r in roots {
-                for copy in 0..r.multiplicity {
-                    all.push(Mode {
-                        index: 0,
-                        omega: r.omega,
-                        omega_sq_re: r.lambda.re,
-                        omega_sq_im: r.lambda.im,
-                        stability: Stability::of(r.lambda),
-                        rigid_body: r.rigid_body,
-                        part: p.index,
-                        multiplicity: r.multiplicity,
-                        copy,
-                        error: r.error,
-                        damping_ratio: 0.0,
-                        decay_rate: 0.0,
-                    });
-                }
-            }
+            all.extend(undamped_modes(p.index, &roots));
             checks.push(check);
         }
         all.sort_by(|a, b| {
@@ -329,23 +331,39 @@ impl Solver {
                 .then(a.omega_sq_im.total_cmp(&b.omega_sq_im))
                 .then(a.part.cmp(&b.part))
         });
+        Ok(self.spectrum(all, checks, target, (r0, c0)))
+    }
+
+    /// The real and complex `Δ` evaluations of every part so far.
+    fn evaluations(&self) -> (usize, usize) {
+        self.parts
+            .iter()
+            .map(|p| (p.real_evaluations, p.complex_evaluations))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
+    }
+
+    /// The spectrum of the sorted modes `all`: the lowest `n` for [`Target::Lowest`], numbered,
+    /// with the evaluations spent since `before` (see [`evaluations`](Self::evaluations)).
+    fn spectrum(
+        &self,
+        mut all: Vec<Mode>,
+        checks: Vec<CompletenessCheck>,
+        target: Target,
+        before: (usize, usize),
+    ) -> Spectrum {
         if let Target::Lowest(n) = target {
             all.truncate(n);
         }
         for (i, m) in all.iter_mut().enumerate() {
             m.index = i + 1;
         }
-        let (r1, c1): (usize, usize) = self
-            .parts
-            .iter()
-            .map(|p| (p.real_evaluations, p.complex_evaluations))
-            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-        Ok(Spectrum {
+        let (r1, c1) = self.evaluations();
+        Spectrum {
             modes: all,
             checks,
-            real_evaluations: r1 - r0,
-            complex_evaluations: c1 - c0,
-        })
+            real_evaluations: r1 - before.0,
+            complex_evaluations: c1 - before.1,
+        }
     }
 
     /// [`solve_with`](Self::solve_with) for a model with dampers or loss factors: the roots of
@@ -380,34 +398,13 @@ impl Solver {
                 Ok((spectrum, beams, rigid_shapes))
             })?;
         let (undamped_spectrum, undamped_beams, rigid_shapes) = undamped;
-        let (r0, c0): (usize, usize) = self
-            .parts
-            .iter()
-            .map(|p| (p.real_evaluations, p.complex_evaluations))
-            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let (r0, c0) = self.evaluations();
         let mut all = Vec::new();
         let mut checks = Vec::new();
         for p in self.parts.iter_mut() {
             if !p.is_damped() {
                 let (roots, check) = p.solve(target, options.omega_limit)?;
-                for r in roots {
-                    for copy in 0..r.multiplicity {
-                        all.push(Mode {
-                            index: 0,
-                            omega: r.omega,
-                            omega_sq_re: r.lambda.re,
-                            omega_sq_im: r.lambda.im,
-                            stability: Stability::of(r.lambda),
-                            rigid_body: r.rigid_body,
-                            part: p.index,
-                            multiplicity: r.multiplicity,
-                            copy,
-                            error: r.error,
-                            damping_ratio: 0.0,
-                            decay_rate: 0.0,
-                        });
-                    }
-                }
+                all.extend(undamped_modes(p.index, &roots));
                 checks.push(check);
                 continue;
             }
@@ -479,23 +476,7 @@ impl Solver {
                 .then(a.decay_rate.total_cmp(&b.decay_rate))
                 .then(a.part.cmp(&b.part))
         });
-        if let Target::Lowest(n) = target {
-            all.truncate(n);
-        }
-        for (i, m) in all.iter_mut().enumerate() {
-            m.index = i + 1;
-        }
-        let (r1, c1): (usize, usize) = self
-            .parts
-            .iter()
-            .map(|p| (p.real_evaluations, p.complex_evaluations))
-            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-        Ok(Spectrum {
-            modes: all,
-            checks,
-            real_evaluations: r1 - r0,
-            complex_evaluations: c1 - c0,
-        })
+        Ok(self.spectrum(all, checks, target, (r0, c0)))
     }
 
     /// The mode shape of `mode`, sampled with about `points` points per beam and

@@ -313,6 +313,16 @@ fn with_damping(spec: &mut Model, rng: &mut fastrand::Rng, dashpots: bool) {
     }
 }
 
+/// Whether `model` without its dampers solves with its lowest 8 modes stable (statically
+/// unstable models are the undamped tests' business).
+fn undamped_is_stable(model: &ValidModel) -> bool {
+    let mut undamped = model.spec.clone();
+    undamped.dampers.clear();
+    Solver::new(undamped.validate().unwrap(), &AnalysisOptions::default())
+        .and_then(|mut s| s.solve(Target::Lowest(8)))
+        .is_ok_and(|sp| sp.modes.iter().all(|m| m.stability == Stability::Stable))
+}
+
 #[test]
 fn random_damped_models_agree_with_the_fe() {
     let mut rng = fastrand::Rng::with_seed(4102);
@@ -330,13 +340,7 @@ fn random_damped_models_agree_with_the_fe() {
         }
         let Ok(model) = spec.validate() else { continue };
         let label = format!("damped ({axial}): random model {index}");
-        // Statically unstable models are the undamped tests' business.
-        let mut undamped = model.spec.clone();
-        undamped.dampers.clear();
-        if Solver::new(undamped.validate().unwrap(), &AnalysisOptions::default())
-            .and_then(|mut s| s.solve(Target::Lowest(8)))
-            .map_or(true, |sp| sp.modes.iter().any(|m| m.stability != Stability::Stable))
-        {
+        if !undamped_is_stable(&model) {
             continue;
         }
         match compare_with_fe(&model, 6, 12, &label) {
@@ -402,12 +406,7 @@ fn random_models_with_timoshenko_segments_rigid_bodies_and_dampers_agree_with_th
         with_damping(&mut spec, &mut extra, true);
         with_timoshenko_and_a_body(&mut spec, &mut extra);
         let Ok(model) = spec.validate() else { continue };
-        let mut undamped = model.spec.clone();
-        undamped.dampers.clear();
-        if Solver::new(undamped.validate().unwrap(), &AnalysisOptions::default())
-            .and_then(|mut s| s.solve(Target::Lowest(8)))
-            .map_or(true, |sp| sp.modes.iter().any(|m| m.stability != Stability::Stable))
-        {
+        if !undamped_is_stable(&model) {
             continue;
         }
         let label = format!("every element ({axial}): random model {index}");

@@ -114,14 +114,10 @@ impl PartSolver {
             let d = self.det_complex.scaled_det(u);
             (d, self.det_complex.log_scale())
         };
-        for c in &self.compiled.part.components {
-            if let ComponentKind::Spring { element, .. } = &c.kind {
-                if element.is_damped() {
-                    let k = element.dynamic_stiffness(omega);
-                    d.phase *= k / k.norm();
-                    d.log_abs += k.norm().ln();
-                }
-            }
+        for element in &self.damped_springs {
+            let k = element.dynamic_stiffness(omega);
+            d.phase *= k / k.norm();
+            d.log_abs += k.norm().ln();
         }
         (d, scale)
     }

@@ -100,6 +100,8 @@ pub struct PartSolver {
     omega_plane: bool,
     /// The undamped roots a damped search starts from (`ω`, `Re ω ≥ 0`).
     damped_guesses: Vec<Complex<f64>>,
+    /// The damped springs between two beams, whose `K(ω)` multiplies `Δ` in `Δ̃`.
+    damped_springs: Vec<mstmm_elements::TranslationalSpring>,
 }
 
 impl std::fmt::Debug for PartSolver {
@@ -125,6 +127,15 @@ impl PartSolver {
             weyl,
             omega_scale: scale,
         } = Scales::of(&compiled);
+        let damped_springs = compiled
+            .part
+            .components
+            .iter()
+            .filter_map(|c| match &c.kind {
+                mstmm_topology::ComponentKind::Spring { element, .. } if element.is_damped() => Some(*element),
+                _ => None,
+            })
+            .collect();
         let bounds = SpectrumBounds::new(
             &compiled.part.components,
             &compiled.part.boundaries,
@@ -154,6 +165,7 @@ impl PartSolver {
             omega_scale: scale,
             omega_plane: false,
             damped_guesses: Vec::new(),
+            damped_springs,
         }
     }
 

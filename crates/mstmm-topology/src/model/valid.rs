@@ -306,6 +306,21 @@ impl ValidModel {
                     }
                 }
             };
+        // Two ends of a spring or damper must be distinct points, not one body and its mount.
+        let distinct = |name: &str, (a, body_a): (Point, Option<usize>), (b, body_b): (Point, Option<usize>)| {
+            if a.beam == b.beam && (a.x - b.x).abs() <= POSITION_TOLERANCE * beams[a.beam].length {
+                return Err(match body_a.or(body_b) {
+                    Some(k) => TopologyError::SpringWithinBody {
+                        spring: name.to_string(),
+                        body: rigid_bodies[k].name.clone(),
+                    },
+                    None => TopologyError::SpringToSamePoint {
+                        spring: name.to_string(),
+                    },
+                });
+            }
+            Ok(())
+        };
         let mut springs = Vec::new();
         let mut points = Vec::new();
         let loss = |eta: Option<f64>| Damping::new(eta.unwrap_or(0.0), 0.0);
@@ -317,15 +332,7 @@ impl ValidModel {
             match &s.b {
                 Some(b) => {
                     let (b, arm_b, body_b) = end(&item, "b", b)?;
-                    if a.beam == b.beam && (a.x - b.x).abs() <= POSITION_TOLERANCE * beams[a.beam].length {
-                        if let Some(k) = body_a.or(body_b) {
-                            return Err(TopologyError::SpringWithinBody {
-                                spring: name,
-                                body: rigid_bodies[k].name.clone(),
-                            });
-                        }
-                        return Err(TopologyError::SpringToSamePoint { spring: name });
-                    }
+                    distinct(&name, (a, body_a), (b, body_b))?;
                     let element = TranslationalSpring::new(s.stiffness)
                         .and_then(|e| e.with_damping(loss(s.loss_factor)?))
                         .map_err(element_error(&item))?;
@@ -363,15 +370,7 @@ impl ValidModel {
             match &d.b {
                 Some(b) => {
                     let (b, arm_b, body_b) = end(&item, "b", b)?;
-                    if a.beam == b.beam && (a.x - b.x).abs() <= POSITION_TOLERANCE * beams[a.beam].length {
-                        if let Some(k) = body_a.or(body_b) {
-                            return Err(TopologyError::SpringWithinBody {
-                                spring: name,
-                                body: rigid_bodies[k].name.clone(),
-                            });
-                        }
-                        return Err(TopologyError::SpringToSamePoint { spring: name });
-                    }
+                    distinct(&name, (a, body_a), (b, body_b))?;
                     let element = TranslationalSpring::dashpot(d.coefficient).map_err(element_error(&item))?;
                     springs.push(Spring {
                         name,
