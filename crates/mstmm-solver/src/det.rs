@@ -133,14 +133,27 @@ impl<T: Scalar> DetWorkspace<T> {
         let mut log_abs = 0.0;
         let cols = &mut self.cols;
         for k in 0..n {
-            // Partial pivoting.
+            // Partial pivoting, on the squared moduli (no `hypot` per candidate); where they
+            // underflow, on the moduli themselves.
             let mut p = k;
-            let mut best = a[(k, k)].modulus();
+            let mut best_sq = a[(k, k)].modulus_squared();
             for i in k + 1..n {
-                let m = a[(i, k)].modulus();
-                if m > best {
-                    best = m;
+                let m = a[(i, k)].modulus_squared();
+                if m > best_sq {
+                    best_sq = m;
                     p = i;
+                }
+            }
+            let mut best = a[(p, k)].modulus();
+            if !(best_sq >= f64::MIN_POSITIVE) {
+                p = k;
+                best = a[(k, k)].modulus();
+                for i in k + 1..n {
+                    let m = a[(i, k)].modulus();
+                    if m > best {
+                        best = m;
+                        p = i;
+                    }
                 }
             }
             if best == 0.0 {
@@ -157,10 +170,10 @@ impl<T: Scalar> DetWorkspace<T> {
             log_abs += best.ln();
             phase *= pivot.unscale(best);
             cols.clear();
-            cols.extend((k + 1..n).filter(|&j| a[(k, j)].modulus() != 0.0));
+            cols.extend((k + 1..n).filter(|&j| a[(k, j)] != T::zero()));
             for i in k + 1..n {
                 let f = a[(i, k)] / pivot;
-                if f.modulus() != 0.0 {
+                if f != T::zero() {
                     for &j in cols.iter() {
                         let v = a[(k, j)];
                         a[(i, j)] -= f * v;
@@ -213,6 +226,11 @@ pub struct SparseDetWorkspace<T: Scalar> {
     rhs: Vec<Vec<T>>,
     /// Per elimination step: the pivot row (for [`solve`](Self::solve)).
     pivots: Vec<usize>,
+    /// Per column of the input: its position in the factorised matrix (empty: the identity;
+    /// see [`set_column_order`](Self::set_column_order)).
+    col_perm: Vec<usize>,
+    /// The sign of that permutation.
+    perm_sign: f64,
 }
 
 impl<T: Scalar> SparseDetWorkspace<T> {
@@ -225,6 +243,42 @@ impl<T: Scalar> SparseDetWorkspace<T> {
     /// [`track_scale`](Self::track_scale)): `ln|det| = log_abs − log_scale`.
     pub fn log_scale(&self) -> f64 {
         self.log_scale
+    }
+
+    /// Factorise with the columns in the order `order` (`order[k]`: the input column taken
+    /// `k`-th, a permutation of `0..n`, for example [`column_order`]), or in their own order
+    /// (`None`, the default). The determinant is the same up to rounding: `det(A·P)` is
+    /// multiplied by the permutation's sign. A good order makes the factors sparser (fewer
+    /// rows per elimination step, less fill). It applies to matrices of exactly `order.len()`
+    /// columns; others are factorised in their own order.
+    pub fn set_column_order(&mut self, order: Option<&[usize]>) {
+        self.col_perm.clear();
+        self.perm_sign = 1.0;
+        if let Some(order) = order {
+            let n = order.len();
+            self.col_perm.resize(n, usize::MAX);
+            for (k, &c) in order.iter().enumerate() {
+                assert!(
+                    c < n && self.col_perm[c] == usize::MAX,
+                    "column order is not a permutation"
+                );
+                self.col_perm[c] = k;
+            }
+            // The sign from the cycles: a cycle of length ℓ is ℓ − 1 transpositions.
+            let mut seen = vec![false; n];
+            for start in 0..n {
+                let mut len = 0;
+                let mut c = start;
+                while !seen[c] {
+                    seen[c] = true;
+                    c = self.col_perm[c];
+                    len += 1;
+                }
+                if len > 0 && len % 2 == 0 {
+                    self.perm_sign = -self.perm_sign;
+                }
+            }
+        }
     }
 
     /// A workspace sized for `n × n` matrices (any other size also works; the buffers grow).
@@ -244,6 +298,8 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             cand: Vec::new(),
             rhs: Vec::new(),
             pivots: Vec::new(),
+            col_perm: Vec::new(),
+            perm_sign: 1.0,
         };
         ws.reserve(n);
         ws
@@ -284,7 +340,16 @@ impl<T: Scalar> SparseDetWorkspace<T> {
     /// If a triplet's row or column is `≥ n`.
     pub fn scaled_det(&mut self, n: usize, triplets: &[(usize, usize, T)]) -> ScaledDet<T> {
         self.load(n, triplets, None);
-        self.eliminate(n, false)
+        let mut d = self.eliminate(n, false);
+        if self.permuted(n) {
+            d.phase = d.phase.scale(self.perm_sign);
+        }
+        d
+    }
+
+    /// Whether the columns of an `n`-column matrix are factorised in the set order.
+    fn permuted(&self, n: usize) -> bool {
+        !self.col_perm.is_empty() && self.col_perm.len() == n
     }
 
     /// The solution `X` of `A·X = B` for the matrix `A` of [`scaled_det`](Self::scaled_det)'s
@@ -325,6 +390,16 @@ impl<T: Scalar> SparseDetWorkspace<T> {
                 x[(k, c)] = x[(k, c)].scale(s);
             }
         }
+        if self.permuted(n) {
+            // Row k of the permuted solution is the unknown of input column order[k].
+            let mut out = DMatrix::<T>::zeros(n, l);
+            for (col, &k) in self.col_perm.iter().enumerate() {
+                for c in 0..l {
+                    out[(col, c)] = x[(k, c)];
+                }
+            }
+            return Some(out);
+        }
         Some(x)
     }
 
@@ -340,23 +415,26 @@ impl<T: Scalar> SparseDetWorkspace<T> {
         self.reserve(n);
         // Rows sorted by column, duplicates summed in list order: a stable counting sort by
         // column, then distributed to the rows.
+        let perm: Option<&[usize]> = if self.permuted(n) { Some(&self.col_perm) } else { None };
+        let col = |c: usize| perm.map_or(c, |p| p[c]);
         let starts = &mut self.col_start[..=n];
         starts.fill(0);
         for &(_, c, _) in triplets {
-            starts[c + 1] += 1;
+            starts[col(c) + 1] += 1;
         }
         for c in 0..n {
             starts[c + 1] += starts[c];
         }
         self.order.resize(triplets.len(), 0);
         for (t, &(_, c, _)) in triplets.iter().enumerate() {
-            self.order[starts[c]] = t;
-            starts[c] += 1;
+            self.order[starts[col(c)]] = t;
+            starts[col(c)] += 1;
         }
         let rows = &mut self.rows[..n];
         rows.iter_mut().for_each(Vec::clear);
         for &t in &self.order {
             let (r, c, v) = triplets[t];
+            let c = col(c);
             let row = &mut rows[r];
             match row.last_mut() {
                 Some((lc, lv)) if *lc == c => *lv += v,
@@ -539,6 +617,83 @@ impl<T: Scalar> SparseDetWorkspace<T> {
         }
         ScaledDet { phase, log_abs }
     }
+}
+
+/// A column order for [`SparseDetWorkspace::set_column_order`] that keeps the sparse LU of
+/// the `n × n` pattern of `triplets` (positions only; values are ignored) cheap: greedily, the
+/// column held by the fewest remaining rows next (ties: the lowest index), the rows holding it
+/// then merged into one pattern, as an elimination step with that column does (a structural
+/// simulation of the factorisation, the pivot row being the shortest). On the booster's stacked
+/// matrix it takes the LU from about 8 rows per step to 3 and its multiply-adds 3.5 times
+/// down (measured in a simulation of the value-based pivoting; `docs/performance.md`).
+pub fn column_order<T: Copy>(n: usize, triplets: &[(usize, usize, T)]) -> Vec<usize> {
+    let n_rows = triplets.iter().map(|t| t.0 + 1).max().unwrap_or(0);
+    let mut rows: Vec<Vec<usize>> = vec![Vec::new(); n_rows];
+    for &(r, c, _) in triplets {
+        rows[r].push(c);
+    }
+    for row in &mut rows {
+        row.sort_unstable();
+        row.dedup();
+    }
+    let mut holders: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut count = vec![0usize; n];
+    for (r, row) in rows.iter().enumerate() {
+        for &c in row {
+            holders[c].push(r);
+            count[c] += 1;
+        }
+    }
+    let mut alive = vec![true; n_rows];
+    let mut done = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    let mut rs: Vec<usize> = Vec::new();
+    let mut union: Vec<usize> = Vec::new();
+    for _ in 0..n {
+        let Some(c) = (0..n).filter(|&c| !done[c]).min_by_key(|&c| (count[c], c)) else {
+            break;
+        };
+        done[c] = true;
+        order.push(c);
+        rs.clear();
+        rs.extend(
+            holders[c]
+                .iter()
+                .copied()
+                .filter(|&r| alive[r] && rows[r].binary_search(&c).is_ok()),
+        );
+        rs.sort_unstable();
+        rs.dedup();
+        holders[c].clear();
+        let Some(&p) = rs.iter().min_by_key(|&&r| (rows[r].len(), r)) else {
+            continue;
+        };
+        union.clear();
+        for &r in &rs {
+            union.extend(rows[r].iter().copied().filter(|&x| x != c));
+        }
+        union.sort_unstable();
+        union.dedup();
+        for &r in &rs {
+            for &x in &rows[r] {
+                count[x] -= 1;
+            }
+            if r == p {
+                alive[r] = false;
+                rows[r].clear();
+                continue;
+            }
+            rows[r].clear();
+            rows[r].extend_from_slice(&union);
+            for &x in &union {
+                count[x] += 1;
+                holders[x].push(r);
+            }
+        }
+    }
+    // Columns no row holds (a structurally singular pattern) close the order.
+    order.extend((0..n).filter(|&c| !done[c]));
+    order
 }
 
 /// Most alternating column/row scaling passes of [`balance`].

@@ -48,7 +48,7 @@ mod modes;
 mod part;
 
 pub use brent::{brent_min, brent_root};
-pub use det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
+pub use det::{column_order, DetWorkspace, ScaledDet, SparseDetWorkspace};
 pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
 pub use part::{

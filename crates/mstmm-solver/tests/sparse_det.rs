@@ -6,7 +6,7 @@
 
 use mstmm_compiler::compile;
 use mstmm_elements::{Complex, Scalar};
-use mstmm_solver::{DetWorkspace, ScaledDet, SparseDetWorkspace};
+use mstmm_solver::{column_order, DetWorkspace, ScaledDet, SparseDetWorkspace};
 use mstmm_topology::{analyse, AnalysisOptions, Model};
 use nalgebra::DMatrix;
 
@@ -364,6 +364,14 @@ fn stacked_matrices_of_the_examples_agree_with_the_dense_code() {
                 let n = real.size();
                 let mut ws = SparseDetWorkspace::<f64>::new(n);
                 let mut wc = SparseDetWorkspace::<Complex<f64>>::new(n);
+                // The solver's workspaces: the fill-reducing column order of the pattern.
+                let mut ws_ordered = SparseDetWorkspace::<f64>::new(n);
+                ws_ordered.set_column_order(Some(&column_order(n, real.evaluate_triplets(1.0))));
+                let mut wc_ordered = SparseDetWorkspace::<Complex<f64>>::new(n);
+                wc_ordered.set_column_order(Some(&column_order(
+                    n,
+                    complex.evaluate_triplets(Complex::new(1.0, 0.0)),
+                )));
                 for w in [
                     0.0,
                     1.0,
@@ -379,11 +387,15 @@ fn stacked_matrices_of_the_examples_agree_with_the_dense_code() {
                     let s = ws.scaled_det(n, real.evaluate_triplets(w * w));
                     total += 1;
                     bitwise += usize::from(agree(n, d, s, true, &what));
+                    let o = ws_ordered.scaled_det(n, real.evaluate_triplets(w * w));
+                    agree(n, d, o, true, &format!("{what}, column order"));
                     let z = Complex::new(w * w * (0.5 + rng.f64()), w * w * (rng.f64() - 0.5) + 1.0);
                     let d = DetWorkspace::new(n).scaled_det(complex.evaluate(z));
                     let s = wc.scaled_det(n, complex.evaluate_triplets(z));
                     total += 1;
                     bitwise += usize::from(agree(n, d, s, false, &format!("{what}, ω² = {z}")));
+                    let o = wc_ordered.scaled_det(n, complex.evaluate_triplets(z));
+                    agree(n, d, o, false, &format!("{what}, ω² = {z}, column order"));
                 }
             }
         }
@@ -452,4 +464,81 @@ fn sparse_solves_have_backward_error_near_rounding() {
         }
     }
     eprintln!("worst relative residual of a sparse solve: {worst:.1e}");
+}
+
+#[test]
+fn column_orders_keep_the_determinant_and_the_solution() {
+    // Random regular and singular matrices of every kind, factorised with a random column
+    // order and with `column_order`: the determinant agrees with the dense code's (its sign
+    // carried by the permutation's parity), and solves keep a rounding-level residual.
+    let mut rng = fastrand::Rng::with_seed(0x51a7_0005);
+    let mut checked = 0;
+    for &n in &SIZES {
+        for kind in KINDS.into_iter().filter(|&k| k != Kind::Ties && k != Kind::Wide) {
+            for sing in [false, true] {
+                let mut e = entries::<f64>(&mut rng, n, kind);
+                if sing {
+                    make_singular(&mut rng, n, &mut e);
+                }
+                let t = triplets(&mut rng, n, &e);
+                let a = dense(n, &t);
+                let d = DetWorkspace::new(n).scaled_det(&a);
+                let mut shuffled: Vec<usize> = (0..n).collect();
+                rng.shuffle(&mut shuffled);
+                for order in [shuffled, column_order(n, &t)] {
+                    let mut ws = SparseDetWorkspace::<f64>::new(n);
+                    ws.set_column_order(Some(&order));
+                    let s = ws.scaled_det(n, &t);
+                    let what = format!("n = {n}, {kind:?}, singular {sing}, order {order:?}");
+                    if d.log_abs > -20.0 && s.log_abs > -20.0 {
+                        agree(n, d, s, true, &what);
+                        let b = DMatrix::from_fn(n, 2, |_, _| rng.f64() - 0.5);
+                        let x = ws.solve(n, &t, &b).expect("regular");
+                        let r = solve_residual(&a, &x, &b);
+                        assert!(r < 1e-12, "{what}: residual {r:e}");
+                        checked += 1;
+                    } else {
+                        // Singular (or nearly): both see it.
+                        assert!(
+                            d.log_abs < -20.0 && s.log_abs < -10.0,
+                            "{what}: dense {d:?}, ordered {s:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 20, "enough regular cases: {checked}");
+    // The parity: a 3-cycle is even, a swap odd; the order of a permutation matrix's columns
+    // that makes it the identity gives determinant 1 from the workspace's sign alone.
+    let p: Vec<(usize, usize, f64)> = vec![(0, 1, 1.0), (1, 2, 1.0), (2, 0, 1.0), (3, 4, 1.0), (4, 3, 1.0)];
+    let dense_det = DetWorkspace::new(5).scaled_det(&dense(5, &p));
+    assert_eq!(dense_det.phase, -1.0, "a 3-cycle times a swap is odd");
+    let mut ws = SparseDetWorkspace::<f64>::new(5);
+    ws.set_column_order(Some(&[1, 2, 0, 4, 3]));
+    let s = ws.scaled_det(5, &p);
+    assert_eq!((s.phase, s.log_abs), (-1.0, 0.0));
+}
+
+#[test]
+fn column_order_is_a_permutation_that_sparsifies_a_chain() {
+    // An arrow matrix (a dense first row and column on a diagonal) eliminated from its dense
+    // column first fills in completely; `column_order` takes that column last.
+    let n = 40;
+    let mut t = Vec::new();
+    for i in 0..n {
+        t.push((i, i, 4.0));
+        if i > 0 {
+            t.push((0, i, 1.0));
+            t.push((i, 0, 1.0));
+        }
+    }
+    let order = column_order(n, &t);
+    let mut sorted = order.clone();
+    sorted.sort_unstable();
+    assert_eq!(sorted, (0..n).collect::<Vec<_>>(), "a permutation");
+    assert!(
+        order[n - 2..].contains(&0),
+        "the dense column among the last two: {order:?}"
+    );
 }

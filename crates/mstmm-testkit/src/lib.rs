@@ -34,6 +34,7 @@
 //! ```
 
 pub mod bench;
+pub mod boosters;
 pub mod dd;
 pub mod fe;
 pub mod fixtures;

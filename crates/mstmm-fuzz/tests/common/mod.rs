@@ -4,7 +4,7 @@
 
 #![allow(dead_code)]
 
-pub mod boosters;
+pub use mstmm_testkit::boosters;
 pub mod matched_fe;
 pub mod shapes;
 

@@ -3,7 +3,7 @@
 //! or complex `ω²`; singular values and the null-space dimension.
 
 use super::{PartSolver, COARSE_GROWTH, NULLITY_TOLERANCE, STACKED_GROWTH};
-use crate::det::{balance, ScaledDet};
+use crate::det::{balance, column_order, ScaledDet};
 use crate::error::SolveError;
 use mstmm_compiler::{Evaluator, StackedEvaluator, Stage};
 use mstmm_elements::Complex;
@@ -18,6 +18,7 @@ impl PartSolver {
             let design = 1.5 * omega;
             self.stacked_real = self.compiled.stacked_evaluator::<f64>(design);
             self.stacked_complex = self.compiled.stacked_evaluator::<Complex<f64>>(design);
+            self.order_stacked();
             debug_assert_eq!(
                 if self.stacked_real.connections() % 2 == 0 {
                     1.0
@@ -27,6 +28,16 @@ impl PartSolver {
                 self.stacked_sign
             );
         }
+    }
+
+    /// Sets the sparse LU's column order for the stacked matrix's pattern ([`column_order`]),
+    /// after each rebuild of the stacked evaluators.
+    pub(super) fn order_stacked(&mut self) {
+        let n = self.stacked_real.size();
+        let order = column_order(n, self.stacked_real.evaluate_triplets(1.0));
+        self.sparse_real.set_column_order(Some(&order));
+        let order = column_order(n, self.stacked_complex.evaluate_triplets(Complex::new(1.0, 0.0)));
+        self.sparse_complex.set_column_order(Some(&order));
     }
 
     /// The stacked evaluator (for mode shapes).
@@ -164,8 +175,21 @@ impl PartSolver {
     /// Singular values (descending) of the equilibrated `Ū(ω)` (of the stacked matrix where
     /// [`uses_stacked`](Self::uses_stacked)); the null-space dimensions agree.
     pub(crate) fn singular_values(&mut self, omega: f64) -> Vec<f64> {
+        let stacked = self.uses_stacked(omega.abs());
+        self.singular_values_of(omega, stacked)
+    }
+
+    /// The null-space dimension of the condensed `Ū(ω)` where its growth is at most
+    /// [`COARSE_GROWTH`] (a guess of a root's multiplicity, which the count then checks: the
+    /// small SVD in place of the stacked matrix's); `None` above.
+    pub(super) fn condensed_nullity(&mut self, omega: f64) -> Option<usize> {
+        (self.growth_at(omega.abs()) <= COARSE_GROWTH).then(|| nullity_of(&self.singular_values_of(omega, false)))
+    }
+
+    /// [`singular_values`](Self::singular_values) of the stacked or the condensed matrix.
+    fn singular_values_of(&mut self, omega: f64, stacked: bool) -> Vec<f64> {
         self.real_evaluations += 1;
-        let mut eq = if self.uses_stacked(omega.abs()) {
+        let mut eq = if stacked {
             self.stacked_real.evaluate(omega * omega).clone()
         } else {
             self.real.evaluate(omega * omega, Stage::Reduced).clone()

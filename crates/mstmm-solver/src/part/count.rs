@@ -16,7 +16,9 @@ impl PartSolver {
             return self.phase_at(z);
         }
         let d = self.det_complex(z);
-        let p = d.phase.arg();
+        // With known roots divided out (`count_deflated`): the phase of `g = Δ/Π(z − λ_k)^m_k`.
+        let known: f64 = self.deflation.iter().map(|&(l, m)| m * (z - l).arg()).sum();
+        let p = d.phase.arg() - known;
         if p.is_finite() {
             Ok(p)
         } else {
@@ -83,6 +85,124 @@ impl PartSolver {
             pa = pb;
         }
         Ok(total)
+    }
+
+    /// The zeros of `Δ(ω²)` in the union of the strip boxes and caps of a layout (see
+    /// [`count_staircase`](Self::count_staircase)) that are not among `known` (roots with
+    /// multiplicity, in or outside the region, closed under conjugation), counted at once on
+    /// the union's outer boundary: `(1/π)·Δarg g` along its upper half, for
+    /// `g(z) = Δ(z)/Π_k (z − λ_k)^{m_k}`. `g` has no zeros at the known roots and keeps
+    /// `g(z̄) = conj g(z)`, so its winding is the number of zeros of `Δ` in the region less the
+    /// known ones inside (docs/theory.md §9.4). Its phase is smooth where that of `Δ` turns by
+    /// `π` across every root, so the outer boundary alone is tracked, and its steps soon grow
+    /// to a quarter of a side: the interior sides and tops of the staircase are not needed
+    /// where this is `0`.
+    pub(super) fn count_deflated(
+        &mut self,
+        xs: &[f64],
+        tops: &[f64],
+        known: &[(Complex<f64>, f64)],
+    ) -> Result<f64, SolveError> {
+        let n = xs.len().saturating_sub(1);
+        if n == 0 {
+            return Ok(0.0);
+        }
+        let tallest = tops.iter().copied().fold(0.0_f64, f64::max);
+        let reach = xs.iter().map(|x| x.abs()).fold(0.0_f64, f64::max);
+        self.design_for(Complex::new(reach, tallest).norm().sqrt());
+        // The upper outer boundary, from `x_n` on the axis to `x_0` on the axis: up, then left
+        // along the tops with the steps between sub-boxes of different heights merged.
+        let c = |re: f64, im: f64| Complex::new(re, im);
+        let mut path = vec![c(xs[n], 0.0), c(xs[n], tops[n - 1])];
+        for i in (0..n).rev() {
+            let h = tops[i];
+            let next = if i > 0 { tops[i - 1] } else { 0.0 };
+            if i == 0 || next != h {
+                path.push(c(xs[i], h));
+                path.push(c(xs[i], next));
+            }
+        }
+        // The first steps as the staircase's (a 64th of a side, and no longer than a 16th of
+        // the mean sub-box width), growing where the phase is smooth (see `track`): an unknown
+        // zero turns the phase as fast as it does for the staircase.
+        let density = (xs[n] - xs[0]) / (16.0 * xs.len() as f64);
+        self.deflation = known.to_vec();
+        let result = (|| {
+            let mut total = 0.0;
+            for w in path.windows(2) {
+                let len = (w[1] - w[0]).norm();
+                if len > 0.0 {
+                    total += self.track(w[0], w[1], (len / 64.0).min(density))?;
+                }
+            }
+            Ok(total / PI)
+        })();
+        self.deflation.clear();
+        result
+    }
+
+    /// The heights of the union of a layout's strip boxes and caps over each sub-box.
+    pub(super) fn union_tops(strips: &[f64], caps: &[(usize, usize, f64)]) -> Vec<f64> {
+        let mut tops: Vec<f64> = strips.to_vec();
+        for &(a, b, h) in caps {
+            for t in &mut tops[a..=b] {
+                *t = t.max(h);
+            }
+        }
+        tops
+    }
+
+    /// Where the zeros not among `known` lie, given their number `winding` in the union of the
+    /// sub-boxes `xs` (full heights `tops`; see [`count_deflated`](Self::count_deflated)): the
+    /// range of sub-boxes is halved, each left half counted (the right half holds the rest),
+    /// down to single sub-boxes, whose strip `[−s_i, s_i]` is counted apart from the cap above
+    /// it. Returns per sub-box the unknown zeros in its strip, the number in the caps and the
+    /// largest distance of a winding from an integer; `None`
+    /// where a winding is not within `0.25` of an integer (the caller then counts the
+    /// staircase).
+    pub(super) fn locate_deflated(
+        &mut self,
+        xs: &[f64],
+        strips: &[f64],
+        tops: &[f64],
+        known: &[(Complex<f64>, f64)],
+        winding: f64,
+    ) -> Result<Option<(Vec<f64>, f64, f64)>, SolveError> {
+        let n = xs.len() - 1;
+        let mut extra = vec![0.0; n];
+        let mut in_caps = 0.0;
+        let mut rounding = (winding - winding.round()).abs();
+        let mut stack = vec![(0usize, n, winding)];
+        let near_integer = |w: f64| (w - w.round()).abs() < 0.25;
+        while let Some((a, b, w)) = stack.pop() {
+            if !near_integer(w) {
+                return Ok(None);
+            }
+            if w.round() == 0.0 {
+                continue;
+            }
+            if b - a == 1 {
+                let s = if strips[a] < tops[a] {
+                    let s = self.count_deflated(&xs[a..=b], &strips[a..b], known)?;
+                    if !near_integer(s) {
+                        return Ok(None);
+                    }
+                    rounding = rounding.max((s - s.round()).abs());
+                    s.round()
+                } else {
+                    w.round()
+                };
+                extra[a] = s;
+                in_caps += w.round() - s;
+                continue;
+            }
+            let m = (a + b) / 2;
+            let left = self.count_deflated(&xs[a..=m], &tops[a..m], known)?;
+            rounding = rounding.max((left - left.round()).abs());
+            stack.push((m, b, w.round() - left.round()));
+            stack.push((a, m, left));
+        }
+        Ok(Some((extra, in_caps, rounding)))
     }
 
     /// Winding numbers of `Δ(ω²)` in the boxes `[x_i, x_{i+1}] × [−h, h]` of the real

@@ -102,6 +102,9 @@ pub struct PartSolver {
     damped_guesses: Vec<Complex<f64>>,
     /// The damped springs between two beams, whose `K(ω)` multiplies `Δ` in `Δ̃`.
     damped_springs: Vec<mstmm_elements::TranslationalSpring>,
+    /// Known roots `(λ, multiplicity)` divided out of `Δ` by the phase of the count
+    /// (`count_deflated`); empty otherwise.
+    deflation: Vec<(Complex<f64>, f64)>,
 }
 
 impl std::fmt::Debug for PartSolver {
@@ -141,7 +144,7 @@ impl PartSolver {
             &compiled.part.boundaries,
             &compiled.part.followers,
         );
-        Self {
+        let mut part = Self {
             index,
             compiled,
             real,
@@ -166,7 +169,10 @@ impl PartSolver {
             omega_plane: false,
             damped_guesses: Vec::new(),
             damped_springs,
-        }
+            deflation: Vec::new(),
+        };
+        part.order_stacked();
+        part
     }
 
     /// The natural frequencies of this part in `[0, omega_max]`, or its lowest `n` (rigid-body
@@ -223,6 +229,10 @@ impl PartSolver {
         // zero, so that each new sub-box has a well-proportioned circle.
         let mut extra: Vec<f64> = Vec::new();
         let mut full_height = false;
+        // Whether the null-space dimensions of the simple roots have been checked once.
+        let mut multiplicities_checked = false;
+        // The roots whose multiplicity is such a guess.
+        let mut guessed: Vec<f64> = Vec::new();
         loop {
             roots.sort_by(|a, b| {
                 a.lambda
@@ -280,7 +290,80 @@ impl PartSolver {
                         .fold(f64::INFINITY, f64::min)
                 })
                 .collect();
-            let (counts, caps) = self.count_staircase(&xs, &strips, &caps, &near)?;
+            // First the whole region at once with every known root divided out (a few samples
+            // per side of its outer boundary); the staircase of sub-box counts, which says
+            // where the roots are, only where that finds a zero not known.
+            let tops = Self::union_tops(&strips, &caps);
+            let known: Vec<(Complex<f64>, f64)> = members
+                .iter()
+                .chain(&roots[included..])
+                .map(|r| (r.lambda, r.multiplicity as f64))
+                .collect();
+            let deflated = if conjugate_closed(&roots) {
+                let w = self.count_deflated(&xs, &tops, &known)?;
+                if std::env::var_os("MSTMM_DEBUG_LAYOUT").is_some() {
+                    eprintln!(
+                        "deflated winding {w}: {} evaluations so far, {} known, sum inside {}, box {} {} {:?}",
+                        self.complex_evaluations,
+                        known.len(),
+                        members.iter().map(|r| r.multiplicity).sum::<usize>(),
+                        xs[0],
+                        xs[xs.len() - 1],
+                        known
+                    );
+                }
+                if w.abs() < 0.25 {
+                    Some((vec![0.0; xs.len() - 1], 0.0, w.abs()))
+                } else if w > 0.75 && !multiplicities_checked {
+                    // Zeros not known: first the null-space dimensions of the simple roots
+                    // found, from the condensed matrix (a small SVD each) where its growth
+                    // allows, for the roots of identical substructures, which a sign change
+                    // shows as simple (the count then checks the guess).
+                    multiplicities_checked = true;
+                    let mut raised = false;
+                    for r in roots.iter_mut() {
+                        if r.multiplicity == 1 && r.is_stable() && r.omega > 0.0 {
+                            let m = self.condensed_nullity(r.omega).unwrap_or(1);
+                            if m > 1 {
+                                r.multiplicity = m;
+                                guessed.push(r.omega);
+                                raised = true;
+                            }
+                        }
+                    }
+                    if raised {
+                        continue;
+                    }
+                    self.locate_deflated(&xs, &strips, &tops, &known, w)?
+                } else {
+                    self.locate_deflated(&xs, &strips, &tops, &known, w)?
+                }
+            } else {
+                None
+            };
+            let mut rounding = 0.0_f64;
+            let (counts, caps) = match deflated {
+                Some((extra, in_caps, r)) => {
+                    rounding = r;
+                    // Every sub-box holds the roots found in it and the unknown zeros located
+                    // there (their total is proven; a root recorded is a zero of Δ: a sign
+                    // change, a null space or a contour count).
+                    let counts = extra
+                        .iter()
+                        .enumerate()
+                        .map(|(i, x)| {
+                            let e: usize = members
+                                .iter()
+                                .filter(|r| in_box_of(&xs, i, r))
+                                .map(|r| r.multiplicity)
+                                .sum();
+                            e as f64 + x
+                        })
+                        .collect();
+                    (counts, in_caps)
+                }
+                None => self.count_staircase(&xs, &strips, &caps, &near)?,
+            };
             let evaluations = self.complex_evaluations - before;
             if caps.round() != 0.0 || (caps - caps.round()).abs() >= 0.25 {
                 // Zeros off the strip (flutter roots the search has not seen): the sub-boxes
@@ -289,7 +372,7 @@ impl PartSolver {
                 continue;
             }
             let in_box = |i: usize, r: &Root| in_box_of(&xs, i, r);
-            let mut worst = (caps - caps.round()).abs();
+            let mut worst = (caps - caps.round()).abs().max(rounding);
             let mut bad = Vec::new();
             for (i, c) in counts.iter().enumerate() {
                 let expected: usize = members.iter().filter(|r| in_box(i, r)).map(|r| r.multiplicity).sum();
@@ -380,6 +463,22 @@ impl PartSolver {
                     found: e,
                     hint,
                 });
+            }
+            // Boxes with fewer zeros than roots found where a multiplicity was guessed from a
+            // null space of the condensed matrix (too large where its growth blurs it): the
+            // guess lowered by the difference.
+            let mut lowered = false;
+            for &(i, c, e) in &bad {
+                let mut excess = e as i64 - c;
+                for r in roots.iter_mut().filter(|r| in_box(i, r) && guessed.contains(&r.omega)) {
+                    let cut = (r.multiplicity as i64 - 1).min(excess).max(0);
+                    r.multiplicity -= cut as usize;
+                    excess -= cut;
+                    lowered |= cut > 0;
+                }
+            }
+            if lowered {
+                continue;
             }
             // Boxes with more zeros than roots found: the contour-integral eigenvalues of the
             // matrix there (clusters, roots of any multiplicity, roots off the positive axis).
@@ -517,6 +616,16 @@ impl PartSolver {
             }
         }
     }
+}
+
+/// Whether every complex root of `roots` has its conjugate among them (so that dividing them
+/// out of `Δ` keeps `Δ(z̄) = conj Δ(z)`).
+fn conjugate_closed(roots: &[Root]) -> bool {
+    roots.iter().filter(|r| r.lambda.im != 0.0).all(|r| {
+        roots
+            .iter()
+            .any(|q| (q.lambda - r.lambda.conj()).norm() <= 1e-9 * r.lambda.norm() && q.multiplicity == r.multiplicity)
+    })
 }
 
 /// Whether the breakpoint `x` is (nearly) one of `xs` already.

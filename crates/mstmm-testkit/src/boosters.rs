@@ -4,7 +4,7 @@
 use serde_json::{json, Map, Value};
 
 /// The seed's core with two boosters, as the file reads.
-pub const SEED_BOOSTER: &str = include_str!("../../../../examples/models/triple_beam_booster.json");
+pub const SEED_BOOSTER: &str = crate::models::BOOSTER_JSON;
 
 /// The parts of the seed's file that the generated models copy.
 struct Seed {
