@@ -5,7 +5,8 @@
 //! also writes the three scaling plots as SVG into `DIR`. Asserts nothing about speed.
 //!
 //! Run (release profile): `cargo bench -p mstmm-solver --bench scaling`.
-//! `MSTMM_BENCH_QUICK=1` skips the FE baselines (MSTMM only, a few seconds).
+//! `MSTMM_BENCH_QUICK=1` skips the FE baselines (MSTMM only); `MSTMM_BENCH_ONLY=modes,segments`
+//! runs only the tables named (`modes`, `segments`, `boosters`).
 
 use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
 use mstmm_solver::{Solver, Spectrum, Target};
@@ -155,10 +156,12 @@ fn table(title: &str, points: &[Point]) {
 
 fn main() {
     let quick = std::env::var_os("MSTMM_BENCH_QUICK").is_some();
+    let only = std::env::var("MSTMM_BENCH_ONLY").unwrap_or_default();
+    let run = |table: &str| only.is_empty() || only.split(',').any(|t| t == table);
     let booster = valid(BOOSTER_JSON);
 
     let mut by_modes = Vec::new();
-    for n in [10, 20, 50, 100, 200] {
+    for n in [10, 20, 50, 100, 200].into_iter().filter(|_| run("modes")) {
         by_modes.push(measure(
             format!("booster, lowest {n}"),
             n as f64,
@@ -170,7 +173,7 @@ fn main() {
     table("Modes asked (the seed's booster)", &by_modes);
 
     let mut by_segments = Vec::new();
-    for k in [1, 3, 10, 30] {
+    for k in [1, 3, 10, 30].into_iter().filter(|_| run("segments")) {
         let m = split(&booster, k);
         let per_beam = m.spec.beams.iter().map(|b| b.segments.len()).sum::<usize>() as f64 / 3.0;
         by_segments.push(measure(
@@ -187,7 +190,7 @@ fn main() {
     );
 
     let mut by_boosters = Vec::new();
-    for n in [2, 4, 8, 16] {
+    for n in [2, 4, 8, 16].into_iter().filter(|_| run("boosters")) {
         let m = valid(&core_with_boosters(n, true, 0.0));
         by_boosters.push(measure(
             format!("core + {n} identical boosters"),

@@ -3,6 +3,8 @@
 
 use mstmm_elements::Scalar;
 use nalgebra::DMatrix;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// `Δ` as `phase · exp(log_abs)`, after dividing every row and then every column of `Ū` by
 /// its 2-norm. The scaling factors are positive and continuous in `ω`, so the roots and the
@@ -649,8 +651,18 @@ pub fn column_order<T: Copy>(n: usize, triplets: &[(usize, usize, T)]) -> Vec<us
     let mut order = Vec::with_capacity(n);
     let mut rs: Vec<usize> = Vec::new();
     let mut union: Vec<usize> = Vec::new();
+    // The columns by (count, index), smallest first; an entry whose count has changed since it
+    // was pushed is stale and skipped (each change pushes the new count).
+    let mut queue: BinaryHeap<Reverse<(usize, usize)>> = (0..n).map(|c| Reverse((count[c], c))).collect();
     for _ in 0..n {
-        let Some(c) = (0..n).filter(|&c| !done[c]).min_by_key(|&c| (count[c], c)) else {
+        let mut next = None;
+        while let Some(Reverse((k, c))) = queue.pop() {
+            if !done[c] && count[c] == k {
+                next = Some(c);
+                break;
+            }
+        }
+        let Some(c) = next else {
             break;
         };
         done[c] = true;
@@ -688,6 +700,11 @@ pub fn column_order<T: Copy>(n: usize, triplets: &[(usize, usize, T)]) -> Vec<us
             for &x in &union {
                 count[x] += 1;
                 holders[x].push(r);
+            }
+        }
+        for &x in &union {
+            if !done[x] {
+                queue.push(Reverse((count[x], x)));
             }
         }
     }

@@ -33,10 +33,10 @@ impl PartSolver {
     /// Sets the sparse LU's column order for the stacked matrix's pattern ([`column_order`]),
     /// after each rebuild of the stacked evaluators.
     pub(super) fn order_stacked(&mut self) {
+        // The real and complex evaluators list the same positions (one compiled structure).
         let n = self.stacked_real.size();
         let order = column_order(n, self.stacked_real.evaluate_triplets(1.0));
         self.sparse_real.set_column_order(Some(&order));
-        let order = column_order(n, self.stacked_complex.evaluate_triplets(Complex::new(1.0, 0.0)));
         self.sparse_complex.set_column_order(Some(&order));
     }
 

@@ -125,15 +125,40 @@ impl PartSolver {
         // The first steps as the staircase's (a 64th of a side, and no longer than a 16th of
         // the mean sub-box width), growing where the phase is smooth (see `track`): an unknown
         // zero turns the phase as fast as it does for the staircase.
+        // Near the axis (below eight such steps) the sub-box density; above, a 64th of the
+        // side, as the staircase's caps.
         let density = (xs[n] - xs[0]) / (16.0 * xs.len() as f64);
+        let low = 8.0 * density;
+        let mut pieces: Vec<(Complex<f64>, Complex<f64>, f64)> = Vec::new();
+        for w in path.windows(2) {
+            let (z0, z1) = (w[0], w[1]);
+            let len = (z1 - z0).norm();
+            if len == 0.0 {
+                continue;
+            }
+            if z0.re == z1.re && z0.im.min(z1.im) < low && z0.im.max(z1.im) > low {
+                // A side through the band near the axis: split where it leaves it.
+                let m = c(z0.re, low);
+                let (near, far) = if z0.im < z1.im {
+                    ((z0, m), (m, z1))
+                } else {
+                    ((m, z1), (z0, m))
+                };
+                let far_len = (far.1 - far.0).norm();
+                let parts = [(near.0, near.1, density), (far.0, far.1, far_len / 64.0)];
+                let ordered = if z0.im < z1.im { parts } else { [parts[1], parts[0]] };
+                pieces.extend(ordered);
+            } else if z0.im.max(z1.im) <= low {
+                pieces.push((z0, z1, (len / 64.0).min(density)));
+            } else {
+                pieces.push((z0, z1, len / 64.0));
+            }
+        }
         self.deflation = known.to_vec();
         let result = (|| {
             let mut total = 0.0;
-            for w in path.windows(2) {
-                let len = (w[1] - w[0]).norm();
-                if len > 0.0 {
-                    total += self.track(w[0], w[1], (len / 64.0).min(density))?;
-                }
+            for &(z0, z1, step) in &pieces {
+                total += self.track(z0, z1, step)?;
             }
             Ok(total / PI)
         })();

@@ -105,6 +105,10 @@ pub struct PartSolver {
     /// Known roots `(λ, multiplicity)` divided out of `Δ` by the phase of the count
     /// (`count_deflated`); empty otherwise.
     deflation: Vec<(Complex<f64>, f64)>,
+    /// Roots refined by `secant_with_error`: `(ω, error estimate, half-width of the bracket)`,
+    /// so that the search's final error estimate need not evaluate `Δ` again where no other
+    /// root is within four half-widths.
+    precise_errors: Vec<(f64, f64, f64)>,
 }
 
 impl std::fmt::Debug for PartSolver {
@@ -170,6 +174,7 @@ impl PartSolver {
             damped_guesses: Vec::new(),
             damped_springs,
             deflation: Vec::new(),
+            precise_errors: Vec::new(),
         };
         part.order_stacked();
         part
@@ -184,6 +189,7 @@ impl PartSolver {
         target: crate::Target,
         omega_limit: Option<f64>,
     ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
+        self.precise_errors.clear();
         let at_zero = self.singular_values(0.0);
         if at_zero.iter().any(|v| !v.is_finite()) {
             // `Ū(0)` itself overflows or its SVD does not converge: far outside the range of
@@ -301,17 +307,6 @@ impl PartSolver {
                 .collect();
             let deflated = if conjugate_closed(&roots) {
                 let w = self.count_deflated(&xs, &tops, &known)?;
-                if std::env::var_os("MSTMM_DEBUG_LAYOUT").is_some() {
-                    eprintln!(
-                        "deflated winding {w}: {} evaluations so far, {} known, sum inside {}, box {} {} {:?}",
-                        self.complex_evaluations,
-                        known.len(),
-                        members.iter().map(|r| r.multiplicity).sum::<usize>(),
-                        xs[0],
-                        xs[xs.len() - 1],
-                        known
-                    );
-                }
                 if w.abs() < 0.25 {
                     Some((vec![0.0; xs.len() - 1], 0.0, w.abs()))
                 } else if w > 0.75 && !multiplicities_checked {
@@ -429,7 +424,15 @@ impl PartSolver {
                             .filter(|q| q.lambda != r.lambda)
                             .map(|q| (q.omega - r.omega).abs())
                             .fold(r.omega, f64::min);
-                        let noise = self.root_error_with_gap(r.omega, r.multiplicity, gap);
+                        let known = self
+                            .precise_errors
+                            .iter()
+                            .find(|e| e.0 == r.omega && 4.0 * e.2 <= gap && r.multiplicity == 1)
+                            .map(|e| e.1);
+                        let noise = match known {
+                            Some(e) => e,
+                            None => self.root_error_with_gap(r.omega, r.multiplicity, gap),
+                        };
                         // A member of a cluster keeps the bound of its contour refinement.
                         r.error = r.error.max(noise);
                     }

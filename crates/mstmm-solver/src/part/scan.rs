@@ -110,15 +110,69 @@ impl PartSolver {
             return Ok(None);
         }
         let reference = pa.log_abs.max(pb.log_abs);
-        let (r, _) = brent_root(
-            |w| self.det(w).relative_to(reference),
-            a,
-            b,
-            pa.relative_to(reference),
-            pb.relative_to(reference),
-            1e-13 * xb,
-        )?;
+        let (fa, fb) = (pa.relative_to(reference), pb.relative_to(reference));
+        if let Some(r) = self.secant_with_error(a, fa, b, fb, reference) {
+            return Ok(Some(r));
+        }
+        let (r, _) = brent_root(|w| self.det(w).relative_to(reference), a, b, fa, fb, 1e-13 * xb)?;
         Ok(Some(r))
+    }
+
+    /// The root in a bracket `[a, b]` of the precise `Δ` (values `fa`, `fb` relative to
+    /// `e^reference`, a sign change) that is narrow against the distance to other roots, with
+    /// its error estimate: secant steps (from the bracket's ends, then from the last two
+    /// iterates; at most five) until a step is below `10⁻¹²·ω`, then `Δ` at `r ± 10⁻⁹·r`. The
+    /// root is where the line of the last secant slope through those three points is zero; its
+    /// error is their spread about that line plus the line's offset at `r`, over the slope (the
+    /// estimate of [`root_error`](Self::root_error), whose slope here comes from the secant).
+    /// Recorded for the search's final error estimates (`precise_errors`). Five to eight
+    /// evaluations of `Δ` with the bracket's ends, against the ends, Brent's four to six and
+    /// the seven of `root_error` apart. `None` where the secant steps do not settle (the caller
+    /// then runs Brent).
+    fn secant_with_error(&mut self, a: f64, fa: f64, b: f64, fb: f64, reference: f64) -> Option<f64> {
+        let (mut x0, mut f0, mut x1, mut f1) = (a, fa, b, fb);
+        let mut slope = (fb - fa) / (b - a);
+        let mut settled = false;
+        for _ in 0..5 {
+            let step = f1 / slope;
+            let x = (x1 - step).clamp(a, b);
+            let f = self.det(x).relative_to(reference);
+            if !(f.is_finite() && x.is_finite()) {
+                return None;
+            }
+            let s = (f - f1) / (x - x1);
+            (x0, f0, x1, f1) = (x1, f1, x, f);
+            if (x1 - x0).abs() <= 1e-12 * x1 || f == 0.0 {
+                settled = true;
+                break;
+            }
+            if s.is_finite() && s != 0.0 && s.signum() == slope.signum() {
+                slope = s;
+            }
+        }
+        let _ = (x0, f0);
+        if !settled && (f1 / slope).abs() > 1e-12 * x1 {
+            return None;
+        }
+        let r = x1;
+        let h = 1e-9 * r;
+        let pts = [
+            (-h, self.det(r - h).relative_to(reference)),
+            (0.0, f1),
+            (h, self.det(r + h).relative_to(reference)),
+        ];
+        let intercept = pts.iter().map(|(d, f)| f - slope * d).sum::<f64>() / 3.0;
+        let spread = pts
+            .iter()
+            .map(|(d, f)| (f - intercept - slope * d).abs())
+            .fold(0.0, f64::max);
+        let root = r - intercept / slope;
+        let error = ((spread + intercept.abs()) / slope.abs()).max(4.0 * f64::EPSILON * root);
+        if !(root.is_finite() && error.is_finite() && root >= a && root <= b) {
+            return None;
+        }
+        self.precise_errors.push((root, error, 0.5 * (b - a)));
+        Some(root)
     }
 
     /// The precise `Δ` at `omega` given its coarse value `coarse`: the same where both come
