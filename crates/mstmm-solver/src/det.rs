@@ -233,6 +233,10 @@ pub struct SparseDetWorkspace<T: Scalar> {
     col_perm: Vec<usize>,
     /// The sign of that permutation.
     perm_sign: f64,
+    /// The positions `order` was sorted for, with the size and whether permuted.
+    sorted_for: Vec<(usize, usize)>,
+    sorted_n: usize,
+    sorted_perm: bool,
 }
 
 impl<T: Scalar> SparseDetWorkspace<T> {
@@ -254,6 +258,7 @@ impl<T: Scalar> SparseDetWorkspace<T> {
     /// rows per elimination step, less fill). It applies to matrices of exactly `order.len()`
     /// columns; others are factorised in their own order.
     pub fn set_column_order(&mut self, order: Option<&[usize]>) {
+        self.sorted_for.clear();
         self.col_perm.clear();
         self.perm_sign = 1.0;
         if let Some(order) = order {
@@ -302,6 +307,9 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             pivots: Vec::new(),
             col_perm: Vec::new(),
             perm_sign: 1.0,
+            sorted_for: Vec::new(),
+            sorted_n: 0,
+            sorted_perm: false,
         };
         ws.reserve(n);
         ws
@@ -419,18 +427,34 @@ impl<T: Scalar> SparseDetWorkspace<T> {
         // column, then distributed to the rows.
         let perm: Option<&[usize]> = if self.permuted(n) { Some(&self.col_perm) } else { None };
         let col = |c: usize| perm.map_or(c, |p| p[c]);
-        let starts = &mut self.col_start[..=n];
-        starts.fill(0);
-        for &(_, c, _) in triplets {
-            starts[col(c) + 1] += 1;
-        }
-        for c in 0..n {
-            starts[c + 1] += starts[c];
-        }
-        self.order.resize(triplets.len(), 0);
-        for (t, &(_, c, _)) in triplets.iter().enumerate() {
-            self.order[starts[col(c)]] = t;
-            starts[col(c)] += 1;
+        // The sort depends on the positions alone: kept while they repeat (an evaluator lists
+        // the same positions at every frequency).
+        let same = self.sorted_for.len() == triplets.len()
+            && self.sorted_n == n
+            && self.sorted_perm == perm.is_some()
+            && self
+                .sorted_for
+                .iter()
+                .zip(triplets)
+                .all(|(p, t)| p.0 == t.0 && p.1 == t.1);
+        if !same {
+            let starts = &mut self.col_start[..=n];
+            starts.fill(0);
+            for &(_, c, _) in triplets {
+                starts[col(c) + 1] += 1;
+            }
+            for c in 0..n {
+                starts[c + 1] += starts[c];
+            }
+            self.order.resize(triplets.len(), 0);
+            for (t, &(_, c, _)) in triplets.iter().enumerate() {
+                self.order[starts[col(c)]] = t;
+                starts[col(c)] += 1;
+            }
+            self.sorted_for.clear();
+            self.sorted_for.extend(triplets.iter().map(|t| (t.0, t.1)));
+            self.sorted_n = n;
+            self.sorted_perm = perm.is_some();
         }
         let rows = &mut self.rows[..n];
         rows.iter_mut().for_each(Vec::clear);
@@ -527,13 +551,26 @@ impl<T: Scalar> SparseDetWorkspace<T> {
             let Some(&first) = cand.first() else {
                 return singular;
             };
-            // The largest modulus; among equals the lowest position, as the dense code.
-            let (mut p, mut best) = (first, rows[first][0].1.modulus());
+            // The largest modulus (compared squared, no `hypot` per candidate; by the moduli
+            // themselves where the squares underflow); among equals the lowest position, as
+            // the dense code.
+            let (mut p, mut best_sq) = (first, rows[first][0].1.modulus_squared());
             for &r in &cand[1..] {
-                let m = rows[r][0].1.modulus();
-                if m > best || (m == best && pos_of[r] < pos_of[p]) {
+                let m = rows[r][0].1.modulus_squared();
+                if m > best_sq || (m == best_sq && pos_of[r] < pos_of[p]) {
                     p = r;
-                    best = m;
+                    best_sq = m;
+                }
+            }
+            let mut best = rows[p][0].1.modulus();
+            if !(best_sq >= f64::MIN_POSITIVE) {
+                (p, best) = (first, rows[first][0].1.modulus());
+                for &r in &cand[1..] {
+                    let m = rows[r][0].1.modulus();
+                    if m > best || (m == best && pos_of[r] < pos_of[p]) {
+                        p = r;
+                        best = m;
+                    }
                 }
             }
             let pp = pos_of[p];

@@ -3,6 +3,11 @@
 
 use super::*;
 
+/// Relative gap in `λ` from a cluster's other members above which a simple member's null
+/// vector comes from inverse iteration rather than the SVD: two solves leave about
+/// `(10⁻¹⁴/10⁻⁶)² = 10⁻¹⁶` of a neighbour's direction in it.
+const SEPARATE_GAP: f64 = 1e-6;
+
 /// The relative residual `‖Ū x‖ / (‖Ū‖·‖x‖)` of `x` at `omega` in the equilibrated stacked
 /// matrix (`x` in the unknowns of the unscaled matrix), as [`null_vectors`] measures it.
 pub(super) fn residual_of(solver: &mut PartSolver, omega: f64, x: &DVector<f64>) -> f64 {
@@ -48,7 +53,23 @@ pub(super) fn cluster_shapes(
     let mut basis: Vec<(DVector<f64>, Forms)> = Vec::new();
     let mut owner = Vec::new();
     for (g, &(w, m)) in group.iter().enumerate() {
-        let (vectors, residual) = null_vectors(solver, w, m);
+        // A simple member at least `SEPARATE_GAP` from the others: its null vector by inverse
+        // iteration (two sparse solves; the other members' directions are damped by
+        // `σ_min/σ ≲ ε/gap` per solve), the dense SVD otherwise or where its residual is
+        // above `INVERSE_ITERATION_RESIDUAL`.
+        let separate = group
+            .iter()
+            .filter(|o| o.0 != w)
+            .all(|o| (o.0 * o.0 - w * w).abs() >= SEPARATE_GAP * w * w);
+        let iterated = if m == 1 && separate {
+            isolated_null_vector(solver, w).filter(|(_, r)| *r <= INVERSE_ITERATION_RESIDUAL)
+        } else {
+            None
+        };
+        let (vectors, residual) = match iterated {
+            Some((v, r)) => (vec![v], r),
+            None => null_vectors(solver, w, m),
+        };
         for v in vectors {
             let (_, forms, scale) = shape_from(model, solver, w, top, &v, points, residual);
             basis.push((v * scale, forms));

@@ -15,6 +15,11 @@ impl PartSolver {
         if self.omega_plane {
             return self.phase_at(z);
         }
+        if self.complex_evaluations >= self.deflation_budget {
+            // Past the budget of a deflated count: no more evaluations (its result is NaN).
+            self.deflation_exhausted = true;
+            return Ok(0.0);
+        }
         let d = self.det_complex(z);
         // With known roots divided out (`count_deflated`): the phase of `g = Δ/Π(z − λ_k)^m_k`.
         let known: f64 = self.deflation.iter().map(|&(l, m)| m * (z - l).arg()).sum();
@@ -96,7 +101,8 @@ impl PartSolver {
     /// known ones inside (docs/theory.md §9.4). Its phase is smooth where that of `Δ` turns by
     /// `π` across every root, so the outer boundary alone is tracked, and its steps soon grow
     /// to a quarter of a side: the interior sides and tops of the staircase are not needed
-    /// where this is `0`.
+    /// where this is `0`. NaN where the tracking needs more than `256 + 32·(sub-boxes + 1)`
+    /// evaluations (a phase far from smooth: the caller counts the staircase).
     pub(super) fn count_deflated(
         &mut self,
         xs: &[f64],
@@ -155,6 +161,10 @@ impl PartSolver {
             }
         }
         self.deflation = known.to_vec();
+        // A few times what a smooth phase needs; past it, the phase of `Δ` is far from smooth
+        // there (a model whose `Δ` has lost its precision): the staircase instead.
+        self.deflation_budget = self.complex_evaluations + 256 + 32 * (n + 1);
+        self.deflation_exhausted = false;
         let result = (|| {
             let mut total = 0.0;
             for &(z0, z1, step) in &pieces {
@@ -163,6 +173,11 @@ impl PartSolver {
             Ok(total / PI)
         })();
         self.deflation.clear();
+        self.deflation_budget = usize::MAX;
+        if self.deflation_exhausted {
+            self.deflation_exhausted = false;
+            return Ok(f64::NAN);
+        }
         result
     }
 
@@ -183,8 +198,8 @@ impl PartSolver {
     /// down to single sub-boxes, whose strip `[−s_i, s_i]` is counted apart from the cap above
     /// it. Returns per sub-box the unknown zeros in its strip, the number in the caps and the
     /// largest distance of a winding from an integer; `None`
-    /// where a winding is not within `0.25` of an integer (the caller then counts the
-    /// staircase).
+    /// where a winding is not within `0.25` of an integer or the halving has cost more than
+    /// the staircase would (128 evaluations per sub-box): the caller then counts the staircase.
     pub(super) fn locate_deflated(
         &mut self,
         xs: &[f64],
@@ -197,10 +212,13 @@ impl PartSolver {
         let mut extra = vec![0.0; n];
         let mut in_caps = 0.0;
         let mut rounding = (winding - winding.round()).abs();
+        // No more than the staircase would cost (its sides and tops start from about 64
+        // samples each): past that, the staircase.
+        let budget = self.complex_evaluations + 128 * (n + 1);
         let mut stack = vec![(0usize, n, winding)];
         let near_integer = |w: f64| (w - w.round()).abs() < 0.25;
         while let Some((a, b, w)) = stack.pop() {
-            if !near_integer(w) {
+            if !near_integer(w) || self.complex_evaluations > budget {
                 return Ok(None);
             }
             if w.round() == 0.0 {

@@ -109,6 +109,10 @@ pub struct PartSolver {
     /// so that the search's final error estimate need not evaluate `Δ` again where no other
     /// root is within four half-widths.
     precise_errors: Vec<(f64, f64, f64)>,
+    /// The evaluation count at which a deflated count stops (`usize::MAX` outside one).
+    deflation_budget: usize,
+    /// Whether the running deflated count has reached its budget.
+    deflation_exhausted: bool,
 }
 
 impl std::fmt::Debug for PartSolver {
@@ -175,6 +179,8 @@ impl PartSolver {
             damped_springs,
             deflation: Vec::new(),
             precise_errors: Vec::new(),
+            deflation_budget: usize::MAX,
+            deflation_exhausted: false,
         };
         part.order_stacked();
         part

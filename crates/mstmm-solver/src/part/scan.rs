@@ -127,8 +127,9 @@ impl PartSolver {
     /// estimate of [`root_error`](Self::root_error), whose slope here comes from the secant).
     /// Recorded for the search's final error estimates (`precise_errors`). Five to eight
     /// evaluations of `Δ` with the bracket's ends, against the ends, Brent's four to six and
-    /// the seven of `root_error` apart. `None` where the secant steps do not settle (the caller
-    /// then runs Brent).
+    /// the seven of `root_error` apart. `None` where the secant steps do not settle or the
+    /// slope across `r ± h` differs from the secant's by more than 10 % (not a simple root:
+    /// the caller then runs Brent).
     fn secant_with_error(&mut self, a: f64, fa: f64, b: f64, fb: f64, reference: f64) -> Option<f64> {
         let (mut x0, mut f0, mut x1, mut f1) = (a, fa, b, fb);
         let mut slope = (fb - fa) / (b - a);
@@ -161,6 +162,13 @@ impl PartSolver {
             (0.0, f1),
             (h, self.det(r + h).relative_to(reference)),
         ];
+        // A simple root: the slope across `r ± h` is the secant's. Where it is not (a root of
+        // odd multiplicity above one, `Δ ∝ (ω − ω₀)^m`, flat about its root), the line is not
+        // the model: Brent, and `root_error` at the end.
+        let local = (pts[2].1 - pts[0].1) / (2.0 * h);
+        if !((local - slope).abs() <= 0.1 * slope.abs()) {
+            return None;
+        }
         let intercept = pts.iter().map(|(d, f)| f - slope * d).sum::<f64>() / 3.0;
         let spread = pts
             .iter()
