@@ -1,7 +1,7 @@
 //! Repeated roots and tight clusters (issue 11): a core with `N` = 3, 4, 6, 8, 16 identical
 //! copies of the seed's booster (examples/models/triple_beam_booster.json; each on two springs
 //! of 2e8 N/m at booster x = 3 and 21 m to the core at the file's core stations, built by
-//! `common::boosters`), with and without the file's thrusts, and with booster `i`'s mass per
+//! `mstmm_testkit::boosters`), with and without the file's thrusts, and with booster `i`'s mass per
 //! length × (1 + i·ε) for ε = 1e-3, 1e-6, 1e-9, 1e-12 (N = 4 and 8). `Lowest(24)` must complete
 //! (counted = found in every part), and:
 //!
@@ -72,11 +72,11 @@
 
 mod common;
 
-use common::boosters::{booster_on_ground_springs, core_with_boosters};
 use common::matched_fe::{agrees_with_matched_fe, fe_matched};
 use common::shapes::{centre_of_mass, peak, MassQuadrature};
 use common::{model, solved};
 use mstmm_solver::{Mode, ModeShape, Solver, Spectrum, Target};
+use mstmm_testkit::boosters::{booster_on_ground_springs, core_with_boosters};
 use mstmm_topology::{AnalysisOptions, ValidModel};
 use std::time::Instant;
 

@@ -25,11 +25,11 @@
 
 mod common;
 
-use common::boosters::core_with_boosters;
 use common::model;
 use common::shapes::MassQuadrature;
 use mstmm_fem::{assemble, Mesh};
 use mstmm_solver::{Solver, Target};
+use mstmm_testkit::boosters::core_with_boosters;
 use mstmm_testkit::fe::fe_model;
 use mstmm_topology::{AnalysisOptions, ValidModel};
 use nalgebra::{DMatrix, DVector};

@@ -54,6 +54,30 @@ fn agree<T: Scalar>(n: usize, d: ScaledDet<T>, s: ScaledDet<T>, exact_phase: boo
     d == s
 }
 
+/// A factorisation in another column order against the dense code's: the same determinant
+/// to rounding amplified by the conditioning (the stacked matrices far above their design
+/// frequency, `|Δ_scaled| ~ e^−590`, differ in the phase by `3·10⁻⁹`): phases within `10⁻⁶`,
+/// log-magnitudes as in [`agree`], both singular or neither.
+#[track_caller]
+fn close<T: Scalar>(n: usize, d: ScaledDet<T>, s: ScaledDet<T>, what: &str) {
+    if d.phase == T::zero() || s.phase == T::zero() {
+        assert!(
+            d.phase == s.phase || d.log_abs < -30.0 || s.log_abs < -30.0,
+            "{what}: singular in one only: dense {d:?}, ordered {s:?}"
+        );
+        return;
+    }
+    assert!(
+        (d.phase - s.phase).modulus() <= 1e-6,
+        "{what}: phase differs: dense {d:?}, ordered {s:?}"
+    );
+    let tol = 1e-10 * (1.0 + d.log_abs.abs()) * n as f64;
+    assert!(
+        (d.log_abs - s.log_abs).abs() <= tol,
+        "{what}: log|Δ| differs: dense {d:?}, ordered {s:?}"
+    );
+}
+
 /// Compares the two on `triplets`, with fresh and with reused workspaces.
 #[track_caller]
 fn compare<T: Scalar>(
@@ -388,14 +412,14 @@ fn stacked_matrices_of_the_examples_agree_with_the_dense_code() {
                     total += 1;
                     bitwise += usize::from(agree(n, d, s, true, &what));
                     let o = ws_ordered.scaled_det(n, real.evaluate_triplets(w * w));
-                    agree(n, d, o, true, &format!("{what}, column order"));
+                    close(n, d, o, &format!("{what}, column order"));
                     let z = Complex::new(w * w * (0.5 + rng.f64()), w * w * (rng.f64() - 0.5) + 1.0);
                     let d = DetWorkspace::new(n).scaled_det(complex.evaluate(z));
                     let s = wc.scaled_det(n, complex.evaluate_triplets(z));
                     total += 1;
                     bitwise += usize::from(agree(n, d, s, false, &format!("{what}, ω² = {z}")));
                     let o = wc_ordered.scaled_det(n, complex.evaluate_triplets(z));
-                    agree(n, d, o, false, &format!("{what}, ω² = {z}, column order"));
+                    close(n, d, o, &format!("{what}, ω² = {z}, column order"));
                 }
             }
         }

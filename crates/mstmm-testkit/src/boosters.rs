@@ -44,7 +44,7 @@ fn seed() -> Seed {
     for unsupported in ["masses", "rotational_springs"] {
         assert!(
             top.get(unsupported).is_none(),
-            "the booster file now has `{unsupported}`: teach common::boosters where they go"
+            "the booster file now has `{unsupported}`: teach mstmm_testkit::boosters where they go"
         );
     }
     // `analysis` names the file's springs and cuts; it does not fit another layout.

@@ -4,7 +4,6 @@
 
 #![allow(dead_code)]
 
-pub use mstmm_testkit::boosters;
 pub mod matched_fe;
 pub mod shapes;
 

@@ -7,6 +7,9 @@ use crate::det::ScaledDet;
 use crate::error::SolveError;
 use mstmm_elements::Complex;
 
+/// Intervals of each nested grid of a dip (see [`PartSolver::dips`]).
+const DIP_GRID: usize = 16;
+
 impl PartSolver {
     /// Roots with a sign change of `Δ` between the points of `grid` (ascending, positive),
     /// refined by Brent to a relative `1e-13`; then zooms into the dips of `|Δ|` on that grid
@@ -196,10 +199,12 @@ impl PartSolver {
 
     /// Zooms into the dips of `|Δ|` among `samples` (ascending grid points with their coarse
     /// `Δ`): a pair of close roots, or a root of even multiplicity, shows as a local minimum of
-    /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 64-interval
-    /// grid of its own (nested, up to six times, down to 1e-10·ω); a dip that still shows no
-    /// sign change is minimised (Brent) and accepted as a root of even multiplicity where `Ū`
-    /// is singular there — its null-space dimension, at least 2, is the multiplicity. (A
+    /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 16-interval
+    /// grid of its own (nested, each 8 times narrower, down to 1e-10·ω, while its floor keeps
+    /// falling by at least half per level); a dip that still shows no sign change and is deep
+    /// (its floor more than `e^15` below its sides) is minimised (Brent) and accepted as a root
+    /// of even multiplicity where `Ū` is singular there — its null-space dimension, at least 2,
+    /// is the multiplicity. (A
     /// minimum next to a sign change
     /// is the root found there; anything else the count catches, and the refinement's finer
     /// grids resolve.)
@@ -217,23 +222,37 @@ impl PartSolver {
             }
             let (mut a, mut b) = (x0, x2);
             let before = roots.len();
-            // Nested grids until the pair separates or the dip is 1e-10·ω wide.
-            for _ in 0..6 {
+            // Nested grids of `DIP_GRID` intervals (each level 8 times narrower) until the pair
+            // separates, the dip is 1e-10·ω wide, or its floor stops falling: near a close
+            // pair or an even root |Δ| falls like the grid spacing squared (64 times per
+            // level), at a smooth minimum without roots (or at the noise) it levels off.
+            let mut floor = d1.log_abs;
+            for _ in 0..10 {
                 if b - a <= 1e-10 * b {
                     break;
                 }
-                let fine = self.scan_grid(&uniform(a, b, 64), roots)?;
+                let fine = self.scan_grid(&uniform(a, b, DIP_GRID), roots)?;
                 if roots.len() > before {
                     break;
                 }
                 // Narrow to the dip of the finer grid.
-                // (`fine` holds the 65 grid points.)
                 let k = (0..fine.len())
                     .min_by(|&p, &q| fine[p].1.log_abs.total_cmp(&fine[q].1.log_abs))
-                    .unwrap_or(32)
-                    .clamp(1, 63);
+                    .unwrap_or(DIP_GRID / 2)
+                    .clamp(1, DIP_GRID - 1);
                 a = fine[k - 1].0;
                 b = fine[k + 1].0;
+                let lowest = fine[k].1.log_abs;
+                let stalled = lowest > floor - std::f64::consts::LN_2;
+                floor = floor.min(lowest);
+                if stalled {
+                    break;
+                }
+            }
+            // A shallow dip (its floor within e^15 of its sides) holds no root of even
+            // multiplicity at the precision of Δ: no minimisation and no SVD (the count checks).
+            if roots.len() == before && floor > d0.log_abs.min(d2.log_abs) - 15.0 {
+                continue;
             }
             // A root already known in the dip's first bracket (it has no sign change on either
             // side, so it is one of even multiplicity found before): the dip is that root;
