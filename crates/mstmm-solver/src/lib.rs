@@ -7,8 +7,10 @@
 //! refined by Brent's method; and every result is checked by an independent count of the
 //! zeros of `Δ(ω²)` (the argument principle) on a region of the complex `ω²` plane that
 //! provably holds every root up to the searched limit — below by a floor of `Re ω²`, around by
-//! a bound of `|Im ω²|`, both from the weak form (`docs/theory.md` §9.8). Where a part of the
-//! region counts more zeros than roots found, the roots there are the contour-integral
+//! a bound of `|Im ω²|`, both from the weak form (`docs/theory.md` §9.8). The count is first
+//! taken on the whole region with the roots found divided out of `Δ` (a winding of 0: none
+//! missing; [`PartSolver::count_unknown`] probes it), and only where that finds unknown zeros is
+//! the region halved to say where. Where a part of the region counts more zeros than roots found, the roots there are the contour-integral
 //! eigenvalues of the characteristic matrix (block Hankel, Beyn 2012): repeated roots of any
 //! multiplicity, tight clusters, and unstable roots — a divergence at real `ω² < 0`, a flutter
 //! pair at complex `ω²` ([`Stability`]) — which are reported, not refused. A disagreement that

@@ -248,6 +248,18 @@ impl PartSolver {
         Ok(Some((extra, in_caps, rounding)))
     }
 
+    /// The zeros of `Δ(ω²)` in the box `[x_0, x_n] × [−h, h]` (breakpoints `xs`, ascending, in
+    /// `ω²`) that are not among `known` (`(λ, multiplicity)`, in or outside the box, closed under
+    /// conjugation), by the count the search runs first ([`count_deflated`](Self::count_deflated):
+    /// the winding of `Δ/Π(z − λ_k)^{m_k}` on the box's upper half, docs/theory.md §9.4; the
+    /// breakpoints set the sampling near the axis). An integer up to rounding: `0` where `known`
+    /// holds every zero in the box; NaN where the phase needs more samples than the budget.
+    pub fn count_unknown(&mut self, xs: &[f64], h: f64, known: &[(Complex<f64>, usize)]) -> Result<f64, SolveError> {
+        let tops = vec![h; xs.len().saturating_sub(1)];
+        let known: Vec<(Complex<f64>, f64)> = known.iter().map(|&(l, m)| (l, m as f64)).collect();
+        self.count_deflated(xs, &tops, &known)
+    }
+
     /// Winding numbers of `Δ(ω²)` in the boxes `[x_i, x_{i+1}] × [−h, h]` of the real
     /// breakpoints `xs` (ascending, in `ω²`). By the symmetry `Δ(z̄) = conj Δ(z)` only the
     /// upper half of each box is traversed: count = (1/π)·Δarg along `x_{i+1} → x_{i+1} + ih →

@@ -245,6 +245,8 @@ impl PartSolver {
         let mut multiplicities_checked = false;
         // The roots whose multiplicity is such a guess.
         let mut guessed: Vec<f64> = Vec::new();
+        // The sub-boxes (by left end) already searched for a close pair (`pair_search`).
+        let mut paired: Vec<f64> = Vec::new();
         loop {
             roots.sort_by(|a, b| {
                 a.lambda
@@ -503,6 +505,19 @@ impl PartSolver {
                     .map(|r| r.lambda)
                     .collect();
                 let outside: Vec<f64> = members.iter().filter(|r| !in_box(i, r)).map(|r| r.lambda.re).collect();
+                // First, once per sub-box, the close pair on the positive axis that the scan
+                // stepped over (at high frequency the two boosters' modes split by 1e-5 to
+                // 1e-9): the dip of |Δ| with the known roots divided out, zoomed into.
+                if xs[i] > 0.0 && known.iter().all(|l| l.im == 0.0) && !paired.contains(&xs[i]) {
+                    paired.push(xs[i]);
+                    let before = roots.len();
+                    let omegas: Vec<f64> = known.iter().map(|l| l.re.sqrt()).collect();
+                    self.pair_search(xs[i].sqrt(), xs[i + 1].sqrt(), &omegas, &mut roots)?;
+                    if roots.len() > before {
+                        resolved = true;
+                        continue;
+                    }
+                }
                 let Some(found) =
                     self.contour_roots(xs[i], xs[i + 1], strips[i], c as usize, rigid_here, &known, &outside)
                 else {

@@ -269,6 +269,53 @@ impl PartSolver {
         Ok(())
     }
 
+    /// Roots in `[a, b]` (rad/s) that the scan stepped over, where the count says there are
+    /// more than the roots `known` there: the minimum of `|Δ(ω)| / Π|ω² − ω_k²|` (the known
+    /// roots divided out, so that it is not at one of them) on a grid of 32 intervals, zoomed
+    /// into by nested grids of [`DIP_GRID`] intervals about it (each 8 times narrower) until
+    /// `Δ` changes sign there (a close pair separates: [`scan_grid`](Self::scan_grid) refines
+    /// both roots), down to `10⁻¹¹·ω`. Roots found are added to `roots`; none where the
+    /// minimum is not a pair (the caller then takes the contour).
+    pub(super) fn pair_search(
+        &mut self,
+        a: f64,
+        b: f64,
+        known: &[f64],
+        roots: &mut Vec<Root>,
+    ) -> Result<(), SolveError> {
+        let deflated = |this: &mut Self, w: f64| {
+            let d = this.det(w);
+            d.log_abs - known.iter().map(|&k| (w * w - k * k).abs().ln()).sum::<f64>()
+        };
+        let grid = uniform(a, b, 32);
+        let values: Vec<f64> = grid.iter().map(|&w| deflated(self, w)).collect();
+        let Some(k) = (1..grid.len() - 1).min_by(|&p, &q| values[p].total_cmp(&values[q])) else {
+            return Ok(());
+        };
+        let (mut lo, mut hi) = (grid[k - 1], grid[k + 1]);
+        let before = roots.len();
+        for _ in 0..12 {
+            if hi - lo <= 1e-11 * hi {
+                break;
+            }
+            let fine = uniform(lo, hi, DIP_GRID);
+            let samples = self.scan_grid(&fine, roots)?;
+            if roots.len() > before {
+                break;
+            }
+            let vals: Vec<f64> = samples
+                .iter()
+                .map(|(w, d)| d.log_abs - known.iter().map(|&k| (w * w - k * k).abs().ln()).sum::<f64>())
+                .collect();
+            let j = (1..vals.len() - 1)
+                .min_by(|&p, &q| vals[p].total_cmp(&vals[q]))
+                .unwrap_or(DIP_GRID / 2);
+            lo = samples[j - 1].0;
+            hi = samples[j + 1].0;
+        }
+        Ok(())
+    }
+
     /// The divergence roots of a self-adjoint part (no follower loads, so every root is real):
     /// sign changes of the real `Δ(λ)` on a geometric grid of `λ < 0` from the provable floor
     /// up to `10⁻¹²` of it (16 points a decade), each refined by Brent (`polish_real`'s
