@@ -15,8 +15,8 @@
 //! `det(stacked) = (−1)^n_conn · det(Ū_all)`
 //!
 //! with `n_conn` the number of connection unknowns: the same roots, a constant sign. Every
-//! block is one element's matrix, and a sub-piece spans at most `β₁l ≈ 4` at the design
-//! frequency, so no entry grows beyond `cosh 4 ≈ 27` there: factorised with pivoting, the
+//! block is one element's matrix, and a sub-piece spans at most `β₁l ≈ 2` at the design
+//! frequency, so no entry grows beyond `cosh 2` there: factorised with pivoting, the
 //! determinant and the null vectors keep full precision where the condensed products
 //! (entries like `cosh Σβl` of a whole transfer path) have lost it.
 
@@ -27,11 +27,11 @@ use mstmm_topology::{ComponentKind, Part, Upstream};
 use nalgebra::{DMatrix, Matrix4};
 
 /// Largest `β₁·l` of a sub-piece at the design frequency (consecutive short segments share
-/// a sub-piece, long ones are split). At 4 a block's entries stay below `cosh 4 ≈ 27`; against
-/// 2 (`cosh 2 ≈ 3.8`) the stacked matrix of the booster's lowest 50 is about half the size and
-/// the search costs 2.6 times fewer instructions, its error estimates at most `6·10⁻¹³`
-/// relative (docs/performance.md); at 6 the noise grows and the search does not get faster.
-pub const SUB_PIECE_GROWTH: f64 = 4.0;
+/// a sub-piece, long ones are split). (At 4 the stacked matrix of the booster's lowest 50 is
+/// about half the size and the search 2.6 times cheaper, with error estimates within
+/// `6·10⁻¹³`, but the mode shapes of Beal's column across its follower force lose their
+/// precision, `2·10⁻⁴` against `10⁻⁹`: not taken; docs/performance.md.)
+pub const SUB_PIECE_GROWTH: f64 = 2.0;
 
 /// Most sub-pieces in one part (each adds four unknowns): beyond it the sub-pieces grow
 /// longer than [`SUB_PIECE_GROWTH`] and the precision falls off gracefully instead of the

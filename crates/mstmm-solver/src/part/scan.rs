@@ -201,7 +201,7 @@ impl PartSolver {
     /// `Δ`): a pair of close roots, or a root of even multiplicity, shows as a local minimum of
     /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 16-interval
     /// grid of its own (nested, each 8 times narrower, down to 1e-10·ω, while its floor keeps
-    /// falling by at least half per level); a dip that still shows no sign change and is deep
+    /// falling by at least half per level or lies more than `e^15` below its sides); a dip that still shows no sign change and is deep
     /// (its floor more than `e^15` below its sides) is minimised (Brent) and accepted as a root
     /// of even multiplicity where `Ū` is singular there — its null-space dimension, at least 2,
     /// is the multiplicity. (A
@@ -245,7 +245,9 @@ impl PartSolver {
                 let lowest = fine[k].1.log_abs;
                 let stalled = lowest > floor - std::f64::consts::LN_2;
                 floor = floor.min(lowest);
-                if stalled {
+                // A shallow floor that stops falling is a smooth minimum; a deep one (at the
+                // noise of Δ, next to a close pair not yet separated) is zoomed into further.
+                if stalled && floor > d0.log_abs.min(d2.log_abs) - 15.0 {
                     break;
                 }
             }
