@@ -77,7 +77,6 @@ fn fe_baseline(model: &ValidModel, reference: &Spectrum) -> (f64, usize, f64) {
         let opts = FeOptions {
             mesh: Mesh::MaxElementLength(h),
             modes: Modes::Lowest(n),
-            ..FeOptions::default()
         };
         let (t, _, out) = time(3, Duration::from_millis(300), || frequencies_with_error(&fe, &opts));
         let Ok(est) = out else {

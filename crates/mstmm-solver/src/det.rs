@@ -147,7 +147,7 @@ impl<T: Scalar> DetWorkspace<T> {
                 }
             }
             let mut best = a[(p, k)].modulus();
-            if !(best_sq >= f64::MIN_POSITIVE) {
+            if best_sq.is_nan() || best_sq < f64::MIN_POSITIVE {
                 p = k;
                 best = a[(k, k)].modulus();
                 for i in k + 1..n {
@@ -563,7 +563,7 @@ impl<T: Scalar> SparseDetWorkspace<T> {
                 }
             }
             let mut best = rows[p][0].1.modulus();
-            if !(best_sq >= f64::MIN_POSITIVE) {
+            if best_sq.is_nan() || best_sq < f64::MIN_POSITIVE {
                 (p, best) = (first, rows[first][0].1.modulus());
                 for &r in &cand[1..] {
                     let m = rows[r][0].1.modulus();

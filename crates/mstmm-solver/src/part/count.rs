@@ -250,7 +250,7 @@ impl PartSolver {
 
     /// The zeros of `Δ(ω²)` in the box `[x_0, x_n] × [−h, h]` (breakpoints `xs`, ascending, in
     /// `ω²`) that are not among `known` (`(λ, multiplicity)`, in or outside the box, closed under
-    /// conjugation), by the count the search runs first ([`count_deflated`](Self::count_deflated):
+    /// conjugation), by the count the search runs first (`count_deflated`:
     /// the winding of `Δ/Π(z − λ_k)^{m_k}` on the box's upper half, docs/theory.md §9.4; the
     /// breakpoints set the sampling near the axis). An integer up to rounding: `0` where `known`
     /// holds every zero in the box; NaN where the phase needs more samples than the budget.

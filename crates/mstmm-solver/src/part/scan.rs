@@ -169,7 +169,7 @@ impl PartSolver {
         // odd multiplicity above one, `Δ ∝ (ω − ω₀)^m`, flat about its root), the line is not
         // the model: Brent, and `root_error` at the end.
         let local = (pts[2].1 - pts[0].1) / (2.0 * h);
-        if !((local - slope).abs() <= 0.1 * slope.abs()) {
+        if (local - slope).abs().is_nan() || (local - slope).abs() > 0.1 * slope.abs() {
             return None;
         }
         let intercept = pts.iter().map(|(d, f)| f - slope * d).sum::<f64>() / 3.0;
