@@ -505,10 +505,13 @@ impl PartSolver {
                     .map(|r| r.lambda)
                     .collect();
                 let outside: Vec<f64> = members.iter().filter(|r| !in_box(i, r)).map(|r| r.lambda.re).collect();
-                // First, once per sub-box, the close pair on the positive axis that the scan
-                // stepped over (at high frequency the two boosters' modes split by 1e-5 to
-                // 1e-9): the dip of |Δ| with the known roots divided out, zoomed into.
-                if xs[i] > 0.0 && known.iter().all(|l| l.im == 0.0) && !paired.contains(&xs[i]) {
+                // First, once per sub-box with two zeros more than roots found, the close pair on
+                // the positive axis that the scan stepped over (at high frequency the two
+                // boosters' modes split by 1e-5 to 1e-9): the dip of |Δ| with the known roots
+                // divided out, zoomed into. (A larger cluster goes to the contour as a whole:
+                // found member by member, its last members came from a contour of their own,
+                // 1e-5 from the FE.)
+                if c - e as i64 == 2 && xs[i] > 0.0 && known.iter().all(|l| l.im == 0.0) && !paired.contains(&xs[i]) {
                     paired.push(xs[i]);
                     let before = roots.len();
                     let omegas: Vec<f64> = known.iter().map(|l| l.re.sqrt()).collect();
