@@ -317,11 +317,12 @@ impl PartSolver {
                 let w = self.count_deflated(&xs, &tops, &known)?;
                 if w.abs() < 0.25 {
                     Some((vec![0.0; xs.len() - 1], 0.0, w.abs()))
-                } else if w > 0.75 && !multiplicities_checked {
-                    // Zeros not known: first the null-space dimensions of the simple roots
-                    // found, from the condensed matrix (a small SVD each) where its growth
-                    // allows, for the roots of identical substructures, which a sign change
-                    // shows as simple (the count then checks the guess).
+                } else if (w.is_nan() || w > 0.75) && !multiplicities_checked {
+                    // Zeros not known (or a phase too rough to count them at once): first the
+                    // null-space dimensions of the simple roots found, from the condensed
+                    // matrix (a small SVD each) where its growth allows, for the roots of
+                    // identical substructures, which a sign change shows as simple (the count
+                    // then checks the guess).
                     multiplicities_checked = true;
                     let mut raised = false;
                     for r in roots.iter_mut() {
