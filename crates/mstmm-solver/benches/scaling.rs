@@ -204,17 +204,20 @@ fn main() {
     if let Some(dir) = std::env::var_os("MSTMM_BENCH_SVG") {
         let dir = std::path::PathBuf::from(dir);
         std::fs::create_dir_all(&dir).expect("the SVG directory");
-        plot::write(&dir.join("time-vs-modes.svg"), "modes asked (booster)", &by_modes);
-        plot::write(
-            &dir.join("time-vs-segments.svg"),
-            "segments per beam (booster, lowest 20)",
-            &by_segments,
-        );
-        plot::write(
-            &dir.join("time-vs-boosters.svg"),
-            "boosters on the core (lowest 50)",
-            &by_boosters,
-        );
+        for (file, label, points) in [
+            ("time-vs-modes.svg", "modes asked (booster)", &by_modes),
+            (
+                "time-vs-segments.svg",
+                "segments per beam (booster, lowest 20)",
+                &by_segments,
+            ),
+            ("time-vs-boosters.svg", "boosters on the core (lowest 50)", &by_boosters),
+        ] {
+            // A table not run (`MSTMM_BENCH_ONLY`) keeps its plot.
+            if !points.is_empty() {
+                plot::write(&dir.join(file), label, points);
+            }
+        }
         println!("\nplots written to {}", dir.display());
     }
 }
