@@ -6,7 +6,8 @@
 //!
 //! Run (release profile): `cargo bench -p mstmm-solver --bench scaling`.
 //! `MSTMM_BENCH_QUICK=1` skips the FE baselines (MSTMM only); `MSTMM_BENCH_ONLY=modes,segments`
-//! runs only the tables named (`modes`, `segments`, `boosters`).
+//! runs only the tables named (`modes`, `segments`, `boosters`, `shapes`: the booster's lowest
+//! 20 with and without their mode shapes).
 
 use mstmm_fem::{frequencies_with_error, FeOptions, Mesh, Modes};
 use mstmm_solver::{Solver, Spectrum, Target};
@@ -127,7 +128,34 @@ fn measure(label: String, x: f64, model: &ValidModel, modes: usize, with_fe: boo
     }
 }
 
+/// The booster's lowest 20: `solve` alone against `solve` and every mode's shape at 201 points
+/// per beam (what `mstmm modes --modes 20 --points 201` computes, without writing the files).
+fn shapes_against_solve(booster: &ValidModel) {
+    let (t_solve, reps_solve, _) = time(10, Duration::from_millis(1500), || solve(booster, 20));
+    let (t_both, reps_both, shapes) = time(5, Duration::from_millis(3000), || {
+        let mut solver = Solver::new(booster.clone(), &AnalysisOptions::default()).expect("compiles");
+        let spectrum = solver.solve(Target::Lowest(20)).expect("solves");
+        spectrum
+            .modes
+            .iter()
+            .map(|m| solver.mode_shape(m, 201).expect("a shape"))
+            .count()
+    });
+    println!("\n### Mode shapes (the booster's lowest 20, 201 points per beam)\n");
+    println!("| `solve` (median, reps) | `solve` + {shapes} shapes (median, reps) | ratio |");
+    println!("|---|---|---|");
+    println!(
+        "| {:.2} ms ({reps_solve}) | {:.2} ms ({reps_both}) | {:.1} |",
+        t_solve * 1e3,
+        t_both * 1e3,
+        t_both / t_solve
+    );
+}
+
 fn table(title: &str, points: &[Point]) {
+    if points.is_empty() {
+        return;
+    }
     println!("\n### {title}\n");
     println!("| model | modes | distinct flexible roots | `solve` (median, reps) | real Δ / root | complex Δ / root | largest own error | FE pair at 1e-8: time, DOFs, worst | FE / MSTMM |");
     println!("|---|---|---|---|---|---|---|---|---|");
@@ -200,6 +228,10 @@ fn main() {
         ));
     }
     table("Boosters on the core (identical, thrust; lowest 50)", &by_boosters);
+
+    if run("shapes") {
+        shapes_against_solve(&booster);
+    }
 
     if let Some(dir) = std::env::var_os("MSTMM_BENCH_SVG") {
         let dir = std::path::PathBuf::from(dir);
