@@ -26,12 +26,26 @@ pub fn escape(s: &str) -> String {
 /// A coordinate with two decimals (enough for a screen, and keeps files small).
 pub(super) fn c(v: f64) -> String {
     let v = if v.is_finite() { v } else { 0.0 };
-    let s = format!("{v:.2}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
+    // In hundredths as an integer (a figure's coordinates are far below 2⁵³/100); integers
+    // format several times faster than `{:.2}`.
+    let hundredths = (v * 100.0).round();
+    if hundredths.abs() >= 1e15 {
+        let s = format!("{v:.2}");
+        return s.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
+    let h = hundredths as i64;
+    let sign = if h < 0 { "-" } else { "" };
+    let (whole, frac) = (h.unsigned_abs() / 100, h.unsigned_abs() % 100);
+    if frac == 0 {
+        if whole == 0 {
+            "0".to_string()
+        } else {
+            format!("{sign}{whole}")
+        }
+    } else if frac % 10 == 0 {
+        format!("{sign}{whole}.{}", frac / 10)
     } else {
-        s.to_string()
+        format!("{sign}{whole}.{frac:02}")
     }
 }
 
@@ -77,13 +91,17 @@ impl Svg {
         if points.len() < 2 {
             return;
         }
-        let pts: Vec<String> = points.iter().map(|(x, y)| format!("{},{}", c(*x), c(*y))).collect();
         let style = style_attribute(style);
-        let _ = writeln!(
-            self.body,
-            r#"<polyline class="{class}"{style} points="{}"/>"#,
-            pts.join(" ")
-        );
+        let _ = write!(self.body, r#"<polyline class="{class}"{style} points=""#);
+        for (k, (x, y)) in points.iter().enumerate() {
+            if k > 0 {
+                self.body.push(' ');
+            }
+            self.body.push_str(&c(*x));
+            self.body.push(',');
+            self.body.push_str(&c(*y));
+        }
+        self.body.push_str("\"/>\n");
     }
 
     /// A rectangle.
@@ -279,5 +297,38 @@ mod tests {
         assert_eq!(c(-0.001), "0");
         assert_eq!(c(2.346), "2.35");
         assert_eq!(c(f64::NAN), "0");
+        assert_eq!(c(-0.5), "-0.5");
+        assert_eq!(c(-12.07), "-12.07");
+        assert_eq!(c(3e20), "300000000000000000000");
+    }
+
+    /// The integer formatting agrees with `{:.2}` with its trailing zeros cut, on seeded random
+    /// coordinates of every magnitude a figure has (ties of the last digit aside: there the
+    /// two roundings may differ by a hundredth).
+    #[test]
+    fn coordinates_agree_with_the_decimal_formatting() {
+        let reference = |v: f64| {
+            let s = format!("{v:.2}");
+            let s = s.trim_end_matches('0').trim_end_matches('.');
+            if s == "-0" {
+                "0".to_string()
+            } else {
+                s.to_string()
+            }
+        };
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let v = (next() - 0.5) * 10f64.powf(6.0 * next() - 2.0);
+            let tie = ((v * 100.0).abs().fract() - 0.5).abs() < 1e-6;
+            if !tie {
+                assert_eq!(c(v), reference(v), "{v}");
+            }
+        }
     }
 }

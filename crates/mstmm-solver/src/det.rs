@@ -753,6 +753,11 @@ pub fn column_order<T: Copy>(n: usize, triplets: &[(usize, usize, T)]) -> Vec<us
 /// Most alternating column/row scaling passes of [`balance`].
 const MAX_BALANCING_PASSES: usize = 50;
 
+/// Passes of [`balance`]'s scaling enough for a residual's scale (not for a null space's
+/// dimension): [`balanced_residual`]. (The stacked matrix of the booster at a root does not
+/// reach [`balance`]'s 1 % within its 50 passes either.)
+pub(crate) const RESIDUAL_BALANCING_PASSES: usize = 10;
+
 /// Divides the columns and then the rows of `a` by their 2-norms, alternately, until every
 /// factor of a pass is within 1 % of one (at most 50 passes), and returns the accumulated
 /// column factors `d` (`a_out = R·a_in·D⁻¹`, so a null vector `y` of `a_out` gives `x = D⁻¹·y`
@@ -818,6 +823,189 @@ fn divide_by_norms(at: &[(usize, usize)], v: &mut [f64], norms: &mut [f64], line
         let n = norms[line(p)];
         if n > 0.0 {
             *x /= n;
+        }
+    }
+}
+
+/// The relative residual `‖Ū·y‖ / (‖Ū‖·‖y‖)` of `x` in the matrix `n × n` given by its
+/// `triplets` (repeated positions summed), as [`balance`] followed by the residual would measure
+/// it in the equilibrated matrix `Ū = R·A·D⁻¹` with `y = D·x`, but over the nonzeros only and
+/// with [`RESIDUAL_BALANCING_PASSES`] passes; `‖Ū‖` is [`largest_singular_value_bound`]'s,
+/// at most `σ_max(Ū)`, so that the residual is not understated.
+pub(crate) fn balanced_residual(n: usize, triplets: &[(usize, usize, f64)], x: &[f64]) -> f64 {
+    let mut entries: Vec<(usize, usize, f64)> = triplets.to_vec();
+    entries.sort_by_key(|&(r, c, _)| (c, r));
+    let mut at: Vec<(usize, usize)> = Vec::with_capacity(entries.len());
+    let mut v: Vec<f64> = Vec::with_capacity(entries.len());
+    for (r, c, x) in entries {
+        if at.last() == Some(&(r, c)) {
+            *v.last_mut().expect("a value per position") += x;
+        } else {
+            at.push((r, c));
+            v.push(x);
+        }
+    }
+    let mut col_scale = vec![1.0; n];
+    let mut col_norms = vec![0.0_f64; n];
+    let mut row_norms = vec![0.0_f64; n];
+    for _ in 0..RESIDUAL_BALANCING_PASSES {
+        divide_by_norms(&at, &mut v, &mut col_norms, |&(_, c)| c);
+        divide_by_norms(&at, &mut v, &mut row_norms, |&(r, _)| r);
+        let mut worst = 0.0_f64;
+        for (d, &norm) in col_scale.iter_mut().zip(&col_norms) {
+            if norm > 0.0 {
+                *d *= norm;
+                worst = worst.max(norm.ln().abs());
+            }
+        }
+        for &norm in &row_norms {
+            if norm > 0.0 {
+                worst = worst.max(norm.ln().abs());
+            }
+        }
+        if worst < 0.01 {
+            break;
+        }
+    }
+    let y: Vec<f64> = x.iter().zip(&col_scale).map(|(a, d)| a * d).collect();
+    let mut r = vec![0.0; n];
+    for (&(i, j), a) in at.iter().zip(&v) {
+        r[i] += a * y[j];
+    }
+    let norm = |u: &[f64]| u.iter().map(|t| t * t).sum::<f64>().sqrt();
+    let balanced: Vec<(usize, usize, f64)> = at.iter().zip(&v).map(|(&(i, j), &a)| (i, j, a)).collect();
+    let sigma = largest_singular_value_bound(n, n, &balanced);
+    norm(&r) / (sigma.max(1e-300) * norm(&y).max(1e-300))
+}
+
+/// A lower bound of the largest singular value of the `rows × cols` matrix of the distinct
+/// `entries`, close to it: power iteration on `AᵀA` from the unit vector of the largest
+/// column (so never below that column's norm) until the estimate moves by less than 1 % (at
+/// most 12 steps). Each estimate `‖A·x‖` with `‖x‖ = 1` is at most `σ_max`, so a residual
+/// divided by it is not understated.
+pub(crate) fn largest_singular_value_bound(rows: usize, cols: usize, entries: &[(usize, usize, f64)]) -> f64 {
+    let mut col_sq = vec![0.0_f64; cols];
+    for &(_, c, v) in entries {
+        col_sq[c] += v * v;
+    }
+    let Some(start) = (0..cols).max_by(|&i, &j| col_sq[i].total_cmp(&col_sq[j])) else {
+        return 0.0;
+    };
+    let mut x = vec![0.0; cols];
+    x[start] = 1.0;
+    let mut y = vec![0.0; rows];
+    let mut best = 0.0_f64;
+    for _ in 0..12 {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for &(r, c, v) in entries {
+            y[r] += v * x[c];
+        }
+        let sigma = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(sigma.is_finite() && sigma > 0.0) {
+            return best;
+        }
+        let settled = (sigma - best).abs() <= 1e-2 * sigma;
+        best = best.max(sigma);
+        if settled {
+            break;
+        }
+        // x ← Aᵀy / ‖Aᵀy‖.
+        x.iter_mut().for_each(|v| *v = 0.0);
+        for &(r, c, v) in entries {
+            x[c] += v * y[r];
+        }
+        let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return best;
+        }
+        x.iter_mut().for_each(|v| *v /= norm);
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DVector;
+
+    /// A seeded random sparse `n × n` matrix with a few entries per row over many magnitudes
+    /// (the stacked matrix mixes displacements with forces of `EI ~ 10⁹`), as triplets.
+    fn random_sparse(rng: &mut fastrand::Rng, n: usize) -> Vec<(usize, usize, f64)> {
+        let mut t = Vec::new();
+        for r in 0..n {
+            for k in 0..3 {
+                let c = if k == 0 { r } else { rng.usize(0..n) };
+                let magnitude = 10f64.powi(rng.i32(-6..=9));
+                t.push((r, c, (rng.f64() - 0.5) * magnitude));
+            }
+        }
+        t
+    }
+
+    fn dense(n: usize, t: &[(usize, usize, f64)]) -> DMatrix<f64> {
+        let mut a = DMatrix::zeros(n, n);
+        for &(r, c, v) in t {
+            a[(r, c)] += v;
+        }
+        a
+    }
+
+    #[test]
+    fn singular_value_bound_is_below_and_near_the_largest() {
+        let mut rng = fastrand::Rng::with_seed(7);
+        for case in 0..40 {
+            let n = rng.usize(2..40);
+            let t = random_sparse(&mut rng, n);
+            let a = dense(n, &t);
+            let distinct: Vec<(usize, usize, f64)> = (0..n)
+                .flat_map(|c| (0..n).map(move |r| (r, c)))
+                .filter(|&(r, c)| a[(r, c)] != 0.0)
+                .map(|(r, c)| (r, c, a[(r, c)]))
+                .collect();
+            let bound = largest_singular_value_bound(n, n, &distinct);
+            let smax = a.singular_values().max();
+            let largest_column = a.column_iter().map(|c| c.norm()).fold(0.0, f64::max);
+            assert!(bound <= smax * (1.0 + 1e-12), "case {case}: {bound} > σ_max {smax}");
+            assert!(
+                bound >= largest_column * (1.0 - 1e-12),
+                "case {case}: {bound} < {largest_column}"
+            );
+            // Not a proof, a check that the steps help: within a factor two of σ_max.
+            assert!(bound >= 0.5 * smax, "case {case}: {bound} against σ_max {smax}");
+        }
+    }
+
+    /// The residual of a null vector is at rounding whatever the scaling of rows and columns;
+    /// that of a random vector is far from it; and it agrees with the dense residual of
+    /// [`balance`] and the SVD within the factor that the fewer passes and the bound allow.
+    #[test]
+    fn balanced_residual_of_null_and_random_vectors() {
+        let mut rng = fastrand::Rng::with_seed(11);
+        for case in 0..30 {
+            let n = rng.usize(3..30);
+            let mut t = random_sparse(&mut rng, n);
+            // Make column 0 the negative sum of column 1 scaled: a known null vector.
+            let (s0, s1) = (10f64.powi(rng.i32(-4..=4)), 10f64.powi(rng.i32(-4..=4)));
+            t.retain(|&(_, c, _)| c != 0);
+            let col1: Vec<(usize, f64)> = t.iter().filter(|e| e.1 == 1).map(|e| (e.0, e.2)).collect();
+            for (r, v) in col1 {
+                t.push((r, 0, -v * s1 / s0));
+            }
+            let mut x = vec![0.0; n];
+            x[0] = s0;
+            x[1] = s1;
+            let null = balanced_residual(n, &t, &x);
+            assert!(null < 1e-14, "case {case}: null vector residual {null}");
+            let y: Vec<f64> = (0..n).map(|_| rng.f64() - 0.5).collect();
+            let random = balanced_residual(n, &t, &y);
+            let mut a = dense(n, &t);
+            let d = balance(&mut a);
+            let yd = DVector::from_iterator(n, (0..n).map(|j| y[j] * d[j]));
+            let reference = (&a * &yd).norm() / (a.singular_values().max() * yd.norm());
+            assert!(
+                random > 0.05 * reference && random < 20.0 * reference,
+                "case {case}: {random} against {reference}"
+            );
         }
     }
 }

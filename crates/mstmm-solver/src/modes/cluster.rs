@@ -9,13 +9,11 @@ use super::*;
 const SEPARATE_GAP: f64 = 1e-6;
 
 /// The relative residual `‖Ū x‖ / (‖Ū‖·‖x‖)` of `x` at `omega` in the equilibrated stacked
-/// matrix (`x` in the unknowns of the unscaled matrix), as [`null_vectors`] measures it.
+/// matrix (`x` in the unknowns of the unscaled matrix), as [`null_vectors`] measures it, by
+/// [`balanced_residual`].
 pub(super) fn residual_of(solver: &mut PartSolver, omega: f64, x: &DVector<f64>) -> f64 {
-    let mut a = solver.stacked_matrix(omega);
-    let col_scale = balance(&mut a);
-    let y = DVector::from_iterator(x.len(), (0..x.len()).map(|j| x[j] * col_scale[j]));
-    let smax = a.singular_values().max();
-    (&a * &y).norm() / (smax.max(1e-300) * y.norm().max(1e-300))
+    let n = x.len();
+    balanced_residual(n, solver.stacked_triplets(omega), x.as_slice())
 }
 
 /// The shapes of a cluster of roots `(ω, multiplicity)` (ascending), per root as many as its

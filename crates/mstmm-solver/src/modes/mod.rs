@@ -12,7 +12,7 @@ mod shape;
 
 pub(crate) use shape::{transfer_along, GAUSS5};
 
-use crate::det::balance;
+use crate::det::{balance, balanced_residual};
 use crate::part::PartSolver;
 use cluster::cluster_shapes;
 use mstmm_compiler::Stage;
@@ -121,7 +121,13 @@ pub(crate) fn root_shapes(
             return shapes[k].clone();
         }
     }
-    let all = chain_shapes(model, solver, &group, points);
+    let all = if omega == 0.0 {
+        // The rigid-body modes: on the stacked layout of the lowest frequencies (one sub-piece
+        // per segment), whose dense SVD costs a fraction of the search's layout's.
+        solver.with_stacked_design(0.0, |s| chain_shapes(model, s, &group, points))
+    } else {
+        chain_shapes(model, solver, &group, points)
+    };
     let out = all[k].clone();
     solver.cluster_shapes = Some((key, points, all));
     out

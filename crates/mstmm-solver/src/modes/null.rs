@@ -31,8 +31,9 @@ pub(super) fn null_vectors(solver: &mut PartSolver, omega: f64, count: usize) ->
 /// within [`RITZ_GAP`] of, by inverse iteration with the sparse LU (two solves from a fixed
 /// start: at a root the matrix is singular to rounding, so each solve leaves about
 /// `σ_min/σ_{n−1}` of the other directions), and its relative residual as [`null_vectors`]
-/// measures it, with the largest column norm of the equilibrated matrix (at most its largest
-/// singular value) for `‖Ū‖`, so that the residual is not understated. `None` where the LU is
+/// measures it, but over the nonzeros ([`balanced_residual`]: fewer balancing passes, and a
+/// lower bound of the largest singular value for `‖Ū‖`, so that the residual is not
+/// understated). `None` where the LU is
 /// exactly singular. (Inside a cluster the other members' directions have singular values
 /// near the rounding too, and inverse iteration mixes them: there the SVD serves.)
 pub(super) fn isolated_null_vector(solver: &mut PartSolver, omega: f64) -> Option<(DVector<f64>, f64)> {
@@ -48,11 +49,7 @@ pub(super) fn isolated_null_vector(solver: &mut PartSolver, omega: f64) -> Optio
         x /= norm;
     }
     let x = DVector::from_iterator(n, x.iter().copied());
-    let mut a = solver.stacked_matrix(omega);
-    let col_scale = balance(&mut a);
-    let y = DVector::from_iterator(n, (0..n).map(|j| x[j] * col_scale[j]));
-    let largest_column = a.column_iter().map(|c| c.norm()).fold(0.0_f64, f64::max);
-    let residual = (&a * &y).norm() / (largest_column.max(1e-300) * y.norm().max(1e-300));
+    let residual = balanced_residual(n, solver.stacked_triplets(omega), x.as_slice());
     Some((x, residual))
 }
 

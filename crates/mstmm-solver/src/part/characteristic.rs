@@ -30,6 +30,30 @@ impl PartSolver {
         }
     }
 
+    /// Runs `f` with the real stacked evaluator laid out for `omega_design` where that is below
+    /// the search's layout (fewer sub-pieces: the shapes of the rigid-body modes at `ω = 0` need
+    /// no more than one sub-piece per segment), and puts the search's layout back afterwards.
+    /// Inside `f` only real stacked evaluations at `|ω| ≤ omega_design` are meaningful.
+    pub(crate) fn with_stacked_design<R>(&mut self, omega_design: f64, f: impl FnOnce(&mut Self) -> R) -> R {
+        if omega_design >= self.stacked_real.omega_design() {
+            return f(self);
+        }
+        let small = self.compiled.stacked_evaluator::<f64>(omega_design);
+        let search = std::mem::replace(&mut self.stacked_real, small);
+        self.order_stacked_real();
+        let out = f(self);
+        self.stacked_real = search;
+        self.order_stacked_real();
+        out
+    }
+
+    /// [`order_stacked`](Self::order_stacked) for the real workspace alone.
+    fn order_stacked_real(&mut self) {
+        let n = self.stacked_real.size();
+        let order = column_order(n, self.stacked_real.evaluate_triplets(1.0));
+        self.sparse_real.set_column_order(Some(&order));
+    }
+
     /// Sets the sparse LU's column order for the stacked matrix's pattern ([`column_order`]),
     /// after each rebuild of the stacked evaluators.
     pub(super) fn order_stacked(&mut self) {
@@ -118,6 +142,11 @@ impl PartSolver {
         let n = self.stacked_real.size();
         let t = self.stacked_real.evaluate_triplets(omega * omega);
         self.sparse_real.solve(n, t, b)
+    }
+
+    /// The nonzeros of the stacked matrix at real `ω` (a position may repeat: its values add).
+    pub(crate) fn stacked_triplets(&mut self, omega: f64) -> &[(usize, usize, f64)] {
+        self.stacked_real.evaluate_triplets(omega * omega)
     }
 
     /// The stacked matrix at real `ω` (a copy).
