@@ -109,6 +109,8 @@ pub struct PartSolver {
     /// so that the search's final error estimate need not evaluate `Δ` again where no other
     /// root is within four half-widths.
     precise_errors: Vec<(f64, f64, f64)>,
+    /// The last samples of the scan of the positive axis (its seam with the next).
+    scan_tail: Vec<(f64, crate::det::ScaledDet<f64>)>,
     /// The evaluation count at which a deflated count stops (`usize::MAX` outside one).
     deflation_budget: usize,
     /// Whether the running deflated count has reached its budget.
@@ -180,6 +182,7 @@ impl PartSolver {
             deflation: Vec::new(),
             precise_errors: Vec::new(),
             deflation_budget: usize::MAX,
+            scan_tail: Vec::new(),
             deflation_exhausted: false,
         };
         part.order_stacked();
@@ -196,6 +199,7 @@ impl PartSolver {
         omega_limit: Option<f64>,
     ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
         self.precise_errors.clear();
+        self.scan_tail.clear();
         let at_zero = self.singular_values(0.0);
         if at_zero.iter().any(|v| !v.is_finite()) {
             // `Ū(0)` itself overflows or its SVD does not converge: far outside the range of
@@ -582,7 +586,7 @@ impl PartSolver {
                         g
                     };
                     let samples = self.scan_grid(&grid, &mut roots)?;
-                    self.dips(&samples, &mut roots)?;
+                    self.dips(&samples, 1, &mut roots)?;
                 }
                 if roots.len() == known && refinement >= 2 {
                     refinement = 6;

@@ -10,13 +10,151 @@ use mstmm_elements::Complex;
 /// Intervals of each nested grid of a dip (see [`PartSolver::dips`]).
 const DIP_GRID: usize = 16;
 
+/// Intervals each side of a sample whose roots found are divided out of `Δ` there (see
+/// [`PartSolver::flanked_pairs`]).
+const WINDOW: usize = 3;
+
+/// Relative distance from every other root below which the roots a zoom of
+/// [`PartSolver::flanked_pairs`] finds are not kept (ten times the tolerance at which a root
+/// found again is taken for the same root).
+const PAIR_APART: f64 = 1e-8;
+
 impl PartSolver {
     /// Roots with a sign change of `Δ` between the points of `grid` (ascending, positive),
     /// refined by Brent to a relative `1e-13`; then zooms into the dips of `|Δ|` on that grid
-    /// ([`dips`](Self::dips)).
+    /// ([`dips`](Self::dips)) and into those of `Δ` with the roots found beside them divided
+    /// out ([`flanked_pairs`](Self::flanked_pairs)), with the last samples of the scan it
+    /// continues (where it starts at that scan's end) in front, so that a dip at the seam of the
+    /// two grids is not lost.
     pub(super) fn scan_on(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<(), SolveError> {
         let samples = self.scan_grid(grid, roots)?;
-        self.dips(&samples, roots)
+        // The last samples of the scan this one continues (it starts where that one ended), so
+        // that a dip at the seam is seen.
+        let mut joined: Vec<(f64, ScaledDet<f64>)> = Vec::new();
+        if let (Some(&(end, _)), Some(&(start, _))) = (self.scan_tail.last(), samples.first()) {
+            if end == start {
+                joined.extend_from_slice(&self.scan_tail[..self.scan_tail.len() - 1]);
+            }
+        }
+        let from = joined.len().max(1);
+        joined.extend_from_slice(&samples);
+        self.scan_tail = joined[joined.len().saturating_sub(WINDOW + 1)..].to_vec();
+        self.dips(&joined, from, roots)?;
+        self.flanked_pairs(&joined, from, roots)
+    }
+
+    /// Close pairs beside a root that the scan found: where a bracket of three consecutive
+    /// samples `x_{i−1} < x_i < x_{i+1}` holds roots found by their sign change, `Δ` with those
+    /// roots divided out (`log|Δ| − Σ log|ω² − ω_k²|`, its sign times `Π sgn(ω² − ω_k²)`) is
+    /// examined for a dip at `x_i` (below both neighbours, one sign): two roots closer than
+    /// the grid next to a third make `|Δ|` fall monotonically into the third's sign change, so
+    /// [`dips`](Self::dips) does not see them (the booster's modes 40 and 41 at 433.7 and
+    /// 434.0 rad/s beside 437.5 rad/s on a grid of 4 rad/s). A dip is zoomed into by nested
+    /// grids of [`DIP_GRID`] intervals about the deflated minimum, each refined by
+    /// [`scan_grid`](Self::scan_grid), until new roots appear there, the interval is `10⁻¹⁰·ω`
+    /// wide, or a shallow floor (within `e^15` of the dip's sides) stops falling on two grids
+    /// in a row. The roots divided out are those found within [`WINDOW`] intervals of `x_i`
+    /// (their distance to the pair is what hides it). Only samples from `from` on are centres
+    /// (the earlier ones, the seam with the previous scan, were examined with it). (What it
+    /// misses, the count finds.)
+    pub(super) fn flanked_pairs(
+        &mut self,
+        samples: &[(f64, ScaledDet<f64>)],
+        from: usize,
+        roots: &mut Vec<Root>,
+    ) -> Result<(), SolveError> {
+        if samples.len() < 3 {
+            return Ok(());
+        }
+        let sign_roots: Vec<f64> = roots
+            .iter()
+            .filter(|r| r.multiplicity % 2 == 1 && r.lambda.im == 0.0 && r.omega > 0.0)
+            .map(|r| r.omega)
+            .collect();
+        let deflated = |w: f64, d: &ScaledDet<f64>, known: &[f64]| {
+            let mut v = d.log_abs;
+            let mut phase = d.phase;
+            for &k in known {
+                let q = w * w - k * k;
+                v -= q.abs().ln();
+                if q < 0.0 {
+                    phase = -phase;
+                }
+            }
+            (v, phase)
+        };
+        for i in from.max(1)..samples.len() - 1 {
+            let ((x0, d0), (x1, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
+            if [d0, d1, d2].iter().any(|d| d.log_abs == f64::NEG_INFINITY) {
+                continue;
+            }
+            let (wa, wb) = (
+                samples[i.saturating_sub(WINDOW)].0,
+                samples[(i + WINDOW).min(samples.len() - 1)].0,
+            );
+            let known: Vec<f64> = sign_roots.iter().copied().filter(|&k| k > wa && k < wb).collect();
+            if known.is_empty() {
+                continue;
+            }
+            let (v0, p0) = deflated(x0, &d0, &known);
+            let (v1, p1) = deflated(x1, &d1, &known);
+            let (v2, p2) = deflated(x2, &d2, &known);
+            if !(v1 < v0 && v1 < v2) || p0 != p1 || p1 != p2 || !v1.is_finite() {
+                continue;
+            }
+            let before = roots.len();
+            let (mut a, mut b) = (x0, x2);
+            let mut floor = v1;
+            let sides = v0.min(v2);
+            let mut was_stalled = false;
+            for _ in 0..10 {
+                if b - a <= 1e-10 * b {
+                    break;
+                }
+                let fine = self.scan_grid(&uniform(a, b, DIP_GRID), roots)?;
+                if roots.len() > before {
+                    break;
+                }
+                let vals: Vec<f64> = fine
+                    .iter()
+                    .map(|(w, d)| {
+                        if known.iter().any(|k| k == w) {
+                            f64::INFINITY
+                        } else {
+                            deflated(*w, d, &known).0
+                        }
+                    })
+                    .collect();
+                let k = (1..DIP_GRID)
+                    .min_by(|&p, &q| vals[p].total_cmp(&vals[q]))
+                    .unwrap_or(DIP_GRID / 2);
+                a = fine[k - 1].0;
+                b = fine[k + 1].0;
+                // A smooth minimum levels off at once; a pair's floor falls by about 64 per
+                // level until the grid reaches its split, levels off once, and then separates.
+                let stalled = vals[k] > floor - std::f64::consts::LN_2;
+                floor = floor.min(vals[k]);
+                if stalled && was_stalled && floor > sides - 15.0 {
+                    break;
+                }
+                was_stalled = stalled;
+            }
+            // Kept only as a pair apart from every other root by `PAIR_APART` (members of a
+            // tighter cluster come within the tolerance at which a root found again is the
+            // same root, and would be lost: the count and its multiplicity guess take them).
+            let apart = |w: f64, v: f64| (w - v).abs() > PAIR_APART * w.abs().max(v.abs());
+            let pair_ok = roots.len() == before + 2
+                && roots[before..].iter().enumerate().all(|(j, r)| {
+                    roots
+                        .iter()
+                        .enumerate()
+                        .all(|(k, q)| k == before + j || apart(r.omega, q.omega))
+                });
+            if !pair_ok {
+                roots.truncate(before);
+            }
+        }
+        Ok(())
     }
 
     /// Roots with a sign change of `Δ` between consecutive points of `grid` (ascending,
@@ -200,16 +338,21 @@ impl PartSolver {
     /// Zooms into the dips of `|Δ|` among `samples` (ascending grid points with their coarse
     /// `Δ`): a pair of close roots, or a root of even multiplicity, shows as a local minimum of
     /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 16-interval
-    /// grid of its own (nested, each 8 times narrower, down to 1e-10·ω, while its floor keeps
-    /// falling by at least half per level or lies more than `e^15` below its sides); a dip that still shows no sign change and is deep
-    /// (its floor more than `e^15` below its sides) is minimised (Brent) and accepted as a root
-    /// of even multiplicity where `Ū` is singular there — its null-space dimension, at least 2,
-    /// is the multiplicity. (A
-    /// minimum next to a sign change
-    /// is the root found there; anything else the count catches, and the refinement's finer
-    /// grids resolve.)
-    pub(super) fn dips(&mut self, samples: &[(f64, ScaledDet<f64>)], roots: &mut Vec<Root>) -> Result<(), SolveError> {
-        for i in 1..samples.len().saturating_sub(1) {
+    /// grid of its own (nested, each 8 times narrower, down to 1e-10·ω, until its floor has
+    /// not fallen by half on two levels in a row while it lies within `e^15` of its sides); a
+    /// dip that still shows no sign change and is deep (its floor more than `e^15` below its
+    /// sides) is minimised (Brent) and accepted as a root of even multiplicity where `Ū` is
+    /// singular there — its null-space dimension, at least 2, is the multiplicity. Only the
+    /// samples from `from` on are centres of a dip. (A minimum next to a sign change is the
+    /// root found there, or a pair beside it: [`flanked_pairs`](Self::flanked_pairs); anything
+    /// else the count catches, and the refinement's finer grids resolve.)
+    pub(super) fn dips(
+        &mut self,
+        samples: &[(f64, ScaledDet<f64>)],
+        from: usize,
+        roots: &mut Vec<Root>,
+    ) -> Result<(), SolveError> {
+        for i in from.max(1)..samples.len().saturating_sub(1) {
             let ((x0, d0), (_, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
             // Strictly below both neighbours: a flat |Δ| (a massless structure, whose Δ does not
             // depend on ω) has no dips.
@@ -227,6 +370,7 @@ impl PartSolver {
             // pair or an even root |Δ| falls like the grid spacing squared (64 times per
             // level), at a smooth minimum without roots (or at the noise) it levels off.
             let mut floor = d1.log_abs;
+            let mut was_stalled = false;
             for _ in 0..10 {
                 if b - a <= 1e-10 * b {
                     break;
@@ -243,13 +387,16 @@ impl PartSolver {
                 a = fine[k - 1].0;
                 b = fine[k + 1].0;
                 let lowest = fine[k].1.log_abs;
+                // (The grid's first point can come closer to a pair than the next grid's: the
+                // floor may level off once before it falls again.)
                 let stalled = lowest > floor - std::f64::consts::LN_2;
                 floor = floor.min(lowest);
-                // A shallow floor that stops falling is a smooth minimum; a deep one (at the
-                // noise of Δ, next to a close pair not yet separated) is zoomed into further.
-                if stalled && floor > d0.log_abs.min(d2.log_abs) - 15.0 {
+                // A shallow floor that stops falling twice is a smooth minimum; a deep one (at
+                // the noise of Δ, next to a close pair not yet separated) is zoomed into further.
+                if stalled && was_stalled && floor > d0.log_abs.min(d2.log_abs) - 15.0 {
                     break;
                 }
+                was_stalled = stalled;
             }
             // A shallow dip (its floor within e^15 of its sides) holds no root of even
             // multiplicity at the precision of Δ: no minimisation and no SVD (the count checks).
