@@ -102,6 +102,12 @@ impl PartSolver {
             if !(v1 < v0 && v1 < v2) || p0 != p1 || p1 != p2 || !v1.is_finite() {
                 continue;
             }
+            // A root divided out whose null space (of the condensed matrix, where its growth
+            // allows) is larger than one is a repeated root, not a neighbour of a pair: its
+            // multiplicity is the count's guess to make.
+            if known.iter().any(|&r| self.condensed_nullity(r).is_some_and(|m| m > 1)) {
+                continue;
+            }
             let before = roots.len();
             let (mut a, mut b) = (x0, x2);
             let mut floor = v1;
@@ -130,6 +136,12 @@ impl PartSolver {
                     .unwrap_or(DIP_GRID / 2);
                 a = fine[k - 1].0;
                 b = fine[k + 1].0;
+                // The minimum closing in on a root divided out: that root's multiplicity is
+                // higher than its one sign change shows (identical boosters), and the count
+                // and its multiplicity guess take it.
+                if known.iter().any(|&r| r >= a && r <= b) {
+                    break;
+                }
                 // A smooth minimum levels off at once; a pair's floor falls by about 64 per
                 // level until the grid reaches its split, levels off once, and then separates.
                 let stalled = vals[k] > floor - std::f64::consts::LN_2;
