@@ -43,9 +43,9 @@ impl PartSolver {
         self.flanked_pairs(&joined, from, roots)
     }
 
-    /// Close pairs beside a root that the scan found: where a bracket of three consecutive
-    /// samples `x_{i−1} < x_i < x_{i+1}` holds roots found by their sign change, `Δ` with those
-    /// roots divided out (`log|Δ| − Σ log|ω² − ω_k²|`, its sign times `Π sgn(ω² − ω_k²)`) is
+    /// Close pairs beside a root that the scan found: where roots found by their sign change
+    /// lie within [`WINDOW`] intervals of a sample `x_i` (neighbours `x_{i−1} < x_i < x_{i+1}`),
+    /// `Δ` with those roots divided out (`log|Δ| − Σ log|ω² − ω_k²|`, its sign times `Π sgn(ω² − ω_k²)`) is
     /// examined for a dip at `x_i` (below both neighbours, one sign): two roots closer than
     /// the grid next to a third make `|Δ|` fall monotonically into the third's sign change, so
     /// [`dips`](Self::dips) does not see them (the booster's modes 40 and 41 at 433.7 and
@@ -53,8 +53,7 @@ impl PartSolver {
     /// grids of [`DIP_GRID`] intervals about the deflated minimum, each refined by
     /// [`scan_grid`](Self::scan_grid), until new roots appear there, the interval is `10⁻¹⁰·ω`
     /// wide, or a shallow floor (within `e^15` of the dip's sides) stops falling on two grids
-    /// in a row. The roots divided out are those found within [`WINDOW`] intervals of `x_i`
-    /// (their distance to the pair is what hides it). Only samples from `from` on are centres
+    /// in a row (their distance to the pair is what hides it: hence the window). Only samples from `from` on are centres
     /// (the earlier ones, the seam with the previous scan, were examined with it). (What it
     /// misses, the count finds.)
     pub(super) fn flanked_pairs(
