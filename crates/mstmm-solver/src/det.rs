@@ -771,7 +771,6 @@ pub(crate) const RESIDUAL_BALANCING_PASSES: usize = 10;
 /// nonzeros only (a few per row of the stacked matrix).
 pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
     let (rows, cols) = a.shape();
-    let mut col_scale = vec![1.0; cols];
     // The passes touch only the nonzeros (the stacked matrix has a few per row): its
     // positions, in the column-major order of the storage.
     let mut at: Vec<(usize, usize)> = Vec::new();
@@ -783,11 +782,23 @@ pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
         }
     }
     let mut v: Vec<f64> = at.iter().map(|&(r, c)| a[(r, c)]).collect();
+    let col_scale = balance_passes(rows, cols, &at, &mut v, MAX_BALANCING_PASSES);
+    for (&(r, c), x) in at.iter().zip(&v) {
+        a[(r, c)] = *x;
+    }
+    col_scale
+}
+
+/// The passes of [`balance`] over the nonzeros `v` at the positions `at` of a `rows × cols`
+/// matrix, at most `max_passes`, until every factor of a pass is within 1 % of one; returns
+/// the accumulated column factors.
+fn balance_passes(rows: usize, cols: usize, at: &[(usize, usize)], v: &mut [f64], max_passes: usize) -> Vec<f64> {
+    let mut col_scale = vec![1.0; cols];
     let mut col_norms = vec![0.0_f64; cols];
     let mut row_norms = vec![0.0_f64; rows];
-    for _ in 0..MAX_BALANCING_PASSES {
-        divide_by_norms(&at, &mut v, &mut col_norms, |&(_, c)| c);
-        divide_by_norms(&at, &mut v, &mut row_norms, |&(r, _)| r);
+    for _ in 0..max_passes {
+        divide_by_norms(at, v, &mut col_norms, |&(_, c)| c);
+        divide_by_norms(at, v, &mut row_norms, |&(r, _)| r);
         let mut worst = 0.0_f64;
         for (d, &n) in col_scale.iter_mut().zip(&col_norms) {
             if n > 0.0 {
@@ -803,9 +814,6 @@ pub(crate) fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
         if worst < 0.01 {
             break;
         }
-    }
-    for (&(r, c), x) in at.iter().zip(&v) {
-        a[(r, c)] = *x;
     }
     col_scale
 }
@@ -845,28 +853,7 @@ pub(crate) fn balanced_residual(n: usize, triplets: &[(usize, usize, f64)], x: &
             v.push(x);
         }
     }
-    let mut col_scale = vec![1.0; n];
-    let mut col_norms = vec![0.0_f64; n];
-    let mut row_norms = vec![0.0_f64; n];
-    for _ in 0..RESIDUAL_BALANCING_PASSES {
-        divide_by_norms(&at, &mut v, &mut col_norms, |&(_, c)| c);
-        divide_by_norms(&at, &mut v, &mut row_norms, |&(r, _)| r);
-        let mut worst = 0.0_f64;
-        for (d, &norm) in col_scale.iter_mut().zip(&col_norms) {
-            if norm > 0.0 {
-                *d *= norm;
-                worst = worst.max(norm.ln().abs());
-            }
-        }
-        for &norm in &row_norms {
-            if norm > 0.0 {
-                worst = worst.max(norm.ln().abs());
-            }
-        }
-        if worst < 0.01 {
-            break;
-        }
-    }
+    let col_scale = balance_passes(n, n, &at, &mut v, RESIDUAL_BALANCING_PASSES);
     let y: Vec<f64> = x.iter().zip(&col_scale).map(|(a, d)| a * d).collect();
     let mut r = vec![0.0; n];
     for (&(i, j), a) in at.iter().zip(&v) {
