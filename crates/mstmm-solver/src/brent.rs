@@ -12,18 +12,59 @@ use crate::error::SolveError;
 /// [`SolveError::NoSignChange`] if `fa·fb > 0`; [`SolveError::NoConvergence`] after 200
 /// iterations or when `f` returns a non-finite value.
 pub fn brent_root(
-    mut f: impl FnMut(f64) -> f64,
+    f: impl FnMut(f64) -> f64,
     a: f64,
     b: f64,
     fa: f64,
     fb: f64,
     tol: f64,
 ) -> Result<(f64, usize), SolveError> {
+    brent_bracket(f, a, b, fa, fb, tol).map(|br| (br.root, br.evaluations))
+}
+
+/// The end of [`brent_bracket`]: the root (the best iterate) and the other end of the last
+/// bracket, with their values (`f(root)·f(other) ≤ 0`). The bracket is as narrow as asked
+/// unless `f(root)` is exactly zero (then `other` can be far; both are the root where an end
+/// given was a zero).
+#[derive(Debug, Clone, Copy)]
+pub struct Bracket {
+    /// The best iterate.
+    pub root: f64,
+    /// `f(root)`.
+    pub f_root: f64,
+    /// The other end of the last bracket.
+    pub other: f64,
+    /// `f(other)`.
+    pub f_other: f64,
+    /// Evaluations of `f`.
+    pub evaluations: usize,
+}
+
+/// [`brent_root`] returning its last bracket ([`Bracket`]), for a refinement that goes on
+/// from it (the secant steps and the error estimate of a simple root).
+///
+/// # Errors
+/// As [`brent_root`].
+pub fn brent_bracket(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    fa: f64,
+    fb: f64,
+    tol: f64,
+) -> Result<Bracket, SolveError> {
+    let exact = |x: f64| Bracket {
+        root: x,
+        f_root: 0.0,
+        other: x,
+        f_other: 0.0,
+        evaluations: 0,
+    };
     if fa == 0.0 {
-        return Ok((a, 0));
+        return Ok(exact(a));
     }
     if fb == 0.0 {
-        return Ok((b, 0));
+        return Ok(exact(b));
     }
     if fa.signum() == fb.signum() {
         return Err(SolveError::NoSignChange { a, fa, b, fb });
@@ -50,7 +91,13 @@ pub fn brent_root(
         let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
         let xm = 0.5 * (c - b);
         if xm.abs() <= tol1 || fb == 0.0 {
-            return Ok((b, evals));
+            return Ok(Bracket {
+                root: b,
+                f_root: fb,
+                other: c,
+                f_other: fc,
+                evaluations: evals,
+            });
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
             let s = fb / fa;
@@ -174,4 +221,48 @@ pub fn brent_min(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, tol: f64) -> (f6
         }
     }
     (x, fx, evals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{brent_bracket, brent_root};
+
+    /// Seeded random cubics `(x − r)(x² + p·x + q)` with one root `r` in `[0, 1]` and no other
+    /// real root there: the last bracket holds `r` with a sign change, is no wider than the
+    /// tolerance asks, and its values are the function's.
+    #[test]
+    fn the_last_bracket_holds_the_root_and_is_as_narrow_as_asked() {
+        let mut rng = fastrand::Rng::with_seed(3);
+        for _ in 0..500 {
+            let r = 0.05 + 0.9 * rng.f64();
+            let p = 4.0 * rng.f64() - 2.0;
+            // Complex roots of the quadratic: q > p²/4.
+            let q = 0.25 * p * p + 0.1 + rng.f64();
+            let f = |x: f64| (x - r) * (x * x + p * x + q);
+            let tol = 10f64.powf(-3.0 - 9.0 * rng.f64());
+            let br = brent_bracket(f, 0.0, 1.0, f(0.0), f(1.0), tol).unwrap();
+            let (lo, hi) = (br.root.min(br.other), br.root.max(br.other));
+            assert!(lo <= r + 1e-15 && r <= hi + 1e-15, "{r} outside [{lo}, {hi}]");
+            // (Narrow unless the root's value is exactly zero.)
+            assert!(
+                br.f_root == 0.0 || hi - lo <= tol + 4.0 * f64::EPSILON,
+                "width {} for tol {tol}, f(root) = {}",
+                hi - lo,
+                br.f_root
+            );
+            assert!(br.f_root * br.f_other <= 0.0);
+            assert_eq!(br.f_root, f(br.root));
+            assert_eq!(br.f_other, f(br.other));
+            // The root is the one `brent_root` returns, with the same evaluations.
+            let (root, evaluations) = brent_root(f, 0.0, 1.0, f(0.0), f(1.0), tol).unwrap();
+            assert_eq!((root, evaluations), (br.root, br.evaluations));
+        }
+    }
+
+    /// An end that is a root is returned at once, as both ends of the bracket.
+    #[test]
+    fn an_exact_zero_at_an_end_is_the_root() {
+        let br = brent_bracket(|x| x - 1.0, 1.0, 2.0, 0.0, 1.0, 1e-12).unwrap();
+        assert_eq!((br.root, br.other, br.evaluations), (1.0, 1.0, 0));
+    }
 }

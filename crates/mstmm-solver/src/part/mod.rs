@@ -105,10 +105,12 @@ pub struct PartSolver {
     /// Known roots `(λ, multiplicity)` divided out of `Δ` by the phase of the count
     /// (`count_deflated`); empty otherwise.
     deflation: Vec<(Complex<f64>, f64)>,
-    /// Roots refined by `secant_with_error`: `(ω, error estimate, half-width of the bracket)`,
-    /// so that the search's final error estimate need not evaluate `Δ` again where no other
-    /// root is within four half-widths.
-    precise_errors: Vec<(f64, f64, f64)>,
+    /// Roots refined by `secant_with_error`: `(ω, error estimate, half-width of the bracket,
+    /// reach)` (the reach: the largest distance from the root of the points the estimate
+    /// used), so that the search's final error estimate need not evaluate `Δ` again where no
+    /// other root is within four half-widths and the line of the estimate holds
+    /// (`reach² ≤ 10⁻¹³·ω·gap`).
+    precise_errors: Vec<(f64, f64, f64, f64)>,
     /// The last samples of the scan of the positive axis (its seam with the next).
     scan_tail: Vec<(f64, crate::det::ScaledDet<f64>)>,
     /// The evaluation count at which a deflated count stops (`usize::MAX` outside one).
@@ -440,7 +442,15 @@ impl PartSolver {
                         let known = self
                             .precise_errors
                             .iter()
-                            .find(|e| e.0 == r.omega && 4.0 * e.2 <= gap && r.multiplicity == 1)
+                            .find(|e| {
+                                // The line of the estimate holds to `10⁻¹³·ω` where its points'
+                                // reach `d` is small against the gap: the other root of a close
+                                // pair bends `Δ` by about `d²/gap`.
+                                e.0 == r.omega
+                                    && 4.0 * e.2 <= gap
+                                    && e.3 * e.3 <= 1e-13 * r.omega * gap
+                                    && r.multiplicity == 1
+                            })
                             .map(|e| e.1);
                         let noise = match known {
                             Some(e) => e,

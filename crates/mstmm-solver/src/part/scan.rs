@@ -2,13 +2,24 @@
 //! of `|Δ|` zoomed into (close pairs, roots of even multiplicity).
 
 use super::{push_root, uniform, PartSolver, Root};
-use crate::brent::{brent_min, brent_root};
+use crate::brent::{brent_bracket, brent_min, brent_root};
 use crate::det::ScaledDet;
 use crate::error::SolveError;
 use mstmm_elements::Complex;
 
-/// Intervals of each nested grid of a dip (see [`PartSolver::dips`]).
+/// Intervals of each nested grid of the count's pair search (see [`PartSolver::pair_search`]).
 const DIP_GRID: usize = 16;
+
+/// Most parabolic steps of a zoom into a dip (see [`PartSolver::zoom_dip`]).
+const PARABOLA_STEPS: usize = 24;
+
+/// Where a zoom into a dip ended ([`PartSolver::zoom_dip`]): its last three points span
+/// `[a, b]`; `floor` is the smallest (deflated) `log|Δ|` it saw.
+struct DipEnd {
+    a: f64,
+    b: f64,
+    floor: f64,
+}
 
 /// Intervals each side of a sample whose roots found are divided out of `Δ` there (see
 /// [`PartSolver::flanked_pairs`]).
@@ -49,13 +60,12 @@ impl PartSolver {
     /// examined for a dip at `x_i` (below both neighbours, one sign): two roots closer than
     /// the grid next to a third make `|Δ|` fall monotonically into the third's sign change, so
     /// [`dips`](Self::dips) does not see them (the booster's modes 40 and 41 at 433.7 and
-    /// 434.0 rad/s beside 437.5 rad/s on a grid of 4 rad/s). A dip is zoomed into by nested
-    /// grids of [`DIP_GRID`] intervals about the deflated minimum, each refined by
-    /// [`scan_grid`](Self::scan_grid), until new roots appear there, the interval is `10⁻¹⁰·ω`
-    /// wide, or a shallow floor (within `e^15` of the dip's sides) stops falling on two grids
-    /// in a row (their distance to the pair is what hides it: hence the window). Only samples from `from` on are centres
-    /// (the earlier ones, the seam with the previous scan, were examined with it). (What it
-    /// misses, the count finds.)
+    /// 434.0 rad/s beside 437.5 rad/s on a grid of 4 rad/s). A dip is zoomed into with the
+    /// same roots divided out ([`zoom_dip`](Self::zoom_dip)) until new roots appear there, the
+    /// bracket is `10⁻¹⁰·ω` wide, or a shallow floor (within `e^15` of the dip's sides) stops
+    /// falling (their distance to the pair is what hides it: hence the window). Only samples
+    /// from `from` on are centres (the earlier ones, the seam with the previous scan, were
+    /// examined with it). (What it misses, the count finds.)
     pub(super) fn flanked_pairs(
         &mut self,
         samples: &[(f64, ScaledDet<f64>)],
@@ -108,48 +118,7 @@ impl PartSolver {
                 continue;
             }
             let before = roots.len();
-            let (mut a, mut b) = (x0, x2);
-            let mut floor = v1;
-            let sides = v0.min(v2);
-            let mut was_stalled = false;
-            for _ in 0..10 {
-                if b - a <= 1e-10 * b {
-                    break;
-                }
-                let fine = self.scan_grid(&uniform(a, b, DIP_GRID), roots)?;
-                if roots.len() > before {
-                    break;
-                }
-                let vals: Vec<f64> = fine
-                    .iter()
-                    .map(|(w, d)| {
-                        if known.iter().any(|k| k == w) {
-                            f64::INFINITY
-                        } else {
-                            deflated(*w, d, &known).0
-                        }
-                    })
-                    .collect();
-                let k = (1..DIP_GRID)
-                    .min_by(|&p, &q| vals[p].total_cmp(&vals[q]))
-                    .unwrap_or(DIP_GRID / 2);
-                a = fine[k - 1].0;
-                b = fine[k + 1].0;
-                // The minimum closing in on a root divided out: that root's multiplicity is
-                // higher than its one sign change shows (identical boosters), and the count
-                // and its multiplicity guess take it.
-                if known.iter().any(|&r| r >= a && r <= b) {
-                    break;
-                }
-                // A smooth minimum levels off at once; a pair's floor falls by about 64 per
-                // level until the grid reaches its split, levels off once, and then separates.
-                let stalled = vals[k] > floor - std::f64::consts::LN_2;
-                floor = floor.min(vals[k]);
-                if stalled && was_stalled && floor > sides - 15.0 {
-                    break;
-                }
-                was_stalled = stalled;
-            }
+            self.zoom_dip([(x0, d0), (x1, d1), (x2, d2)], &known, v0.min(v2), roots)?;
             // Kept only as a pair apart from every other root by `PAIR_APART` (members of a
             // tighter cluster come within the tolerance at which a root found again is the
             // same root, and would be lost: the count and its multiplicity guess take them).
@@ -166,6 +135,145 @@ impl PartSolver {
             }
         }
         Ok(())
+    }
+
+    /// Zooms into a dip of `Δ` with the roots `known` divided out (`log|Δ| − Σ log|ω² − ω_k²|`,
+    /// its sign times `Π sgn(ω² − ω_k²)`; nothing divided out where `known` is empty) at the
+    /// middle of three ascending samples `start` of one sign, the middle one the smallest in
+    /// modulus, by successive parabolic interpolation of the signed value: next to a close
+    /// pair `Δ ≈ g(ω)·((ω − m)² − s²)` with `g` smooth, so the vertex of the parabola through
+    /// the three points of smallest modulus lands ever nearer `m` (superlinearly: its error is
+    /// the cubic term's, about the product of the points' distances to `m` over the scale of
+    /// `g`), and where it lands within `s` of `m` the sign differs: both roots are then refined
+    /// ([`refine_interval`](Self::refine_interval)). The vertex is kept inside the bracket of
+    /// the minimum (the best point's neighbours); where that has not halved in three steps,
+    /// the step bisects its wider side. Ends at a sign change; where the bracket is `10⁻¹⁰·ω`
+    /// wide; where, narrowed to an eighth of the start's, it holds a root of `known`; after
+    /// [`PARABOLA_STEPS`]; or where the floor (the smallest `log|·|` seen) has fallen by less
+    /// than `ln 2` on two eight-fold narrowings of the bracket in a row while it lies within
+    /// `e^15` of `sides` (a smooth minimum; a deep one, at the noise of `Δ` next to a pair not
+    /// yet separated or at a root of even multiplicity, goes on). Each step costs one
+    /// evaluation of the coarse `Δ` (a grid of sixteen intervals per eight-fold narrowing
+    /// costs sixteen).
+    fn zoom_dip(
+        &mut self,
+        start: [(f64, ScaledDet<f64>); 3],
+        known: &[f64],
+        sides: f64,
+        roots: &mut Vec<Root>,
+    ) -> Result<DipEnd, SolveError> {
+        let deflated = |w: f64, d: &ScaledDet<f64>| {
+            let mut v = d.log_abs;
+            let mut sign = d.phase;
+            for &k in known {
+                let q = w * w - k * k;
+                v -= q.abs().ln();
+                if q < 0.0 {
+                    sign = -sign;
+                }
+            }
+            (v, sign)
+        };
+        // Every point evaluated: (ω, Δ, deflated log, deflated sign), ascending in ω.
+        let mut pts: Vec<(f64, ScaledDet<f64>, f64, f64)> = start
+            .iter()
+            .map(|(w, d)| {
+                let (v, sg) = deflated(*w, d);
+                (*w, *d, v, sg)
+            })
+            .collect();
+        let mut floor = pts[1].2;
+        // The narrowing in levels of eight: the bracket's
+        // width and the floor where the level began.
+        let (mut level_width, mut level_floor) = (pts[2].0 - pts[0].0, floor);
+        let mut was_stalled = false;
+        let mut improved = true;
+        let mut widths: Vec<f64> = Vec::new();
+        let mut bracket = (pts[0].0, pts[2].0);
+        for _ in 0..PARABOLA_STEPS {
+            // The best point and its neighbours: the bracket of the minimum.
+            let k = (1..pts.len() - 1)
+                .min_by(|&p, &q| pts[p].2.total_cmp(&pts[q].2))
+                .unwrap_or(1);
+            let (lo, best, hi) = (pts[k - 1], pts[k], pts[k + 1]);
+            bracket = (lo.0, hi.0);
+            let width = hi.0 - lo.0;
+            // (A root divided out inside the bracket once it is an eighth of the start's: the
+            // minimum closing in on that root, whose multiplicity is then higher than its one
+            // sign change shows — identical boosters — and the count takes it.)
+            let closing = width <= 0.125 * (start[2].0 - start[0].0) && known.iter().any(|&r| r >= lo.0 && r <= hi.0);
+            if width <= 1e-10 * hi.0 || closing {
+                break;
+            }
+            // The three points of smallest modulus (the most local model; the bracket's ends
+            // can stay far while the minimum is approached from one side).
+            let mut order: Vec<usize> = (0..pts.len()).collect();
+            order.sort_by(|&p, &q| pts[p].2.total_cmp(&pts[q].2));
+            let (p0, p1, p2) = (pts[order[0]], pts[order[1]], pts[order[2]]);
+            let reference = p0.2.max(p1.2).max(p2.2);
+            let f = |p: &(f64, ScaledDet<f64>, f64, f64)| p.3 * (p.2 - reference).exp();
+            let (x0, x1, x2) = (p1.0, p0.0, p2.0);
+            let (f0, f1, f2) = (f(&p1), f(&p0), f(&p2));
+            let num = (x1 - x0).powi(2) * (f1 - f2) - (x1 - x2).powi(2) * (f1 - f0);
+            let den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0);
+            let mut m = x1 - 0.5 * num / den;
+            // Safeguards: inside the bracket, away from its points, and the bracket halving at
+            // least every third step (else the middle of its wider side).
+            let slow = widths.len() >= 3 && width > 0.5 * widths[widths.len() - 3] && !improved;
+            if slow || !(m.is_finite() && m > lo.0 && m < hi.0) {
+                m = if best.0 - lo.0 > hi.0 - best.0 {
+                    0.5 * (lo.0 + best.0)
+                } else {
+                    0.5 * (best.0 + hi.0)
+                };
+            }
+            widths.push(width);
+            // (Distinct from the best point by a millionth of its distance to the nearest of
+            // the three: the bracket's far end can be many times further.)
+            let near = (p1.0 - best.0).abs().min((p2.0 - best.0).abs());
+            let close = (1e-6 * near).max(4.0 * f64::EPSILON * best.0);
+            if (m - best.0).abs() < close {
+                m = if m < best.0 { best.0 - close } else { best.0 + close };
+            }
+            let d = self.det_coarse_checked(m)?;
+            let (v, sg) = deflated(m, &d);
+            if d.log_abs == f64::NEG_INFINITY || sg != best.3 {
+                // The sign differs from the bracket's: a root each side of `m` (or `m` itself).
+                let (l, r) = if m < best.0 { (lo, best) } else { (best, hi) };
+                if d.log_abs == f64::NEG_INFINITY {
+                    push_root(roots, Root::real(m, 1));
+                } else {
+                    self.refine_interval(l.0, l.1, m, d, roots)?;
+                    self.refine_interval(m, d, r.0, r.1, roots)?;
+                }
+                // (A coarse sign change the precise `Δ` does not confirm is its noise: the
+                // floor is reached.)
+                break;
+            }
+            let at = pts.partition_point(|p| p.0 < m);
+            pts.insert(at, (m, d, v, sg));
+            improved = v < floor;
+            floor = floor.min(v);
+            // A pair's floor falls by about 64 per eight-fold narrowing until the bracket
+            // reaches its split; a smooth minimum (or the noise) levels off.
+            let k = (1..pts.len() - 1)
+                .min_by(|&p, &q| pts[p].2.total_cmp(&pts[q].2))
+                .unwrap_or(1);
+            let now = pts[k + 1].0 - pts[k - 1].0;
+            if now <= 0.125 * level_width {
+                let stalled = floor > level_floor - std::f64::consts::LN_2;
+                if stalled && was_stalled && floor > sides - 15.0 {
+                    break;
+                }
+                was_stalled = stalled;
+                (level_width, level_floor) = (now, floor);
+            }
+        }
+        Ok(DipEnd {
+            a: bracket.0,
+            b: bracket.1,
+            floor,
+        })
     }
 
     /// Roots with a sign change of `Δ` between consecutive points of `grid` (ascending,
@@ -189,42 +297,72 @@ impl PartSolver {
         for &xb in &grid[1..] {
             let db = self.det_coarse_checked(xb)?;
             samples.push((xb, db));
-            if da.log_abs == f64::NEG_INFINITY {
-                push_root(roots, Root::real(xa, 1));
-            } else if da.phase != db.phase && db.log_abs != f64::NEG_INFINITY {
-                // Where the coarse Δ is not the precise one, it first narrows the bracket (the
-                // condensed matrix costs a fraction of the stacked one).
-                if let Some(r) = self.narrowed_root(xa, da, xb, db)? {
-                    push_root(roots, Root::real(r, 1));
-                    xa = xb;
-                    da = db;
-                    continue;
-                }
-                // Refine with the precise Δ; a sign change the precise Δ does not confirm was
-                // rounding noise of the coarse one near a root (the count catches the rest).
-                let (pa, pb) = (self.precise(xa, da), self.precise(xb, db));
-                if pa.phase == pb.phase {
-                    xa = xb;
-                    da = db;
-                    continue;
-                }
-                // Brent on Δ rescaled by its larger end value, so that it does not underflow.
-                let reference = pa.log_abs.max(pb.log_abs);
-                let tol = 1e-13 * xb;
-                let (r, _) = brent_root(
-                    |w| self.det(w).relative_to(reference),
-                    xa,
-                    xb,
-                    pa.relative_to(reference),
-                    pb.relative_to(reference),
-                    tol,
-                )?;
-                push_root(roots, Root::real(r, 1));
-            }
+            self.refine_interval(xa, da, xb, db, roots)?;
             xa = xb;
             da = db;
         }
         Ok(samples)
+    }
+
+    /// The root of `[xa, xb]` (coarse `Δ` values `da`, `db`) where `Δ` is exactly singular
+    /// at `xa` or changes sign across it, refined ([`narrowed_root`](Self::narrowed_root)
+    /// where the coarse and the precise `Δ` differ, else Brent on the precise `Δ` to a
+    /// relative `1e-13`) and added to `roots`; a sign change of the coarse `Δ` that the
+    /// precise one does not confirm is rounding noise near a root (the count catches the rest).
+    fn refine_interval(
+        &mut self,
+        xa: f64,
+        da: ScaledDet<f64>,
+        xb: f64,
+        db: ScaledDet<f64>,
+        roots: &mut Vec<Root>,
+    ) -> Result<(), SolveError> {
+        if da.log_abs == f64::NEG_INFINITY {
+            push_root(roots, Root::real(xa, 1));
+            return Ok(());
+        }
+        if da.phase == db.phase || db.log_abs == f64::NEG_INFINITY {
+            return Ok(());
+        }
+        // Where the coarse Δ is not the precise one, it first narrows the bracket (the
+        // condensed matrix costs a fraction of the stacked one).
+        if let Some(r) = self.narrowed_root(xa, da, xb, db)? {
+            push_root(roots, Root::real(r, 1));
+            return Ok(());
+        }
+        let (pa, pb) = (self.precise(xa, da), self.precise(xb, db));
+        if pa.phase == pb.phase {
+            return Ok(());
+        }
+        // Brent on Δ rescaled by its larger end value, so that it does not underflow, to a
+        // bracket of `10⁻⁹·ω`; from there the secant steps with their error estimate
+        // ([`secant_with_error`](Self::secant_with_error)), which spare the seven evaluations of
+        // `root_error` at the end; Brent on to `10⁻¹³·ω` where they do not settle.
+        let reference = pa.log_abs.max(pb.log_abs);
+        let br = brent_bracket(
+            |w| self.det(w).relative_to(reference),
+            xa,
+            xb,
+            pa.relative_to(reference),
+            pb.relative_to(reference),
+            1e-9 * xb,
+        )?;
+        let (a, fa, b, fb) = if br.root < br.other {
+            (br.root, br.f_root, br.other, br.f_other)
+        } else {
+            (br.other, br.f_other, br.root, br.f_root)
+        };
+        if fa == 0.0 || fb == 0.0 || a == b {
+            push_root(roots, Root::real(br.root, 1));
+            return Ok(());
+        }
+        if let Some(r) = self.secant_with_error(a, fa, b, fb, reference) {
+            push_root(roots, Root::real(r, 1));
+            return Ok(());
+        }
+        let (r, _) = brent_root(|w| self.det(w).relative_to(reference), a, b, fa, fb, 1e-13 * xb)?;
+        push_root(roots, Root::real(r, 1));
+        Ok(())
     }
 
     /// A root of the precise `Δ` in `[xa, xb]` (a sign change of the coarse `Δ`, values `da`,
@@ -273,51 +411,70 @@ impl PartSolver {
     /// The root in a bracket `[a, b]` of the precise `Δ` (values `fa`, `fb` relative to
     /// `e^reference`, a sign change) that is narrow against the distance to other roots, with
     /// its error estimate: secant steps (from the bracket's ends, then from the last two
-    /// iterates; at most five) until a step is below `10⁻¹²·ω`, then `Δ` at `r ± 10⁻⁹·r`. The
-    /// root is where the line of the last secant slope through those three points is zero; its
-    /// error is their spread about that line plus the line's offset at `r`, over the slope (the
-    /// estimate of [`root_error`](Self::root_error), whose slope here comes from the secant).
-    /// Recorded for the search's final error estimates (`precise_errors`). Five to eight
-    /// evaluations of `Δ` with the bracket's ends, against the ends, Brent's four to six and
-    /// the seven of `root_error` apart. `None` where the secant steps do not settle or the
-    /// slope across `r ± h` differs from the secant's by more than 10 % (not a simple root:
-    /// the caller then runs Brent).
+    /// iterates; at most six) until the next step is below `10⁻¹²·ω` (its end `r` is not
+    /// evaluated). Three points then measure the noise: the bracket's ends and the last iterate
+    /// where the bracket is within `10⁻⁸·ω` (Brent's on the precise `Δ`), else `Δ` at
+    /// `r ± 10⁻⁹·r` and the last iterate. The root is where the line of the last secant slope
+    /// through those three points is zero; its error is their spread about that line plus the
+    /// line's offset at `r`, over the slope (the estimate of [`root_error`](Self::root_error),
+    /// whose slope here comes from the secant). Recorded for the search's final error estimates
+    /// (`precise_errors`). One to six evaluations of `Δ` besides the bracket's ends, against
+    /// the seven of `root_error`. `None` where the secant steps do not settle or the slope
+    /// across the outer two points differs from the secant's by more than 10 % (not a simple
+    /// root: the caller then runs Brent).
     fn secant_with_error(&mut self, a: f64, fa: f64, b: f64, fb: f64, reference: f64) -> Option<f64> {
-        let (mut x0, mut f0, mut x1, mut f1) = (a, fa, b, fb);
+        let (mut x1, mut f1) = (b, fb);
         let mut slope = (fb - fa) / (b - a);
-        let mut settled = false;
-        for _ in 0..5 {
+        // The points evaluated by the secant steps (not the bracket's ends).
+        let mut evaluated: Vec<(f64, f64)> = Vec::new();
+        let mut r = None;
+        for _ in 0..6 {
             let step = f1 / slope;
             let x = (x1 - step).clamp(a, b);
+            // Settled where the next step is below `10⁻¹²·ω`: the root is its end, which
+            // need not be evaluated.
+            if (x - x1).abs() <= 1e-12 * x1 || f1 == 0.0 {
+                r = Some(if f1 == 0.0 { x1 } else { x });
+                break;
+            }
             let f = self.det(x).relative_to(reference);
             if !(f.is_finite() && x.is_finite()) {
                 return None;
             }
             let s = (f - f1) / (x - x1);
-            (x0, f0, x1, f1) = (x1, f1, x, f);
-            if (x1 - x0).abs() <= 1e-12 * x1 || f == 0.0 {
-                settled = true;
-                break;
-            }
+            (x1, f1) = (x, f);
+            evaluated.push((x, f));
             if s.is_finite() && s != 0.0 && s.signum() == slope.signum() {
                 slope = s;
             }
         }
-        let _ = (x0, f0);
-        if !settled && (f1 / slope).abs() > 1e-12 * x1 {
-            return None;
-        }
-        let r = x1;
-        let h = 1e-9 * r;
-        let pts = [
-            (-h, self.det(r - h).relative_to(reference)),
-            (0.0, f1),
-            (h, self.det(r + h).relative_to(reference)),
-        ];
+        let r = r?;
+        // The points of the estimate: where the bracket is within `10⁻⁸·ω` of the root, its
+        // ends (the line's curvature error there, `Δ''·10⁻¹⁶ω²`, is far below the noise) and
+        // the last secant iterate (or `r` itself, evaluated); else `r ± 10⁻⁹·r` and the last
+        // iterate (within `10⁻¹²·ω` of `r`).
+        let pts: [(f64, f64); 3] = if b - a <= 2e-8 * r {
+            let middle = match evaluated.last() {
+                Some(&(x, f)) => (x - r, f),
+                None => (0.0, self.det(r).relative_to(reference)),
+            };
+            [(a - r, fa), middle, (b - r, fb)]
+        } else {
+            let h = 1e-9 * r;
+            let middle = match evaluated.last() {
+                Some(&(x, f)) => (x - r, f),
+                None => (b - r, fb),
+            };
+            [
+                (-h, self.det(r - h).relative_to(reference)),
+                middle,
+                (h, self.det(r + h).relative_to(reference)),
+            ]
+        };
         // A simple root: the slope across `r ± h` is the secant's. Where it is not (a root of
         // odd multiplicity above one, `Δ ∝ (ω − ω₀)^m`, flat about its root), the line is not
         // the model: Brent, and `root_error` at the end.
-        let local = (pts[2].1 - pts[0].1) / (2.0 * h);
+        let local = (pts[2].1 - pts[0].1) / (pts[2].0 - pts[0].0);
         if (local - slope).abs().is_nan() || (local - slope).abs() > 0.1 * slope.abs() {
             return None;
         }
@@ -326,12 +483,15 @@ impl PartSolver {
             .iter()
             .map(|(d, f)| (f - intercept - slope * d).abs())
             .fold(0.0, f64::max);
-        let root = r - intercept / slope;
+        // The root is the secant's (the line's offset at `r` is noise, and next to a close
+        // pair the curvature's bias, `d²/gap`, too).
+        let root = r;
         let error = ((spread + intercept.abs()) / slope.abs()).max(4.0 * f64::EPSILON * root);
         if !(root.is_finite() && error.is_finite() && root >= a && root <= b) {
             return None;
         }
-        self.precise_errors.push((root, error, 0.5 * (b - a)));
+        let reach = pts.iter().map(|p| p.0.abs()).fold(0.0, f64::max);
+        self.precise_errors.push((root, error, 0.5 * (b - a), reach));
         Some(root)
     }
 
@@ -348,9 +508,9 @@ impl PartSolver {
 
     /// Zooms into the dips of `|Δ|` among `samples` (ascending grid points with their coarse
     /// `Δ`): a pair of close roots, or a root of even multiplicity, shows as a local minimum of
-    /// `|Δ|` with no sign change on either side, so each such dip is rescanned on a 16-interval
-    /// grid of its own (nested, each 8 times narrower, down to 1e-10·ω, until its floor has
-    /// not fallen by half on two levels in a row while it lies within `e^15` of its sides); a
+    /// `|Δ|` with no sign change on either side, so each such dip is zoomed into
+    /// ([`zoom_dip`](Self::zoom_dip): parabolic steps on the signed `Δ`, down to `10⁻¹⁰·ω`,
+    /// until its floor stops falling while it lies within `e^15` of its sides); a
     /// dip that still shows no sign change and is deep (its floor more than `e^15` below its
     /// sides) is minimised (Brent) and accepted as a root of even multiplicity where `Ū` is
     /// singular there — its null-space dimension, at least 2, is the multiplicity. Only the
@@ -364,7 +524,7 @@ impl PartSolver {
         roots: &mut Vec<Root>,
     ) -> Result<(), SolveError> {
         for i in from.max(1)..samples.len().saturating_sub(1) {
-            let ((x0, d0), (_, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
+            let ((x0, d0), (x1, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
             // Strictly below both neighbours: a flat |Δ| (a massless structure, whose Δ does not
             // depend on ω) has no dips.
             if !(d1.log_abs < d0.log_abs && d1.log_abs < d2.log_abs)
@@ -374,41 +534,9 @@ impl PartSolver {
             {
                 continue;
             }
-            let (mut a, mut b) = (x0, x2);
             let before = roots.len();
-            // Nested grids of `DIP_GRID` intervals (each level 8 times narrower) until the pair
-            // separates, the dip is 1e-10·ω wide, or its floor stops falling: near a close
-            // pair or an even root |Δ| falls like the grid spacing squared (64 times per
-            // level), at a smooth minimum without roots (or at the noise) it levels off.
-            let mut floor = d1.log_abs;
-            let mut was_stalled = false;
-            for _ in 0..10 {
-                if b - a <= 1e-10 * b {
-                    break;
-                }
-                let fine = self.scan_grid(&uniform(a, b, DIP_GRID), roots)?;
-                if roots.len() > before {
-                    break;
-                }
-                // Narrow to the dip of the finer grid.
-                let k = (0..fine.len())
-                    .min_by(|&p, &q| fine[p].1.log_abs.total_cmp(&fine[q].1.log_abs))
-                    .unwrap_or(DIP_GRID / 2)
-                    .clamp(1, DIP_GRID - 1);
-                a = fine[k - 1].0;
-                b = fine[k + 1].0;
-                let lowest = fine[k].1.log_abs;
-                // (The grid's first point can come closer to a pair than the next grid's: the
-                // floor may level off once before it falls again.)
-                let stalled = lowest > floor - std::f64::consts::LN_2;
-                floor = floor.min(lowest);
-                // A shallow floor that stops falling twice is a smooth minimum; a deep one (at
-                // the noise of Δ, next to a close pair not yet separated) is zoomed into further.
-                if stalled && was_stalled && floor > d0.log_abs.min(d2.log_abs) - 15.0 {
-                    break;
-                }
-                was_stalled = stalled;
-            }
+            let DipEnd { a, b, floor } =
+                self.zoom_dip([(x0, d0), (x1, d1), (x2, d2)], &[], d0.log_abs.min(d2.log_abs), roots)?;
             // A shallow dip (its floor within e^15 of its sides) holds no root of even
             // multiplicity at the precision of Δ: no minimisation and no SVD (the count checks).
             if roots.len() == before && floor > d0.log_abs.min(d2.log_abs) - 15.0 {
