@@ -732,12 +732,19 @@ pub fn column_order<T: Copy>(n: usize, triplets: &[(usize, usize, T)]) -> Vec<us
                 rows[r].clear();
                 continue;
             }
-            rows[r].clear();
-            rows[r].extend_from_slice(&union);
+            // The row's new pattern; it is listed as a holder of the columns it did not hold
+            // (its old pattern is sorted), so that the holders' lists do not grow with
+            // repeats.
+            let old = std::mem::take(&mut rows[r]);
             for &x in &union {
                 count[x] += 1;
-                holders[x].push(r);
+                if old.binary_search(&x).is_err() {
+                    holders[x].push(r);
+                }
             }
+            rows[r] = old;
+            rows[r].clear();
+            rows[r].extend_from_slice(&union);
         }
         for &x in &union {
             if !done[x] {
