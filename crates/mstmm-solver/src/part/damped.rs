@@ -318,9 +318,6 @@ impl PartSolver {
                 }
             };
             let expected = self.expected(cell, roots, viscous, m0, rho0);
-            if std::env::var("MSTMM_DEBUG").is_ok() {
-                eprintln!("cell {cell:?}: counted {counted} expected {expected} m0 {m0}");
-            }
             if counted == expected {
                 continue;
             }
@@ -564,9 +561,6 @@ impl PartSolver {
             }
             let next = Complex::new(next.re.abs(), next.im);
             let fnext = self.value_at(next)?;
-            if std::env::var("MSTMM_DEBUG").is_ok() {
-                eprintln!("muller {next} step {} f {:?}", step.norm(), fnext);
-            }
             x = [x[1], x[2], next];
             f = [f[1], f[2], fnext];
             if step.norm() <= 1e-14 * next.norm() + 1e-300 {
