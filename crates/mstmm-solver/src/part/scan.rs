@@ -80,18 +80,6 @@ impl PartSolver {
             .filter(|r| r.multiplicity % 2 == 1 && r.lambda.im == 0.0 && r.omega > 0.0)
             .map(|r| r.omega)
             .collect();
-        let deflated = |w: f64, d: &ScaledDet<f64>, known: &[f64]| {
-            let mut v = d.log_abs;
-            let mut phase = d.phase;
-            for &k in known {
-                let q = w * w - k * k;
-                v -= q.abs().ln();
-                if q < 0.0 {
-                    phase = -phase;
-                }
-            }
-            (v, phase)
-        };
         for i in from.max(1)..samples.len() - 1 {
             let ((x0, d0), (x1, d1), (x2, d2)) = (samples[i - 1], samples[i], samples[i + 1]);
             if [d0, d1, d2].iter().any(|d| d.log_abs == f64::NEG_INFINITY) {
@@ -162,18 +150,7 @@ impl PartSolver {
         sides: f64,
         roots: &mut Vec<Root>,
     ) -> Result<DipEnd, SolveError> {
-        let deflated = |w: f64, d: &ScaledDet<f64>| {
-            let mut v = d.log_abs;
-            let mut sign = d.phase;
-            for &k in known {
-                let q = w * w - k * k;
-                v -= q.abs().ln();
-                if q < 0.0 {
-                    sign = -sign;
-                }
-            }
-            (v, sign)
-        };
+        let deflated = |w: f64, d: &ScaledDet<f64>| deflated(w, d, known);
         // Every point evaluated: (ω, Δ, deflated log, deflated sign), ascending in ω.
         let mut pts: Vec<(f64, ScaledDet<f64>, f64, f64)> = start
             .iter()
@@ -183,8 +160,8 @@ impl PartSolver {
             })
             .collect();
         let mut floor = pts[1].2;
-        // The narrowing in levels of eight: the bracket's
-        // width and the floor where the level began.
+        // The narrowing in levels of eight: the bracket's width and the floor where the level
+        // began.
         let (mut level_width, mut level_floor) = (pts[2].0 - pts[0].0, floor);
         let mut was_stalled = false;
         let mut improved = true;
@@ -638,4 +615,19 @@ impl PartSolver {
             da = db;
         }
     }
+}
+
+/// `Δ` at `w` (its coarse value `d`) with the roots `known` divided out:
+/// `(log|Δ| − Σ log|ω² − ω_k²|, sign · Π sgn(ω² − ω_k²))`.
+fn deflated(w: f64, d: &ScaledDet<f64>, known: &[f64]) -> (f64, f64) {
+    let mut v = d.log_abs;
+    let mut sign = d.phase;
+    for &k in known {
+        let q = w * w - k * k;
+        v -= q.abs().ln();
+        if q < 0.0 {
+            sign = -sign;
+        }
+    }
+    (v, sign)
 }
