@@ -13,6 +13,7 @@ mod count;
 mod damped;
 mod estimate;
 mod layout;
+mod resolvent;
 mod root;
 mod scales;
 mod scan;
@@ -452,9 +453,15 @@ impl PartSolver {
                                     && r.multiplicity == 1
                             })
                             .map(|e| e.1);
+                        // A multiple root: the spread of its copies in the resolvent's
+                        // projection (the `Δ`-noise estimate, `√(spread/curvature)`, where that
+                        // does not confirm the multiplicity).
                         let noise = match known {
                             Some(e) => e,
-                            None => self.root_error_with_gap(r.omega, r.multiplicity, gap),
+                            None => match self.multiple_root_error(r.omega, r.multiplicity, gap) {
+                                Some(e) => e,
+                                None => self.root_error_with_gap(r.omega, r.multiplicity, gap),
+                            },
                         };
                         // A member of a cluster keeps the bound of its contour refinement.
                         r.error = r.error.max(noise);
@@ -520,18 +527,38 @@ impl PartSolver {
                     .map(|r| r.lambda)
                     .collect();
                 let outside: Vec<f64> = members.iter().filter(|r| !in_box(i, r)).map(|r| r.lambda.re).collect();
-                // First, once per sub-box with two zeros more than roots found, the close pair on
-                // the positive axis that the scan stepped over (at high frequency the two
-                // boosters' modes split by 1e-5 to 1e-9): the dip of |Δ| with the known roots
-                // divided out, zoomed into. (A larger cluster goes to the contour as a whole:
-                // found member by member, its last members came from a contour of their own,
-                // 1e-5 from the FE.)
-                if c - e as i64 == 2 && xs[i] > 0.0 && known.iter().all(|l| l.im == 0.0) && !paired.contains(&xs[i]) {
+                // First, once per sub-box with one or two zeros more than roots found, the close
+                // pair on the positive axis that the scan stepped over (at high frequency the two
+                // boosters' modes split by 1e-5 to 1e-10), or the multiple root whose sign change
+                // showed one copy: `pair_search`, by the resolvent's projection (a cluster of up
+                // to three with the roots found about it), then for two missing the dip of |Δ|
+                // with the known roots divided out, zoomed into. (A larger cluster goes to the
+                // contour as a whole: found member by member, its last members came from a
+                // contour of their own, 1e-5 from the FE.)
+                if (1..=2).contains(&(c - e as i64))
+                    && xs[i] > 0.0
+                    && known.iter().all(|l| l.im == 0.0)
+                    && !paired.contains(&xs[i])
+                {
                     paired.push(xs[i]);
-                    let before = roots.len();
-                    let omegas: Vec<f64> = known.iter().map(|l| l.re.sqrt()).collect();
-                    self.pair_search(xs[i].sqrt(), xs[i + 1].sqrt(), &omegas, &mut roots)?;
-                    if roots.len() > before {
+                    let before = total(&roots);
+                    // Every real root found is divided out (one just outside the sub-box would
+                    // otherwise pull the minimum to its edge).
+                    let omegas: Vec<f64> = members
+                        .iter()
+                        .chain(&roots[included..])
+                        .filter(|r| r.lambda.im == 0.0 && r.omega > 0.0 && !r.rigid_body)
+                        .map(|r| r.omega)
+                        .collect();
+                    self.pair_search(
+                        xs[i].sqrt(),
+                        xs[i + 1].sqrt(),
+                        &omegas,
+                        (c - e as i64) as usize,
+                        &mut roots,
+                    )?;
+                    // (Counted with multiplicity: a root found may be replaced by a multiple one.)
+                    if total(&roots) > before {
                         resolved = true;
                         continue;
                     }

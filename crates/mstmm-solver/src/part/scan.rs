@@ -1,5 +1,6 @@
 //! The scan of the positive axis: sign changes of `Δ(ω)` bracketed and refined by Brent, dips
-//! of `|Δ|` zoomed into (close pairs, roots of even multiplicity).
+//! of `|Δ|` zoomed into (close pairs, roots of even multiplicity); the count's search for the
+//! pairs it stepped over (with the resolvent's projection, module `resolvent`).
 
 use super::{push_root, uniform, PartSolver, Root};
 use crate::brent::{brent_bracket, brent_min, brent_root};
@@ -535,19 +536,47 @@ impl PartSolver {
     }
 
     /// Roots in `[a, b]` (rad/s) that the scan stepped over, where the count says there are
-    /// more than the roots `known` there: the minimum of `|Δ(ω)| / Π|ω² − ω_k²|` (the known
-    /// roots divided out, so that it is not at one of them) on a grid of 32 intervals, zoomed
-    /// into by nested grids of [`DIP_GRID`] intervals about it (each 8 times narrower) until
-    /// `Δ` changes sign there (a close pair separates: [`scan_grid`](Self::scan_grid) refines
-    /// both roots), down to `10⁻¹¹·ω`. Roots found are added to `roots`; none where the
+    /// `missing` (one or two) more than the roots found there (`known`: every real root found,
+    /// in or outside the sub-box).
+    ///
+    /// One missing: the other member of a pair, or a further copy of a multiple root, next to
+    /// a root found (by its sign change, in the noise of `Δ`): the resolvent's projection
+    /// ([`resolvent_roots`](Self::resolvent_roots), a cluster of two or three) about each
+    /// root found in the sub-box.
+    ///
+    /// Two missing: `|Δ(ω)| / Π|ω² − ω_k²|` (the known roots divided out) on a grid of 32
+    /// intervals; first, in each range between the roots found, the resolvent's projection
+    /// about the smallest value above the least-squares line of that range's values (the
+    /// scaled `Δ` trends exponentially, and a root just outside the sub-box would pull the
+    /// plain minimum to its edge); then the overall minimum zoomed into by nested grids of
+    /// [`DIP_GRID`] intervals about it (each 8 times narrower) until `Δ` changes sign there (a
+    /// close pair separates: [`scan_grid`](Self::scan_grid) refines both roots), down to
+    /// `10⁻¹¹·ω`. Roots found are added to `roots` (with [`push_resolved`]); none where the
     /// minimum is not a pair (the caller then takes the contour).
     pub(super) fn pair_search(
         &mut self,
         a: f64,
         b: f64,
         known: &[f64],
+        missing: usize,
         roots: &mut Vec<Root>,
     ) -> Result<(), SolveError> {
+        // One root missing: most likely the other member of a pair one of whose roots the
+        // scan found (in the noise of `Δ` there): the resolvent next to each root found.
+        if missing == 1 {
+            let inside: Vec<f64> = known.iter().copied().filter(|&q| q > a && q < b).collect();
+            for &q in &inside {
+                let lo = known.iter().copied().filter(|&p| p < q).fold(a, f64::max);
+                let hi = known.iter().copied().filter(|&p| p > q).fold(b, f64::min);
+                let centre = q + 1e-6 * (hi - q).min(q - lo);
+                if let Some(found) = self.resolvent_roots(lo, hi, centre, 2..=3) {
+                    if push_resolved(roots, &found) {
+                        return Ok(());
+                    }
+                }
+            }
+            return Ok(());
+        }
         let deflated = |this: &mut Self, w: f64| {
             let d = this.det(w);
             d.log_abs - known.iter().map(|&k| (w * w - k * k).abs().ln()).sum::<f64>()
@@ -557,6 +586,45 @@ impl PartSolver {
         let Some(k) = (1..grid.len() - 1).min_by(|&p, &q| values[p].total_cmp(&values[q])) else {
             return Ok(());
         };
+        // First the resolvent's projection (`resolvent_roots`) in each range between the
+        // roots found, at its smallest grid value (a pair not yet found just outside the
+        // sub-box can pull the overall minimum to its edge).
+        let mut ends: Vec<f64> = known.iter().copied().filter(|&q| q > a && q < b).collect();
+        ends.push(a);
+        ends.push(b);
+        ends.sort_by(f64::total_cmp);
+        for pair in ends.windows(2) {
+            let (ra, rb) = (pair[0], pair[1]);
+            // The smallest value above the least-squares line through the range's values (the
+            // scaled `Δ` trends exponentially; the pair is a dip `2·ln|ω − m|` on that trend).
+            let inside: Vec<usize> = (1..grid.len() - 1).filter(|&p| grid[p] > ra && grid[p] < rb).collect();
+            if inside.len() < 3 {
+                continue;
+            }
+            let m = inside.len() as f64;
+            let (sx, sy) = inside
+                .iter()
+                .fold((0.0, 0.0), |(x, y), &p| (x + grid[p], y + values[p]));
+            let (mx, my) = (sx / m, sy / m);
+            let (sxx, sxy) = inside.iter().fold((0.0, 0.0), |(a, b), &p| {
+                (a + (grid[p] - mx).powi(2), b + (grid[p] - mx) * (values[p] - my))
+            });
+            let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+            let residual = |p: usize| values[p] - my - slope * (grid[p] - mx);
+            let Some(c) = inside
+                .iter()
+                .copied()
+                .filter(|&p| values[p].is_finite())
+                .min_by(|&p, &q| residual(p).total_cmp(&residual(q)))
+            else {
+                continue;
+            };
+            if let Some(found) = self.resolvent_roots(ra, rb, grid[c], 2..=3) {
+                if push_resolved(roots, &found) {
+                    return Ok(());
+                }
+            }
+        }
         let (mut lo, mut hi) = (grid[k - 1], grid[k + 1]);
         let before = roots.len();
         for _ in 0..12 {
@@ -615,6 +683,44 @@ impl PartSolver {
             da = db;
         }
     }
+}
+
+/// Adds the roots of a cluster resolved from the resolvent ([`PartSolver::resolvent_roots`])
+/// that are not already known: a root found within `10⁻⁹·ω` of more resolved zeros than its
+/// multiplicity (one member of a pair closer than that, found by the scan in the noise of `Δ`)
+/// is replaced by them; resolved zeros next to a root known as often are that root. Whether
+/// anything was added.
+pub(super) fn push_resolved(roots: &mut Vec<Root>, found: &[super::resolvent::Resolved]) -> bool {
+    let close = |r: &Root, f: &super::resolvent::Resolved| (r.omega - f.omega).abs() <= 1e-9 * f.omega;
+    let mut added = false;
+    let mut taken = vec![false; found.len()];
+    let mut replaced = vec![false; roots.len()];
+    for (k, r) in roots.iter().enumerate() {
+        let near: Vec<usize> = (0..found.len()).filter(|&j| close(r, &found[j])).collect();
+        if near.is_empty() || r.lambda.im != 0.0 {
+            continue;
+        }
+        let zeros: usize = near.iter().map(|&j| found[j].multiplicity).sum();
+        if zeros > r.multiplicity {
+            replaced[k] = true;
+        }
+        near.iter().for_each(|&j| taken[j] = !replaced[k] || taken[j]);
+    }
+    if replaced.iter().any(|&x| x) {
+        let mut k = 0;
+        roots.retain(|_| {
+            k += 1;
+            !replaced[k - 1]
+        });
+    }
+    for (f, _) in found.iter().zip(&taken).filter(|(_, t)| !**t) {
+        roots.push(Root {
+            error: f.error,
+            ..Root::real(f.omega, f.multiplicity)
+        });
+        added = true;
+    }
+    added
 }
 
 /// `Δ` at `w` (its coarse value `d`) with the roots `known` divided out:

@@ -1,0 +1,341 @@
+//! Close pairs resolved on the real axis from a projection of the resolvent (docs/theory.md
+//! §9.4).
+//!
+//! Where two roots lie closer than about `10⁻⁷·λ` the sign of `Δ` cannot separate them: next
+//! to the pair `Δ ≈ g·((λ − m)² − s²)`, and `g·s²` sinks below the rounding of `Δ`. The
+//! linear system does not lose them: by backward stability the solution of `S(λ)·X = B`
+//! (the stacked or reduced matrix `S`) is that of a matrix within `ε·‖S‖` of `S`, whose roots
+//! lie within about `ε·λ` of the true ones. So the pair is taken from the `p × p` matrix
+//! function
+//!
+//! `Y(λ) = (Cᵀ·S(λ)⁻¹·B)⁻¹`, with `det Y(λ) = ± det S(λ) / det M(λ)`,
+//!
+//! where `M = [[S, B], [Cᵀ, 0]]` is the bordered matrix (Schur complement): for `B` and `C`
+//! that see the pair's left and right null vectors, `M` is regular across the pair and `Y` is
+//! analytic there, with the pair among the zeros of its determinant, and its entries are
+//! computed to full precision. `C` is the pair's near-null space (the dominant left singular
+//! vectors of `S⁻¹·B₀` at the pair's centre) and `B` the matching combination of a fixed probe
+//! `B₀`. The zeros of `det Y` are the eigenvalues of the pencil `Y(c) + δ·Y'(c)` (`Y'` by a
+//! central difference), refined by Newton steps on the centre and a chord iteration per root.
+
+use super::PartSolver;
+use nalgebra::DMatrix;
+
+/// Columns of the probe `B₀` beyond the size of the cluster looked for (the singular values
+/// of `S⁻¹·B₀` must show a gap after the cluster's).
+const EXTRA_PROBES: usize = 2;
+
+/// Smallest ratio of the cluster's smallest singular value of `S⁻¹·B₀` to the next one: the
+/// near-null space is clear.
+const NULL_GAP: f64 = 3.0;
+
+/// Newton steps on the centre, and chord steps per root.
+const STEPS: usize = 8;
+
+/// A root resolved from the resolvent: `ω` and its error estimate (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Resolved {
+    pub omega: f64,
+    pub error: f64,
+    /// The zeros of the pencil within `10⁻¹⁰·λ` of it.
+    pub multiplicity: usize,
+}
+
+impl PartSolver {
+    /// `S(ω)⁻¹·b` for the matrix whose determinant is `Δ` at `ω` (the stacked one where its
+    /// growth asks for it, else the reduced one); one evaluation of `Δ`'s cost.
+    fn resolvent_solve(&mut self, omega: f64, stacked: bool, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+        self.real_evaluations += 1;
+        if stacked {
+            self.stacked_solve(omega, b)
+        } else {
+            self.reduced_matrix(omega).lu().solve(b)
+        }
+    }
+
+    /// The zeros of a cluster about `centre` in `[lo, hi]` (rad/s; the ends are typically
+    /// roots found, and a root there is returned too, with the multiplicity its pencil shows),
+    /// from the resolvent's projection (module documentation). The cluster's size is taken in
+    /// `sizes` at the widest gap (at least [`NULL_GAP`]) of the singular values of `S⁻¹·B₀` at
+    /// `centre`. Each zero returned has settled to `10⁻¹²·λ` (a zero that does not, or that
+    /// settles outside the range, is left out). `None` where the near-null space shows no such
+    /// gap, where the range straddles the switch between the reduced and the stacked matrix,
+    /// or where the Newton steps on the centre leave the range or end on zeros that are not
+    /// real.
+    pub(super) fn resolvent_roots(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        centre: f64,
+        sizes: std::ops::RangeInclusive<usize>,
+    ) -> Option<Vec<Resolved>> {
+        if !(0.0 < lo && lo < centre && centre < hi) || *sizes.start() == 0 {
+            return None;
+        }
+        let max_size = *sizes.end();
+        if max_size == 0 {
+            return None;
+        }
+        let stacked = self.uses_stacked(lo);
+        if stacked != self.uses_stacked(hi) {
+            return None;
+        }
+        // The equilibration of `S` at the centre (rows, then columns, by their 2-norms), kept
+        // for every `λ`: `Ŝ = D_r·S·D_c` has the roots of `S`, and its resolvent shows the
+        // near-null space rather than the spread of the entries' sizes.
+        let (row_scale, col_scale) = if stacked {
+            let n = self.stacked().size();
+            equilibration(n, self.stacked_triplets(centre).iter().copied())
+        } else {
+            let u = self.reduced_matrix(centre);
+            let n = u.nrows();
+            equilibration(
+                n,
+                (0..n)
+                    .flat_map(|c| (0..n).map(move |r| (r, c)))
+                    .map(|(r, c)| (r, c, u[(r, c)])),
+            )
+        };
+        let n = row_scale.len();
+        let k = (max_size + EXTRA_PROBES).min(n);
+        if max_size >= k {
+            return None;
+        }
+        // `Ŝ⁻¹·b = D_c⁻¹·S⁻¹·D_r⁻¹·b`.
+        let scaled_solve = |this: &mut Self, omega: f64, b: &DMatrix<f64>| -> Option<DMatrix<f64>> {
+            let rhs = DMatrix::from_fn(b.nrows(), b.ncols(), |r, j| b[(r, j)] / row_scale[r]);
+            let x = this.resolvent_solve(omega, stacked, &rhs)?;
+            Some(DMatrix::from_fn(x.nrows(), x.ncols(), |r, j| x[(r, j)] / col_scale[r]))
+        };
+        let probe = probe(n, k);
+        let z = scaled_solve(self, centre, &probe)?;
+        let svd = z.svd(true, true);
+        let (u, v_t) = (svd.u?, svd.v_t?);
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+        let sigma: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+        // The cluster's size: the widest gap in the singular values within `max_size`.
+        let size = sizes
+            .filter(|&j| sigma[j] > 0.0 && sigma[j - 1] >= NULL_GAP * sigma[j])
+            .max_by(|&i, &j| (sigma[i - 1] / sigma[i]).total_cmp(&(sigma[j - 1] / sigma[j])))?;
+        // C: the near-null space; B: the probe combination that maps onto it.
+        let c = DMatrix::from_fn(n, size, |r, j| u[(r, order[j])]);
+        let b = DMatrix::from_fn(n, size, |r, j| {
+            (0..k).map(|q| probe[(r, q)] * v_t[(order[j], q)]).sum::<f64>()
+        });
+        let (l_lo, l_hi) = (lo * lo, hi * hi);
+        // The iteration may leave the range by half its width (members of the cluster on its
+        // ends, the roots found, are zeros too); what it returns lies inside.
+        let margin = 0.5 * (l_hi - l_lo);
+        let within = |l: f64| l > l_lo - margin && l < l_hi + margin && l > 0.0;
+        // `Y` is smooth where `M` is regular, far from the cluster: the step of the central
+        // difference a ten-thousandth of the range.
+        let h = 1e-4 * 0.5 * (l_hi - l_lo);
+        let y_exact = |this: &mut Self, l: f64| -> Option<DMatrix<f64>> {
+            let w = l.max(0.0).sqrt();
+            let g = c.transpose() * scaled_solve(this, w, &b)?;
+            g.try_inverse()
+        };
+        // `Y` at `l`, or where `S` is singular in floating point there (a point that close to
+        // a zero) at `l·(1 ± 10⁻¹²)`, with the point taken.
+        let y_near = |this: &mut Self, l: f64| -> Option<(f64, DMatrix<f64>)> {
+            [l, l * (1.0 + 1e-12), l * (1.0 - 1e-12)]
+                .into_iter()
+                .find_map(|p| y_exact(this, p).map(|y| (p, y)))
+        };
+        // Newton steps on the centre: the pencil's zeros, the centre moved to their mean.
+        let (mut l0, mut y0) = y_near(self, centre * centre)?;
+        let mut slope = DMatrix::zeros(size, size);
+        let mut zeros = Vec::new();
+        for step in 0..STEPS {
+            let (yp, ym) = (y_exact(self, l0 + h)?, y_exact(self, l0 - h)?);
+            slope = (yp - ym) / (2.0 * h);
+            // (Far from a double zero the linear model splits it into a complex pair: only the
+            // real parts steer the centre; the zeros must be real once it has settled.)
+            zeros = pencil_zeros(&y0, &slope, f64::INFINITY)?;
+            let mean = zeros.iter().sum::<f64>() / size as f64;
+            let spread = zeros.iter().map(|d| (d - mean).abs()).fold(0.0, f64::max);
+            if mean.abs() <= 1e-3 * spread + 1e-13 * l0 {
+                pencil_zeros(&y0, &slope, 1e-12 * l0)?;
+                break;
+            }
+            if step + 1 == STEPS || !within(l0 + mean) {
+                return None;
+            }
+            (l0, y0) = y_near(self, l0 + mean)?;
+        }
+        // Each zero by chord steps with the centre's slope. The pencil where a chord settles
+        // shows the other zeros near it: those within `10⁻¹⁰·λ` make it a multiple zero (the
+        // contour's rule); the others start chords of their own (two chords can settle on the
+        // same member of a close pair: the other member is then the pencil's second zero).
+        let mut starts: Vec<f64> = zeros.iter().map(|d| l0 + d).rev().collect();
+        let mut settled: Vec<(f64, f64, usize)> = Vec::new();
+        let mut chords = 0;
+        while let Some(start) = starts.pop() {
+            if chords >= 3 * size || settled.len() >= size {
+                break;
+            }
+            if settled.iter().any(|z| (z.0 - start).abs() <= 1e-10 * z.0) {
+                continue;
+            }
+            chords += 1;
+            let mut l = start;
+            let mut last = f64::INFINITY;
+            let mut near: Vec<f64> = Vec::new();
+            for _ in 0..STEPS {
+                if !within(l) {
+                    break;
+                }
+                let Some((p, y)) = y_near(self, l) else {
+                    break;
+                };
+                l = p;
+                let Some(z) = pencil_zeros(&y, &slope, 1e-12 * l) else {
+                    break;
+                };
+                let Some(step) = z.iter().copied().min_by(|p, q| p.abs().total_cmp(&q.abs())) else {
+                    break;
+                };
+                near = z.iter().map(|d| l + d).collect();
+                l += step;
+                last = step.abs();
+                if last <= 1e-13 * l {
+                    break;
+                }
+            }
+            if last.is_nan() || last > 1e-12 * l {
+                continue;
+            }
+            if settled.iter().any(|z| (z.0 - l).abs() <= 1e-10 * l) {
+                continue;
+            }
+            // A multiple zero at the mean of the pencil's zeros there, its error their spread.
+            let members: Vec<f64> = near.iter().copied().filter(|&p| (p - l).abs() <= 1e-10 * l).collect();
+            let multiplicity = members.len().max(1);
+            if multiplicity > 1 {
+                let mean = members.iter().sum::<f64>() / multiplicity as f64;
+                let spread = members.iter().map(|p| (p - mean).abs()).fold(0.0, f64::max);
+                last = last.max(spread).max((mean - l).abs());
+                l = mean;
+            }
+            for &p in &near {
+                if (p - l).abs() > 1e-10 * l && within(p) {
+                    starts.push(p);
+                }
+            }
+            settled.push((l, last, multiplicity));
+        }
+        let mut out: Vec<Resolved> = Vec::with_capacity(size);
+        for (l, last, multiplicity) in settled {
+            // (The range's ends included: a root found there, of a multiplicity its sign change
+            // did not show, is returned with the multiplicity its pencil shows.)
+            if !(l >= l_lo * (1.0 - 1e-9) && l <= l_hi * (1.0 + 1e-9)) {
+                continue;
+            }
+            let omega = l.sqrt();
+            // The last correction bounds the error of a converging chord step (it is far
+            // larger than the next one); never below the rounding of ω.
+            let error = (last / (2.0 * omega)).max(4.0 * f64::EPSILON * omega);
+            out.push(Resolved {
+                omega,
+                error,
+                multiplicity,
+            });
+        }
+        out.sort_by(|p, q| p.omega.total_cmp(&q.omega));
+        Some(out)
+    }
+}
+
+impl PartSolver {
+    /// The error of a multiple real root `omega` (rad/s) of multiplicity `multiplicity`, `gap`
+    /// from the nearest other root, from the resolvent's projection about it: the zeros it
+    /// finds within `10⁻⁹·ω` must number the multiplicity; the error is then the largest of
+    /// their distances to `omega` plus their own errors (a cluster the pencil separates gives
+    /// its spread). `None` where the projection does not confirm the multiplicity (the caller
+    /// keeps the `Δ`-noise estimate, `√(spread/curvature)`, of a defective root).
+    pub(super) fn multiple_root_error(&mut self, omega: f64, multiplicity: usize, gap: f64) -> Option<f64> {
+        if multiplicity < 2 || !(gap > 0.0 && omega > 0.0) {
+            return None;
+        }
+        // Half the gap, narrowed (by fours) to one side of the switch between the reduced and
+        // the stacked matrix.
+        let mut half = 0.5 * gap.min(omega);
+        for _ in 0..8 {
+            if self.uses_stacked(omega - half) == self.uses_stacked(omega + half) {
+                break;
+            }
+            half *= 0.25;
+        }
+        let found = self.resolvent_roots(
+            omega - half,
+            omega + half,
+            omega + 1e-3 * half,
+            multiplicity..=multiplicity,
+        )?;
+        let near: Vec<&Resolved> = found
+            .iter()
+            .filter(|f| (f.omega - omega).abs() <= 1e-9 * omega)
+            .collect();
+        if near.iter().map(|f| f.multiplicity).sum::<usize>() != multiplicity {
+            return None;
+        }
+        Some(
+            near.iter()
+                .map(|f| (f.omega - omega).abs() + f.error)
+                .fold(0.0, f64::max),
+        )
+    }
+}
+
+/// The real parts of the zeros `δ` of `det(Y₀ + δ·Y₁)` (the eigenvalues of `−Y₁⁻¹·Y₀`); `None`
+/// where `Y₁` is singular or a zero is not real to `10⁻⁶` of the largest modulus plus `noise`
+/// (the zeros of a self-adjoint part are real: an imaginary part beyond rounding says the
+/// linear model does not hold).
+fn pencil_zeros(y0: &DMatrix<f64>, y1: &DMatrix<f64>, noise: f64) -> Option<Vec<f64>> {
+    let m = -(y1.clone().try_inverse()? * y0);
+    let values = m.complex_eigenvalues();
+    let scale = values.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let mut out = Vec::with_capacity(values.len());
+    for z in values.iter() {
+        if !(z.re.is_finite() && z.im.abs() <= 1e-6 * scale + noise) {
+            return None;
+        }
+        out.push(z.re);
+    }
+    Some(out)
+}
+
+/// Row and column scale factors `1/‖·‖₂` of the `n × n` matrix of `entries` (rows first, then
+/// the columns of the row-scaled matrix; `1` for a zero line).
+fn equilibration(n: usize, entries: impl Iterator<Item = (usize, usize, f64)> + Clone) -> (Vec<f64>, Vec<f64>) {
+    let mut rows = vec![0.0; n];
+    for (r, _, v) in entries.clone() {
+        rows[r] += v * v;
+    }
+    let rows: Vec<f64> = rows
+        .into_iter()
+        .map(|s| if s > 0.0 { 1.0 / s.sqrt() } else { 1.0 })
+        .collect();
+    let mut cols = vec![0.0; n];
+    for (r, c, v) in entries {
+        cols[c] += (v * rows[r]).powi(2);
+    }
+    let cols = cols
+        .into_iter()
+        .map(|s| if s > 0.0 { 1.0 / s.sqrt() } else { 1.0 })
+        .collect();
+    (rows, cols)
+}
+
+/// A fixed `n × k` probe of entries in `[−1, 1)` (xorshift64*: the same on every run).
+fn probe(n: usize, k: usize) -> DMatrix<f64> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    DMatrix::from_fn(n, k, |_, _| {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        let r = state.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    })
+}
