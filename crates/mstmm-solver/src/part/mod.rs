@@ -241,6 +241,9 @@ impl PartSolver {
         // The divergence roots of a self-adjoint part: a scan of the negative axis.
         let floor = self.lambda_floor;
         self.scan_negative(floor, &mut roots);
+        // The clusters beside the roots found (close pairs, the multiple roots of identical
+        // substructures), before the count has to locate them.
+        self.screen_clusters(&mut roots);
         // Completeness loop.
         let mut refinement = 1usize;
         // Breakpoints added where a contour failed on a sub-box much wider than the roots near
@@ -332,8 +335,12 @@ impl PartSolver {
                     // then checks the guess).
                     multiplicities_checked = true;
                     let mut raised = false;
+                    // (Not a member of a cluster resolved into simple roots: the null space
+                    // there holds its neighbours' too.)
+                    let omegas: Vec<f64> = roots.iter().map(|r| r.omega).collect();
+                    let clustered = |w: f64| omegas.iter().any(|&q| q != w && (q - w).abs() <= 1e-6 * w);
                     for r in roots.iter_mut() {
-                        if r.multiplicity == 1 && r.is_stable() && r.omega > 0.0 {
+                        if r.multiplicity == 1 && r.is_stable() && r.omega > 0.0 && !clustered(r.omega) {
                             let m = self.condensed_nullity(r.omega).unwrap_or(1);
                             if m > 1 {
                                 r.multiplicity = m;

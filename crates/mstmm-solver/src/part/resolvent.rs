@@ -18,6 +18,7 @@
 //! `B₀`. The zeros of `det Y` are the eigenvalues of the pencil `Y(c) + δ·Y'(c)` (`Y'` by a
 //! central difference), refined by Newton steps on the centre and a chord iteration per root.
 
+use super::root::Root;
 use super::PartSolver;
 use nalgebra::DMatrix;
 
@@ -80,40 +81,21 @@ impl PartSolver {
         if stacked != self.uses_stacked(hi) {
             return None;
         }
-        // The equilibration of `S` at the centre (rows, then columns, by their 2-norms), kept
-        // for every `λ`: `Ŝ = D_r·S·D_c` has the roots of `S`, and its resolvent shows the
-        // near-null space rather than the spread of the entries' sizes.
-        let (row_scale, col_scale) = if stacked {
-            let n = self.stacked().size();
-            equilibration(n, self.stacked_triplets(centre).iter().copied())
-        } else {
-            let u = self.reduced_matrix(centre);
-            let n = u.nrows();
-            equilibration(
-                n,
-                (0..n)
-                    .flat_map(|c| (0..n).map(move |r| (r, c)))
-                    .map(|(r, c)| (r, c, u[(r, c)])),
-            )
-        };
-        let n = row_scale.len();
-        let k = (max_size + EXTRA_PROBES).min(n);
-        if max_size >= k {
+        let k = max_size + EXTRA_PROBES;
+        let NearNull {
+            scales,
+            probe,
+            u,
+            v_t,
+            order,
+            sigma,
+        } = self.near_null(centre, stacked, k)?;
+        let n = probe.nrows();
+        if max_size >= probe.ncols() {
             return None;
         }
         // `Ŝ⁻¹·b = D_c⁻¹·S⁻¹·D_r⁻¹·b`.
-        let scaled_solve = |this: &mut Self, omega: f64, b: &DMatrix<f64>| -> Option<DMatrix<f64>> {
-            let rhs = DMatrix::from_fn(b.nrows(), b.ncols(), |r, j| b[(r, j)] / row_scale[r]);
-            let x = this.resolvent_solve(omega, stacked, &rhs)?;
-            Some(DMatrix::from_fn(x.nrows(), x.ncols(), |r, j| x[(r, j)] / col_scale[r]))
-        };
-        let probe = probe(n, k);
-        let z = scaled_solve(self, centre, &probe)?;
-        let svd = z.svd(true, true);
-        let (u, v_t) = (svd.u?, svd.v_t?);
-        let mut order: Vec<usize> = (0..k).collect();
-        order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-        let sigma: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+        let scaled_solve = |this: &mut Self, omega: f64, b: &DMatrix<f64>| this.scaled_solve(&scales, omega, b);
         // The cluster's size: the widest gap in the singular values within `max_size`.
         let size = sizes
             .filter(|&j| sigma[j] > 0.0 && sigma[j - 1] >= NULL_GAP * sigma[j])
@@ -121,7 +103,9 @@ impl PartSolver {
         // C: the near-null space; B: the probe combination that maps onto it.
         let c = DMatrix::from_fn(n, size, |r, j| u[(r, order[j])]);
         let b = DMatrix::from_fn(n, size, |r, j| {
-            (0..k).map(|q| probe[(r, q)] * v_t[(order[j], q)]).sum::<f64>()
+            (0..probe.ncols())
+                .map(|q| probe[(r, q)] * v_t[(order[j], q)])
+                .sum::<f64>()
         });
         let (l_lo, l_hi) = (lo * lo, hi * hi);
         // The iteration may leave the range by half its width (members of the cluster on its
@@ -288,13 +272,195 @@ impl PartSolver {
     }
 }
 
+impl PartSolver {
+    /// The clusters about the roots the scan found, from one look at the resolvent beside
+    /// each (docs/theory.md §9.11): where two roots lie closer than the grid, or a root of
+    /// identical substructures is multiple, the sign of `Δ` shows one of them at most, and the
+    /// count would have to locate the rest sub-box by sub-box. Beside a root `q`, at
+    /// `c = q + 10⁻⁶·h` (`h` the distance to the nearer neighbour), the singular values of
+    /// `Ŝ(c)⁻¹·B₀` are about `1/|λ_j − c²|` for the zeros `λ_j` near `c²`: a cluster of `m`
+    /// zeros within [`SCREEN_REACH`]` · h` of `q` shows `m` of them above the level of the
+    /// neighbours ([`cluster_size`](Self::cluster_size)). Such a cluster is resolved by
+    /// [`resolvent_roots`](Self::resolvent_roots), and its zeros (`q` among them: a copy within
+    /// `10⁻⁷·q`, as many zeros as the singular values showed) replace `q` in `roots`. One
+    /// evaluation of `Δ`'s cost per root, a projection per cluster; the count still checks
+    /// the result (a cluster this misses is left to it).
+    pub(super) fn screen_clusters(&mut self, roots: &mut Vec<Root>) {
+        let mut found: Vec<f64> = roots
+            .iter()
+            .filter(|r| r.lambda.im == 0.0 && r.omega > 0.0 && !r.rigid_body)
+            .map(|r| r.omega)
+            .collect();
+        found.sort_by(f64::total_cmp);
+        let screened: Vec<f64> = roots
+            .iter()
+            .filter(|r| r.lambda.im == 0.0 && r.omega > 0.0 && !r.rigid_body && r.multiplicity == 1 && r.is_stable())
+            .map(|r| r.omega)
+            .collect();
+        for q in screened {
+            let i = found.partition_point(|&p| p < q);
+            let below = if i > 0 { q - found[i - 1] } else { 0.5 * q };
+            let above = found.get(i + 1).map_or(below, |&p| p - q);
+            let mut half = below.min(above);
+            // Narrowed (by fours) to one side of the switch between the reduced and the
+            // stacked matrix.
+            for _ in 0..8 {
+                if self.uses_stacked(q - half) == self.uses_stacked(q + half) {
+                    break;
+                }
+                half *= 0.25;
+            }
+            let stacked = self.uses_stacked(q - half);
+            if stacked != self.uses_stacked(q + half) || half.is_nan() || half <= 0.0 {
+                continue;
+            }
+            let centre = q + 1e-6 * half;
+            let Some(size) = self.cluster_size(centre, stacked) else {
+                continue;
+            };
+            if size < 2 {
+                continue;
+            }
+            let Some(zeros) = self.resolvent_roots(q - half, q + half, centre, size..=size) else {
+                continue;
+            };
+            // The cluster: the zeros within the screen's reach of `q` (the root found among
+            // them, where its sign change placed it less precisely than the projection).
+            let cluster: Vec<Resolved> = zeros
+                .into_iter()
+                .filter(|z| (z.omega - q).abs() <= SCREEN_REACH * half)
+                .collect();
+            if cluster.iter().map(|z| z.multiplicity).sum::<usize>() != size
+                || !cluster.iter().any(|z| (z.omega - q).abs() <= 1e-7 * q)
+            {
+                continue;
+            }
+            roots.retain(|r| r.omega != q || r.lambda.im != 0.0);
+            for z in cluster {
+                roots.push(Root {
+                    error: z.error,
+                    ..Root::real(z.omega, z.multiplicity)
+                });
+            }
+        }
+    }
+
+    /// The number `m` of zeros within [`SCREEN_REACH`] of `h` from the root beside `centre`
+    /// (`centre = q + 10⁻⁶·h`, [`screen_clusters`](Self::screen_clusters)): the singular values
+    /// of `Ŝ(c)⁻¹·B₀` at least `10⁻⁶/SCREEN_REACH` of the largest (the root's own), with a gap
+    /// of at least [`NULL_GAP`] to the next. The probe is widened (from [`SCREEN_PROBES`]
+    /// columns, doubling) while all of it is that large. `None` where no such gap shows.
+    fn cluster_size(&mut self, centre: f64, stacked: bool) -> Option<usize> {
+        let mut k = SCREEN_PROBES;
+        loop {
+            let near = self.near_null(centre, stacked, k)?;
+            let sigma = &near.sigma;
+            if !(sigma[0] > 0.0 && sigma[0].is_finite()) {
+                return None;
+            }
+            let level = 1e-6 / SCREEN_REACH * sigma[0];
+            let m = sigma.iter().take_while(|&&v| v >= level).count();
+            if m < sigma.len() {
+                return (sigma[m] * NULL_GAP <= sigma[m - 1]).then_some(m);
+            }
+            if sigma.len() < k || sigma.len() >= near.probe.nrows() {
+                return None;
+            }
+            k *= 2;
+        }
+    }
+}
+
+/// How near a root found, as a part of the distance `h` to its nearer neighbour, the screen
+/// looks for the other members of a cluster ([`PartSolver::screen_clusters`]).
+const SCREEN_REACH: f64 = 1.0 / 30.0;
+
+/// The probe's first width in [`PartSolver::cluster_size`].
+const SCREEN_PROBES: usize = 6;
+
+/// The equilibration `Ŝ = D_r·S·D_c` of `S` at a centre, kept for every `λ` of a projection.
+struct Scales {
+    stacked: bool,
+    rows: Vec<f64>,
+    cols: Vec<f64>,
+}
+
+/// The near-null space of `Ŝ` at a centre: the SVD `U·Σ·Vᵀ` of `Ŝ⁻¹·B₀` for the probe `B₀`,
+/// the singular values in descending order (`order` indexes `U`'s columns and `Vᵀ`'s rows).
+struct NearNull {
+    scales: Scales,
+    probe: DMatrix<f64>,
+    u: DMatrix<f64>,
+    v_t: DMatrix<f64>,
+    order: Vec<usize>,
+    sigma: Vec<f64>,
+}
+
+impl PartSolver {
+    /// `Ŝ(ω)⁻¹·b = D_c⁻¹·S(ω)⁻¹·D_r⁻¹·b`.
+    fn scaled_solve(&mut self, scales: &Scales, omega: f64, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+        let rhs = DMatrix::from_fn(b.nrows(), b.ncols(), |r, j| b[(r, j)] / scales.rows[r]);
+        let x = self.resolvent_solve(omega, scales.stacked, &rhs)?;
+        Some(DMatrix::from_fn(x.nrows(), x.ncols(), |r, j| {
+            x[(r, j)] / scales.cols[r]
+        }))
+    }
+
+    /// The equilibration of `S` at `centre` (rows, then columns, by their 2-norms: `Ŝ`'s
+    /// resolvent shows the near-null space rather than the spread of the entries' sizes) and
+    /// the SVD of `Ŝ⁻¹·B₀` for a probe of `k` columns (at most the size of `S`). `None` where
+    /// `S` is singular at `centre` in floating point or the SVD fails.
+    fn near_null(&mut self, centre: f64, stacked: bool, k: usize) -> Option<NearNull> {
+        let (rows, cols) = if stacked {
+            let n = self.stacked().size();
+            equilibration(n, self.stacked_triplets(centre).iter().copied())
+        } else {
+            let u = self.reduced_matrix(centre);
+            let n = u.nrows();
+            equilibration(
+                n,
+                (0..n)
+                    .flat_map(|c| (0..n).map(move |r| (r, c)))
+                    .map(|(r, c)| (r, c, u[(r, c)])),
+            )
+        };
+        let n = rows.len();
+        let k = k.min(n);
+        if k == 0 {
+            return None;
+        }
+        let scales = Scales { stacked, rows, cols };
+        let probe = probe(n, k);
+        let z = self.scaled_solve(&scales, centre, &probe)?;
+        let svd = z.svd(true, true);
+        let (u, v_t) = (svd.u?, svd.v_t?);
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+        let sigma: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+        Some(NearNull {
+            scales,
+            probe,
+            u,
+            v_t,
+            order,
+            sigma,
+        })
+    }
+}
+
 /// The real parts of the zeros `δ` of `det(Y₀ + δ·Y₁)` (the eigenvalues of `−Y₁⁻¹·Y₀`); `None`
 /// where `Y₁` is singular or a zero is not real to `10⁻⁶` of the largest modulus plus `noise`
 /// (the zeros of a self-adjoint part are real: an imaginary part beyond rounding says the
 /// linear model does not hold).
 fn pencil_zeros(y0: &DMatrix<f64>, y1: &DMatrix<f64>, noise: f64) -> Option<Vec<f64>> {
     let m = -(y1.clone().try_inverse()? * y0);
-    let values = m.complex_eigenvalues();
+    if !m.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    // Bounded: nalgebra's `complex_eigenvalues` iterates without limit (for seconds on a
+    // pencil next to a root of multiplicity 15, whose `Y` is nearly singular).
+    let n = m.nrows().max(1);
+    let values = nalgebra::Schur::try_new(m, f64::EPSILON, 100 * n)?.complex_eigenvalues();
     let scale = values.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let mut out = Vec::with_capacity(values.len());
     for z in values.iter() {
