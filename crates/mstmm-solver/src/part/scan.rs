@@ -31,6 +31,10 @@ const WINDOW: usize = 3;
 /// found again is taken for the same root).
 const PAIR_APART: f64 = 1e-8;
 
+/// How far (in `ln|Δ|`) the detrended value at a sample must lie below the higher of its
+/// neighbours for [`PartSolver::trend_dips`] to look for a pair there.
+const TREND_DIP: f64 = 1.0;
+
 impl PartSolver {
     /// Roots with a sign change of `Δ` between the points of `grid` (ascending, positive),
     /// refined by Brent to a relative `1e-13`; then zooms into the dips of `|Δ|` on that grid
@@ -52,6 +56,7 @@ impl PartSolver {
         joined.extend_from_slice(&samples);
         self.scan_tail = joined[joined.len().saturating_sub(WINDOW + 1)..].to_vec();
         self.dips(&joined, from, roots)?;
+        self.trend_dips(&joined, from, roots);
         self.flanked_pairs(&joined, from, roots)
     }
 
@@ -533,6 +538,56 @@ impl PartSolver {
             }
         }
         Ok(())
+    }
+
+    /// Close pairs on a steep trend of `|Δ|`: at high frequency the scaled `Δ` of the stacked
+    /// matrix falls by several `e`-folds per interval of the grid, so a pair (the dip
+    /// `2·ln|ω − m|`) shows as no minimum of `|Δ|`, only as one of `log|Δ|` less the line
+    /// through the samples two intervals either side, with the roots found within [`WINDOW`]
+    /// intervals divided out (as in [`flanked_pairs`](Self::flanked_pairs)). Where that
+    /// detrended value at `x_i` lies below both its neighbours and at least [`TREND_DIP`] below
+    /// the higher, the five samples `x_{i−2} … x_{i+2}` have one (deflated) sign and no root
+    /// is known in `[x_{i−1}, x_{i+1}]`, the resolvent's projection
+    /// ([`resolvent_roots`](Self::resolvent_roots), a cluster of two or three) is centred at
+    /// the vertex of the parabola through the three detrended values, and the zeros it finds
+    /// are added (with [`push_resolved`]). (The booster's modes above 110 come in pairs
+    /// split by `10⁻⁸` to `10⁻¹⁰`, which the count otherwise locates sub-box by sub-box.)
+    fn trend_dips(&mut self, samples: &[(f64, ScaledDet<f64>)], from: usize, roots: &mut Vec<Root>) {
+        for i in from.max(2)..samples.len().saturating_sub(2) {
+            let w = &samples[i - 2..=i + 2];
+            // The roots found within `WINDOW` intervals divided out (a pair beside a root).
+            let reach = WINDOW as f64 * (w[4].0 - w[0].0) / 4.0;
+            let near: Vec<f64> = roots
+                .iter()
+                .filter(|r| r.lambda.im == 0.0 && r.omega >= w[0].0 - reach && r.omega <= w[4].0 + reach)
+                .map(|r| r.omega)
+                .collect();
+            let dv: Vec<(f64, f64)> = w.iter().map(|(x, d)| deflated(*x, d, &near)).collect();
+            if dv.iter().any(|(v, sign)| *sign != dv[0].1 || !v.is_finite()) {
+                continue;
+            }
+            let x: Vec<f64> = w.iter().map(|(x, _)| *x).collect();
+            let f: Vec<f64> = dv.iter().map(|(v, _)| *v).collect();
+            let line = |t: f64| f[0] + (f[4] - f[0]) * (t - x[0]) / (x[4] - x[0]);
+            let g: Vec<f64> = (1..4).map(|k| f[k] - line(x[k])).collect();
+            // (A plain minimum of |Δ| is `dips`'s.)
+            if near.is_empty() && f[2] < f[1] && f[2] < f[3] {
+                continue;
+            }
+            if !(g[1] <= g[0].min(g[2]) && g[1] + TREND_DIP <= g[0].max(g[2])) {
+                continue;
+            }
+            if roots.iter().any(|r| r.omega >= x[1] && r.omega <= x[3]) {
+                continue;
+            }
+            // The vertex of the parabola through the detrended values (equal spacing).
+            let curvature = g[0] - 2.0 * g[1] + g[2];
+            let shift = 0.5 * (g[0] - g[2]) / curvature;
+            let centre = x[2] + shift.clamp(-0.9, 0.9) * 0.5 * (x[3] - x[1]);
+            if let Some(found) = self.resolvent_roots(x[1], x[3], centre, 2..=3) {
+                push_resolved(roots, &found);
+            }
+        }
     }
 
     /// Roots in `[a, b]` (rad/s) that the scan stepped over, where the count says there are
