@@ -282,7 +282,9 @@ impl PartSolver {
     /// zeros within [`SCREEN_REACH`]` · h` of `q` shows `m` of them above the level of the
     /// neighbours ([`cluster_size`](Self::cluster_size)). Such a cluster is resolved by
     /// [`resolvent_roots`](Self::resolvent_roots), and its zeros (`q` among them: a copy within
-    /// `10⁻⁷·q`, as many zeros as the singular values showed) replace `q` in `roots`. One
+    /// `10⁻⁷·q`, as many zeros as the singular values showed) are added to `roots`; `q` stays
+    /// where its copy is simple (the scan's refinement, with its error estimate) and is
+    /// replaced where the copy is multiple. One
     /// evaluation of `Δ`'s cost per root, a projection per cluster; the count still checks
     /// the result (a cluster this misses is left to it).
     pub(super) fn screen_clusters(&mut self, roots: &mut Vec<Root>) {
@@ -335,8 +337,18 @@ impl PartSolver {
             {
                 continue;
             }
-            roots.retain(|r| r.omega != q || r.lambda.im != 0.0);
-            for z in cluster {
+            // The zero nearest `q` is `q` itself: kept where it is simple (the scan refined it,
+            // with its own error estimate), replaced where the projection shows it multiple.
+            let own = (0..cluster.len())
+                .min_by(|&a, &b| (cluster[a].omega - q).abs().total_cmp(&(cluster[b].omega - q).abs()))
+                .filter(|&j| cluster[j].multiplicity == 1);
+            if own.is_none() {
+                roots.retain(|r| r.omega != q || r.lambda.im != 0.0);
+            }
+            for (j, z) in cluster.into_iter().enumerate() {
+                if Some(j) == own {
+                    continue;
+                }
                 roots.push(Root {
                     error: z.error,
                     ..Root::real(z.omega, z.multiplicity)
