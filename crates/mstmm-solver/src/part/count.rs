@@ -181,6 +181,34 @@ impl PartSolver {
         result
     }
 
+    /// The number of zeros of `Δ` in a small square about the real root `r` (half-width a
+    /// quarter of the distance in `λ` to the nearest other root of `members`, at most
+    /// `10⁻³·λ`), by the deflated count with `r` divided out at its stated multiplicity:
+    /// `None` where that count does not resolve (its phase too rough) or lies far from an
+    /// integer.
+    pub(super) fn zeros_about(
+        &mut self,
+        r: &super::Root,
+        members: &[super::Root],
+    ) -> Result<Option<usize>, SolveError> {
+        let l = r.lambda.re;
+        let gap = members
+            .iter()
+            .filter(|q| q.omega != r.omega)
+            .map(|q| (q.lambda - r.lambda).norm())
+            .fold(f64::INFINITY, f64::min);
+        let d = (0.25 * gap).min(1e-3 * l.abs());
+        if !(d > 0.0 && d.is_finite()) {
+            return Ok(None);
+        }
+        let w = self.count_deflated(&[l - d, l + d], &[d], &[(r.lambda, r.multiplicity as f64)])?;
+        let total = r.multiplicity as f64 + w;
+        Ok(
+            (w.is_finite() && (total - total.round()).abs() < 0.25 && total.round() >= 0.0)
+                .then(|| total.round() as usize),
+        )
+    }
+
     /// The heights of the union of a layout's strip boxes and caps over each sub-box.
     pub(super) fn union_tops(strips: &[f64], caps: &[(usize, usize, f64)]) -> Vec<f64> {
         let mut tops: Vec<f64> = strips.to_vec();
@@ -399,4 +427,56 @@ fn wrap(d: f64) -> f64 {
         d += 2.0 * PI;
     }
     d
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::part::Root;
+    use crate::Solver;
+    use mstmm_topology::{AnalysisOptions, Model};
+    use std::f64::consts::PI;
+
+    /// Two identical pinned–pinned beams (`L`, `EI`, `m̄`) joined at mid-span by a spring: the
+    /// in-phase modes `ω_n = (nπ/L)²·√(EI/m̄)` leave the spring unstretched, and for even `n`
+    /// the out-of-phase mode has a node at mid-span, so `ω_n` is an exact double root there;
+    /// for odd `n` it is simple.
+    #[test]
+    fn the_count_about_a_root_gives_its_multiplicity_whatever_is_stated() {
+        // A stiff spring (`K·L³/EI = 100`): the odd out-of-phase modes lie percents above the
+        // in-phase ones, outside the boxes (at most `10⁻³·λ` wide).
+        let (l, ei, m) = (1.3_f64, 250.0_f64, 0.7_f64);
+        let k = 100.0 * ei / l.powi(3);
+        let beam = |name: &str| {
+            format!(
+                r#"{{"name": "{name}", "start": "pinned", "end": "pinned",
+                     "segments": [{{"length": {l:e}, "EI": {ei:e}, "mass_per_length": {m:e}}}]}}"#
+            )
+        };
+        let json = format!(
+            r#"{{"name": "two pinned beams", "beams": [{}, {}],
+                 "springs": [{{"name": "k", "stiffness": {k:e},
+                               "a": {{"beam": "a", "x": {h:e}}}, "b": {{"beam": "b", "x": {h:e}}}}}]}}"#,
+            beam("a"),
+            beam("b"),
+            h = 0.5 * l
+        );
+        let model = Model::from_json(&json).expect("the model reads");
+        let mut solver = Solver::new(model, &AnalysisOptions::default()).expect("the solver builds");
+        let part = &mut solver.parts[0];
+        let omega = |n: f64| (n * PI / l).powi(2) * (ei / m).sqrt();
+        // Roots 1 (simple), 2 (double) and 3 (simple) of the in-phase family, and the
+        // neighbours that bound the boxes.
+        for (n, truth) in [(1.0, 1), (2.0, 2), (3.0, 1), (4.0, 2)] {
+            let members: Vec<Root> = [n - 1.0, n + 1.0]
+                .iter()
+                .filter(|&&q| q > 0.0)
+                .map(|&q| Root::real(omega(q), 1))
+                .collect();
+            for stated in 1..=4 {
+                let r = Root::real(omega(n), stated);
+                let zeros = part.zeros_about(&r, &members).expect("the count runs");
+                assert_eq!(zeros, Some(truth), "n = {n}, stated multiplicity {stated}");
+            }
+        }
+    }
 }

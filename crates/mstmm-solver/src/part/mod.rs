@@ -257,6 +257,8 @@ impl PartSolver {
         let mut guessed: Vec<f64> = Vec::new();
         // The sub-boxes (by left end) already searched for a close pair (`pair_search`).
         let mut paired: Vec<f64> = Vec::new();
+        // The multiple roots whose multiplicity a count on a small box about them confirmed.
+        let mut confirmed: Vec<f64> = Vec::new();
         loop {
             roots.sort_by(|a, b| {
                 a.lambda
@@ -402,6 +404,43 @@ impl PartSolver {
             let counted: i64 = counts.iter().map(|c| c.round() as i64).sum();
             let found = rigid + total(&inc);
             if bad.is_empty() && worst < 0.25 {
+                // The count certifies the total with each root at its stated multiplicity; a
+                // multiplicity stated too high (from a null space or a projection) would pass
+                // with a root as multiple missing elsewhere. So each multiple root's is counted
+                // on a small box about it first, and set to that count where it differs.
+                let mut changed = false;
+                for r in inc
+                    .iter()
+                    .filter(|r| r.multiplicity > 1 && !r.rigid_body && r.lambda.im == 0.0)
+                {
+                    if confirmed.contains(&r.omega) {
+                        continue;
+                    }
+                    let zeros = self.zeros_about(r, &members)?;
+                    if zeros == Some(r.multiplicity) {
+                        confirmed.push(r.omega);
+                        continue;
+                    }
+                    let Some(z) = zeros else {
+                        return Err(SolveError::Incomplete {
+                            part: self.index,
+                            omega_lo: r.omega,
+                            omega_hi: r.omega,
+                            counted: r.multiplicity as i64,
+                            found: r.multiplicity,
+                            hint: " (the multiplicity of this root could not be confirmed by a count about it)".into(),
+                        });
+                    };
+                    changed = true;
+                    if z == 0 {
+                        roots.retain(|q| q.omega != r.omega);
+                    } else if let Some(q) = roots.iter_mut().find(|q| q.omega == r.omega) {
+                        q.multiplicity = z;
+                    }
+                }
+                if changed {
+                    continue;
+                }
                 let check = CompletenessCheck {
                     part: self.index,
                     z_left,
