@@ -112,6 +112,10 @@ pub struct PartSolver {
     /// other root is within four half-widths and the line of the estimate holds
     /// (`reach² ≤ 10⁻¹³·ω·gap`).
     precise_errors: Vec<(f64, f64, f64, f64)>,
+    /// The simple roots resolved from the resolvent's projection (`resolvent_roots`): `(ω,
+    /// error estimate)`, the estimate their chord gave (the `Δ`-noise estimate beside the
+    /// cluster they belong to measures how the cluster flattens `Δ`, not where they lie).
+    resolved_errors: Vec<(f64, f64)>,
     /// The last samples of the scan of the positive axis (its seam with the next).
     scan_tail: Vec<(f64, crate::det::ScaledDet<f64>)>,
     /// The evaluation count at which a deflated count stops (`usize::MAX` outside one).
@@ -184,6 +188,7 @@ impl PartSolver {
             damped_springs,
             deflation: Vec::new(),
             precise_errors: Vec::new(),
+            resolved_errors: Vec::new(),
             deflation_budget: usize::MAX,
             scan_tail: Vec::new(),
             deflation_exhausted: false,
@@ -202,6 +207,7 @@ impl PartSolver {
         omega_limit: Option<f64>,
     ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
         self.precise_errors.clear();
+        self.resolved_errors.clear();
         self.scan_tail.clear();
         let at_zero = self.singular_values(0.0);
         if at_zero.iter().any(|v| !v.is_finite()) {
@@ -502,7 +508,13 @@ impl PartSolver {
                         // A multiple root: the spread of its copies in the resolvent's
                         // projection (the `Δ`-noise estimate, `√(spread/curvature)`, where that
                         // does not confirm the multiplicity).
-                        let noise = match known {
+                        // A simple root the projection resolved keeps its chord's estimate.
+                        let resolved = self
+                            .resolved_errors
+                            .iter()
+                            .find(|e| e.0 == r.omega && r.multiplicity == 1)
+                            .map(|e| e.1);
+                        let noise = match known.or(resolved) {
                             Some(e) => e,
                             None => match self.multiple_root_error(r.omega, r.multiplicity, gap) {
                                 Some(e) => e,

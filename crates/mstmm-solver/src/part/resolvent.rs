@@ -127,70 +127,98 @@ impl PartSolver {
                 .into_iter()
                 .find_map(|p| y_exact(this, p).map(|y| (p, y)))
         };
-        // Newton steps on the centre: the pencil's zeros, the centre moved to their mean.
+        // Newton steps on the centre: the pencil's zeros, the centre moved to their mean, until
+        // it lies within a twentieth of their spread (close enough for each chord to start in
+        // its zero's basin). Only the real parts steer the centre and start the chords: away
+        // from a double zero the linear model splits it into a complex pair (the chords, on
+        // `Y` itself, check that the zero they settle on is real).
         let (mut l0, mut y0) = y_near(self, centre * centre)?;
-        let mut slope = DMatrix::zeros(size, size);
-        let mut zeros = Vec::new();
+        let mut last: Option<(f64, DMatrix<f64>, Vec<f64>)> = None;
         for step in 0..STEPS {
-            let (yp, ym) = (y_exact(self, l0 + h)?, y_exact(self, l0 - h)?);
-            slope = (yp - ym) / (2.0 * h);
-            // (Far from a double zero the linear model splits it into a complex pair: only the
-            // real parts steer the centre; the zeros must be real once it has settled.)
-            zeros = pencil_zeros(&y0, &slope, f64::INFINITY)?;
+            let (Some(yp), Some(ym)) = (y_exact(self, l0 + h), y_exact(self, l0 - h)) else {
+                break;
+            };
+            let slope = (yp - ym) / (2.0 * h);
+            let Some(zeros) = pencil_eigenvalues(&y0, &slope).map(|z| z.iter().map(|v| v.re).collect::<Vec<f64>>())
+            else {
+                break;
+            };
             let mean = zeros.iter().sum::<f64>() / size as f64;
             let spread = zeros.iter().map(|d| (d - mean).abs()).fold(0.0, f64::max);
-            if mean.abs() <= 1e-3 * spread + 1e-13 * l0 {
-                pencil_zeros(&y0, &slope, 1e-12 * l0)?;
+            last = Some((l0, slope, zeros));
+            if mean.abs() <= 0.05 * spread + 1e-13 * l0 || step + 1 == STEPS || !within(l0 + mean) {
                 break;
             }
-            if step + 1 == STEPS || !within(l0 + mean) {
-                return None;
-            }
-            (l0, y0) = y_near(self, l0 + mean)?;
+            let Some(next) = y_near(self, l0 + mean) else {
+                break;
+            };
+            (l0, y0) = next;
         }
-        // Each zero by chord steps with the centre's slope. The pencil where a chord settles
+        let (l0, slope, zeros) = last?;
+        // Each zero by chord steps with the centre's slope, from the centre's zeros in the
+        // range (a start further outside it than a tenth of its width is a zero beyond it, a
+        // neighbour the range excludes, and gets no chord). The pencil where a chord settles
         // shows the other zeros near it: those within `10⁻¹⁰·λ` make it a multiple zero (the
-        // contour's rule); the others start chords of their own (two chords can settle on the
-        // same member of a close pair: the other member is then the pencil's second zero).
-        let mut starts: Vec<f64> = zeros.iter().map(|d| l0 + d).rev().collect();
+        // contour's rule). Where a chord settles on a zero already found (two starts on the
+        // same member of a close pair), the pencil's other zeros there start chords of their
+        // own, after the centre's (the other member is then the pencil's second zero).
+        let chord = |this: &mut Self, start: f64| -> Option<(f64, f64, Vec<f64>)> {
+            let mut l = start;
+            let mut last = f64::INFINITY;
+            let mut near: Vec<f64> = Vec::new();
+            let mut real = false;
+            for _ in 0..STEPS {
+                if !within(l) {
+                    return None;
+                }
+                let (p, y) = y_near(this, l)?;
+                l = p;
+                let z = pencil_eigenvalues(&y, &slope)?;
+                let nearest = z.iter().copied().min_by(|p, q| p.re.abs().total_cmp(&q.re.abs()))?;
+                let step = nearest.re;
+                near = z.iter().map(|d| l + d.re).collect();
+                // (Real where it settles: the zero a complex root's real part would show is not.)
+                let scale = z.iter().map(|v| v.norm()).fold(0.0, f64::max);
+                real = nearest.im.abs() <= 1e-6 * scale + 1e-12 * l;
+                l += step;
+                let stalled = last <= 1e-10 * l && step.abs() > 0.5 * last;
+                if stalled {
+                    last = last.max(step.abs());
+                    return (real && last <= 1e-11 * l).then_some((l, last, near));
+                }
+                last = step.abs();
+                if last <= 1e-13 * l {
+                    break;
+                }
+            }
+            (real && last <= 1e-12 * l).then_some((l, last, near))
+        };
+        let reach = 0.1 * (l_hi - l_lo);
+        let mut starts: std::collections::VecDeque<f64> = zeros
+            .iter()
+            .map(|d| l0 + d)
+            .filter(|&l| l > l_lo - reach && l < l_hi + reach)
+            .collect();
+        let wanted = starts.len();
         let mut settled: Vec<(f64, f64, usize)> = Vec::new();
         let mut chords = 0;
-        while let Some(start) = starts.pop() {
-            if chords >= 3 * size || settled.len() >= size {
+        while let Some(start) = starts.pop_front() {
+            if chords >= 3 * size || settled.iter().map(|z| z.2).sum::<usize>() >= wanted {
                 break;
             }
             if settled.iter().any(|z| (z.0 - start).abs() <= 1e-10 * z.0) {
                 continue;
             }
             chords += 1;
-            let mut l = start;
-            let mut last = f64::INFINITY;
-            let mut near: Vec<f64> = Vec::new();
-            for _ in 0..STEPS {
-                if !within(l) {
-                    break;
-                }
-                let Some((p, y)) = y_near(self, l) else {
-                    break;
-                };
-                l = p;
-                let Some(z) = pencil_zeros(&y, &slope, 1e-12 * l) else {
-                    break;
-                };
-                let Some(step) = z.iter().copied().min_by(|p, q| p.abs().total_cmp(&q.abs())) else {
-                    break;
-                };
-                near = z.iter().map(|d| l + d).collect();
-                l += step;
-                last = step.abs();
-                if last <= 1e-13 * l {
-                    break;
-                }
-            }
-            if last.is_nan() || last > 1e-12 * l {
+            let Some((mut l, mut last, near)) = chord(self, start) else {
                 continue;
-            }
+            };
             if settled.iter().any(|z| (z.0 - l).abs() <= 1e-10 * l) {
+                for &p in &near {
+                    if within(p) && settled.iter().all(|z| (z.0 - p).abs() > 1e-10 * p) {
+                        starts.push_back(p);
+                    }
+                }
                 continue;
             }
             // A multiple zero at the mean of the pencil's zeros there, its error their spread.
@@ -201,11 +229,6 @@ impl PartSolver {
                 let spread = members.iter().map(|p| (p - mean).abs()).fold(0.0, f64::max);
                 last = last.max(spread).max((mean - l).abs());
                 l = mean;
-            }
-            for &p in &near {
-                if (p - l).abs() > 1e-10 * l && within(p) {
-                    starts.push(p);
-                }
             }
             settled.push((l, last, multiplicity));
         }
@@ -220,6 +243,9 @@ impl PartSolver {
             // The last correction bounds the error of a converging chord step (it is far
             // larger than the next one); never below the rounding of ω.
             let error = (last / (2.0 * omega)).max(4.0 * f64::EPSILON * omega);
+            if multiplicity == 1 {
+                self.resolved_errors.push((omega, error));
+            }
             out.push(Resolved {
                 omega,
                 error,
@@ -232,6 +258,19 @@ impl PartSolver {
 }
 
 impl PartSolver {
+    /// `half` narrowed (by fours, at most eight times) until `omega ± half` lie on one side of
+    /// the switch between the reduced and the stacked matrix (a projection takes one matrix
+    /// for the whole range); the caller checks that they do.
+    fn one_regime(&self, omega: f64, mut half: f64) -> f64 {
+        for _ in 0..8 {
+            if self.uses_stacked(omega - half) == self.uses_stacked(omega + half) {
+                break;
+            }
+            half *= 0.25;
+        }
+        half
+    }
+
     /// The error of a multiple real root `omega` (rad/s) of multiplicity `multiplicity`, `gap`
     /// from the nearest other root, from the resolvent's projection about it: the zeros it
     /// finds within `10⁻⁹·ω` must number the multiplicity; the error is then the largest of
@@ -242,15 +281,7 @@ impl PartSolver {
         if multiplicity < 2 || !(gap > 0.0 && omega > 0.0) {
             return None;
         }
-        // Half the gap, narrowed (by fours) to one side of the switch between the reduced and
-        // the stacked matrix.
-        let mut half = 0.5 * gap.min(omega);
-        for _ in 0..8 {
-            if self.uses_stacked(omega - half) == self.uses_stacked(omega + half) {
-                break;
-            }
-            half *= 0.25;
-        }
+        let half = self.one_regime(omega, 0.5 * gap.min(omega));
         let found = self.resolvent_roots(
             omega - half,
             omega + half,
@@ -303,15 +334,7 @@ impl PartSolver {
             let i = found.partition_point(|&p| p < q);
             let below = if i > 0 { q - found[i - 1] } else { 0.5 * q };
             let above = found.get(i + 1).map_or(below, |&p| p - q);
-            let mut half = below.min(above);
-            // Narrowed (by fours) to one side of the switch between the reduced and the
-            // stacked matrix.
-            for _ in 0..8 {
-                if self.uses_stacked(q - half) == self.uses_stacked(q + half) {
-                    break;
-                }
-                half *= 0.25;
-            }
+            let half = self.one_regime(q, below.min(above));
             let stacked = self.uses_stacked(q - half);
             if stacked != self.uses_stacked(q + half) || half.is_nan() || half <= 0.0 {
                 continue;
@@ -326,11 +349,13 @@ impl PartSolver {
             let Some(zeros) = self.resolvent_roots(q - half, q + half, centre, size..=size) else {
                 continue;
             };
-            // The cluster: the zeros within the screen's reach of `q` (the root found among
-            // them, where its sign change placed it less precisely than the projection).
+            // The cluster: the zeros inside the range that are not the other roots found (the
+            // nearer neighbour is at an end; `q` is among them, where its sign change placed it
+            // less precisely than the projection).
             let cluster: Vec<Resolved> = zeros
                 .into_iter()
-                .filter(|z| (z.omega - q).abs() <= SCREEN_REACH * half)
+                .filter(|z| (z.omega - q).abs() < (1.0 - 1e-6) * half)
+                .filter(|z| found.iter().all(|&p| p == q || (z.omega - p).abs() > 1e-7 * p))
                 .collect();
             if cluster.iter().map(|z| z.multiplicity).sum::<usize>() != size
                 || !cluster.iter().any(|z| (z.omega - q).abs() <= 1e-7 * q)
@@ -357,11 +382,14 @@ impl PartSolver {
         }
     }
 
-    /// The number `m` of zeros within [`SCREEN_REACH`] of `h` from the root beside `centre`
-    /// (`centre = q + 10⁻⁶·h`, [`screen_clusters`](Self::screen_clusters)): the singular values
-    /// of `Ŝ(c)⁻¹·B₀` at least `10⁻⁶/SCREEN_REACH` of the largest (the root's own), with a gap
-    /// of at least [`NULL_GAP`] to the next. The probe is widened (from [`SCREEN_PROBES`]
-    /// columns, doubling) while all of it is that large. `None` where no such gap shows.
+    /// The number `m` of zeros near the root beside `centre` (`centre = q + 10⁻⁶·h`,
+    /// [`screen_clusters`](Self::screen_clusters)), from the singular values `σ` of
+    /// `Ŝ(c)⁻¹·B₀`, largest (the root's own) first: where the `σ` above [`SCREEN_FLOOR`] of the
+    /// largest end in a ratio of at least [`SCREEN_SHARP_GAP`] to the next, the number before
+    /// that gap (the last such gap); else the number at least `10⁻⁶/SCREEN_REACH` of the
+    /// largest (the zeros within [`SCREEN_REACH`] of `h`), with a gap of at least [`NULL_GAP`]
+    /// to the next. The probe is widened (from [`SCREEN_PROBES`] columns, doubling) while all
+    /// of it is above the floor. `None` where no such gap shows.
     fn cluster_size(&mut self, centre: f64, stacked: bool) -> Option<usize> {
         let mut k = SCREEN_PROBES;
         loop {
@@ -370,15 +398,24 @@ impl PartSolver {
             if !(sigma[0] > 0.0 && sigma[0].is_finite()) {
                 return None;
             }
-            let level = 1e-6 / SCREEN_REACH * sigma[0];
-            let m = sigma.iter().take_while(|&&v| v >= level).count();
-            if m < sigma.len() {
-                return (sigma[m] * NULL_GAP <= sigma[m - 1]).then_some(m);
+            let strong = sigma
+                .iter()
+                .take_while(|&&v| v >= 1e-6 / SCREEN_REACH * sigma[0])
+                .count();
+            let weak = sigma.iter().take_while(|&&v| v >= SCREEN_FLOOR * sigma[0]).count();
+            if weak == sigma.len() {
+                if sigma.len() < k || sigma.len() >= near.probe.nrows() {
+                    return None;
+                }
+                k *= 2;
+                continue;
             }
-            if sigma.len() < k || sigma.len() >= near.probe.nrows() {
-                return None;
+            // A sharp gap below the neighbours' level: a cluster beyond the reach (its
+            // members' singular values are not only larger, they stand apart).
+            if let Some(j) = (2..=weak).rev().find(|&j| sigma[j - 1] >= SCREEN_SHARP_GAP * sigma[j]) {
+                return Some(j);
             }
-            k *= 2;
+            return (sigma[strong] * NULL_GAP <= sigma[strong - 1]).then_some(strong);
         }
     }
 }
@@ -387,11 +424,22 @@ impl PartSolver {
 /// looks for the other members of a cluster ([`PartSolver::screen_clusters`]).
 const SCREEN_REACH: f64 = 1.0 / 30.0;
 
+/// The level (of the largest singular value) above which [`PartSolver::cluster_size`] looks
+/// for a sharp gap ([`SCREEN_SHARP_GAP`]): the singular values of zeros up to a third of `h`
+/// from the root (the cores' boosters' double roots 0.3 rad/s beside a simple one at 82 rad/s
+/// show at `4·10⁻⁶` and `8·10⁻⁶`, the neighbours a whole `h` away below `3·10⁻⁶`).
+const SCREEN_FLOOR: f64 = 3e-6;
+
+/// The ratio of consecutive singular values above [`SCREEN_FLOOR`] that marks the end of a
+/// cluster in [`PartSolver::cluster_size`] (the neighbours' values fall by at most about 4
+/// from one to the next; a cluster's last by 10 to 50 to the neighbours').
+const SCREEN_SHARP_GAP: f64 = 8.0;
+
 /// The probe's first width in [`PartSolver::cluster_size`].
 const SCREEN_PROBES: usize = 6;
 
 /// The equilibration `Ŝ = D_r·S·D_c` of `S` at a centre, kept for every `λ` of a projection.
-struct Scales {
+struct Equilibration {
     stacked: bool,
     rows: Vec<f64>,
     cols: Vec<f64>,
@@ -400,7 +448,7 @@ struct Scales {
 /// The near-null space of `Ŝ` at a centre: the SVD `U·Σ·Vᵀ` of `Ŝ⁻¹·B₀` for the probe `B₀`,
 /// the singular values in descending order (`order` indexes `U`'s columns and `Vᵀ`'s rows).
 struct NearNull {
-    scales: Scales,
+    scales: Equilibration,
     probe: DMatrix<f64>,
     u: DMatrix<f64>,
     v_t: DMatrix<f64>,
@@ -410,7 +458,7 @@ struct NearNull {
 
 impl PartSolver {
     /// `Ŝ(ω)⁻¹·b = D_c⁻¹·S(ω)⁻¹·D_r⁻¹·b`.
-    fn scaled_solve(&mut self, scales: &Scales, omega: f64, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    fn scaled_solve(&mut self, scales: &Equilibration, omega: f64, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
         let rhs = DMatrix::from_fn(b.nrows(), b.ncols(), |r, j| b[(r, j)] / scales.rows[r]);
         let x = self.resolvent_solve(omega, scales.stacked, &rhs)?;
         Some(DMatrix::from_fn(x.nrows(), x.ncols(), |r, j| {
@@ -441,7 +489,7 @@ impl PartSolver {
         if k == 0 {
             return None;
         }
-        let scales = Scales { stacked, rows, cols };
+        let scales = Equilibration { stacked, rows, cols };
         let probe = probe(n, k);
         let z = self.scaled_solve(&scales, centre, &probe)?;
         let svd = z.svd(true, true);
@@ -460,11 +508,9 @@ impl PartSolver {
     }
 }
 
-/// The real parts of the zeros `δ` of `det(Y₀ + δ·Y₁)` (the eigenvalues of `−Y₁⁻¹·Y₀`); `None`
-/// where `Y₁` is singular or a zero is not real to `10⁻⁶` of the largest modulus plus `noise`
-/// (the zeros of a self-adjoint part are real: an imaginary part beyond rounding says the
-/// linear model does not hold).
-fn pencil_zeros(y0: &DMatrix<f64>, y1: &DMatrix<f64>, noise: f64) -> Option<Vec<f64>> {
+/// The zeros `δ` of `det(Y₀ + δ·Y₁)` (the eigenvalues of `−Y₁⁻¹·Y₀`); `None` where `Y₁` is
+/// singular, an entry is not finite or the Schur iteration does not converge.
+fn pencil_eigenvalues(y0: &DMatrix<f64>, y1: &DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
     let m = -(y1.clone().try_inverse()? * y0);
     if !m.iter().all(|v| v.is_finite()) {
         return None;
@@ -473,15 +519,7 @@ fn pencil_zeros(y0: &DMatrix<f64>, y1: &DMatrix<f64>, noise: f64) -> Option<Vec<
     // pencil next to a root of multiplicity 15, whose `Y` is nearly singular).
     let n = m.nrows().max(1);
     let values = nalgebra::Schur::try_new(m, f64::EPSILON, 100 * n)?.complex_eigenvalues();
-    let scale = values.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    let mut out = Vec::with_capacity(values.len());
-    for z in values.iter() {
-        if !(z.re.is_finite() && z.im.abs() <= 1e-6 * scale + noise) {
-            return None;
-        }
-        out.push(z.re);
-    }
-    Some(out)
+    Some(values.iter().copied().collect())
 }
 
 /// Row and column scale factors `1/‖·‖₂` of the `n × n` matrix of `entries` (rows first, then

@@ -495,8 +495,10 @@ impl PartSolver {
     /// ([`zoom_dip`](Self::zoom_dip): parabolic steps on the signed `Δ`, down to `10⁻¹⁰·ω`,
     /// until its floor stops falling while it lies within `e^15` of its sides); a
     /// dip that still shows no sign change and is deep (its floor more than `e^15` below its
-    /// sides) is minimised (Brent) and accepted as a root of even multiplicity where `Ū` is
-    /// singular there — its null-space dimension, at least 2, is the multiplicity. Only the
+    /// sides) is resolved by the resolvent's projection about its floor
+    /// ([`resolvent_roots`](Self::resolvent_roots), a cluster of two to four); where that finds
+    /// nothing, it is minimised (Brent) and accepted as a root of even multiplicity where `Ū`
+    /// is singular there — its null-space dimension, at least 2, is the multiplicity. Only the
     /// samples from `from` on are centres of a dip. (A minimum next to a sign change is the
     /// root found there, or a pair beside it: [`flanked_pairs`](Self::flanked_pairs); anything
     /// else the count catches, and the refinement's finer grids resolve.)
@@ -530,6 +532,18 @@ impl PartSolver {
             // minimising again would land elsewhere in its √ε-wide noise plateau and add it twice.
             if roots.len() > before || roots.iter().any(|r| r.omega >= x0 && r.omega <= x2) {
                 continue;
+            }
+            // The resolvent's projection about the dip's floor (a root of even multiplicity, or
+            // a pair the zoom could not split, at the precision of `Y` rather than of `Δ`);
+            // where it finds nothing there, Brent's minimum and the null space of the matrix
+            // (a dense SVD: of the stacked matrix, hundreds of evaluations' cost).
+            let centre = 0.5 * (a + b);
+            if centre > x0 && centre < x2 {
+                if let Some(found) = self.resolvent_roots(x0, x2, centre, 2..=4) {
+                    if found.iter().any(|f| f.omega > x0 && f.omega < x2) && push_resolved(roots, &found) {
+                        continue;
+                    }
+                }
             }
             let (x, _, _) = brent_min(|w| self.det(w).log_abs, a, b, 1e-14 * b);
             let m = self.nullity(x);
@@ -596,8 +610,8 @@ impl PartSolver {
     ///
     /// One missing: the other member of a pair, or a further copy of a multiple root, next to
     /// a root found (by its sign change, in the noise of `Δ`): the resolvent's projection
-    /// ([`resolvent_roots`](Self::resolvent_roots), a cluster of two or three) about each
-    /// root found in the sub-box.
+    /// ([`resolvent_roots`](Self::resolvent_roots), a cluster of two or three, or beside a
+    /// root of multiplicity `m` one of `m + 1`) about each root found in the sub-box.
     ///
     /// Two missing: `|Δ(ω)| / Π|ω² − ω_k²|` (the known roots divided out) on a grid of 32
     /// intervals; first, in each range between the roots found, the resolvent's projection
@@ -624,7 +638,16 @@ impl PartSolver {
                 let lo = known.iter().copied().filter(|&p| p < q).fold(a, f64::max);
                 let hi = known.iter().copied().filter(|&p| p > q).fold(b, f64::min);
                 let centre = q + 1e-6 * (hi - q).min(q - lo);
-                if let Some(found) = self.resolvent_roots(lo, hi, centre, 2..=3) {
+                // Beside a multiple root (its copies are the largest singular values), the
+                // cluster is that root and the one missing.
+                let m = roots
+                    .iter()
+                    .filter(|r| r.omega == q && r.lambda.im == 0.0)
+                    .map(|r| r.multiplicity)
+                    .max()
+                    .unwrap_or(1);
+                let sizes = if m > 1 { m + 1..=m + 1 } else { 2..=3 };
+                if let Some(found) = self.resolvent_roots(lo, hi, centre, sizes) {
                     if push_resolved(roots, &found) {
                         return Ok(());
                     }
