@@ -69,9 +69,12 @@ impl PartSolver {
     /// 434.0 rad/s beside 437.5 rad/s on a grid of 4 rad/s). A dip is zoomed into with the
     /// same roots divided out ([`zoom_dip`](Self::zoom_dip)) until new roots appear there, the
     /// bracket is `10⁻¹⁰·ω` wide, or a shallow floor (within `e^15` of the dip's sides) stops
-    /// falling (their distance to the pair is what hides it: hence the window). Only samples
-    /// from `from` on are centres (the earlier ones, the seam with the previous scan, were
-    /// examined with it). (What it misses, the count finds.)
+    /// falling (their distance to the pair is what hides it: hence the window). A zoom that
+    /// ends on a deep floor (`e^15` below the dip's sides) with no sign change is a root of
+    /// even multiplicity beside the roots divided out: the resolvent's projection about the
+    /// floor ([`resolvent_roots`](Self::resolvent_roots), a cluster of two to four) gives it.
+    /// Only samples from `from` on are centres (the earlier ones, the seam with the previous
+    /// scan, were examined with it). (What it misses, the count finds.)
     pub(super) fn flanked_pairs(
         &mut self,
         samples: &[(f64, ScaledDet<f64>)],
@@ -112,7 +115,24 @@ impl PartSolver {
                 continue;
             }
             let before = roots.len();
-            self.zoom_dip([(x0, d0), (x1, d1), (x2, d2)], &known, v0.min(v2), roots)?;
+            let end = self.zoom_dip([(x0, d0), (x1, d1), (x2, d2)], &known, v0.min(v2), roots)?;
+            // A deep floor without a sign change: a root of even multiplicity beside the roots
+            // divided out (a double root of identical boosters 3 rad/s beside a simple one),
+            // from the resolvent's projection as in `dips`.
+            if roots.len() == before && end.floor <= v0.min(v2) - 15.0 {
+                let centre = 0.5 * (end.a + end.b);
+                if centre > x0 && centre < x2 {
+                    if let Some(found) = self.resolvent_roots(x0, x2, centre, 2..=4) {
+                        let new = |f: &super::resolvent::Resolved| {
+                            f.omega > x0 && f.omega < x2 && known.iter().all(|&k| (f.omega - k).abs() > 1e-9 * k)
+                        };
+                        if found.iter().any(new) {
+                            push_resolved(roots, &found);
+                        }
+                    }
+                }
+                continue;
+            }
             // Kept only as a pair apart from every other root by `PAIR_APART` (members of a
             // tighter cluster come within the tolerance at which a root found again is the
             // same root, and would be lost: the count and its multiplicity guess take them).
