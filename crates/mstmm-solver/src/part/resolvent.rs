@@ -58,11 +58,11 @@ impl PartSolver {
     /// roots found, and a root there is returned too, with the multiplicity its pencil shows),
     /// from the resolvent's projection (module documentation). The cluster's size is taken in
     /// `sizes` at the widest gap (at least [`NULL_GAP`]) of the singular values of `S⁻¹·B₀` at
-    /// `centre`. Each zero returned has settled to `10⁻¹²·λ` (a zero that does not, or that
-    /// settles outside the range, is left out). `None` where the near-null space shows no such
-    /// gap, where the range straddles the switch between the reduced and the stacked matrix,
-    /// or where the Newton steps on the centre leave the range or end on zeros that are not
-    /// real.
+    /// `centre`. Each zero returned has settled to `10⁻¹²·λ`, or where its chord reached the
+    /// rounding of `Y` to `10⁻¹¹·λ`, on a real zero of the pencil (a zero that does not, or
+    /// that settles outside the range, is left out). `None` where the near-null space shows no
+    /// such gap, where the range straddles the switch between the reduced and the stacked
+    /// matrix, or where `Y` or its pencil fails at the centre.
     pub(super) fn resolvent_roots(
         &mut self,
         lo: f64,
