@@ -505,15 +505,15 @@ impl PartSolver {
                                     && r.multiplicity == 1
                             })
                             .map(|e| e.1);
-                        // A multiple root: the spread of its copies in the resolvent's
-                        // projection (the `Δ`-noise estimate, `√(spread/curvature)`, where that
-                        // does not confirm the multiplicity).
                         // A simple root the projection resolved keeps its chord's estimate.
                         let resolved = self
                             .resolved_errors
                             .iter()
                             .find(|e| e.0 == r.omega && r.multiplicity == 1)
                             .map(|e| e.1);
+                        // A multiple root: the spread of its copies in the resolvent's
+                        // projection (the `Δ`-noise estimate, `√(spread/curvature)`, where that
+                        // does not confirm the multiplicity).
                         let noise = match known.or(resolved) {
                             Some(e) => e,
                             None => match self.multiple_root_error(r.omega, r.multiplicity, gap) {

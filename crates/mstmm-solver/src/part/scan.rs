@@ -120,17 +120,7 @@ impl PartSolver {
             // divided out (a double root of identical boosters 3 rad/s beside a simple one),
             // from the resolvent's projection as in `dips`.
             if roots.len() == before && end.floor <= v0.min(v2) - 15.0 {
-                let centre = 0.5 * (end.a + end.b);
-                if centre > x0 && centre < x2 {
-                    if let Some(found) = self.resolvent_roots(x0, x2, centre, 2..=4) {
-                        let new = |f: &super::resolvent::Resolved| {
-                            f.omega > x0 && f.omega < x2 && known.iter().all(|&k| (f.omega - k).abs() > 1e-9 * k)
-                        };
-                        if found.iter().any(new) {
-                            push_resolved(roots, &found);
-                        }
-                    }
-                }
+                self.resolve_dip(x0, x2, &end, &known, roots);
                 continue;
             }
             // Kept only as a pair apart from every other root by `PAIR_APART` (members of a
@@ -540,11 +530,10 @@ impl PartSolver {
                 continue;
             }
             let before = roots.len();
-            let DipEnd { a, b, floor } =
-                self.zoom_dip([(x0, d0), (x1, d1), (x2, d2)], &[], d0.log_abs.min(d2.log_abs), roots)?;
+            let end = self.zoom_dip([(x0, d0), (x1, d1), (x2, d2)], &[], d0.log_abs.min(d2.log_abs), roots)?;
             // A shallow dip (its floor within e^15 of its sides) holds no root of even
             // multiplicity at the precision of Δ: no minimisation and no SVD (the count checks).
-            if roots.len() == before && floor > d0.log_abs.min(d2.log_abs) - 15.0 {
+            if roots.len() == before && end.floor > d0.log_abs.min(d2.log_abs) - 15.0 {
                 continue;
             }
             // A root already known in the dip's first bracket (it has no sign change on either
@@ -557,21 +546,35 @@ impl PartSolver {
             // a pair the zoom could not split, at the precision of `Y` rather than of `Δ`);
             // where it finds nothing there, Brent's minimum and the null space of the matrix
             // (a dense SVD: of the stacked matrix, hundreds of evaluations' cost).
-            let centre = 0.5 * (a + b);
-            if centre > x0 && centre < x2 {
-                if let Some(found) = self.resolvent_roots(x0, x2, centre, 2..=4) {
-                    if found.iter().any(|f| f.omega > x0 && f.omega < x2) && push_resolved(roots, &found) {
-                        continue;
-                    }
-                }
+            if self.resolve_dip(x0, x2, &end, &[], roots) {
+                continue;
             }
-            let (x, _, _) = brent_min(|w| self.det(w).log_abs, a, b, 1e-14 * b);
+            let (x, _, _) = brent_min(|w| self.det(w).log_abs, end.a, end.b, 1e-14 * end.b);
             let m = self.nullity(x);
             if m >= 1 && !roots.iter().any(|r| (r.omega - x).abs() <= 1e-9 * x) {
                 push_root(roots, Root::real(x, m.max(2)));
             }
         }
         Ok(())
+    }
+
+    /// The zeros of a deep dip that a zoom left without a sign change (`end`: its last
+    /// bracket), in `(x0, x2)` (the dip's neighbouring samples): the resolvent's projection
+    /// about the middle of that bracket ([`resolvent_roots`](Self::resolvent_roots), a
+    /// cluster of two to four), added with [`push_resolved`] where a zero lies in the range
+    /// apart (by `10⁻⁹`) from the roots `known` beside the dip. Whether anything was added.
+    fn resolve_dip(&mut self, x0: f64, x2: f64, end: &DipEnd, known: &[f64], roots: &mut Vec<Root>) -> bool {
+        let centre = 0.5 * (end.a + end.b);
+        if !(centre > x0 && centre < x2) {
+            return false;
+        }
+        let Some(found) = self.resolvent_roots(x0, x2, centre, 2..=4) else {
+            return false;
+        };
+        let new = |f: &super::resolvent::Resolved| {
+            f.omega > x0 && f.omega < x2 && known.iter().all(|&k| (f.omega - k).abs() > 1e-9 * k)
+        };
+        found.iter().any(new) && push_resolved(roots, &found)
     }
 
     /// Close pairs on a steep trend of `|Δ|`: at high frequency the scaled `Δ` of the stacked
