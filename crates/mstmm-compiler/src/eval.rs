@@ -66,7 +66,11 @@ type ColumnMap = Vec<Vec<Option<(usize, f64)>>>;
 /// Numeric evaluator of one part's `U_all` at any `ω²` (real or complex).
 #[derive(Debug, Clone)]
 pub struct Evaluator<T: Scalar> {
+    /// The element matrices to compute at each `ω` (one of each set of identical pieces).
     elems: Vec<(usize, Elem)>,
+    /// `(slot, source)`: a piece identical to the one in slot `source` (the same segments,
+    /// direction and follower force: identical boosters), whose matrix is copied.
+    copies: Vec<(usize, usize)>,
     /// Slot of element matrix `(component, input)`.
     elem_slot: Vec<Vec<usize>>,
     ops: Vec<Op>,
@@ -176,6 +180,31 @@ impl<T: Scalar> Evaluator<T> {
         }
         let rows = row0;
         let out = std::array::from_fn(|s| DMatrix::zeros(rows, widths[s]));
+        // Identical pieces are computed once.
+        let mut unique: Vec<(usize, Elem)> = Vec::with_capacity(elems.len());
+        let mut copies = Vec::new();
+        for (slot, e) in elems {
+            let twin = match &e {
+                Elem::Piece {
+                    segments,
+                    direction,
+                    follower,
+                } => unique.iter().find_map(|(u, f)| match f {
+                    Elem::Piece {
+                        segments: s2,
+                        direction: d2,
+                        follower: f2,
+                    } if s2 == segments && d2 == direction && f2 == follower => Some(*u),
+                    _ => None,
+                }),
+                _ => None,
+            };
+            match twin {
+                Some(source) => copies.push((slot, source)),
+                None => unique.push((slot, e)),
+            }
+        }
+        let elems = unique;
         let damped = elems.iter().any(|(_, e)| match e {
             Elem::Spring { .. } => true,
             Elem::Point { element, .. } => element.is_damped(),
@@ -184,6 +213,7 @@ impl<T: Scalar> Evaluator<T> {
         Self {
             damped,
             elems,
+            copies,
             elem_slot,
             ops,
             scatter,
@@ -220,12 +250,21 @@ impl<T: Scalar> Evaluator<T> {
     /// root: see [`update_elements_at`](Self::update_elements_at)).
     pub fn update_elements(&mut self, omega_sq: T) {
         update_elements(&self.elems, &mut self.mats, omega_sq, omega_sq.sqrt());
+        self.copy_twins();
+    }
+
+    /// The matrices of the pieces identical to a computed one.
+    fn copy_twins(&mut self) {
+        for &(slot, source) in &self.copies {
+            self.mats[slot] = self.mats[source];
+        }
     }
 
     /// Computes the element matrices at `ω` (a damped element's `K(ω)` is linear in `ω`, so the
     /// branch of `√ω²` matters; the others depend on `ω²` only).
     pub fn update_elements_at(&mut self, omega: T) {
         update_elements(&self.elems, &mut self.mats, omega * omega, omega);
+        self.copy_twins();
     }
 
     /// Whether an element depends on `ω` itself (a damper, a spring's loss factor): the part's

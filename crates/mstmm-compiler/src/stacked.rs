@@ -52,6 +52,15 @@ enum SubElem {
 /// A sub-piece and the `x` of its output end.
 type SubPiece = (SubElem, f64);
 
+/// What a sub-piece's matrix is made of in [`StackedEvaluator::update`].
+#[derive(Debug, Clone)]
+enum SubMat {
+    /// The product of one of the distinct chains of segment parts.
+    Chain(usize),
+    /// A follower force's jump (see [`SubElem::Follower`]).
+    Follower(FollowerForce, Direction),
+}
+
 /// Where a state lives.
 #[derive(Debug, Clone)]
 enum Source {
@@ -94,8 +103,17 @@ pub struct PieceNode {
 #[derive(Debug, Clone)]
 pub struct StackedEvaluator<T: Scalar> {
     points: Vec<(usize, Elem)>,
-    /// Sub-pieces: arena slot and what they transfer over.
-    subs: Vec<(usize, SubElem)>,
+    /// The distinct segment parts `(segment, signed length)` of the sub-pieces: each transfer
+    /// matrix is computed once per `ω` (a long uniform segment splits into equal sub-pieces,
+    /// identical boosters repeat theirs).
+    parts: Vec<(BeamSegment, f64)>,
+    /// The distinct sub-pieces of segment parts: indices into `parts`, in transfer order.
+    chains: Vec<Vec<usize>>,
+    /// Per sub-piece: its arena slot and what it transfers over.
+    subs: Vec<(usize, SubMat)>,
+    /// The matrices of `parts` and `chains` at the last `ω`.
+    part_mats: Vec<Matrix4<T>>,
+    chain_mats: Vec<Matrix4<T>>,
     mats: Vec<Matrix4<T>>,
     blocks: Vec<BlockRow>,
     /// Per component and input: where the input state lives (for the G and S picks).
@@ -381,9 +399,39 @@ impl<T: Scalar> StackedEvaluator<T> {
         }
         let size = n_conn + part.unknowns();
         debug_assert_eq!(row, size, "the stacked matrix is square");
+        // The distinct parts and chains (lengths compared by their bits).
+        let same = |a: &(BeamSegment, f64), b: &(BeamSegment, f64)| a.0 == b.0 && a.1.to_bits() == b.1.to_bits();
+        let mut parts: Vec<(BeamSegment, f64)> = Vec::new();
+        let mut chains: Vec<Vec<usize>> = Vec::new();
+        let subs: Vec<(usize, SubMat)> = subs_slots
+            .into_iter()
+            .map(|(slot, sub)| match sub {
+                SubElem::Parts(list) => {
+                    let chain: Vec<usize> = list
+                        .iter()
+                        .map(|p| {
+                            parts.iter().position(|q| same(p, q)).unwrap_or_else(|| {
+                                parts.push(*p);
+                                parts.len() - 1
+                            })
+                        })
+                        .collect();
+                    let c = chains.iter().position(|c| *c == chain).unwrap_or_else(|| {
+                        chains.push(chain);
+                        chains.len() - 1
+                    });
+                    (slot, SubMat::Chain(c))
+                }
+                SubElem::Follower(f, d) => (slot, SubMat::Follower(f, d)),
+            })
+            .collect();
         Self {
             points,
-            subs: subs_slots,
+            part_mats: vec![Matrix4::identity(); parts.len()],
+            chain_mats: vec![Matrix4::identity(); chains.len()],
+            parts,
+            chains,
+            subs,
             mats,
             blocks,
             inputs,
@@ -428,16 +476,21 @@ impl<T: Scalar> StackedEvaluator<T> {
     /// elements at `ω`.
     fn update(&mut self, omega_sq: T, omega: T) {
         update_elements(&self.points, &mut self.mats, omega_sq, omega);
+        // Each distinct part and chain once, then every sub-piece from them.
+        for (m, (s, l)) in self.part_mats.iter_mut().zip(&self.parts) {
+            *m = s.transfer_over(*l, omega_sq);
+        }
+        for (m, chain) in self.chain_mats.iter_mut().zip(&self.chains) {
+            let mut product = Matrix4::identity();
+            for &k in chain {
+                product = self.part_mats[k] * product;
+            }
+            *m = product;
+        }
         for (slot, sub) in &self.subs {
             self.mats[*slot] = match sub {
-                SubElem::Parts(parts) => {
-                    let mut m = Matrix4::identity();
-                    for (s, l) in parts {
-                        m = s.transfer_over(*l, omega_sq) * m;
-                    }
-                    m
-                }
-                SubElem::Follower(f, direction) => f.transfer(*direction),
+                SubMat::Chain(c) => self.chain_mats[*c],
+                SubMat::Follower(f, direction) => f.transfer(*direction),
             };
         }
     }
