@@ -71,6 +71,8 @@ pub struct Evaluator<T: Scalar> {
     /// `(slot, source)`: a piece identical to the one in slot `source` (the same segments,
     /// direction and follower force: identical boosters), whose matrix is copied.
     copies: Vec<(usize, usize)>,
+    /// The `(ω², ω)` of the element matrices in `mats`, if any.
+    updated_at: Option<(T, T)>,
     /// Slot of element matrix `(component, input)`.
     elem_slot: Vec<Vec<usize>>,
     ops: Vec<Op>,
@@ -214,6 +216,7 @@ impl<T: Scalar> Evaluator<T> {
             damped,
             elems,
             copies,
+            updated_at: None,
             elem_slot,
             ops,
             scatter,
@@ -249,8 +252,18 @@ impl<T: Scalar> Evaluator<T> {
     /// Computes the element matrices at `ω²` (a damped element at `ω = √ω²`, the principal
     /// root: see [`update_elements_at`](Self::update_elements_at)).
     pub fn update_elements(&mut self, omega_sq: T) {
-        update_elements(&self.elems, &mut self.mats, omega_sq, omega_sq.sqrt());
+        self.update_at(omega_sq, omega_sq.sqrt());
+    }
+
+    /// The element matrices at `(ω², ω)`, unless they are already those of exactly these
+    /// values (the search often evaluates twice at one frequency: a determinant, then a solve).
+    fn update_at(&mut self, omega_sq: T, omega: T) {
+        if self.updated_at == Some((omega_sq, omega)) {
+            return;
+        }
+        update_elements(&self.elems, &mut self.mats, omega_sq, omega);
         self.copy_twins();
+        self.updated_at = Some((omega_sq, omega));
     }
 
     /// The matrices of the pieces identical to a computed one.
@@ -263,8 +276,7 @@ impl<T: Scalar> Evaluator<T> {
     /// Computes the element matrices at `ω` (a damped element's `K(ω)` is linear in `ω`, so the
     /// branch of `√ω²` matters; the others depend on `ω²` only).
     pub fn update_elements_at(&mut self, omega: T) {
-        update_elements(&self.elems, &mut self.mats, omega * omega, omega);
-        self.copy_twins();
+        self.update_at(omega * omega, omega);
     }
 
     /// Whether an element depends on `ω` itself (a damper, a spring's loss factor): the part's

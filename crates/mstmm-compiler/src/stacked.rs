@@ -114,6 +114,8 @@ pub struct StackedEvaluator<T: Scalar> {
     /// The matrices of `parts` and `chains` at the last `ω`.
     part_mats: Vec<Matrix4<T>>,
     chain_mats: Vec<Matrix4<T>>,
+    /// The `(ω², ω)` of the element matrices in `mats`, if any.
+    updated_at: Option<(T, T)>,
     mats: Vec<Matrix4<T>>,
     blocks: Vec<BlockRow>,
     /// Per component and input: where the input state lives (for the G and S picks).
@@ -427,6 +429,7 @@ impl<T: Scalar> StackedEvaluator<T> {
             .collect();
         Self {
             points,
+            updated_at: None,
             part_mats: vec![Matrix4::identity(); parts.len()],
             chain_mats: vec![Matrix4::identity(); chains.len()],
             parts,
@@ -475,6 +478,12 @@ impl<T: Scalar> StackedEvaluator<T> {
     /// Computes the element matrices at `ω²` (points, damped springs and sub-pieces), damped
     /// elements at `ω`.
     fn update(&mut self, omega_sq: T, omega: T) {
+        // Already the matrices of exactly these values (a determinant, then a solve, at one
+        // frequency).
+        if self.updated_at == Some((omega_sq, omega)) {
+            return;
+        }
+        self.updated_at = Some((omega_sq, omega));
         update_elements(&self.points, &mut self.mats, omega_sq, omega);
         // Each distinct part and chain once, then every sub-piece from them.
         for (m, (s, l)) in self.part_mats.iter_mut().zip(&self.parts) {
