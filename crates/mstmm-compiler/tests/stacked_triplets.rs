@@ -1,7 +1,9 @@
 //! The stacked evaluator's triplet list against its dense matrix: summing the
 //! `(row, column, value)` contributions of `evaluate_triplets` in list order reproduces the
 //! matrix of `evaluate` bit for bit, at real and complex `ω²`, with sub-pieces sized for low
-//! and high design frequencies, on the example models and seeded random models.
+//! and high design frequencies, on the example models and seeded random models; and reused
+//! evaluators (condensed and stacked, whose element matrices are kept while `(ω², ω)` repeats)
+//! against fresh ones.
 
 mod common;
 
@@ -72,5 +74,41 @@ fn triplets_sum_to_the_dense_matrix_on_random_models() {
     for i in 0..25 {
         let a = analyse_default(random_model(&mut rng));
         check_analysis(&a, &format!("random model {i}"), &mut rng);
+    }
+}
+
+/// The evaluators keep their element matrices while `(ω², ω)` repeats, and identical pieces
+/// and sub-pieces share one computation: at every frequency of a sequence that returns to
+/// earlier ones (and to `−ω`, the same `ω²`, on the damped booster whose dampers depend on `ω`
+/// itself), a reused evaluator gives a fresh one's matrix bit for bit.
+#[test]
+fn reused_evaluators_give_a_fresh_evaluators_matrices() {
+    use mstmm_compiler::Stage;
+    let names = [
+        "triple_beam_booster",
+        "core_three_boosters",
+        "triple_beam_booster_damped",
+        "two_beam_three_springs",
+    ];
+    for name in names {
+        let compiled = compile(&analyse_default(example(name))).expect("compiles");
+        for p in &compiled.parts {
+            let mut condensed = p.evaluator::<Complex<f64>>();
+            let mut stacked = p.stacked_evaluator::<Complex<f64>>(900.0);
+            let mut real = p.stacked_evaluator::<f64>(900.0);
+            for w in [40.0, 300.0, 40.0, 40.0, -40.0, 300.0, -300.0, -300.0, 700.0] {
+                let z = Complex::new(w, 0.1 * w);
+                let what = format!("{name}, ω = {z}");
+                let fresh = p.evaluator::<Complex<f64>>().evaluate_at(z, Stage::Reduced).clone();
+                assert_eq!(condensed.evaluate_at(z, Stage::Reduced), &fresh, "{what}: condensed");
+                let fresh = p
+                    .stacked_evaluator::<Complex<f64>>(900.0)
+                    .evaluate_triplets_at(z)
+                    .to_vec();
+                assert_eq!(stacked.evaluate_triplets_at(z), &fresh[..], "{what}: stacked");
+                let fresh = p.stacked_evaluator::<f64>(900.0).evaluate(w * w).clone();
+                assert_eq!(real.evaluate(w * w), &fresh, "{what}: real stacked");
+            }
+        }
     }
 }
