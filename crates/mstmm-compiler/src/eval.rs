@@ -23,7 +23,7 @@ pub enum Stage {
 }
 
 /// An ω-dependent element matrix.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Elem {
     Piece {
         segments: Vec<BeamSegment>,
@@ -186,20 +186,10 @@ impl<T: Scalar> Evaluator<T> {
         let mut unique: Vec<(usize, Elem)> = Vec::with_capacity(elems.len());
         let mut copies = Vec::new();
         for (slot, e) in elems {
-            let twin = match &e {
-                Elem::Piece {
-                    segments,
-                    direction,
-                    follower,
-                } => unique.iter().find_map(|(u, f)| match f {
-                    Elem::Piece {
-                        segments: s2,
-                        direction: d2,
-                        follower: f2,
-                    } if s2 == segments && d2 == direction && f2 == follower => Some(*u),
-                    _ => None,
-                }),
-                _ => None,
+            let twin = if matches!(e, Elem::Piece { .. }) {
+                unique.iter().find(|(_, f)| *f == e).map(|(u, _)| *u)
+            } else {
+                None
             };
             match twin {
                 Some(source) => copies.push((slot, source)),
@@ -256,7 +246,7 @@ impl<T: Scalar> Evaluator<T> {
     }
 
     /// The element matrices at `(ω², ω)`, unless they are already those of exactly these
-    /// values (the search often evaluates twice at one frequency: a determinant, then a solve).
+    /// values (the cluster screen's equilibration and its solve evaluate one centre twice).
     fn update_at(&mut self, omega_sq: T, omega: T) {
         if self.updated_at == Some((omega_sq, omega)) {
             return;

@@ -478,8 +478,8 @@ impl<T: Scalar> StackedEvaluator<T> {
     /// Computes the element matrices at `ω²` (points, damped springs and sub-pieces), damped
     /// elements at `ω`.
     fn update(&mut self, omega_sq: T, omega: T) {
-        // Already the matrices of exactly these values (a determinant, then a solve, at one
-        // frequency).
+        // Already the matrices of exactly these values (the cluster screen's equilibration
+        // and its solve evaluate one centre twice).
         if self.updated_at == Some((omega_sq, omega)) {
             return;
         }
