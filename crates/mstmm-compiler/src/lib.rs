@@ -71,7 +71,17 @@ impl CompiledPart {
     /// frequencies up to `omega_design`: the same determinant up to the sign `(−1)^n_conn`,
     /// full precision at high frequency, a larger matrix.
     pub fn stacked_evaluator<T: Scalar>(&self, omega_design: f64) -> StackedEvaluator<T> {
-        let condensed = Evaluator::<f64>::new(&self.part, &self.equations);
+        self.stacked_evaluator_using(omega_design, &Evaluator::<f64>::new(&self.part, &self.equations))
+    }
+
+    /// [`stacked_evaluator`](Self::stacked_evaluator) with the reduced column map of
+    /// `condensed`, an evaluator of this part (so that a caller holding one does not build
+    /// another for its map).
+    pub fn stacked_evaluator_using<T: Scalar, C: Scalar>(
+        &self,
+        omega_design: f64,
+        condensed: &Evaluator<C>,
+    ) -> StackedEvaluator<T> {
         StackedEvaluator::new(&self.part, &self.equations, omega_design, |b, e| {
             condensed.column_of(Stage::Reduced, b, e)
         })

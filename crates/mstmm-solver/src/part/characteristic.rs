@@ -10,23 +10,13 @@ use mstmm_elements::Complex;
 use nalgebra::DMatrix;
 
 impl PartSolver {
-    /// Sizes the stacked matrix's sub-pieces for frequencies up to at least `omega` (rebuilt
-    /// with 50 % margin when needed). Sub-pieces add four unknowns each, so the sign
-    /// `(−1)^n_conn` does not change.
+    /// Sizes the stacked matrix's sub-pieces for frequencies up to at least `omega` (laid out
+    /// again with 50 % margin when needed, at the next use of each stacked evaluator: a scan
+    /// that stays where the condensed matrix serves builds none). Sub-pieces add four unknowns
+    /// each, so the sign `(−1)^n_conn` does not change.
     pub fn design_for(&mut self, omega: f64) {
-        if omega > self.stacked_real.omega_design() {
-            let design = 1.5 * omega;
-            self.stacked_real = self.compiled.stacked_evaluator::<f64>(design);
-            self.stacked_complex = self.compiled.stacked_evaluator::<Complex<f64>>(design);
-            self.order_stacked();
-            debug_assert_eq!(
-                if self.stacked_real.connections() % 2 == 0 {
-                    1.0
-                } else {
-                    -1.0
-                },
-                self.stacked_sign
-            );
+        if omega > self.stacked_design {
+            self.stacked_design = 1.5 * omega;
         }
     }
 
@@ -35,37 +25,72 @@ impl PartSolver {
     /// no more than one sub-piece per segment), and puts the search's layout back afterwards.
     /// Inside `f` only real stacked evaluations at `|ω| ≤ omega_design` are meaningful.
     pub(crate) fn with_stacked_design<R>(&mut self, omega_design: f64, f: impl FnOnce(&mut Self) -> R) -> R {
-        if omega_design >= self.stacked_real.omega_design() {
+        if omega_design >= self.stacked_design {
             return f(self);
         }
-        let small = self.compiled.stacked_evaluator::<f64>(omega_design);
+        let small = self
+            .compiled
+            .stacked_evaluator_using::<f64, f64>(omega_design, &self.real);
         let search = std::mem::replace(&mut self.stacked_real, small);
-        self.order_stacked_real();
+        let design = std::mem::replace(&mut self.stacked_design, omega_design);
         let out = f(self);
         self.stacked_real = search;
-        self.order_stacked_real();
+        self.stacked_design = design;
         out
     }
 
-    /// [`order_stacked`](Self::order_stacked) for the real workspace alone.
-    fn order_stacked_real(&mut self) {
-        let n = self.stacked_real.size();
-        let order = column_order(n, self.stacked_real.evaluate_triplets(1.0));
-        self.sparse_real.set_column_order(Some(&order));
+    /// The real stacked evaluator laid out for the current design ([`design_for`]), and the
+    /// real sparse LU's column order set for its pattern.
+    pub(super) fn ensure_stacked_real(&mut self) {
+        let design = self.stacked_design;
+        if self.stacked_real.omega_design() != design {
+            self.stacked_real = self.compiled.stacked_evaluator_using::<f64, f64>(design, &self.real);
+        }
+        if self.real_order_for != Some(design) {
+            let order = self.stacked_order(design, true);
+            self.sparse_real.set_column_order(Some(&order));
+            self.real_order_for = Some(design);
+        }
     }
 
-    /// Sets the sparse LU's column order for the stacked matrix's pattern ([`column_order`]),
-    /// after each rebuild of the stacked evaluators.
-    pub(super) fn order_stacked(&mut self) {
-        // The real and complex evaluators list the same positions (one compiled structure).
-        let n = self.stacked_real.size();
-        let order = column_order(n, self.stacked_real.evaluate_triplets(1.0));
-        self.sparse_real.set_column_order(Some(&order));
-        self.sparse_complex.set_column_order(Some(&order));
+    /// [`ensure_stacked_real`](Self::ensure_stacked_real) for the complex evaluator.
+    pub(super) fn ensure_stacked_complex(&mut self) {
+        let design = self.stacked_design;
+        if self.stacked_complex.omega_design() != design {
+            self.stacked_complex = self
+                .compiled
+                .stacked_evaluator_using::<Complex<f64>, f64>(design, &self.real);
+        }
+        if self.complex_order_for != Some(design) {
+            let order = self.stacked_order(design, false);
+            self.sparse_complex.set_column_order(Some(&order));
+            self.complex_order_for = Some(design);
+        }
     }
 
-    /// The stacked evaluator (for mode shapes).
-    pub(crate) fn stacked(&self) -> &StackedEvaluator<f64> {
+    /// The sparse LU's column order ([`column_order`]) for the stacked pattern of the layout
+    /// `design`, computed once per layout from whichever evaluator (`real` or complex, already
+    /// laid out for it) asks first: both list the same positions (one compiled structure).
+    fn stacked_order(&mut self, design: f64, real: bool) -> Vec<usize> {
+        if let Some((d, order)) = &self.stacked_order {
+            if *d == design {
+                return order.clone();
+            }
+        }
+        let order = if real {
+            let n = self.stacked_real.size();
+            column_order(n, self.stacked_real.evaluate_triplets(1.0))
+        } else {
+            let n = self.stacked_complex.size();
+            column_order(n, self.stacked_complex.evaluate_triplets(Complex::new(1.0, 0.0)))
+        };
+        self.stacked_order = Some((design, order.clone()));
+        order
+    }
+
+    /// The stacked evaluator (for mode shapes), laid out for the current design.
+    pub(crate) fn stacked(&mut self) -> &StackedEvaluator<f64> {
+        self.ensure_stacked_real();
         &self.stacked_real
     }
 
@@ -129,6 +154,7 @@ impl PartSolver {
 
     /// The stacked determinant (sparse LU), with the sign of `Ū_all`.
     pub(super) fn stacked_det(&mut self, omega: f64) -> ScaledDet<f64> {
+        self.ensure_stacked_real();
         let n = self.stacked_real.size();
         let t = self.stacked_real.evaluate_triplets(omega * omega);
         let mut d = self.sparse_real.scaled_det(n, t);
@@ -139,6 +165,7 @@ impl PartSolver {
     /// `x` with `S(ω)·x = b` for the stacked matrix `S` (sparse LU); `None` where the LU is
     /// exactly singular.
     pub(crate) fn stacked_solve(&mut self, omega: f64, b: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+        self.ensure_stacked_real();
         let n = self.stacked_real.size();
         let t = self.stacked_real.evaluate_triplets(omega * omega);
         self.sparse_real.solve(n, t, b)
@@ -146,11 +173,13 @@ impl PartSolver {
 
     /// The nonzeros of the stacked matrix at real `ω` (a position may repeat: its values add).
     pub(crate) fn stacked_triplets(&mut self, omega: f64) -> &[(usize, usize, f64)] {
+        self.ensure_stacked_real();
         self.stacked_real.evaluate_triplets(omega * omega)
     }
 
     /// The stacked matrix at real `ω` (a copy).
     pub fn stacked_matrix(&mut self, omega: f64) -> DMatrix<f64> {
+        self.ensure_stacked_real();
         self.stacked_real.evaluate(omega * omega).clone()
     }
 
@@ -180,6 +209,7 @@ impl PartSolver {
         // Only the phase is used (the count): the condensed matrix serves up to COARSE_GROWTH.
         let limit = COARSE_GROWTH;
         if self.growth_at(z.norm().sqrt()) > limit {
+            self.ensure_stacked_complex();
             let n = self.stacked_complex.size();
             let t = self.stacked_complex.evaluate_triplets(z);
             let mut d = self.sparse_complex.scaled_det(n, t);
@@ -219,6 +249,7 @@ impl PartSolver {
     fn singular_values_of(&mut self, omega: f64, stacked: bool) -> Vec<f64> {
         self.real_evaluations += 1;
         let mut eq = if stacked {
+            self.ensure_stacked_real();
             self.stacked_real.evaluate(omega * omega).clone()
         } else {
             self.real.evaluate(omega * omega, Stage::Reduced).clone()

@@ -317,6 +317,7 @@ impl PartSolver {
         let stacked = self.growth_at(reach) > STACKED_GROWTH;
         if stacked {
             self.design_for(reach);
+            self.ensure_stacked_complex();
         }
         let n = if stacked {
             self.stacked_complex.size()

@@ -102,6 +102,7 @@ impl PartSolver {
     fn det_at_scaled(&mut self, omega: Complex<f64>) -> (ScaledDet<Complex<f64>>, f64) {
         self.complex_evaluations += 1;
         let (mut d, scale) = if self.growth_at(omega.norm()) > STACKED_GROWTH {
+            self.ensure_stacked_complex();
             let n = self.stacked_complex.size();
             let t = self.stacked_complex.evaluate_triplets_at(omega);
             self.sparse_complex.track_scale(true);

@@ -68,6 +68,15 @@ pub struct PartSolver {
     det_complex: DetWorkspace<Complex<f64>>,
     stacked_real: StackedEvaluator<f64>,
     stacked_complex: StackedEvaluator<Complex<f64>>,
+    /// The layout (`omega_design`) the stacked evaluators are wanted for (`design_for`); each
+    /// is laid out again for it at its next use (`ensure_stacked_real`, `_complex`).
+    stacked_design: f64,
+    /// The sparse LUs' column order for the stacked pattern of a layout `(omega_design,
+    /// order)`, kept for the other evaluator.
+    stacked_order: Option<(f64, Vec<usize>)>,
+    /// The layouts whose column order `sparse_real`, `sparse_complex` hold.
+    real_order_for: Option<f64>,
+    complex_order_for: Option<f64>,
     sparse_real: SparseDetWorkspace<f64>,
     sparse_complex: SparseDetWorkspace<Complex<f64>>,
     /// `(−1)^n_conn`: `det(stacked) = stacked_sign · det(Ū_all)`.
@@ -138,8 +147,8 @@ impl PartSolver {
         let real = compiled.evaluator::<f64>();
         let complex = compiled.evaluator::<Complex<f64>>();
         let n = real.columns(Stage::Reduced);
-        let stacked_real = compiled.stacked_evaluator::<f64>(0.0);
-        let stacked_complex = compiled.stacked_evaluator::<Complex<f64>>(0.0);
+        let stacked_real = compiled.stacked_evaluator_using::<f64, f64>(0.0, &real);
+        let stacked_complex = compiled.stacked_evaluator_using::<Complex<f64>, f64>(0.0, &real);
         let n_stacked = stacked_real.size();
         let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
         let Scales {
@@ -161,7 +170,7 @@ impl PartSolver {
             &compiled.part.boundaries,
             &compiled.part.followers,
         );
-        let mut part = Self {
+        Self {
             index,
             compiled,
             real,
@@ -170,6 +179,10 @@ impl PartSolver {
             det_complex: DetWorkspace::new(n),
             stacked_real,
             stacked_complex,
+            stacked_design: 0.0,
+            stacked_order: None,
+            real_order_for: None,
+            complex_order_for: None,
             sparse_real: SparseDetWorkspace::new(n_stacked),
             sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
@@ -192,9 +205,7 @@ impl PartSolver {
             deflation_budget: usize::MAX,
             scan_tail: Vec::new(),
             deflation_exhausted: false,
-        };
-        part.order_stacked();
-        part
+        }
     }
 
     /// The natural frequencies of this part in `[0, omega_max]`, or its lowest `n` (rigid-body
