@@ -360,10 +360,13 @@ impl PartSolver {
 
     /// A root of the precise `Δ` in `[xa, xb]` (a sign change of the coarse `Δ`, values `da`,
     /// `db`) where the two differ (not [`coarse_is_precise`](Self::coarse_is_precise)):
-    /// Brent on the coarse `Δ` to `10⁻⁹·xb`, then on the precise one in a bracket about that
-    /// root as wide as the coarse one's noise allows (`10⁻¹³·e^g` relative, within `10⁻⁹` and
-    /// `10⁻⁴`), if the precise `Δ` changes sign across it; `None` where it does not (or where
-    /// both are the same `Δ`): the caller then brackets with the whole interval.
+    /// Brent on the coarse `Δ` to `10⁻⁹·xb`, to a root `r0`; then the secant steps of
+    /// [`secant_with_error`](Self::secant_with_error) on the precise one in a bracket `10⁻⁹·r0`
+    /// wide beside `r0` where the precise `Δ` changes sign across it (three evaluations in
+    /// all), else in a bracket about `r0` as wide as the coarse one's noise allows
+    /// (`10⁻¹³·e^g` relative, within `10⁻⁹` and `10⁻⁴`), if the precise `Δ` changes sign
+    /// across that; `None` where it does not (or where both are the same `Δ`): the caller then
+    /// brackets with the whole interval.
     fn narrowed_root(
         &mut self,
         xa: f64,
@@ -386,6 +389,29 @@ impl PartSolver {
         ) else {
             return Ok(None);
         };
+        // First a bracket `10⁻⁹·r0` wide beside `r0`, on the side where the precise `Δ`'s sign
+        // at `r0` puts the root (both have the same sign: it still has `xa`'s sign below the
+        // root): the coarse root is that close far more often than its bound below says, and
+        // then `secant_with_error` needs one more evaluation (its narrow bracket's ends are
+        // points of its estimate), three in all.
+        let h = 1e-9 * r0;
+        let p0 = self.det(r0);
+        if p0.log_abs.is_finite() {
+            let above = p0.phase == da.phase;
+            let x1 = if above { (r0 + h).min(xb) } else { (r0 - h).max(xa) };
+            let p1 = self.det(x1);
+            if p1.log_abs.is_finite() && p1.phase != p0.phase {
+                let (a, pa, b, pb) = if above { (r0, p0, x1, p1) } else { (x1, p1, r0, p0) };
+                let reference = pa.log_abs.max(pb.log_abs);
+                let (fa, fb) = (pa.relative_to(reference), pb.relative_to(reference));
+                if let Some(r) = self.secant_with_error(a, fa, b, fb, reference) {
+                    return Ok(Some(r));
+                }
+                let (r, _) = brent_root(|w| self.det(w).relative_to(reference), a, b, fa, fb, 1e-13 * xb)?;
+                return Ok(Some(r));
+            }
+        }
+        // Else the bracket the coarse root's rounding bounds.
         let delta = (1e-13 * g.exp()).clamp(1e-9, 1e-4) * r0;
         let (a, b) = ((r0 - delta).max(xa), (r0 + delta).min(xb));
         let (pa, pb) = (self.det(a), self.det(b));
