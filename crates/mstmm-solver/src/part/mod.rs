@@ -125,6 +125,9 @@ pub struct PartSolver {
     /// error estimate)`, the estimate their chord gave (the `Δ`-noise estimate beside the
     /// cluster they belong to measures how the cluster flattens `Δ`, not where they lie).
     resolved_errors: Vec<(f64, f64)>,
+    /// For a search of the lowest `n` roots, `(n, rigid-body roots)`: what lies above the
+    /// `(n + 1)`-th root found does not matter (`relevant_top`).
+    lowest: Option<(usize, usize)>,
     /// The last samples of the scan of the positive axis (its seam with the next).
     scan_tail: Vec<(f64, crate::det::ScaledDet<f64>)>,
     /// The evaluation count at which a deflated count stops (`usize::MAX` outside one).
@@ -203,6 +206,7 @@ impl PartSolver {
             precise_errors: Vec::new(),
             resolved_errors: Vec::new(),
             deflation_budget: usize::MAX,
+            lowest: None,
             scan_tail: Vec::new(),
             deflation_exhausted: false,
         }
@@ -230,6 +234,10 @@ impl PartSolver {
             });
         }
         let rigid = nullity_of(&at_zero);
+        self.lowest = match target {
+            crate::Target::Lowest(n) => Some((n, rigid)),
+            crate::Target::UpTo(_) => None,
+        };
         let mut roots: Vec<Root> = Vec::new();
         let base = 64;
         let limit = omega_limit.unwrap_or(1e8 * self.omega_scale);
@@ -700,6 +708,30 @@ impl PartSolver {
             }
             refinement += 1;
         }
+    }
+
+    /// For a search of the lowest `n` roots, the `ω` of the counting box's right edge as
+    /// `roots` place it ([`right_edge`](Self::right_edge)): halfway in `ω²` between the `n`-th
+    /// and the `(n + 1)`-th of them (in the order of `Re λ`, with multiplicity, the rigid-body
+    /// roots first), where the latter is a real positive root. The roots found are roots, so
+    /// the lowest `n` lie below the `(n + 1)`-th, and the box ends at this edge: a close pair
+    /// or a cluster wholly above it is neither among the lowest `n` nor in the box, and need not
+    /// be searched. `None` otherwise (fewer roots found, or a complex one there).
+    pub(super) fn relevant_top(&self, roots: &[Root]) -> Option<f64> {
+        let (n, rigid) = self.lowest?;
+        let mut sorted: Vec<&Root> = roots.iter().filter(|r| !r.rigid_body).collect();
+        sorted.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re));
+        let mut acc = rigid;
+        let mut below = 0.0_f64;
+        for r in sorted {
+            acc += r.multiplicity;
+            if acc > n {
+                let edge = 0.5 * (below + r.lambda.re);
+                return (r.lambda.im == 0.0 && r.omega > 0.0 && edge > 0.0).then(|| edge.sqrt());
+            }
+            below = r.lambda.re;
+        }
+        None
     }
 
     /// Whether the part has follower terms (the seed's `Q = EI·Y'''` convention with a jump of

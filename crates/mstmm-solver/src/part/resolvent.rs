@@ -325,10 +325,13 @@ impl PartSolver {
             .map(|r| r.omega)
             .collect();
         found.sort_by(f64::total_cmp);
+        // (For the lowest `n`, the roots inside the counting box: `relevant_top`.)
+        let top = self.relevant_top(roots).unwrap_or(f64::INFINITY);
         let screened: Vec<f64> = roots
             .iter()
             .filter(|r| r.lambda.im == 0.0 && r.omega > 0.0 && !r.rigid_body && r.multiplicity == 1 && r.is_stable())
             .map(|r| r.omega)
+            .filter(|&q| q < top)
             .collect();
         for q in screened {
             let i = found.partition_point(|&p| p < q);

@@ -55,9 +55,19 @@ impl PartSolver {
         let from = joined.len().max(1);
         joined.extend_from_slice(&samples);
         self.scan_tail = joined[joined.len().saturating_sub(WINDOW + 1)..].to_vec();
-        self.dips(&joined, from, roots)?;
-        self.trend_dips(&joined, from, roots);
-        self.flanked_pairs(&joined, from, roots)
+        // For the lowest `n`, the samples up to the first above the counting box's edge as
+        // the roots found place it (`relevant_top`), and its right neighbour: a dip whose
+        // bracket lies above the edge holds none of the lowest `n` and nothing of the box.
+        let end = self.relevant_top(roots).map_or(joined.len(), |top| {
+            joined.iter().position(|s| s.0 > top).map_or(joined.len(), |i| i + 1)
+        });
+        let joined = &joined[..end];
+        if end <= from {
+            return Ok(());
+        }
+        self.dips(joined, from, roots)?;
+        self.trend_dips(joined, from, roots);
+        self.flanked_pairs(joined, from, roots)
     }
 
     /// Close pairs beside a root that the scan found: where roots found by their sign change
