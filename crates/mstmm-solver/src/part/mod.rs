@@ -249,7 +249,9 @@ impl PartSolver {
         // First scan; for Lowest(n) extend until n + 1 roots (rigid included) are known, or up
         // to the limit, which then becomes the right edge of the counting box.
         let grid = self.scan_points(lo, hi, base, true)?;
-        self.scan_on(&grid, &mut roots)?;
+        if let Some(end) = self.scan_on(&grid, &mut roots)? {
+            hi = end;
+        }
         let mut target = target;
         if let Some(n) = wanted {
             if n as f64 > MAX_EXPECTED_ROOTS {
@@ -699,7 +701,7 @@ impl PartSolver {
                         g.extend(uniform(b / n as f64, b, n - 1).into_iter().skip(1));
                         g
                     };
-                    let samples = self.scan_grid(&grid, &mut roots)?;
+                    let samples = self.scan_grid(&grid, &mut roots, false)?;
                     self.dips(&samples, 1, &mut roots)?;
                 }
                 if roots.len() == known && refinement >= 2 {

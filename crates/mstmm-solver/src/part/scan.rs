@@ -41,9 +41,13 @@ impl PartSolver {
     /// ([`dips`](Self::dips)) and into those of `Δ` with the roots found beside them divided
     /// out ([`flanked_pairs`](Self::flanked_pairs)), with the last samples of the scan it
     /// continues (where it starts at that scan's end) in front, so that a dip at the seam of the
-    /// two grids is not lost.
-    pub(super) fn scan_on(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<(), SolveError> {
-        let samples = self.scan_grid(grid, roots)?;
+    /// two grids is not lost. For the lowest `n`, the grid stops a tenth past the counting
+    /// box's edge ([`scan_grid`](Self::scan_grid)), and only dips reaching below the edge are
+    /// zoomed into; the point where it stopped is returned (`None`: the whole grid).
+    pub(super) fn scan_on(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<Option<f64>, SolveError> {
+        let samples = self.scan_grid(grid, roots, true)?;
+        // Where the scan stopped short of the grid's end (past the box of the lowest `n`).
+        let stopped = samples.last().map(|s| s.0).filter(|_| samples.len() < grid.len());
         // The last samples of the scan this one continues (it starts where that one ended), so
         // that a dip at the seam is seen.
         let mut joined: Vec<(f64, ScaledDet<f64>)> = Vec::new();
@@ -62,12 +66,12 @@ impl PartSolver {
             joined.iter().position(|s| s.0 > top).map_or(joined.len(), |i| i + 1)
         });
         let joined = &joined[..end];
-        if end <= from {
-            return Ok(());
+        if end > from {
+            self.dips(joined, from, roots)?;
+            self.trend_dips(joined, from, roots);
+            self.flanked_pairs(joined, from, roots)?;
         }
-        self.dips(joined, from, roots)?;
-        self.trend_dips(joined, from, roots);
-        self.flanked_pairs(joined, from, roots)
+        Ok(stopped)
     }
 
     /// Close pairs beside a root that the scan found: where roots found by their sign change
@@ -281,11 +285,14 @@ impl PartSolver {
 
     /// Roots with a sign change of `Δ` between consecutive points of `grid` (ascending,
     /// positive), refined by Brent to a relative `1e-13`. Returns the samples of the coarse `Δ`
-    /// at the grid points.
+    /// at the grid points; with `stop_above_box` (a scan for the lowest `n`) it stops at the
+    /// first point beyond `1.1×` the counting box's edge as the roots found place it
+    /// ([`relevant_top`](Self::relevant_top)).
     pub(super) fn scan_grid(
         &mut self,
         grid: &[f64],
         roots: &mut Vec<Root>,
+        stop_above_box: bool,
     ) -> Result<Vec<(f64, ScaledDet<f64>)>, SolveError> {
         let (Some(&lo), Some(&hi)) = (grid.first(), grid.last()) else {
             return Ok(Vec::new());
@@ -297,10 +304,24 @@ impl PartSolver {
         let mut xa = lo;
         let mut da = self.det_coarse_checked(xa)?;
         samples.push((xa, da));
+        let (mut seen, mut top) = (usize::MAX, None);
         for &xb in &grid[1..] {
             let db = self.det_coarse_checked(xb)?;
             samples.push((xb, db));
             self.refine_interval(xa, da, xb, db, roots)?;
+            // A scan for the lowest `n` ends a tenth past the counting box's edge as the roots
+            // found place it (`relevant_top`): nothing above matters, and the roots just
+            // beyond the edge are known to the count (divided out of its `Δ`).
+            if stop_above_box {
+                // (Found again only where a root was added: the refinement only adds.)
+                if roots.len() != seen {
+                    seen = roots.len();
+                    top = self.relevant_top(roots);
+                }
+                if top.is_some_and(|top| xb > 1.1 * top) {
+                    break;
+                }
+            }
             xa = xb;
             da = db;
         }
@@ -769,7 +790,7 @@ impl PartSolver {
                 break;
             }
             let fine = uniform(lo, hi, DIP_GRID);
-            let samples = self.scan_grid(&fine, roots)?;
+            let samples = self.scan_grid(&fine, roots, false)?;
             if roots.len() > before {
                 break;
             }

@@ -144,8 +144,8 @@ impl PartSolver {
             }
             .min(limit);
             let grid = self.scan_points(hi, next, base, false)?;
-            self.scan_on(&grid, roots)?;
-            hi = next;
+            // (Where it stopped past the box of the lowest `n`, a further step starts there.)
+            hi = self.scan_on(&grid, roots)?.unwrap_or(next);
             if !until_weyl {
                 break;
             }
