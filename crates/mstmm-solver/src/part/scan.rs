@@ -35,6 +35,10 @@ const PAIR_APART: f64 = 1e-8;
 /// neighbours for [`PartSolver::trend_dips`] to look for a pair there.
 const TREND_DIP: f64 = 1.0;
 
+/// The largest relative error estimate with which a root refined in the narrow bracket beside
+/// the coarse root is kept ([`PartSolver::narrowed_root`]; the booster's are below `10⁻¹³`).
+const FAST_ESTIMATE: f64 = 1e-13;
+
 impl PartSolver {
     /// Roots with a sign change of `Δ` between the points of `grid` (ascending, positive),
     /// refined by Brent to a relative `1e-13`; then zooms into the dips of `|Δ|` on that grid
@@ -435,11 +439,15 @@ impl PartSolver {
                 let (a, pa, b, pb) = if above { (r0, p0, x1, p1) } else { (x1, p1, r0, p0) };
                 let reference = pa.log_abs.max(pb.log_abs);
                 let (fa, fb) = (pa.relative_to(reference), pb.relative_to(reference));
+                // Kept where its estimate is that of a clean simple root: next to a close pair
+                // (the booster's splits of `10⁻¹⁰`) the line of the narrow bracket's three
+                // points bends, and the estimate can understate the error.
                 if let Some(r) = self.secant_with_error(a, fa, b, fb, reference) {
-                    return Ok(Some(r));
+                    if self.precise_errors.last().is_some_and(|e| e.1 <= FAST_ESTIMATE * r) {
+                        return Ok(Some(r));
+                    }
+                    self.precise_errors.pop();
                 }
-                let (r, _) = brent_root(|w| self.det(w).relative_to(reference), a, b, fa, fb, 1e-13 * xb)?;
-                return Ok(Some(r));
             }
         }
         // Else the bracket the coarse root's rounding bounds.
