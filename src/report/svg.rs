@@ -25,27 +25,45 @@ pub fn escape(s: &str) -> String {
 
 /// A coordinate with two decimals (enough for a screen, and keeps files small).
 pub(super) fn c(v: f64) -> String {
+    let mut s = String::new();
+    push_c(&mut s, v);
+    s
+}
+
+/// Appends [`c`]`(v)` to `out` (no allocation: a polyline has thousands of coordinates).
+pub(super) fn push_c(out: &mut String, v: f64) {
     let v = if v.is_finite() { v } else { 0.0 };
-    // In hundredths as an integer (a figure's coordinates are far below 2⁵³/100); integers
-    // format several times faster than `{:.2}`.
+    // In hundredths as an integer (a figure's coordinates are far below 2⁵³/100), its digits
+    // written directly: several times faster than `{:.2}`.
     let hundredths = (v * 100.0).round();
     if hundredths.abs() >= 1e15 {
         let s = format!("{v:.2}");
-        return s.trim_end_matches('0').trim_end_matches('.').to_string();
+        out.push_str(s.trim_end_matches('0').trim_end_matches('.'));
+        return;
     }
     let h = hundredths as i64;
-    let sign = if h < 0 { "-" } else { "" };
     let (whole, frac) = (h.unsigned_abs() / 100, h.unsigned_abs() % 100);
-    if frac == 0 {
-        if whole == 0 {
-            "0".to_string()
-        } else {
-            format!("{sign}{whole}")
+    if h < 0 {
+        out.push('-');
+    }
+    let mut digits = [0u8; 20];
+    let mut k = digits.len();
+    let mut w = whole;
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (w % 10) as u8;
+        w /= 10;
+        if w == 0 {
+            break;
         }
-    } else if frac % 10 == 0 {
-        format!("{sign}{whole}.{}", frac / 10)
-    } else {
-        format!("{sign}{whole}.{frac:02}")
+    }
+    out.extend(digits[k..].iter().map(|&d| char::from(d)));
+    if frac != 0 {
+        out.push('.');
+        out.push(char::from(b'0' + (frac / 10) as u8));
+        if frac % 10 != 0 {
+            out.push(char::from(b'0' + (frac % 10) as u8));
+        }
     }
 }
 
@@ -97,9 +115,9 @@ impl Svg {
             if k > 0 {
                 self.body.push(' ');
             }
-            self.body.push_str(&c(*x));
+            push_c(&mut self.body, *x);
             self.body.push(',');
-            self.body.push_str(&c(*y));
+            push_c(&mut self.body, *y);
         }
         self.body.push_str("\"/>\n");
     }
