@@ -440,8 +440,9 @@ impl PartSolver {
                 let reference = pa.log_abs.max(pb.log_abs);
                 let (fa, fb) = (pa.relative_to(reference), pb.relative_to(reference));
                 // Kept where its estimate is that of a clean simple root: next to a close pair
-                // (the booster's splits of `10⁻¹⁰`) the line of the narrow bracket's three
-                // points bends, and the estimate can understate the error.
+                // (two pinned beams on a soft spring split by `2·10⁻¹⁰`, `tests/close_pairs.rs`)
+                // the line of the narrow bracket's three points bends, and the estimate can
+                // understate the error.
                 if let Some(r) = self.secant_with_error(a, fa, b, fb, reference) {
                     if self.precise_errors.last().is_some_and(|e| e.1 <= FAST_ESTIMATE * r) {
                         return Ok(Some(r));
