@@ -125,8 +125,8 @@ pub struct PartSolver {
     /// error estimate)`, the estimate their chord gave (the `Δ`-noise estimate beside the
     /// cluster they belong to measures how the cluster flattens `Δ`, not where they lie).
     resolved_errors: Vec<(f64, f64)>,
-    /// For a search of the lowest `n` roots, `(n, rigid-body roots)`: what lies above the
-    /// `(n + 1)`-th root found does not matter (`relevant_top`).
+    /// For a search of the lowest `n` roots, `(n, rigid-body roots)`: what lies wholly above
+    /// the counting box's edge as the roots found place it does not matter (`relevant_top`).
     lowest: Option<(usize, usize)>,
     /// The last samples of the scan of the positive axis (its seam with the next).
     scan_tail: Vec<(f64, crate::det::ScaledDet<f64>)>,
