@@ -37,7 +37,7 @@ mod symbolic;
 pub use dump::{dump_part, latex_text, state_lines, Flavour};
 pub use error::CompileError;
 pub use eval::{Evaluator, Stage};
-pub use stacked::{PieceNode, StackedEvaluator, SUB_PIECE_GROWTH};
+pub use stacked::{PieceNode, StackedEvaluator, MAX_SUB_PIECES, SUB_PIECE_GROWTH};
 pub use symbolic::{compile_rows, sizes, BlockRow, Factor, PartEquations, RowKind, Selector, Sizes, Term};
 
 use mstmm_elements::Scalar;
@@ -82,7 +82,18 @@ impl CompiledPart {
         omega_design: f64,
         condensed: &Evaluator<C>,
     ) -> StackedEvaluator<T> {
-        StackedEvaluator::new(&self.part, &self.equations, omega_design, |b, e| {
+        self.stacked_evaluator_with_growth(omega_design, SUB_PIECE_GROWTH, condensed)
+    }
+
+    /// [`stacked_evaluator_using`](Self::stacked_evaluator_using) with sub-pieces of growth at
+    /// most `sub_piece_growth` ([`StackedEvaluator::with_growth`]).
+    pub fn stacked_evaluator_with_growth<T: Scalar, C: Scalar>(
+        &self,
+        omega_design: f64,
+        sub_piece_growth: f64,
+        condensed: &Evaluator<C>,
+    ) -> StackedEvaluator<T> {
+        StackedEvaluator::with_growth(&self.part, &self.equations, omega_design, sub_piece_growth, |b, e| {
             condensed.column_of(Stage::Reduced, b, e)
         })
     }

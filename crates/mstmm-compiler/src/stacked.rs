@@ -125,6 +125,8 @@ pub struct StackedEvaluator<T: Scalar> {
     outputs: Vec<Option<usize>>,
     n_conn: usize,
     omega_design: f64,
+    /// The largest `β₁l` of a sub-piece at `omega_design` (see [`SUB_PIECE_GROWTH`]).
+    sub_piece_growth: f64,
     out: DMatrix<T>,
     /// The contributions of [`evaluate_triplets`](Self::evaluate_triplets) (reused).
     triplets: Vec<(usize, usize, T)>,
@@ -143,11 +145,26 @@ fn growth(s: &BeamSegment, length: f64, omega: f64) -> f64 {
 impl<T: Scalar> StackedEvaluator<T> {
     /// Builds the stacked evaluator of `part`, with sub-pieces sized for frequencies up to
     /// `omega_design` (rad/s); `reduced_column(b, e)` is the reduced column map of the condensed
-    /// evaluator (both share the boundary unknowns' order).
+    /// evaluator (both share the boundary unknowns' order). Sub-pieces of at most
+    /// [`SUB_PIECE_GROWTH`] (see [`with_growth`](Self::with_growth)).
     pub fn new(
         part: &Part,
         eq: &PartEquations,
         omega_design: f64,
+        reduced_column: impl Fn(usize, usize) -> Option<(usize, f64)>,
+    ) -> Self {
+        Self::with_growth(part, eq, omega_design, SUB_PIECE_GROWTH, reduced_column)
+    }
+
+    /// [`new`](Self::new) with sub-pieces of growth `β₁l` at most `sub_piece_growth` at
+    /// `omega_design` (a positive number; larger ones give a smaller matrix whose entries reach
+    /// `cosh(sub_piece_growth)`: a determinant as precise to within a few ulps per unit of
+    /// growth, null vectors less so).
+    pub fn with_growth(
+        part: &Part,
+        eq: &PartEquations,
+        omega_design: f64,
+        sub_piece_growth: f64,
         reduced_column: impl Fn(usize, usize) -> Option<(usize, f64)>,
     ) -> Self {
         let (elems, elem_slot, mut mats) = build_elements::<T>(part);
@@ -173,7 +190,7 @@ impl<T: Scalar> StackedEvaluator<T> {
                 _ => None,
             })
             .sum();
-        let step = SUB_PIECE_GROWTH.max(total / MAX_SUB_PIECES as f64);
+        let step = sub_piece_growth.max(total / MAX_SUB_PIECES as f64);
         for (c, comp) in part.components.iter().enumerate() {
             if let ComponentKind::Piece {
                 segments,
@@ -443,6 +460,7 @@ impl<T: Scalar> StackedEvaluator<T> {
             outputs,
             n_conn,
             omega_design,
+            sub_piece_growth,
             out: DMatrix::zeros(size, size),
             triplets: Vec::new(),
         }
@@ -462,6 +480,12 @@ impl<T: Scalar> StackedEvaluator<T> {
     /// The frequency the sub-pieces were sized for.
     pub fn omega_design(&self) -> f64 {
         self.omega_design
+    }
+
+    /// The largest growth `β₁l` of a sub-piece at [`omega_design`](Self::omega_design) (unless
+    /// the part needed more than [`MAX_SUB_PIECES`] sub-pieces for it).
+    pub fn sub_piece_growth(&self) -> f64 {
+        self.sub_piece_growth
     }
 
     /// The first column of component `c`'s output state (`None` for the root component, whose

@@ -57,9 +57,11 @@ impl PartSolver {
     pub(super) fn ensure_stacked_complex(&mut self) {
         let design = self.stacked_design;
         if self.stacked_complex.omega_design() != design {
-            self.stacked_complex = self
-                .compiled
-                .stacked_evaluator_using::<Complex<f64>, f64>(design, &self.real);
+            self.stacked_complex = self.compiled.stacked_evaluator_with_growth::<Complex<f64>, f64>(
+                design,
+                self.complex_growth,
+                &self.real,
+            );
         }
         if self.complex_order_for != Some(design) {
             let order = self.stacked_order(design, false);
@@ -70,10 +72,12 @@ impl PartSolver {
 
     /// The sparse LU's column order ([`column_order`]) for the stacked pattern of the layout
     /// `design`, computed once per layout from whichever evaluator (`real` or complex, already
-    /// laid out for it) asks first: both list the same positions (one compiled structure).
+    /// laid out for it) asks first where both have the same sub-pieces (a damped part): they
+    /// then list the same positions (one compiled structure). Else for each.
     fn stacked_order(&mut self, design: f64, real: bool) -> Vec<usize> {
+        let alike = self.complex_growth == mstmm_compiler::SUB_PIECE_GROWTH;
         if let Some((d, order)) = &self.stacked_order {
-            if *d == design {
+            if *d == design && alike {
                 return order.clone();
             }
         }

@@ -44,6 +44,14 @@ pub const COARSE_GROWTH: f64 = 30.0;
 /// searched range `max(|z_right|, |lowest root|, ω_scale²)` (see [`SolveError::RegionTooLarge`]).
 pub const MAX_REGION: f64 = 1e7;
 
+/// Largest growth `β₁l` of a sub-piece of the complex stacked matrix of an undamped part at
+/// its design frequency (the real one's is [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH),
+/// 2). The count needs only the phase of `Δ`, and the contour solver the resolvent, not null
+/// vectors to `10⁻⁹`: sub-pieces twice as long halve the matrix (entries up to `cosh 4 ≈ 27`,
+/// a determinant a few ulps less precise). A damped part's roots come from the complex matrix
+/// itself, which keeps the real one's sub-pieces.
+pub const COMPLEX_SUB_PIECE_GROWTH: f64 = 4.0;
+
 /// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
 pub const CLUSTER_GAP: f64 = 1e-4;
 
@@ -71,8 +79,11 @@ pub struct PartSolver {
     /// The layout (`omega_design`) the stacked evaluators are wanted for (`design_for`); each
     /// is laid out again for it at its next use (`ensure_stacked_real`, `_complex`).
     stacked_design: f64,
+    /// The largest growth of a sub-piece of `stacked_complex` ([`COMPLEX_SUB_PIECE_GROWTH`],
+    /// or the real one's for a damped part).
+    complex_growth: f64,
     /// The sparse LUs' column order for the stacked pattern of a layout `(omega_design,
-    /// order)`, kept for the other evaluator.
+    /// order)`, kept for the other evaluator where both are laid out alike.
     stacked_order: Option<(f64, Vec<usize>)>,
     /// The layouts whose column order `sparse_real`, `sparse_complex` hold.
     real_order_for: Option<f64>,
@@ -151,7 +162,6 @@ impl PartSolver {
         let complex = compiled.evaluator::<Complex<f64>>();
         let n = real.columns(Stage::Reduced);
         let stacked_real = compiled.stacked_evaluator_using::<f64, f64>(0.0, &real);
-        let stacked_complex = compiled.stacked_evaluator_using::<Complex<f64>, f64>(0.0, &real);
         let n_stacked = stacked_real.size();
         let stacked_sign = if stacked_real.connections() % 2 == 0 { 1.0 } else { -1.0 };
         let Scales {
@@ -167,7 +177,13 @@ impl PartSolver {
                 mstmm_topology::ComponentKind::Spring { element, .. } if element.is_damped() => Some(*element),
                 _ => None,
             })
-            .collect();
+            .collect::<Vec<_>>();
+        let complex_growth = if damped_springs.is_empty() {
+            COMPLEX_SUB_PIECE_GROWTH
+        } else {
+            mstmm_compiler::SUB_PIECE_GROWTH
+        };
+        let stacked_complex = compiled.stacked_evaluator_with_growth::<Complex<f64>, f64>(0.0, complex_growth, &real);
         let bounds = SpectrumBounds::new(
             &compiled.part.components,
             &compiled.part.boundaries,
@@ -183,6 +199,7 @@ impl PartSolver {
             stacked_real,
             stacked_complex,
             stacked_design: 0.0,
+            complex_growth,
             stacked_order: None,
             real_order_for: None,
             complex_order_for: None,
