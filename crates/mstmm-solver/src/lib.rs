@@ -47,12 +47,14 @@ mod det;
 mod error;
 pub mod modal;
 mod modes;
+mod ordering;
 mod part;
 
 pub use brent::{brent_min, brent_root};
-pub use det::{column_order, DetWorkspace, ScaledDet, SparseDetWorkspace};
+pub use det::{DetWorkspace, ScaledDet, SparseDetWorkspace};
 pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
+pub use ordering::column_order;
 pub use part::{
     CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE, STACKED_GROWTH,
 };

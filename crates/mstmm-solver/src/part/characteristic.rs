@@ -3,8 +3,9 @@
 //! or complex `ω²`; singular values and the null-space dimension.
 
 use super::{PartSolver, COARSE_GROWTH, NULLITY_TOLERANCE, STACKED_GROWTH};
-use crate::det::{balance, column_order, ScaledDet};
+use crate::det::{balance, ScaledDet};
 use crate::error::SolveError;
+use crate::ordering::column_order;
 use mstmm_compiler::{Evaluator, StackedEvaluator, Stage};
 use mstmm_elements::Complex;
 use nalgebra::DMatrix;
