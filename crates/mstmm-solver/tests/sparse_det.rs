@@ -427,6 +427,89 @@ fn stacked_matrices_of_the_examples_agree_with_the_dense_code() {
     eprintln!("{total} stacked determinants: {bitwise} agree bit for bit");
 }
 
+/// `det(stacked) = (−1)^n_conn · det(Ū_all)` whatever the sub-pieces: the unscaled
+/// determinant (`log_abs − log_scale`) and the phase of the stacked matrix in sub-pieces of
+/// growth 4 (the solver's complex layout) agree with those in sub-pieces of growth 2, and
+/// with the condensed `Ū_all` where its growth is small, at real and complex `ω²` up to the
+/// design frequency of the examples.
+#[test]
+fn stacked_determinants_do_not_depend_on_the_sub_pieces() {
+    let mut rng = fastrand::Rng::with_seed(0x51a7_0004);
+    let mut compared = 0;
+    for name in ["triple_beam_booster", "two_beam_three_springs", "core_three_boosters"] {
+        let analysis = analyse(example(name), &AnalysisOptions::default()).expect("analyses");
+        let compiled = compile(&analysis).expect("compiles");
+        for (pi, p) in compiled.parts.iter().enumerate() {
+            let condensed = p.evaluator::<f64>();
+            for design in [400.0, 3000.0, 20000.0] {
+                let fine = p.stacked_evaluator_with_growth::<Complex<f64>, f64>(design, 2.0, &condensed);
+                let coarse = p.stacked_evaluator_with_growth::<Complex<f64>, f64>(design, 4.0, &condensed);
+                assert_eq!(fine.sub_piece_growth(), 2.0);
+                assert_eq!(coarse.sub_piece_growth(), 4.0);
+                assert_eq!(
+                    fine.connections() % 2,
+                    coarse.connections() % 2,
+                    "{name} part {pi}: the sign (−1)^n_conn"
+                );
+                if design >= 3000.0 {
+                    assert!(
+                        coarse.size() < fine.size(),
+                        "{name} part {pi}, design {design}: no fewer unknowns"
+                    );
+                }
+                let mut evaluators = [fine, coarse];
+                let mut unscaled = |e: &mut mstmm_compiler::StackedEvaluator<Complex<f64>>, z: Complex<f64>| {
+                    let n = e.size();
+                    let mut ws = SparseDetWorkspace::<Complex<f64>>::new(n);
+                    ws.track_scale(true);
+                    let d = ws.scaled_det(n, e.evaluate_triplets(z));
+                    (d.phase, d.log_abs - ws.log_scale())
+                };
+                for _ in 0..6 {
+                    let w = design * rng.f64();
+                    let z = if rng.bool() {
+                        Complex::new(w * w, 0.0)
+                    } else {
+                        Complex::new(w * w, w * w * (rng.f64() - 0.5))
+                    };
+                    let what = format!("{name} part {pi}, design {design}, ω² = {z}");
+                    let (p2, l2) = unscaled(&mut evaluators[0], z);
+                    let (p4, l4) = unscaled(&mut evaluators[1], z);
+                    assert!(
+                        (l2 - l4).abs() <= 1e-8 * (1.0 + l2.abs()),
+                        "{what}: ln|Δ| {l2} against {l4}"
+                    );
+                    assert!((p2 - p4).norm() <= 1e-8, "{what}: phase {p2} against {p4}");
+                    compared += 1;
+                }
+            }
+            // The condensed Ū_all where its growth is small (the first free–free modes).
+            let mut coarse = p.stacked_evaluator_with_growth::<f64, f64>(400.0, 4.0, &condensed);
+            let sign = if coarse.connections() % 2 == 0 { 1.0 } else { -1.0 };
+            let mut dense = DetWorkspace::<f64>::new(condensed.columns(mstmm_compiler::Stage::Reduced));
+            dense.track_scale(true);
+            let mut condensed = condensed;
+            for w in [1.0, 8.3, 21.0, 55.0] {
+                let d = dense.scaled_det(condensed.evaluate(w * w, mstmm_compiler::Stage::Reduced));
+                let lc = d.log_abs - dense.log_scale();
+                let n = coarse.size();
+                let mut ws = SparseDetWorkspace::<f64>::new(n);
+                ws.track_scale(true);
+                let s = ws.scaled_det(n, coarse.evaluate_triplets(w * w));
+                let ls = s.log_abs - ws.log_scale();
+                let what = format!("{name} part {pi}, ω = {w}");
+                assert!(
+                    (lc - ls).abs() <= 1e-8 * (1.0 + lc.abs()),
+                    "{what}: ln|Δ| {lc} against {ls}"
+                );
+                assert_eq!(d.phase, sign * s.phase, "{what}: sign");
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 50);
+}
+
 /// `‖A·X − B‖ / (‖A‖·‖X‖ + ‖B‖)` of a solve, in the dense matrix.
 fn solve_residual<T: Scalar>(a: &DMatrix<T>, x: &DMatrix<T>, b: &DMatrix<T>) -> f64 {
     (a * x - b).norm() / (a.norm() * x.norm() + b.norm())
