@@ -56,7 +56,8 @@ pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
 pub use ordering::column_order;
 pub use part::{
-    CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE, STACKED_GROWTH,
+    CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, COMPLEX_SUB_PIECE_GROWTH, MAX_EXPECTED_ROOTS,
+    NULLITY_TOLERANCE, STACKED_GROWTH,
 };
 // `Stability` is defined below.
 

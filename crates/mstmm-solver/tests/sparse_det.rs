@@ -458,7 +458,7 @@ fn stacked_determinants_do_not_depend_on_the_sub_pieces() {
                     );
                 }
                 let mut evaluators = [fine, coarse];
-                let mut unscaled = |e: &mut mstmm_compiler::StackedEvaluator<Complex<f64>>, z: Complex<f64>| {
+                let unscaled = |e: &mut mstmm_compiler::StackedEvaluator<Complex<f64>>, z: Complex<f64>| {
                     let n = e.size();
                     let mut ws = SparseDetWorkspace::<Complex<f64>>::new(n);
                     ws.track_scale(true);

@@ -45,10 +45,11 @@ pub const COARSE_GROWTH: f64 = 30.0;
 pub const MAX_REGION: f64 = 1e7;
 
 /// Largest growth `β₁l` of a sub-piece of the complex stacked matrix of an undamped part at
-/// its design frequency (the real one's is [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH),
-/// 2). The count needs only the phase of `Δ`, and the contour solver the resolvent, not null
-/// vectors to `10⁻⁹`: sub-pieces twice as long halve the matrix (entries up to `cosh 4 ≈ 27`,
-/// a determinant a few ulps less precise). A damped part's roots come from the complex matrix
+/// its design frequency (the real one's is
+/// [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), 2). The count needs only the phase
+/// of `Δ`, and the contour solver (docs/theory.md §9.9) the resolvent, not null vectors to
+/// `10⁻⁹`: sub-pieces twice as long halve the matrix (entries up to `cosh 4 ≈ 27`, a
+/// determinant a few ulps less precise). A damped part's roots come from the complex matrix
 /// itself, which keeps the real one's sub-pieces.
 pub const COMPLEX_SUB_PIECE_GROWTH: f64 = 4.0;
 
