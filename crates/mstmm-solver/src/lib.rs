@@ -526,6 +526,7 @@ impl Solver {
                 ),
             });
         }
+        part.for_shapes();
         let shapes = modes::root_shapes(&model, part, mode.omega, mode.multiplicity, points);
         let mut shape = shapes
             .into_iter()

@@ -31,7 +31,7 @@ impl PartSolver {
         }
         let small = self
             .compiled
-            .stacked_evaluator_using::<f64, f64>(omega_design, &self.real);
+            .stacked_evaluator_with_growth::<f64, f64>(omega_design, self.real_growth, &self.real);
         let search = std::mem::replace(&mut self.stacked_real, small);
         let design = std::mem::replace(&mut self.stacked_design, omega_design);
         let out = f(self);
@@ -40,45 +40,53 @@ impl PartSolver {
         out
     }
 
-    /// The real stacked evaluator laid out for the current design ([`design_for`]), and the
+    /// Lays the real stacked matrix out for the mode shapes from now on: sub-pieces of
+    /// [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH) (the null vectors of Beal's column
+    /// across its follower force keep their precision there), where the search takes
+    /// [`REAL_SUB_PIECE_GROWTH`](super::REAL_SUB_PIECE_GROWTH) (the next solve sets it back).
+    pub(crate) fn for_shapes(&mut self) {
+        self.real_growth = mstmm_compiler::SUB_PIECE_GROWTH;
+    }
+
+    /// The real stacked evaluator laid out for the current design ([`design_for`]) and
+    /// sub-pieces (the search's or the shapes', [`for_shapes`](Self::for_shapes)), and the
     /// real sparse LU's column order set for its pattern.
     pub(super) fn ensure_stacked_real(&mut self) {
-        let design = self.stacked_design;
-        if self.stacked_real.omega_design() != design {
-            self.stacked_real = self.compiled.stacked_evaluator_using::<f64, f64>(design, &self.real);
+        let layout = (self.stacked_design, self.real_growth);
+        if (self.stacked_real.omega_design(), self.stacked_real.sub_piece_growth()) != layout {
+            self.stacked_real = self
+                .compiled
+                .stacked_evaluator_with_growth::<f64, f64>(layout.0, layout.1, &self.real);
         }
-        if self.real_order_for != Some(design) {
-            let order = self.stacked_order(design, true);
+        if self.real_order_for != Some(layout) {
+            let order = self.stacked_order(layout, true);
             self.sparse_real.set_column_order(Some(&order));
-            self.real_order_for = Some(design);
+            self.real_order_for = Some(layout);
         }
     }
 
     /// [`ensure_stacked_real`](Self::ensure_stacked_real) for the complex evaluator.
     pub(super) fn ensure_stacked_complex(&mut self) {
-        let design = self.stacked_design;
-        if self.stacked_complex.omega_design() != design {
-            self.stacked_complex = self.compiled.stacked_evaluator_with_growth::<Complex<f64>, f64>(
-                design,
-                self.complex_growth,
-                &self.real,
-            );
+        let layout = (self.stacked_design, self.complex_growth);
+        if self.stacked_complex.omega_design() != layout.0 {
+            self.stacked_complex = self
+                .compiled
+                .stacked_evaluator_with_growth::<Complex<f64>, f64>(layout.0, layout.1, &self.real);
         }
-        if self.complex_order_for != Some(design) {
-            let order = self.stacked_order(design, false);
+        if self.complex_order_for != Some(layout) {
+            let order = self.stacked_order(layout, false);
             self.sparse_complex.set_column_order(Some(&order));
-            self.complex_order_for = Some(design);
+            self.complex_order_for = Some(layout);
         }
     }
 
     /// The sparse LU's column order ([`column_order`]) for the stacked pattern of the layout
-    /// `design`, computed once per layout from whichever evaluator (`real` or complex, already
-    /// laid out for it) asks first where both have the same sub-pieces (a damped part): they
-    /// then list the same positions (one compiled structure). Else for each.
-    fn stacked_order(&mut self, design: f64, real: bool) -> Vec<usize> {
-        let alike = self.complex_growth == mstmm_compiler::SUB_PIECE_GROWTH;
-        if let Some((d, order)) = &self.stacked_order {
-            if *d == design && alike {
+    /// `(design, sub-piece growth)`, computed once per layout from whichever evaluator (`real`
+    /// or complex, already laid out for it) asks first: both list the same positions where
+    /// they are laid out alike (one compiled structure).
+    fn stacked_order(&mut self, layout: (f64, f64), real: bool) -> Vec<usize> {
+        if let Some((l, order)) = &self.stacked_order {
+            if *l == layout {
                 return order.clone();
             }
         }
@@ -89,7 +97,7 @@ impl PartSolver {
             let n = self.stacked_complex.size();
             column_order(n, self.stacked_complex.evaluate_triplets(Complex::new(1.0, 0.0)))
         };
-        self.stacked_order = Some((design, order.clone()));
+        self.stacked_order = Some((layout, order.clone()));
         order
     }
 
@@ -140,7 +148,12 @@ impl PartSolver {
             self.stacked_det(omega)
         } else {
             let u = self.real.evaluate(omega * omega, Stage::Reduced);
-            self.det_real.scaled_det(u)
+            let mut d = self.det_real.scaled_det(u);
+            self.last_log_scale = self.det_real.log_scale();
+            if self.unscaled {
+                d.log_abs -= self.last_log_scale;
+            }
+            d
         }
     }
 
@@ -164,6 +177,10 @@ impl PartSolver {
         let t = self.stacked_real.evaluate_triplets(omega * omega);
         let mut d = self.sparse_real.scaled_det(n, t);
         d.phase *= self.stacked_sign;
+        self.last_log_scale = self.sparse_real.log_scale();
+        if self.unscaled {
+            d.log_abs -= self.last_log_scale;
+        }
         d
     }
 

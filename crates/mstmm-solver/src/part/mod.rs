@@ -44,6 +44,12 @@ pub const COARSE_GROWTH: f64 = 30.0;
 /// searched range `max(|z_right|, |lowest root|, ω_scale²)` (see [`SolveError::RegionTooLarge`]).
 pub const MAX_REGION: f64 = 1e7;
 
+/// Largest growth `β₁l` of a sub-piece of the real stacked matrix of an undamped part in the
+/// search (its precise `Δ`, the cluster screen): a matrix about half the size of that in
+/// sub-pieces of [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), the same determinant
+/// (docs/theory.md §9.2). The mode shapes take the latter (`for_shapes`).
+pub const REAL_SUB_PIECE_GROWTH: f64 = 4.0;
+
 /// Largest growth `β₁l` of a sub-piece of the complex stacked matrix of an undamped part at
 /// its design frequency (the real one's is
 /// [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), 2). The count needs only the phase
@@ -51,7 +57,7 @@ pub const MAX_REGION: f64 = 1e7;
 /// `10⁻⁹`: sub-pieces twice as long halve the matrix (entries up to `cosh 4 ≈ 27`, a
 /// determinant a few ulps less precise). A damped part's roots come from the complex matrix
 /// itself, which keeps the real one's sub-pieces.
-pub const COMPLEX_SUB_PIECE_GROWTH: f64 = 4.0;
+pub const COMPLEX_SUB_PIECE_GROWTH: f64 = 2.0;
 
 /// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
 pub const CLUSTER_GAP: f64 = 1e-4;
@@ -83,12 +89,28 @@ pub struct PartSolver {
     /// The largest growth of a sub-piece of `stacked_complex` ([`COMPLEX_SUB_PIECE_GROWTH`],
     /// or the real one's for a damped part).
     complex_growth: f64,
-    /// The sparse LUs' column order for the stacked pattern of a layout `(omega_design,
-    /// order)`, kept for the other evaluator where both are laid out alike.
-    stacked_order: Option<(f64, Vec<usize>)>,
-    /// The layouts whose column order `sparse_real`, `sparse_complex` hold.
-    real_order_for: Option<f64>,
-    complex_order_for: Option<f64>,
+    /// The largest growth of a sub-piece of `stacked_real`: [`REAL_SUB_PIECE_GROWTH`] in the
+    /// search of an undamped part, the compiler's `SUB_PIECE_GROWTH` for the mode shapes
+    /// (`for_shapes`) and in a damped part.
+    real_growth: f64,
+    /// The growth of the search's real layout (`real_growth` at the start of a solve).
+    search_growth: f64,
+    /// Whether the real `Δ` is read unscaled (`log_abs` less the equilibration's
+    /// `log_scale`): the scan's second reading of its samples (`scan_on`).
+    unscaled: bool,
+    /// The equilibration's `ln` scale of the last real `Δ` (`det_below`, `stacked_det`).
+    last_log_scale: f64,
+    /// The equilibration scales of the samples `scan_grid` returned last, in order.
+    grid_scales: Vec<f64>,
+    /// The samples the scaled reading of a scan zoomed about, and how (`first_zoom_at`).
+    zoomed: Vec<(f64, scan::Zoom)>,
+    /// The sparse LUs' column order for the stacked pattern of a layout `((omega_design,
+    /// growth), order)`, kept for the other evaluator where both are laid out alike.
+    stacked_order: Option<((f64, f64), Vec<usize>)>,
+    /// The layouts `(omega_design, growth)` whose column order `sparse_real`,
+    /// `sparse_complex` hold.
+    real_order_for: Option<(f64, f64)>,
+    complex_order_for: Option<(f64, f64)>,
     sparse_real: SparseDetWorkspace<f64>,
     sparse_complex: SparseDetWorkspace<Complex<f64>>,
     /// `(−1)^n_conn`: `det(stacked) = stacked_sign · det(Ū_all)`.
@@ -141,7 +163,7 @@ pub struct PartSolver {
     /// the counting box's edge as the roots found place it does not matter (`relevant_top`).
     lowest: Option<(usize, usize)>,
     /// The last samples of the scan of the positive axis (its seam with the next).
-    scan_tail: Vec<(f64, crate::det::ScaledDet<f64>)>,
+    scan_tail: Vec<(f64, crate::det::ScaledDet<f64>, f64)>,
     /// The evaluation count at which a deflated count stops (`usize::MAX` outside one).
     deflation_budget: usize,
     /// Whether the running deflated count has reached its budget.
@@ -179,10 +201,10 @@ impl PartSolver {
                 _ => None,
             })
             .collect::<Vec<_>>();
-        let complex_growth = if damped_springs.is_empty() {
-            COMPLEX_SUB_PIECE_GROWTH
+        let (real_growth, complex_growth) = if damped_springs.is_empty() {
+            (REAL_SUB_PIECE_GROWTH, COMPLEX_SUB_PIECE_GROWTH)
         } else {
-            mstmm_compiler::SUB_PIECE_GROWTH
+            (mstmm_compiler::SUB_PIECE_GROWTH, mstmm_compiler::SUB_PIECE_GROWTH)
         };
         let stacked_complex = compiled.stacked_evaluator_with_growth::<Complex<f64>, f64>(0.0, complex_growth, &real);
         let bounds = SpectrumBounds::new(
@@ -195,16 +217,26 @@ impl PartSolver {
             compiled,
             real,
             complex,
-            det_real: DetWorkspace::new(n),
+            det_real: tracking(DetWorkspace::new(n)),
             det_complex: DetWorkspace::new(n),
             stacked_real,
             stacked_complex,
             stacked_design: 0.0,
             complex_growth,
+            real_growth,
+            search_growth: real_growth,
+            unscaled: false,
+            last_log_scale: 0.0,
+            grid_scales: Vec::new(),
+            zoomed: Vec::new(),
             stacked_order: None,
             real_order_for: None,
             complex_order_for: None,
-            sparse_real: SparseDetWorkspace::new(n_stacked),
+            sparse_real: {
+                let mut ws = SparseDetWorkspace::new(n_stacked);
+                ws.track_scale(true);
+                ws
+            },
             sparse_complex: SparseDetWorkspace::new(n_stacked),
             stacked_sign,
             growth,
@@ -242,6 +274,7 @@ impl PartSolver {
         self.precise_errors.clear();
         self.resolved_errors.clear();
         self.scan_tail.clear();
+        self.real_growth = self.search_growth;
         let at_zero = self.singular_values(0.0);
         if at_zero.iter().any(|v| !v.is_finite()) {
             // `Ū(0)` itself overflows or its SVD does not converge: far outside the range of
@@ -841,6 +874,12 @@ fn geometric(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 fn total(roots: &[Root]) -> usize {
     roots.iter().map(|r| r.multiplicity).sum()
+}
+
+/// `ws` keeping the scale of its equilibrations (for the unscaled reading of `Δ`).
+fn tracking(mut ws: DetWorkspace<f64>) -> DetWorkspace<f64> {
+    ws.track_scale(true);
+    ws
 }
 
 fn push_root(roots: &mut Vec<Root>, r: Root) {

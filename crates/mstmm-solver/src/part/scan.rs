@@ -11,6 +11,15 @@ use mstmm_elements::Complex;
 /// Intervals of each nested grid of the count's pair search (see [`PartSolver::pair_search`]).
 const DIP_GRID: usize = 16;
 
+/// The zooms of a scan's samples ([`PartSolver::dips`], [`PartSolver::flanked_pairs`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Zoom {
+    /// Into a dip of `Δ` itself.
+    Dip,
+    /// Into a dip of `Δ` with the roots found nearby divided out.
+    Flanked,
+}
+
 /// Most parabolic steps of a zoom into a dip (see [`PartSolver::zoom_dip`]).
 const PARABOLA_STEPS: usize = 24;
 
@@ -50,18 +59,19 @@ impl PartSolver {
     /// zoomed into; the point where it stopped is returned (`None`: the whole grid).
     pub(super) fn scan_on(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<Option<f64>, SolveError> {
         let samples = self.scan_grid(grid, roots, true)?;
+        let scales = std::mem::take(&mut self.grid_scales);
         // Where the scan stopped short of the grid's end (past the box of the lowest `n`).
         let stopped = samples.last().map(|s| s.0).filter(|_| samples.len() < grid.len());
         // The last samples of the scan this one continues (it starts where that one ended), so
-        // that a dip at the seam is seen.
-        let mut joined: Vec<(f64, ScaledDet<f64>)> = Vec::new();
-        if let (Some(&(end, _)), Some(&(start, _))) = (self.scan_tail.last(), samples.first()) {
+        // that a dip at the seam is seen; each with its equilibration's scale.
+        let mut joined: Vec<(f64, ScaledDet<f64>, f64)> = Vec::new();
+        if let (Some(&(end, _, _)), Some(&(start, _))) = (self.scan_tail.last(), samples.first()) {
             if end == start {
                 joined.extend_from_slice(&self.scan_tail[..self.scan_tail.len() - 1]);
             }
         }
         let from = joined.len().max(1);
-        joined.extend_from_slice(&samples);
+        joined.extend(samples.iter().zip(&scales).map(|(&(x, d), &s)| (x, d, s)));
         self.scan_tail = joined[joined.len().saturating_sub(WINDOW + 1)..].to_vec();
         // For the lowest `n`, the samples up to the first above the counting box's edge as
         // the roots found place it (`relevant_top`), and its right neighbour: a dip whose
@@ -71,11 +81,54 @@ impl PartSolver {
         });
         let joined = &joined[..end];
         if end > from {
-            self.dips(joined, from, roots)?;
-            self.trend_dips(joined, from, roots);
-            self.flanked_pairs(joined, from, roots)?;
+            // The dips of two readings of the same `Δ`: scaled (the equilibrated matrix's
+            // determinant) and unscaled (`det Ū_all` itself, the same for any sub-pieces). They
+            // differ by a smooth positive factor, so a close pair or a cluster is a dip of both
+            // where the grid is fine enough; but where `|Δ|` trends steeply between samples the
+            // dip of a cluster is a smooth minimum displaced off it (a triple root beside a
+            // simple one 2 rad/s apart on a grid of 11 rad/s, under a trend of e^0.5 per rad/s,
+            // has its minimum 8 rad/s away), and the trends of the two differ (docs/theory.md
+            // §9.3). Each reading zooms with its own values; the unscaled one only about the
+            // samples the scaled one did not zoom about (`first_zoom_at`).
+            self.zoomed.clear();
+            let scaled: Vec<(f64, ScaledDet<f64>)> = joined.iter().map(|&(x, d, _)| (x, d)).collect();
+            self.dips(&scaled, from, roots)?;
+            self.trend_dips(&scaled, from, roots);
+            self.flanked_pairs(&scaled, from, roots)?;
+            let unscaled: Vec<(f64, ScaledDet<f64>)> = joined
+                .iter()
+                .map(|&(x, d, s)| {
+                    (
+                        x,
+                        ScaledDet {
+                            phase: d.phase,
+                            log_abs: d.log_abs - s,
+                        },
+                    )
+                })
+                .collect();
+            self.unscaled = true;
+            let second = self.dips(&unscaled, from, roots).and_then(|()| {
+                self.trend_dips(&unscaled, from, roots);
+                self.flanked_pairs(&unscaled, from, roots)
+            });
+            self.unscaled = false;
+            second?;
         }
         Ok(stopped)
+    }
+
+    /// Whether a zoom of `kind` about the sample at `x` is the first of this scan's samples
+    /// (`scan_on`): the scaled reading records its zooms, the unscaled one takes only those
+    /// about other samples (a second zoom from the same three samples lands where the first
+    /// did, at the same dip or the same smooth minimum).
+    fn first_zoom_at(&mut self, x: f64, kind: Zoom) -> bool {
+        if self.unscaled {
+            !self.zoomed.contains(&(x, kind))
+        } else {
+            self.zoomed.push((x, kind));
+            true
+        }
     }
 
     /// Close pairs beside a root that the scan found: where roots found by their sign change
@@ -130,6 +183,9 @@ impl PartSolver {
             // allows) is larger than one is a repeated root, not a neighbour of a pair: its
             // multiplicity is the count's guess to make.
             if known.iter().any(|&r| self.condensed_nullity(r).is_some_and(|m| m > 1)) {
+                continue;
+            }
+            if !self.first_zoom_at(x1, Zoom::Flanked) {
                 continue;
             }
             let before = roots.len();
@@ -305,13 +361,16 @@ impl PartSolver {
         // Signs, not values: `|Δ_scaled|` of a large stacked matrix can be far below the
         // smallest f64 (its logarithm is kept), so only an exactly singular LU is a root.
         let mut samples = Vec::with_capacity(grid.len());
+        let mut scales = Vec::with_capacity(grid.len());
         let mut xa = lo;
         let mut da = self.det_coarse_checked(xa)?;
         samples.push((xa, da));
+        scales.push(self.last_log_scale);
         let (mut seen, mut top) = (usize::MAX, None);
         for &xb in &grid[1..] {
             let db = self.det_coarse_checked(xb)?;
             samples.push((xb, db));
+            scales.push(self.last_log_scale);
             self.refine_interval(xa, da, xb, db, roots)?;
             // A scan for the lowest `n` ends a tenth past the counting box's edge as the roots
             // found place it (`relevant_top`): nothing above matters, and the roots just
@@ -329,6 +388,7 @@ impl PartSolver {
             xa = xb;
             da = db;
         }
+        self.grid_scales = scales;
         Ok(samples)
     }
 
@@ -593,6 +653,9 @@ impl PartSolver {
                 || d1.phase != d2.phase
                 || d1.log_abs == f64::NEG_INFINITY
             {
+                continue;
+            }
+            if !self.first_zoom_at(x1, Zoom::Dip) {
                 continue;
             }
             let before = roots.len();
