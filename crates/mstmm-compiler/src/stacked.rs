@@ -16,7 +16,8 @@
 //!
 //! with `n_conn` the number of connection unknowns: the same roots, a constant sign. Every
 //! block is one element's matrix, and a sub-piece spans at most `β₁l ≈ 2` at the design
-//! frequency, so no entry grows beyond `cosh 2` there: factorised with pivoting, the
+//! frequency (or the growth it is laid out for, [`StackedEvaluator::with_growth`]), so no entry
+//! grows beyond `cosh 2` there: factorised with pivoting, the
 //! determinant and the null vectors keep full precision where the condensed products
 //! (entries like `cosh Σβl` of a whole transfer path) have lost it.
 
@@ -27,10 +28,11 @@ use mstmm_topology::{ComponentKind, Part, Upstream};
 use nalgebra::{DMatrix, Matrix4};
 
 /// Largest `β₁·l` of a sub-piece at the design frequency (consecutive short segments share
-/// a sub-piece, long ones are split). (At 4 the stacked matrix of the booster's lowest 50 is
-/// about half the size and the search 2.6 times cheaper, with error estimates within
-/// `6·10⁻¹³`, but the mode shapes of Beal's column across its follower force lose their
-/// precision, `2·10⁻⁴` against `10⁻⁹`: not taken; docs/performance.md.)
+/// a sub-piece, long ones are split) of [`StackedEvaluator::new`]; others through
+/// [`StackedEvaluator::with_growth`]. (The solver's search lays its real matrix out at 4:
+/// about half the size, the determinant within a few ulps; its mode shapes keep 2, where the
+/// null vectors of Beal's column across its follower force are precise to `10⁻⁹` rather than
+/// `2·10⁻⁴`.)
 pub const SUB_PIECE_GROWTH: f64 = 2.0;
 
 /// Most sub-pieces in one part (each adds four unknowns): beyond it the sub-pieces grow

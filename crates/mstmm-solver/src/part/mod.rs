@@ -45,18 +45,20 @@ pub const COARSE_GROWTH: f64 = 30.0;
 pub const MAX_REGION: f64 = 1e7;
 
 /// Largest growth `β₁l` of a sub-piece of the real stacked matrix of an undamped part in the
-/// search (its precise `Δ`, the cluster screen): a matrix about half the size of that in
-/// sub-pieces of [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), the same determinant
-/// (docs/theory.md §9.2). The mode shapes take the latter (`for_shapes`).
+/// search (its precise `Δ`, the scan above the condensed matrix's reach, the cluster screen):
+/// a matrix about half the size of that in sub-pieces of
+/// [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), the same determinant a few ulps less
+/// precise (docs/theory.md §9.2). The mode shapes take the latter (`for_shapes`: the null
+/// vectors of Beal's column across its follower force lose five digits at 4), and so does a
+/// damped part.
 pub const REAL_SUB_PIECE_GROWTH: f64 = 4.0;
 
-/// Largest growth `β₁l` of a sub-piece of the complex stacked matrix of an undamped part at
-/// its design frequency (the real one's is
-/// [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), 2). The count needs only the phase
-/// of `Δ`, and the contour solver (docs/theory.md §9.9) the resolvent, not null vectors to
-/// `10⁻⁹`: sub-pieces twice as long halve the matrix (entries up to `cosh 4 ≈ 27`, a
-/// determinant a few ulps less precise). A damped part's roots come from the complex matrix
-/// itself, which keeps the real one's sub-pieces.
+/// Largest growth `β₁l` of a sub-piece of the complex stacked matrix (the count's `Δ` at
+/// complex `ω²`, the contour solver of docs/theory.md §9.9, a damped part's roots): the
+/// compiler's [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH). (At 4 the booster's
+/// lowest 100 took 12 % fewer instructions, but on a random model under the inertial axial
+/// model, compressed, whose provable region reaches `|Im ω²| ≈ 1.8·10⁶`, the search lost a root
+/// the count had counted: `fe_oracle`'s inertial model 57.)
 pub const COMPLEX_SUB_PIECE_GROWTH: f64 = 2.0;
 
 /// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
@@ -86,8 +88,7 @@ pub struct PartSolver {
     /// The layout (`omega_design`) the stacked evaluators are wanted for (`design_for`); each
     /// is laid out again for it at its next use (`ensure_stacked_real`, `_complex`).
     stacked_design: f64,
-    /// The largest growth of a sub-piece of `stacked_complex` ([`COMPLEX_SUB_PIECE_GROWTH`],
-    /// or the real one's for a damped part).
+    /// The largest growth of a sub-piece of `stacked_complex` ([`COMPLEX_SUB_PIECE_GROWTH`]).
     complex_growth: f64,
     /// The largest growth of a sub-piece of `stacked_real`: [`REAL_SUB_PIECE_GROWTH`] in the
     /// search of an undamped part, the compiler's `SUB_PIECE_GROWTH` for the mode shapes
@@ -201,11 +202,12 @@ impl PartSolver {
                 _ => None,
             })
             .collect::<Vec<_>>();
-        let (real_growth, complex_growth) = if damped_springs.is_empty() {
-            (REAL_SUB_PIECE_GROWTH, COMPLEX_SUB_PIECE_GROWTH)
+        let real_growth = if damped_springs.is_empty() {
+            REAL_SUB_PIECE_GROWTH
         } else {
-            (mstmm_compiler::SUB_PIECE_GROWTH, mstmm_compiler::SUB_PIECE_GROWTH)
+            mstmm_compiler::SUB_PIECE_GROWTH
         };
+        let complex_growth = COMPLEX_SUB_PIECE_GROWTH;
         let stacked_complex = compiled.stacked_evaluator_with_growth::<Complex<f64>, f64>(0.0, complex_growth, &real);
         let bounds = SpectrumBounds::new(
             &compiled.part.components,
