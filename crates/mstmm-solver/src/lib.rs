@@ -57,7 +57,7 @@ pub use modes::{BeamShape, ModeShape};
 pub use ordering::column_order;
 pub use part::{
     CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, COMPLEX_SUB_PIECE_GROWTH, MAX_EXPECTED_ROOTS,
-    NULLITY_TOLERANCE, STACKED_GROWTH,
+    NULLITY_TOLERANCE, PRECISION_TARGET, REAL_SUB_PIECE_GROWTH, STACKED_GROWTH,
 };
 // `Stability` is defined below.
 

@@ -50,8 +50,15 @@ pub const MAX_REGION: f64 = 1e7;
 /// [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), the same determinant a few ulps less
 /// precise (docs/theory.md §9.2). The mode shapes take the latter (`for_shapes`: the null
 /// vectors of Beal's column across its follower force lose five digits at 4), and so does a
-/// damped part.
+/// damped part. Where a real root's error estimate ends above [`PRECISION_TARGET`], the solve
+/// runs again on the latter (`PartSolver::solve`).
 pub const REAL_SUB_PIECE_GROWTH: f64 = 4.0;
+
+/// The relative error estimate a real root's search aims at: where the search on the real
+/// stacked matrix in sub-pieces of [`REAL_SUB_PIECE_GROWTH`] leaves one above it, the solve
+/// is repeated in sub-pieces of [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH)
+/// (`PartSolver::solve`).
+pub const PRECISION_TARGET: f64 = 1e-10;
 
 /// Largest growth `β₁l` of a sub-piece of the complex stacked matrix (the count's `Δ` at
 /// complex `ω²`, the contour solver of docs/theory.md §9.9, a damped part's roots): the
@@ -268,7 +275,38 @@ impl PartSolver {
     /// roots included), with the argument-principle check.
     /// `omega_limit` bounds the search for [`Target::Lowest`](crate::Target::Lowest)
     /// (default `10⁸` × the part's frequency scale).
+    ///
+    /// The search runs on the real stacked matrix in sub-pieces of [`REAL_SUB_PIECE_GROWTH`];
+    /// where that leaves a real root's error estimate above [`PRECISION_TARGET`] (a close pair
+    /// the coarser matrix could not split, merged into a double root), it runs again in
+    /// sub-pieces of [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH), whose result it
+    /// returns (the evaluations of both are counted).
     pub(crate) fn solve(
+        &mut self,
+        target: crate::Target,
+        omega_limit: Option<f64>,
+    ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
+        let search = self.search_growth;
+        let first = self.solve_on_layout(target, omega_limit);
+        let imprecise = |roots: &[Root]| {
+            roots
+                .iter()
+                .any(|r| r.lambda.im == 0.0 && r.omega > 0.0 && r.error > PRECISION_TARGET * r.omega)
+        };
+        let fine = mstmm_compiler::SUB_PIECE_GROWTH;
+        match first {
+            Ok((roots, _)) if search != fine && imprecise(&roots) => {
+                self.search_growth = fine;
+                let again = self.solve_on_layout(target, omega_limit);
+                self.search_growth = search;
+                again
+            }
+            other => other,
+        }
+    }
+
+    /// [`solve`](Self::solve) on the real stacked layout of `search_growth`.
+    fn solve_on_layout(
         &mut self,
         target: crate::Target,
         omega_limit: Option<f64>,
