@@ -286,7 +286,7 @@ impl PartSolver {
         target: crate::Target,
         omega_limit: Option<f64>,
     ) -> Result<(Vec<Root>, CompletenessCheck), SolveError> {
-        let search = self.search_growth;
+        let (search, design) = (self.search_growth, self.stacked_design);
         let first = self.solve_on_layout(target, omega_limit);
         let imprecise = |roots: &[Root]| {
             roots
@@ -296,7 +296,11 @@ impl PartSolver {
         let fine = mstmm_compiler::SUB_PIECE_GROWTH;
         match first {
             Ok((roots, _)) if search != fine && imprecise(&roots) => {
+                // From the layout the first search started from (the null space at `ω = 0` of
+                // a column at a multiple of its Euler load, whose stacked matrix serves there,
+                // depends on it).
                 self.search_growth = fine;
+                self.stacked_design = design;
                 let again = self.solve_on_layout(target, omega_limit);
                 self.search_growth = search;
                 again
