@@ -56,8 +56,8 @@ pub use error::SolveError;
 pub use modes::{BeamShape, ModeShape};
 pub use ordering::column_order;
 pub use part::{
-    CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, COMPLEX_SUB_PIECE_GROWTH, MAX_EXPECTED_ROOTS,
-    NULLITY_TOLERANCE, PRECISION_TARGET, REAL_SUB_PIECE_GROWTH, STACKED_GROWTH,
+    CompletenessCheck, DampedCheck, DampedRoot, PartSolver, Root, MAX_EXPECTED_ROOTS, NULLITY_TOLERANCE,
+    PRECISION_TARGET, REAL_SUB_PIECE_GROWTH, STACKED_GROWTH,
 };
 // `Stability` is defined below.
 
@@ -526,7 +526,6 @@ impl Solver {
                 ),
             });
         }
-        part.for_shapes();
         let shapes = modes::root_shapes(&model, part, mode.omega, mode.multiplicity, points);
         let mut shape = shapes
             .into_iter()

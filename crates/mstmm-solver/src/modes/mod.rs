@@ -102,6 +102,8 @@ pub(crate) fn root_shapes(
     multiplicity: usize,
     points: usize,
 ) -> Vec<ModeShape> {
+    // The shapes' own layout: sub-pieces of the compiler's growth, not the search's.
+    solver.for_shapes();
     let mut group = cluster_of(solver, omega);
     if group.len() == 1 && multiplicity == 1 {
         if let Some((v, residual)) = isolated_null_vector(solver, omega) {

@@ -65,13 +65,18 @@ impl PartSolver {
         }
     }
 
-    /// [`ensure_stacked_real`](Self::ensure_stacked_real) for the complex evaluator.
+    /// [`ensure_stacked_real`](Self::ensure_stacked_real) for the complex evaluator, always
+    /// in sub-pieces of [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH) (the count,
+    /// the contour solver, a damped part's roots). (At 4 the booster's lowest 100 took 12 %
+    /// fewer instructions, but on a random compressed model under the inertial axial model,
+    /// whose provable region reaches `|Im ω²| ≈ 1.8·10⁶`, the search lost a root the count had
+    /// counted: `fe_oracle`'s inertial model 57.)
     pub(super) fn ensure_stacked_complex(&mut self) {
-        let layout = (self.stacked_design, self.complex_growth);
+        let layout = (self.stacked_design, mstmm_compiler::SUB_PIECE_GROWTH);
         if self.stacked_complex.omega_design() != layout.0 {
             self.stacked_complex = self
                 .compiled
-                .stacked_evaluator_with_growth::<Complex<f64>, f64>(layout.0, layout.1, &self.real);
+                .stacked_evaluator_using::<Complex<f64>, f64>(layout.0, &self.real);
         }
         if self.complex_order_for != Some(layout) {
             let order = self.stacked_order(layout, false);

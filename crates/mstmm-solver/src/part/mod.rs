@@ -60,14 +60,6 @@ pub const REAL_SUB_PIECE_GROWTH: f64 = 4.0;
 /// (`PartSolver::solve`).
 pub const PRECISION_TARGET: f64 = 1e-10;
 
-/// Largest growth `β₁l` of a sub-piece of the complex stacked matrix (the count's `Δ` at
-/// complex `ω²`, the contour solver of docs/theory.md §9.9, a damped part's roots): the
-/// compiler's [`SUB_PIECE_GROWTH`](mstmm_compiler::SUB_PIECE_GROWTH). (At 4 the booster's
-/// lowest 100 took 12 % fewer instructions, but on a random model under the inertial axial
-/// model, compressed, whose provable region reaches `|Im ω²| ≈ 1.8·10⁶`, the search lost a root
-/// the count had counted: `fe_oracle`'s inertial model 57.)
-pub const COMPLEX_SUB_PIECE_GROWTH: f64 = 2.0;
-
 /// Relative gap in `Re λ` below which roots share a counting sub-box (a cluster).
 pub const CLUSTER_GAP: f64 = 1e-4;
 
@@ -95,8 +87,6 @@ pub struct PartSolver {
     /// The layout (`omega_design`) the stacked evaluators are wanted for (`design_for`); each
     /// is laid out again for it at its next use (`ensure_stacked_real`, `_complex`).
     stacked_design: f64,
-    /// The largest growth of a sub-piece of `stacked_complex` ([`COMPLEX_SUB_PIECE_GROWTH`]).
-    complex_growth: f64,
     /// The largest growth of a sub-piece of `stacked_real`: [`REAL_SUB_PIECE_GROWTH`] in the
     /// search of an undamped part, the compiler's `SUB_PIECE_GROWTH` for the mode shapes
     /// (`for_shapes`) and in a damped part.
@@ -108,8 +98,6 @@ pub struct PartSolver {
     unscaled: bool,
     /// The equilibration's `ln` scale of the last real `Δ` (`det_below`, `stacked_det`).
     last_log_scale: f64,
-    /// The equilibration scales of the samples `scan_grid` returned last, in order.
-    grid_scales: Vec<f64>,
     /// The samples the scaled reading of a scan zoomed about, and how (`first_zoom_at`).
     zoomed: Vec<(f64, scan::Zoom)>,
     /// The sparse LUs' column order for the stacked pattern of a layout `((omega_design,
@@ -214,8 +202,7 @@ impl PartSolver {
         } else {
             mstmm_compiler::SUB_PIECE_GROWTH
         };
-        let complex_growth = COMPLEX_SUB_PIECE_GROWTH;
-        let stacked_complex = compiled.stacked_evaluator_with_growth::<Complex<f64>, f64>(0.0, complex_growth, &real);
+        let stacked_complex = compiled.stacked_evaluator_using::<Complex<f64>, f64>(0.0, &real);
         let bounds = SpectrumBounds::new(
             &compiled.part.components,
             &compiled.part.boundaries,
@@ -231,12 +218,10 @@ impl PartSolver {
             stacked_real,
             stacked_complex,
             stacked_design: 0.0,
-            complex_growth,
             real_growth,
             search_growth: real_growth,
             unscaled: false,
             last_log_scale: 0.0,
-            grid_scales: Vec::new(),
             zoomed: Vec::new(),
             stacked_order: None,
             real_order_for: None,
@@ -796,7 +781,7 @@ impl PartSolver {
                         g.extend(uniform(b / n as f64, b, n - 1).into_iter().skip(1));
                         g
                     };
-                    let samples = self.scan_grid(&grid, &mut roots, false)?;
+                    let (samples, _) = self.scan_grid(&grid, &mut roots, false)?;
                     self.dips(&samples, 1, &mut roots)?;
                 }
                 if roots.len() == known && refinement >= 2 {

@@ -11,6 +11,9 @@ use mstmm_elements::Complex;
 /// Intervals of each nested grid of the count's pair search (see [`PartSolver::pair_search`]).
 const DIP_GRID: usize = 16;
 
+/// A scan's samples: grid points with their coarse `Δ`, ascending.
+type Samples = Vec<(f64, ScaledDet<f64>)>;
+
 /// The zooms of a scan's samples ([`PartSolver::dips`], [`PartSolver::flanked_pairs`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Zoom {
@@ -58,8 +61,7 @@ impl PartSolver {
     /// box's edge ([`scan_grid`](Self::scan_grid)), and only dips reaching below the edge are
     /// zoomed into; the point where it stopped is returned (`None`: the whole grid).
     pub(super) fn scan_on(&mut self, grid: &[f64], roots: &mut Vec<Root>) -> Result<Option<f64>, SolveError> {
-        let samples = self.scan_grid(grid, roots, true)?;
-        let scales = std::mem::take(&mut self.grid_scales);
+        let (samples, scales) = self.scan_grid(grid, roots, true)?;
         // Where the scan stopped short of the grid's end (past the box of the lowest `n`).
         let stopped = samples.last().map(|s| s.0).filter(|_| samples.len() < grid.len());
         // The last samples of the scan this one continues (it starts where that one ended), so
@@ -345,7 +347,8 @@ impl PartSolver {
 
     /// Roots with a sign change of `Δ` between consecutive points of `grid` (ascending,
     /// positive), refined by Brent to a relative `1e-13`. Returns the samples of the coarse `Δ`
-    /// at the grid points; with `stop_above_box` (a scan for the lowest `n`) it stops at the
+    /// at the grid points and the `ln` scale of each one's equilibration (for the unscaled
+    /// reading of `scan_on`); with `stop_above_box` (a scan for the lowest `n`) it stops at the
     /// first point beyond `1.1×` the counting box's edge as the roots found place it
     /// ([`relevant_top`](Self::relevant_top)).
     pub(super) fn scan_grid(
@@ -353,9 +356,9 @@ impl PartSolver {
         grid: &[f64],
         roots: &mut Vec<Root>,
         stop_above_box: bool,
-    ) -> Result<Vec<(f64, ScaledDet<f64>)>, SolveError> {
+    ) -> Result<(Samples, Vec<f64>), SolveError> {
         let (Some(&lo), Some(&hi)) = (grid.first(), grid.last()) else {
-            return Ok(Vec::new());
+            return Ok((Vec::new(), Vec::new()));
         };
         self.design_for(hi);
         // Signs, not values: `|Δ_scaled|` of a large stacked matrix can be far below the
@@ -388,8 +391,7 @@ impl PartSolver {
             xa = xb;
             da = db;
         }
-        self.grid_scales = scales;
-        Ok(samples)
+        Ok((samples, scales))
     }
 
     /// The root of `[xa, xb]` (coarse `Δ` values `da`, `db`) where `Δ` is exactly singular
@@ -862,7 +864,7 @@ impl PartSolver {
                 break;
             }
             let fine = uniform(lo, hi, DIP_GRID);
-            let samples = self.scan_grid(&fine, roots, false)?;
+            let (samples, _) = self.scan_grid(&fine, roots, false)?;
             if roots.len() > before {
                 break;
             }
